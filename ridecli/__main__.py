@@ -1,0 +1,5 @@
+"""Allow ``python -m ridecli``."""
+
+from ridecli.cli import main
+
+main()

@@ -1,0 +1,136 @@
+"""Frequency weightings and comfort measures of ISO 2631-1:1997 and of the paper."""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Comfort reactions of ISO 2631-1:1997 Annex C.2.3 as (lower, upper, label) [m/s^2].
+#: The standard's bands overlap; a value inside two bands is reported with both labels.
+COMFORT_BANDS = (
+    (0.0, 0.315, "not uncomfortable"),
+    (0.315, 0.63, "a little uncomfortable"),
+    (0.5, 1.0, "fairly uncomfortable"),
+    (0.8, 1.6, "uncomfortable"),
+    (1.25, 2.5, "very uncomfortable"),
+    (2.0, np.inf, "extremely uncomfortable"),
+)
+
+#: Edges of the paper's asymptotic weighting, eqs. (16)-(17) [Hz].
+PAPER_WEIGHTING_EDGES = (0.5, 2.0, 4.0, 12.5, 80.0)
+
+#: Corner frequencies of ISO 2631-1 Wk [Hz]: the band-limiting and weighting filters' edges.
+WK_EDGES = (0.4, 2.37, 3.35, 12.5, 100.0)
+
+
+def paper_weighting(frequency):
+    """The paper's asymptotic vertical weighting W(f), eq. (17) [-].
+
+    0.5 on 0.5-2 Hz, f/4 on 2-4 Hz, 1 on 4-12.5 Hz, 12.5/f on 12.5-80 Hz, 0 outside.
+    """
+    f = np.asarray(frequency, dtype=float)
+    weight = np.zeros_like(f)
+    weight = np.where((f >= 0.5) & (f < 2.0), 0.5, weight)
+    weight = np.where((f >= 2.0) & (f < 4.0), f / 4.0, weight)
+    weight = np.where((f >= 4.0) & (f < 12.5), 1.0, weight)
+    weight = np.where((f >= 12.5) & (f <= 80.0), 12.5 / np.where(f > 0, f, 1.0), weight)
+    return weight
+
+
+def _second_order(s, f, q):
+    """Denominator ``1 + s/(q w) + (s/w)^2`` of a second-order section with ``w = 2 pi f``."""
+    w = 2 * np.pi * f
+    return 1.0 + s / (q * w) + (s / w) ** 2
+
+
+def wk_response(frequency):
+    """Complex frequency response of the ISO 2631-1:1997 Wk filter (Annex A.2) [-].
+
+    Product of the band limiting high-pass (0.4 Hz) and low-pass (100 Hz), both Butterworth
+    with Q = 1/sqrt(2), the acceleration-velocity transition (f3 = f4 = 12.5 Hz, Q4 = 0.63) and
+    the upward step (f5 = 2.37 Hz, Q5 = 0.91, f6 = 3.35 Hz, Q6 = 0.91). Applied exactly in the
+    frequency domain, so no bilinear-transform warping arises at any sample rate.
+    """
+    f = np.asarray(frequency, dtype=float)
+    s = 2j * np.pi * f
+    q_butterworth = 1 / np.sqrt(2)
+    w1 = 2 * np.pi * 0.4
+    high_pass = (s / w1) ** 2 / _second_order(s, 0.4, q_butterworth)
+    low_pass = 1.0 / _second_order(s, 100.0, q_butterworth)
+    transition = (1.0 + s / (2 * np.pi * 12.5)) / _second_order(s, 12.5, 0.63)
+    # (s^2 + s w5/Q5 + w5^2) / (s^2 + s w6/Q6 + w6^2): gain (f5/f6)^2 at DC, 1 at high f
+    upward_step = (2.37 / 3.35) ** 2 * _second_order(s, 2.37, 0.91) / _second_order(s, 3.35, 0.91)
+    return high_pass * low_pass * transition * upward_step
+
+
+def wk_weighting(frequency):
+    """Magnitude of the ISO 2631-1 Wk weighting [-]."""
+    return np.abs(wk_response(frequency))
+
+
+def comfort_band(aw):
+    """ISO 2631-1 Annex C comfort reaction for a weighted RMS acceleration ``aw`` [m/s^2]."""
+    if not np.isfinite(aw):
+        return "undefined"
+    labels = [label for low, high, label in COMFORT_BANDS if low <= aw < high]
+    return " / ".join(labels)
+
+
+def weighted_history(acceleration, sample_rate, weighting="wk"):
+    """Frequency-weighted acceleration history, the weighting applied exactly by FFT.
+
+    Parameters
+    ----------
+    acceleration : ndarray (..., n)
+        Acceleration samples [m/s^2].
+    sample_rate : float
+        [Hz]
+    weighting : {"wk", "paper"}
+
+    Returns
+    -------
+    ndarray (..., n)
+        Weighted acceleration [m/s^2].
+    """
+    n = acceleration.shape[-1]
+    frequency = np.fft.rfftfreq(n, 1.0 / sample_rate)
+    response = wk_response(frequency) if weighting == "wk" else paper_weighting(frequency)
+    return np.fft.irfft(np.fft.rfft(acceleration, axis=-1) * response, n=n, axis=-1)
+
+
+def vibration_dose_value(weighted, sample_rate):
+    """VDV = (integral a_w^4 dt)^(1/4), ISO 2631-1 clause 6.3.2 [m/s^1.75]."""
+    return (np.sum(weighted**4, axis=-1) / sample_rate) ** 0.25
+
+
+def crest_factor(weighted):
+    """Crest factor: peak over RMS of the weighted acceleration, ISO 2631-1 clause 6.2.1 [-]."""
+    rms = np.sqrt(np.mean(weighted**2, axis=-1))
+    return np.max(np.abs(weighted), axis=-1) / rms
+
+
+def band_mean_square(signal_values, sample_rate, weight_function):
+    """Mean square of a weighted signal from its one-sided periodogram (Parseval).
+
+    Computes ``sum_k W(f_k)^2 P_k`` over the record's Fourier bins, the discrete form of
+    ``integral W(f)^2 G(f) df`` (eq. 15), where ``P_k`` is the one-sided periodogram times the
+    bin width.
+
+    Parameters
+    ----------
+    signal_values : ndarray (..., n)
+    sample_rate : float
+        [Hz]
+    weight_function : callable
+        W(f) [-] at frequency [Hz].
+
+    Returns
+    -------
+    ndarray (...)
+        Mean square in the signal's unit squared.
+    """
+    n = signal_values.shape[-1]
+    spectrum = np.fft.rfft(signal_values, axis=-1)
+    power = np.abs(spectrum) ** 2 / n**2
+    power[..., 1 : (n + 1) // 2] *= 2.0  # one-sided: fold the negative frequencies
+    frequency = np.fft.rfftfreq(n, 1.0 / sample_rate)
+    return np.sum(power * np.abs(weight_function(frequency)) ** 2, axis=-1)

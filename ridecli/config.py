@@ -1,0 +1,556 @@
+"""YAML configuration of vehicle, road and run, validated by pydantic (the unit boundary).
+
+Configs use SI units except speeds (km/h) and the power-law dampers' velocity unit (mm/s by
+default, as in the paper); :func:`to_vehicle`, :func:`to_road` and :func:`to_run` convert them
+once into the numeric objects the solvers use.
+
+Every error becomes a :class:`ConfigError` with one line ``source: [a -> b] message``, naming the
+file (or the ``--set`` override), the field path, what was expected and what was given.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Annotated, Literal
+
+import numpy as np
+import yaml
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    NonNegativeFloat,
+    PositiveFloat,
+    PositiveInt,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
+
+from ridecli import dampers, road
+from ridecli.errors import ConfigError, ModelError
+from ridecli.vehicle import Body, Link, Point, Vehicle
+
+ROAD_BODY = "road"
+SECTIONS = ("vehicle", "road", "run")
+
+
+class Strict(BaseModel):
+    """Base model: unknown keys are errors."""
+
+    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+
+
+class BodyConfig(Strict):
+    """A rigid body."""
+
+    mass: PositiveFloat = Field(description="[kg]")
+    x: float = Field(0.0, description="longitudinal position of the centre [m]")
+    pitch_inertia: PositiveFloat | None = Field(None, description="[kg m^2]; omit: no pitch DOF")
+
+
+class PointConfig(Strict):
+    """An attachment point: on a body (global x, or an offset from its centre) or the road."""
+
+    body: str = Field(description="body name, or 'road' for a road contact")
+    x: float | None = Field(None, description="global longitudinal position [m]")
+    offset: float | None = Field(None, description="signed position from the body centre [m]")
+
+    @model_validator(mode="after")
+    def _one_position(self):
+        if self.x is not None and self.offset is not None:
+            raise ValueError("give x or offset, not both")
+        return self
+
+
+class LinearLaw(Strict):
+    """Viscous damper F = c v."""
+
+    law: Literal["linear"]
+    c: NonNegativeFloat = Field(description="[N s/m]")
+
+
+class PowerLaw(Strict):
+    """Eq. (5): F = c1 [1 + c2 sgn(v)] |v|^c3, v in velocity_unit."""
+
+    law: Literal["power"]
+    c1: PositiveFloat
+    c2: float = Field(description="asymmetry, must exceed 1")
+    c3: PositiveFloat
+    v_bleed: NonNegativeFloat = Field(1.0, description="bleed velocity, in velocity_unit")
+    velocity_unit: Literal["mm/s", "m/s"] = "mm/s"
+
+    @field_validator("c2")
+    @classmethod
+    def _c2_above_one(cls, value):
+        if not value > 1.0:
+            raise ValueError(
+                "c2 must be greater than 1, otherwise the law does not oppose the motion in "
+                "compression (eq. 5)"
+            )
+        return value
+
+
+class TextbookLaw(Strict):
+    """The textbook form F = c [1 + eta sgn(v)] sgn(v) |v|^n (c = c1 c2, eta = 1/c2)."""
+
+    law: Literal["textbook"]
+    c: PositiveFloat
+    eta: float = Field(gt=0.0, lt=1.0)
+    n: PositiveFloat
+    v_bleed: NonNegativeFloat = 1.0
+    velocity_unit: Literal["mm/s", "m/s"] = "mm/s"
+
+
+class TableLaw(Strict):
+    """Measured force-velocity points, piecewise-linear."""
+
+    law: Literal["table"]
+    velocity: list[float] = Field(min_length=2, description="increasing, in velocity_unit")
+    force: list[float] = Field(min_length=2, description="[N]")
+    velocity_unit: Literal["mm/s", "m/s"] = "m/s"
+
+
+DamperLaw = Annotated[LinearLaw | PowerLaw | TextbookLaw | TableLaw, Field(discriminator="law")]
+
+_VELOCITY_SCALE = {"mm/s": 1e3, "m/s": 1.0}
+
+
+class LinkConfig(Strict):
+    """A spring and damper between two points."""
+
+    upper: PointConfig
+    lower: PointConfig
+    stiffness: PositiveFloat = Field(description="[N/m]")
+    damping: NonNegativeFloat = Field(0.0, description="equivalent linear coefficient [N s/m]")
+    damper: DamperLaw | None = Field(None, description="nonlinear law; omit for linear")
+    axle: str | None = Field(None, description="tyres: axle group (default: the tyre's key)")
+
+
+class ConstraintConfig(Strict):
+    """Limits of the paper's constraints, eqs. (24)-(26)."""
+
+    static_deflection_min: PositiveFloat = Field(0.05, description="eq. 24 [m]")
+    static_deflection_max: PositiveFloat = Field(0.11, description="eq. 24 [m]")
+    springs_per_axle: PositiveInt = Field(
+        2, description="Interpretation: one-side stiffness K = k / springs_per_axle (eq. 24)"
+    )
+    stiffness_ratio_min: PositiveFloat = Field(0.6, description="eq. 24, times m_f/m_r [-]")
+    stiffness_ratio_max: PositiveFloat = Field(0.8, description="eq. 24, times m_f/m_r [-]")
+    front_frequency: tuple[PositiveFloat, PositiveFloat] = Field((1.5, 2.0), description="[Hz]")
+    rear_frequency: tuple[PositiveFloat, PositiveFloat] = Field((1.7, 2.2), description="[Hz]")
+    dtl_max: PositiveFloat = Field(1.0 / 3.0, description="eq. 26 [-]")
+
+
+class VehicleConfig(Strict):
+    """Bodies, links and the data the responses need."""
+
+    name: str = ""
+    gravity: PositiveFloat = Field(9.81, description="[m/s^2]")
+    bodies: dict[str, BodyConfig]
+    occupant: PointConfig
+    static_load: dict[str, PositiveFloat] = Field(
+        default_factory=dict, description="sprung mass carried by each axle group [kg]"
+    )
+    seat: LinkConfig | None = None
+    cab_mount: dict[str, LinkConfig] = Field(default_factory=dict)
+    suspension: dict[str, LinkConfig]
+    tyre: dict[str, LinkConfig]
+    constraints: ConstraintConfig = Field(default_factory=ConstraintConfig)
+
+    @model_validator(mode="after")
+    def _references(self):
+        if ROAD_BODY in self.bodies:
+            raise ValueError(f"'{ROAD_BODY}' is reserved for road contacts, not a body name")
+        for group, name, link in self.named_links():
+            for end in ("upper", "lower"):
+                body = getattr(link, end).body
+                if body != ROAD_BODY and body not in self.bodies:
+                    raise ValueError(
+                        f"{group}.{name}.{end}.body: no body named {body!r} "
+                        f"(bodies: {', '.join(self.bodies)})"
+                    )
+            if link.upper.body == ROAD_BODY:
+                raise ValueError(f"{group}.{name}.upper: the upper point cannot be the road")
+            if (link.lower.body == ROAD_BODY) != (group == "tyre"):
+                raise ValueError(f"{group}.{name}.lower: only tyres stand on the road")
+        for name, tyre in self.tyre.items():
+            axle = tyre.axle or name
+            if axle not in self.static_load:
+                raise ValueError(f"tyre.{name}: static_load has no entry for axle {axle!r}")
+        if self.occupant.body not in self.bodies:
+            raise ValueError(f"occupant.body: no body named {self.occupant.body!r}")
+        return self
+
+    def named_links(self):
+        """Yield ``(group, name, link)`` for every link, in assembly order."""
+        if self.seat is not None:
+            yield "seat", "driver", self.seat
+        for group in ("cab_mount", "suspension", "tyre"):
+            for name, link in getattr(self, group).items():
+                yield group, name, link
+
+
+class RoadConfig(Strict):
+    """ISO 8608 road and how its profile is made."""
+
+    road_class: Literal["A", "B", "C", "D", "E", "F", "G", "H"] | None = Field(
+        "C", alias="class", description="ISO 8608 class"
+    )
+    gq_n0: PositiveFloat | None = Field(None, description="Gq(n0), overrides class [m^3]")
+    n0: PositiveFloat = Field(0.1, description="[cycles/m]")
+    nq: PositiveFloat = Field(0.011, description="cut-off of eq. 3 [cycles/m]")
+    waviness: PositiveFloat = Field(2.0, description="[-]")
+    method: Literal["ou", "spectral", "file"] = "ou"
+    file: str | None = Field(None, description="CSV distance [m], elevation [m] (method file)")
+    dx: PositiveFloat = Field(0.02, description="profile sample spacing [m]")
+    length: PositiveFloat | None = Field(None, description="profile length; default: as needed")
+    n_min: PositiveFloat = Field(0.011, description="spectral: lowest harmonic [cycles/m]")
+    n_max: PositiveFloat = Field(10.0, description="spectral: highest harmonic [cycles/m]")
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        if self.road_class is None and self.gq_n0 is None and self.method != "file":
+            raise ValueError("give a class (A-H) or gq_n0")
+        if self.method == "file" and not self.file:
+            raise ValueError("method 'file' needs file: path to a CSV profile")
+        if self.method == "ou" and self.waviness != 2.0:
+            raise ValueError("method 'ou' (eq. 3) has waviness 2; use 'spectral' for another w")
+        if self.n_min >= self.n_max:
+            raise ValueError("n_min must be below n_max")
+        return self
+
+
+SpeedSpec = str | float | list[float]
+
+
+class RunConfig(Strict):
+    """What to run."""
+
+    speeds: SpeedSpec = Field([60.0], description="[km/h]: 60, '30,60,90' or '30:100:10'")
+    duration: PositiveFloat = Field(60.0, description="[s], transient included")
+    transient: NonNegativeFloat = Field(5.0, description="[s] discarded")
+    time_step: PositiveFloat = Field(1e-3, description="[s]")
+    seed: int = Field(0, ge=0)
+    realisations: PositiveInt = 1
+    method: Literal["time", "frequency", "statlin"] = "time"
+    damping: Literal["nonlinear", "equivalent"] = "nonlinear"
+
+    @field_validator("speeds", mode="before")
+    @classmethod
+    def _parse_speeds(cls, value):
+        return parse_speeds(value)
+
+    @model_validator(mode="after")
+    def _transient(self):
+        if self.transient >= self.duration:
+            raise ValueError(
+                f"transient ({self.transient} s) must be shorter than duration ({self.duration} s)"
+            )
+        if self.time_step > 0.05:
+            raise ValueError(f"time_step must be at most 0.05 s, got {self.time_step}")
+        return self
+
+
+def parse_speeds(value):
+    """Parse a speed spec: ``60``, ``30,60,90``, ``30:100:10`` (inclusive end) [km/h]."""
+    if isinstance(value, bool):
+        raise ValueError(f"expected speeds in km/h, got {value!r}")
+    if isinstance(value, int | float):
+        values = [float(value)]
+    elif isinstance(value, list):
+        values = [_number(item) for item in value]
+    elif isinstance(value, str):
+        text = value.strip()
+        if ":" in text:
+            parts = text.split(":")
+            if len(parts) != 3:
+                raise ValueError(f"expected a range start:stop:step, got {value!r}")
+            start, stop, step = (_number(p) for p in parts)
+            if step <= 0:
+                raise ValueError(f"the step of {value!r} must be positive")
+            if stop < start:
+                raise ValueError(f"the range {value!r} is empty: stop is below start")
+            count = int(math.floor((stop - start) / step + 1e-9)) + 1
+            values = [start + i * step for i in range(count)]
+        else:
+            values = [_number(p) for p in text.split(",") if p.strip()]
+    else:
+        raise ValueError(f"expected speeds in km/h, got {value!r}")
+    if not values:
+        raise ValueError(f"no speeds in {value!r}")
+    if any(not (v > 0 and math.isfinite(v)) for v in values):
+        raise ValueError(f"speeds must be positive, got {value!r}")
+    return [round(v, 9) for v in values]
+
+
+def _number(text):
+    """A float from a string or number, with the error text speed specs need."""
+    try:
+        number = float(text)
+    except (TypeError, ValueError):
+        raise ValueError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(number):
+        raise ValueError(f"expected a finite number, got {text!r}")
+    return number
+
+
+MODELS = {"vehicle": VehicleConfig, "road": RoadConfig, "run": RunConfig}
+
+
+# ----------------------------------------------------------------------------- loading
+
+
+def default_document(section):
+    """The built-in default YAML of a section, as a dict."""
+    text = resources.files("ridecli").joinpath("defaults", f"{section}.yaml").read_text()
+    return yaml.safe_load(text)
+
+
+def read_yaml(path):
+    """Read a YAML mapping from ``path``; errors name the file."""
+    try:
+        text = Path(path).read_text()
+    except OSError as error:
+        raise ConfigError(f"{path}: cannot read file ({error.strerror})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as error:
+        mark = getattr(error, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(error, "problem", None) or "invalid YAML"
+        raise ConfigError(f"{path}: malformed YAML{where}: {problem}") from None
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected a mapping of fields, got {type(data).__name__}")
+    return data
+
+
+@dataclass
+class Override:
+    """One ``--set section.path=value`` override."""
+
+    text: str
+    section: str
+    path: tuple
+    value: object
+
+
+def parse_override(text):
+    """Parse ``dotted.path=value``; the value is read as YAML (numbers, lists, strings).
+
+    Paths starting with ``road.`` or ``run.`` address those configs; any other path (optionally
+    starting with ``vehicle.``) addresses the vehicle.
+    """
+    if "=" not in text:
+        raise ConfigError(f"--set {text}: expected dotted.path=value")
+    key, raw = text.split("=", 1)
+    parts = tuple(p for p in key.strip().split("."))
+    if not parts or any(not p for p in parts):
+        raise ConfigError(f"--set {text}: malformed path {key!r}")
+    section = parts[0] if parts[0] in SECTIONS else "vehicle"
+    path = parts[1:] if parts[0] in SECTIONS else parts
+    if not path:
+        raise ConfigError(f"--set {text}: give a field inside {section!r}")
+    try:
+        value = yaml.safe_load(raw) if raw.strip() else ""
+    except yaml.YAMLError:
+        value = raw
+    return Override(text=text, section=section, path=path, value=value)
+
+
+def _apply(document, override):
+    """Set one override in a document (a nested dict)."""
+    node = document
+    for depth, key in enumerate(override.path[:-1]):
+        child = node.get(key) if isinstance(node, dict) else None
+        if child is None:
+            child = {}
+            node[key] = child
+        if not isinstance(child, dict):
+            where = ".".join(override.path[: depth + 1])
+            raise ConfigError(f"--set {override.text}: {where} is not a mapping")
+        node = child
+    node[override.path[-1]] = override.value
+
+
+def _location(loc):
+    """Field path of a pydantic error location, without union-member tags."""
+    parts = []
+    for item in loc:
+        if isinstance(item, str) and ("[" in item or item in {"function-after", "list[float]"}):
+            continue
+        parts.append(str(item))
+    return parts
+
+
+def _format_error(error):
+    """The message of one pydantic error: what was expected and what was given."""
+    kind = error["type"]
+    given = error.get("input")
+    if kind == "extra_forbidden":
+        return "unknown field (not part of this config)"
+    if kind == "missing":
+        return "required field is missing"
+    message = error["msg"]
+    if message.startswith("Value error, "):
+        message = message[len("Value error, "):]
+    if kind.startswith("union_tag") or kind == "literal_error":
+        return f"{message}, got {given!r}"
+    return f"{message}, got {given!r}" if not isinstance(given, dict) else message
+
+
+def validate(section, document, source, overrides=()):
+    """Validate a section's document; raise ConfigError naming the source and field path."""
+    model = MODELS[section]
+    try:
+        return model.model_validate(document)
+    except ValidationError as failure:
+        first = failure.errors()[0]
+        parts = _location(first["loc"])
+        origin = source
+        for override in overrides:
+            if tuple(parts[: len(override.path)]) == override.path:
+                origin = f"--set {override.text}"
+        path = " -> ".join(parts) if parts else section
+        more = len(failure.errors()) - 1
+        suffix = f" (and {more} more error{'s' if more > 1 else ''})" if more else ""
+        raise ConfigError(f"{origin}: [{path}] {_format_error(first)}{suffix}") from None
+
+
+def load(section, path=None, overrides=()):
+    """Load a section from a YAML file (or the built-in default) with overrides applied.
+
+    Returns
+    -------
+    (pydantic model, dict)
+        The validated config and its fully resolved document.
+    """
+    if path is None:
+        document, source = default_document(section), f"built-in {section} config"
+    else:
+        document, source = read_yaml(path), str(path)
+    document = copy.deepcopy(document)
+    mine = [o for o in overrides if o.section == section]
+    for override in mine:
+        _apply(document, override)
+    config = validate(section, document, source, mine)
+    return config, config.model_dump(mode="json", by_alias=True, exclude_none=True)
+
+
+# ----------------------------------------------------------------------------- conversion
+
+
+def _damper(law):
+    """Numeric damper law (SI) from its config: the velocity unit is converted here."""
+    if law is None:
+        return None
+    if isinstance(law, LinearLaw):
+        return dampers.LinearDamper(law.c)
+    scale = _VELOCITY_SCALE[law.velocity_unit]
+    if isinstance(law, PowerLaw):
+        return dampers.PowerLawDamper.from_paper(law.c1, law.c2, law.c3, law.v_bleed, scale)
+    if isinstance(law, TextbookLaw):
+        return dampers.PowerLawDamper.from_textbook(law.c, law.eta, law.n, law.v_bleed, scale)
+    return dampers.TableDamper(tuple(v / scale for v in law.velocity), tuple(law.force))
+
+
+def _point(point, bodies, default_x):
+    """Numeric point: global x from x, offset or the default."""
+    if point.body == ROAD_BODY:
+        x = default_x if point.x is None else point.x
+        return Point(None, float(x))
+    centre = bodies[point.body].x
+    if point.x is not None:
+        return Point(point.body, float(point.x))
+    if point.offset is not None:
+        return Point(point.body, float(centre + point.offset))
+    return Point(point.body, float(centre))
+
+
+def to_vehicle(config):
+    """Convert a validated :class:`VehicleConfig` into a numeric :class:`Vehicle`."""
+    bodies = {
+        name: Body(name, body.mass, body.x, body.pitch_inertia)
+        for name, body in config.bodies.items()
+    }
+    links = []
+    try:
+        for group, name, link in config.named_links():
+            upper = _point(link.upper, bodies, None)
+            lower = _point(link.lower, bodies, upper.x)
+            links.append(
+                Link(
+                    name=f"{group}.{name}",
+                    role=group,
+                    upper=upper,
+                    lower=lower,
+                    stiffness=link.stiffness,
+                    damping=link.damping,
+                    damper=_damper(link.damper),
+                    axle=(link.axle or name) if group == "tyre" else None,
+                )
+            )
+    except ModelError as error:
+        raise ConfigError(f"vehicle: [{group} -> {name} -> damper] {error}") from None
+    return Vehicle(
+        bodies=tuple(bodies.values()),
+        links=tuple(links),
+        occupant=_point(config.occupant, bodies, None),
+        static_load=dict(config.static_load),
+        gravity=config.gravity,
+    )
+
+
+def to_road(config):
+    """Convert a validated :class:`RoadConfig` into a road model."""
+    if config.method == "file":
+        return road.read_profile_csv(config.file)
+    gq = config.gq_n0 if config.gq_n0 is not None else road.ISO_8608_CLASSES[config.road_class]
+    spectrum = road.RoadSpectrum(gq, config.n0, config.nq, config.waviness)
+    if config.method == "ou":
+        return road.OrnsteinUhlenbeckRoad(spectrum)
+    return road.SpectralRoad(spectrum, config.n_min, config.n_max)
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """Run settings in SI units.
+
+    Attributes
+    ----------
+    speeds : ndarray
+        [m/s]
+    duration, transient, time_step : float
+        [s]
+    seed, realisations : int
+    method, damping : str
+    """
+
+    speeds: np.ndarray
+    duration: float
+    transient: float
+    time_step: float
+    seed: int
+    realisations: int
+    method: str
+    damping: str
+
+
+def to_run(config):
+    """Convert a validated :class:`RunConfig` into :class:`RunSettings` (km/h -> m/s)."""
+    return RunSettings(
+        speeds=np.asarray(config.speeds, dtype=float) / 3.6,
+        duration=config.duration,
+        transient=config.transient,
+        time_step=config.time_step,
+        seed=config.seed,
+        realisations=config.realisations,
+        method=config.method,
+        damping=config.damping,
+    )

@@ -1,0 +1,330 @@
+"""Damper laws: linear, the paper's power law (eq. 5) and a tabulated curve; eqs. (6)-(8).
+
+Every law works in SI units: relative velocity ``v`` in [m/s] (extension positive) and force
+``F`` in [N], positive in extension. The force on the link's upper body is ``-F`` and on its
+lower body ``+F`` (spec section 3). The paper's parameters are given for ``v`` in mm/s; the
+conversion happens once, in :meth:`PowerLawDamper.from_paper`.
+
+Every law offers
+
+- ``force(v)``: the force-velocity curve, vectorised;
+- ``gaussian_linearisation(sigma)``: the statistical-linearisation coefficient
+  ``E[dF/dv]`` and the mean force ``E[F]`` for a zero-mean Gaussian velocity of standard deviation
+  ``sigma`` (both in closed form);
+- ``kernel_parameters()``: a fixed-length description for the compiled time-domain kernel.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import integrate, special
+
+from ridecli.errors import ModelError
+
+#: Law codes understood by the compiled time-domain kernel (``solvers/time.py``).
+KERNEL_POWER = 0
+KERNEL_TABLE = 1
+
+_SQRT_PI = np.sqrt(np.pi)
+
+
+def _upper_gamma(a, x):
+    """Non-regularised upper incomplete gamma function Gamma(a, x) for a > 0."""
+    return special.gamma(a) * special.gammaincc(a, x)
+
+
+@dataclass(frozen=True)
+class LinearDamper:
+    """Viscous damper ``F = c v``.
+
+    Parameters
+    ----------
+    c : float
+        Damping coefficient [N s/m].
+    """
+
+    c: float
+
+    def force(self, v):
+        """Force at relative velocity ``v`` [m/s]; returns [N]."""
+        return self.c * np.asarray(v, dtype=float)
+
+    def gaussian_linearisation(self, sigma):
+        """Return ``(E[dF/dv], E[F])`` for ``v ~ N(0, sigma^2)``: [N s/m], [N]."""
+        sigma = np.asarray(sigma, dtype=float)
+        return np.full_like(sigma, self.c), np.zeros_like(sigma)
+
+
+@dataclass(frozen=True)
+class PowerLawDamper:
+    """The paper's nonlinear damper, eq. (5): ``F = c1 [1 + c2 sgn(v)] |v|^c3``.
+
+    Below the bleed velocity the force is linear in ``v`` and continuous with the power law at
+    ``|v| = v_bleed`` on each side (spec section 3, regularisation of the infinite slope of
+    ``|v|^c3`` at ``v = 0`` when ``c3 < 1``).
+
+    Parameters
+    ----------
+    c1 : float
+        Force coefficient for ``v`` in m/s [N/(m/s)^c3].
+    c2 : float
+        Asymmetry coefficient; must exceed 1 so that the force opposes the motion [-].
+    c3 : float
+        Velocity exponent [-].
+    v_bleed : float
+        Bleed velocity below which the law is linear [m/s]; 0 disables the regularisation.
+    """
+
+    c1: float
+    c2: float
+    c3: float
+    v_bleed: float = 1e-3
+
+    def __post_init__(self):
+        if not self.c2 > 1.0:
+            raise ModelError(
+                f"power-law damper: c2 must be greater than 1 so that the force opposes the "
+                f"motion in compression (eq. 5), got c2 = {self.c2}"
+            )
+        if not (self.c1 > 0 and self.c3 > 0 and self.v_bleed >= 0):
+            raise ModelError(
+                f"power-law damper: need c1 > 0, c3 > 0, v_bleed >= 0, got c1 = {self.c1}, "
+                f"c3 = {self.c3}, v_bleed = {self.v_bleed}"
+            )
+
+    @classmethod
+    def from_paper(cls, c1, c2, c3, v_bleed, velocity_scale=1e3):
+        """Build from parameters given for velocities in another unit.
+
+        Parameters
+        ----------
+        c1, c2, c3 : float
+            Eq. (5) parameters with ``v`` measured in the unit ``1 m/s * velocity_scale``
+            (the paper's mm/s: ``velocity_scale = 1000``) [N/(unit)^c3], [-], [-].
+        v_bleed : float
+            Bleed velocity in the same unit.
+        velocity_scale : float
+            Number of velocity units in 1 m/s [-].
+        """
+        return cls(
+            c1=c1 * velocity_scale**c3, c2=c2, c3=c3, v_bleed=v_bleed / velocity_scale
+        )
+
+    @classmethod
+    def from_textbook(cls, c, eta, n, v_bleed, velocity_scale=1e3):
+        """Build from the textbook form ``F = c [1 + eta sgn(v)] sgn(v) |v|^n``.
+
+        The two forms are the same curve with ``c = c1 c2`` and ``eta = 1 / c2`` (spec section 3).
+        Units as in :meth:`from_paper`.
+        """
+        if not 0 < eta < 1:
+            raise ModelError(
+                f"textbook damper: eta must lie in (0, 1) (eta = 1/c2 with c2 > 1), got {eta}"
+            )
+        return cls.from_paper(c * eta, 1.0 / eta, n, v_bleed, velocity_scale)
+
+    def _profile(self, speed):
+        """Return ``p(|v|)``: ``|v|^c3`` outside the bleed band, linear inside it."""
+        vb = self.v_bleed
+        if vb == 0.0:
+            return speed**self.c3
+        inside = speed < vb
+        outside_value = np.power(np.where(inside, vb, speed), self.c3)
+        return np.where(inside, vb ** (self.c3 - 1.0) * speed, outside_value)
+
+    def force(self, v):
+        """Force at relative velocity ``v`` [m/s]; returns [N]. Eq. (5)."""
+        v = np.asarray(v, dtype=float)
+        return self.c1 * (1.0 + self.c2 * np.sign(v)) * self._profile(np.abs(v))
+
+    def rebound_compression_ratio(self):
+        """Ratio of rebound to compression force at equal speed, ``(1+c2)/(c2-1)`` [-]."""
+        return (1.0 + self.c2) / (self.c2 - 1.0)
+
+    def gaussian_linearisation(self, sigma):
+        """Return ``(E[dF/dv], E[F])`` for ``v ~ N(0, sigma^2)``: [N s/m], [N].
+
+        ``F = c1 [c2 sgn(v) p(|v|) + p(|v|)]``: the odd part sets the equivalent coefficient
+        and the even part the mean force. With ``t_b = v_bleed^2 / (2 sigma^2)``:
+
+        ``E[p'(|v|)] = c3 (2 sigma^2)^((c3-1)/2) Gamma(c3/2, t_b)/sqrt(pi)
+        + v_bleed^(c3-1) erf(sqrt(t_b))`` and
+        ``E[p(|v|)] = (2 sigma^2)^(c3/2) Gamma((c3+1)/2, t_b)/sqrt(pi)
+        + v_bleed^(c3-1) sqrt(2/pi) sigma (1 - exp(-t_b))``.
+        """
+        sigma = np.maximum(np.asarray(sigma, dtype=float), 1e-300)
+        c3, vb = self.c3, self.v_bleed
+        tb = vb**2 / (2.0 * sigma**2)
+        two_var = 2.0 * sigma**2
+        slope = c3 * two_var ** ((c3 - 1.0) / 2.0) * _upper_gamma(c3 / 2.0, tb) / _SQRT_PI
+        mean_profile = two_var ** (c3 / 2.0) * _upper_gamma((c3 + 1.0) / 2.0, tb) / _SQRT_PI
+        if vb > 0.0:
+            slope = slope + vb ** (c3 - 1.0) * special.erf(np.sqrt(tb))
+            mean_profile = mean_profile + vb ** (c3 - 1.0) * np.sqrt(2.0 / np.pi) * sigma * (
+                -np.expm1(-tb)
+            )
+        return self.c1 * self.c2 * slope, self.c1 * mean_profile
+
+    def kernel_parameters(self):
+        """Return ``(code, parameters)`` for the time-domain kernel."""
+        return KERNEL_POWER, np.array([self.c1, self.c2, self.c3, self.v_bleed])
+
+
+@dataclass(frozen=True)
+class TableDamper:
+    """Tabulated force-velocity curve, piecewise-linear between measured points.
+
+    Outside the table the end segments are extended linearly. The point ``(0, 0)`` is added when
+    missing, so that the damper exerts no force at rest.
+
+    Parameters
+    ----------
+    velocities : tuple of float
+        Strictly increasing relative velocities [m/s].
+    forces : tuple of float
+        Non-decreasing forces at those velocities, opposing the motion (``F v >= 0``) [N].
+    """
+
+    velocities: tuple
+    forces: tuple
+
+    def __post_init__(self):
+        v = np.asarray(self.velocities, dtype=float)
+        f = np.asarray(self.forces, dtype=float)
+        if v.shape != f.shape or v.ndim != 1 or v.size < 2:
+            raise ModelError("table damper: velocity and force need the same length, at least 2")
+        if 0.0 not in v:
+            insert_at = int(np.searchsorted(v, 0.0))
+            v, f = np.insert(v, insert_at, 0.0), np.insert(f, insert_at, 0.0)
+        if np.any(np.diff(v) <= 0):
+            raise ModelError("table damper: velocities must be strictly increasing")
+        if np.any(np.diff(f) < 0):
+            raise ModelError("table damper: forces must not decrease with velocity")
+        if np.any(f * v < 0) or f[v == 0.0][0] != 0.0:
+            raise ModelError("table damper: forces must oppose the motion (F v >= 0, F(0) = 0)")
+        object.__setattr__(self, "velocities", tuple(float(x) for x in v))
+        object.__setattr__(self, "forces", tuple(float(x) for x in f))
+
+    def _segments(self):
+        """Slopes [N s/m] and intercepts [N] of the segments, ends extended to infinity."""
+        v = np.asarray(self.velocities)
+        f = np.asarray(self.forces)
+        slope = np.diff(f) / np.diff(v)
+        intercept = f[:-1] - slope * v[:-1]
+        edges = np.concatenate(([-np.inf], v[1:-1], [np.inf]))
+        return edges, slope, intercept
+
+    def force(self, v):
+        """Force at relative velocity ``v`` [m/s]; returns [N]."""
+        v = np.asarray(v, dtype=float)
+        edges, slope, intercept = self._segments()
+        index = np.clip(np.searchsorted(edges, v, side="right") - 1, 0, slope.size - 1)
+        return intercept[index] + slope[index] * v
+
+    def gaussian_linearisation(self, sigma):
+        """Return ``(E[dF/dv], E[F])`` for ``v ~ N(0, sigma^2)``: [N s/m], [N].
+
+        Exact for a piecewise-linear curve: ``E[F'] = sum_k b_k P_k`` and
+        ``E[F] = sum_k (a_k P_k + b_k sigma (phi(lo_k) - phi(hi_k)))`` over the segments
+        ``F = a_k + b_k v`` on ``[lo_k, hi_k)``, with ``P_k`` the segment's probability.
+        """
+        sigma = np.maximum(np.asarray(sigma, dtype=float), 1e-300)[..., None]
+        edges, slope, intercept = self._segments()
+        standard = edges / sigma
+        cdf = special.ndtr(standard)
+        pdf = np.exp(-0.5 * np.square(np.where(np.isfinite(standard), standard, 0.0)))
+        pdf = np.where(np.isfinite(standard), pdf / np.sqrt(2 * np.pi), 0.0)
+        probability = np.diff(cdf, axis=-1)
+        first_moment = sigma * -np.diff(pdf, axis=-1)
+        c_eq = np.sum(slope * probability, axis=-1)
+        mean = np.sum(intercept * probability + slope * first_moment, axis=-1)
+        return c_eq, mean
+
+    def kernel_parameters(self):
+        """Return ``(code, parameters)``: velocities then forces of the table points."""
+        return KERNEL_TABLE, np.concatenate((self.velocities, self.forces))
+
+
+def dissipated_energy(law, amplitude, angular_frequency):
+    """Energy one damper dissipates in one cycle of ``x = X sin(w t)``, eq. (6)-(7).
+
+    Parameters
+    ----------
+    law : damper law
+        Any object with a ``force(v)`` method.
+    amplitude : float
+        Stroke amplitude X [m].
+    angular_frequency : float
+        w [rad/s].
+
+    Returns
+    -------
+    float
+        W_d = integral over one period of F(v) v dt [J].
+    """
+    peak = amplitude * angular_frequency
+
+    def integrand(phase):
+        velocity = peak * np.cos(phase)
+        return float(law.force(velocity)) * velocity / angular_frequency
+
+    bleed = getattr(law, "v_bleed", 0.0)
+    points = []
+    if 0.0 < bleed < peak:
+        angle = np.arccos(bleed / peak)
+        points = [angle, np.pi - angle, np.pi + angle, 2 * np.pi - angle]
+    value, _ = integrate.quad(integrand, 0.0, 2 * np.pi, points=points or None, limit=200,
+                              epsabs=0.0, epsrel=1e-11)
+    return value
+
+
+def equivalent_coefficient(law, amplitude, frequency):
+    """Energy-equivalent linear coefficient, eq. (8): ``c_e = W_d / (pi w X^2)``.
+
+    Parameters
+    ----------
+    law : damper law
+    amplitude : float
+        Stroke amplitude X [m].
+    frequency : float
+        Stroke frequency [Hz].
+
+    Returns
+    -------
+    float
+        c_e [N s/m].
+    """
+    omega = 2 * np.pi * frequency
+    return dissipated_energy(law, amplitude, omega) / (np.pi * omega * amplitude**2)
+
+
+def power_law_equivalent_closed_form(c1, c2, c3, amplitude, frequency):
+    """Closed form of eq. (8) for the unregularised power law (``v_bleed = 0``).
+
+    Over a symmetric stroke cycle the even part ``c1 |v|^c3`` of eq. (5) does no net work, so
+    ``W_d = c1 c2 integral |v|^(c3+1) dt`` and
+    ``c_e = 2 c1 c2 (X w)^(c3-1) Gamma(c3/2 + 1) / (sqrt(pi) Gamma(c3/2 + 3/2))``.
+
+    Parameters
+    ----------
+    c1 : float
+        Force coefficient for ``v`` in m/s [N/(m/s)^c3].
+    c2 : float
+        Asymmetry coefficient [-].
+    c3 : float
+        Velocity exponent [-].
+    amplitude : float
+        X [m].
+    frequency : float
+        [Hz].
+
+    Returns
+    -------
+    float
+        c_e [N s/m].
+    """
+    omega = 2 * np.pi * frequency
+    ratio = special.gamma(c3 / 2 + 1) / special.gamma(c3 / 2 + 1.5)
+    return 2 * c1 * c2 * (amplitude * omega) ** (c3 - 1) * ratio / _SQRT_PI

@@ -1,0 +1,264 @@
+"""Road excitation: ISO 8608 classes, generated and measured profiles (spec section 4).
+
+A profile is generated over distance, not time, so that every speed of a run drives over the same
+road; the contacts behind the leading one meet it delayed by their distance from it.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import signal
+
+from ridecli.errors import ConfigError
+
+#: ISO 8608 road classes: geometric mean of Gq(n0) at n0 = 0.1 cycles/m [m^3].
+ISO_8608_CLASSES = {
+    "A": 16e-6,
+    "B": 64e-6,
+    "C": 256e-6,
+    "D": 1024e-6,
+    "E": 4096e-6,
+    "F": 16384e-6,
+    "G": 65536e-6,
+    "H": 262144e-6,
+}
+
+
+@dataclass(frozen=True)
+class RoadSpectrum:
+    """ISO 8608 displacement PSD ``Gq(n) = Gq(n0) (n/n0)^-w`` and the eq. (3) cut-off.
+
+    Parameters
+    ----------
+    gq_n0 : float
+        Gq(n0) [m^3].
+    n0 : float
+        Reference spatial frequency [cycles/m].
+    nq : float
+        Lower cut-off spatial frequency of eq. (3) [cycles/m].
+    waviness : float
+        Exponent w [-].
+    """
+
+    gq_n0: float
+    n0: float = 0.1
+    nq: float = 0.011
+    waviness: float = 2.0
+
+    def iso(self, n):
+        """The ISO 8608 line ``Gq(n0) (n/n0)^-w`` at spatial frequency ``n`` [cycles/m]: [m^3]."""
+        return self.gq_n0 * (np.asarray(n, dtype=float) / self.n0) ** (-self.waviness)
+
+
+@dataclass(frozen=True)
+class OrnsteinUhlenbeckRoad:
+    """Eq. (3) over distance: ``dq/ds = -2 pi nq q + 2 pi n0 sqrt(Gq(n0)) w(s)``.
+
+    ``w`` is white noise of one-sided PSD 1, so the one-sided PSD is
+    ``Gq(n0) n0^2 / (n^2 + nq^2)``, the ISO line for ``n >> nq`` (spec section 4).
+    """
+
+    spectrum: RoadSpectrum
+
+    def __post_init__(self):
+        if self.spectrum.waviness != 2.0:
+            raise ConfigError(
+                "road: the 'ou' method (eq. 3) produces waviness w = 2 only; use method "
+                f"'spectral' for w = {self.spectrum.waviness}"
+            )
+
+    @property
+    def variance(self):
+        """Stationary variance ``pi n0^2 Gq(n0) / (2 nq)`` [m^2]."""
+        s = self.spectrum
+        return np.pi * s.n0**2 * s.gq_n0 / (2.0 * s.nq)
+
+    def psd(self, n):
+        """One-sided displacement PSD at spatial frequency ``n`` [cycles/m]: [m^3]."""
+        s = self.spectrum
+        n = np.asarray(n, dtype=float)
+        return s.gq_n0 * s.n0**2 / (n**2 + s.nq**2)
+
+    def generate(self, length, dx, rng, count=1):
+        """Exact discretisation of the OU process, started in its stationary distribution.
+
+        ``q_{k+1} = rho q_k + sqrt(var (1 - rho^2)) xi_k`` with ``rho = exp(-2 pi nq dx)`` holds
+        for any step ``dx``.
+
+        Parameters
+        ----------
+        length : float
+            [m]
+        dx : float
+            Sample spacing [m].
+        rng : numpy.random.Generator
+        count : int
+            Number of independent profiles.
+
+        Returns
+        -------
+        ndarray (count, n_samples)
+            Elevations [m] at ``s = 0, dx, 2 dx, ...``.
+        """
+        samples = int(np.ceil(length / dx)) + 1
+        rho = np.exp(-2.0 * np.pi * self.spectrum.nq * dx)
+        innovations = rng.standard_normal((count, samples))
+        innovations[:, 1:] *= np.sqrt(self.variance * (1.0 - rho**2))
+        innovations[:, 0] *= np.sqrt(self.variance)
+        return signal.lfilter([1.0], [1.0, -rho], innovations, axis=1)
+
+
+@dataclass(frozen=True)
+class SpectralRoad:
+    """Sum of harmonics with random phases, amplitudes from the ISO 8608 line.
+
+    Harmonics at ``n_k = k / L`` inside ``[n_min, n_max]`` with amplitude
+    ``sqrt(2 Gq(n_k) dn)``; summed exactly on the sample grid by an inverse FFT.
+
+    Parameters
+    ----------
+    spectrum : RoadSpectrum
+    n_min, n_max : float
+        Band of the synthesis [cycles/m].
+    """
+
+    spectrum: RoadSpectrum
+    n_min: float = 0.011
+    n_max: float = 10.0
+
+    def psd(self, n):
+        """One-sided displacement PSD at spatial frequency ``n`` [cycles/m]: [m^3]."""
+        n = np.asarray(n, dtype=float)
+        inside = (n >= self.n_min) & (n <= self.n_max)
+        return np.where(inside, self.spectrum.iso(np.where(inside, n, 1.0)), 0.0)
+
+    @property
+    def variance(self):
+        """Variance of the band-limited ISO line [m^2]."""
+        from scipy import integrate
+
+        value, _ = integrate.quad(self.spectrum.iso, self.n_min, self.n_max, limit=200)
+        return value
+
+    def generate(self, length, dx, rng, count=1):
+        """Generate ``count`` profiles; see :meth:`OrnsteinUhlenbeckRoad.generate`."""
+        if self.n_max > 0.5 / dx:
+            raise ConfigError(
+                f"road: spectral n_max = {self.n_max} cycles/m exceeds the Nyquist frequency "
+                f"{0.5 / dx:g} cycles/m of dx = {dx} m"
+            )
+        samples = int(np.ceil(length / dx)) + 1
+        period = samples * dx
+        k = np.arange(samples // 2 + 1)
+        n = k / period
+        amplitude = np.sqrt(2.0 * self.psd(n) / period)
+        phases = rng.uniform(0.0, 2.0 * np.pi, size=(count, k.size))
+        coefficients = 0.5 * samples * amplitude * np.exp(1j * phases)
+        return np.fft.irfft(coefficients, n=samples, axis=1)
+
+
+@dataclass(frozen=True)
+class MeasuredRoad:
+    """A measured profile read from a CSV file, resampled to a uniform spacing.
+
+    Parameters
+    ----------
+    distance : ndarray
+        Strictly increasing distances [m].
+    elevation : ndarray
+        Elevations [m].
+    source : str
+        The file it came from.
+    """
+
+    distance: np.ndarray
+    elevation: np.ndarray
+    source: str = ""
+
+    def psd(self, n):
+        """Welch estimate of the one-sided displacement PSD at ``n`` [cycles/m]: [m^3]."""
+        spacing = float(np.median(np.diff(self.distance)))
+        uniform = np.arange(self.distance[0], self.distance[-1], spacing)
+        values = np.interp(uniform, self.distance, self.elevation)
+        segment = min(values.size, int(2 ** np.floor(np.log2(max(values.size / 4, 16)))))
+        frequency, density = signal.welch(values, fs=1.0 / spacing, nperseg=segment)
+        return np.interp(n, frequency, density, left=0.0, right=0.0)
+
+    @property
+    def length(self):
+        """Length of the profile [m]."""
+        return float(self.distance[-1] - self.distance[0])
+
+    def generate(self, length, dx, rng, count=1):
+        """Resample the measured profile (the same for every realisation) to spacing ``dx``."""
+        if length > self.length:
+            raise ConfigError(
+                f"{self.source}: the measured profile is {self.length:g} m long, the run needs "
+                f"{length:g} m (shorten the duration or lower the speed)"
+            )
+        grid = self.distance[0] + np.arange(int(np.ceil(length / dx)) + 1) * dx
+        profile = np.interp(grid, self.distance, self.elevation)
+        return np.repeat(profile[None, :], count, axis=0)
+
+
+def read_profile_csv(path):
+    """Read a CSV profile with columns distance [m], elevation [m].
+
+    A header line is optional. Errors name the file and the row.
+
+    Returns
+    -------
+    MeasuredRoad
+    """
+    try:
+        with open(path, newline="") as handle:
+            rows = list(csv.reader(handle))
+    except OSError as error:
+        raise ConfigError(f"{path}: cannot read road profile ({error.strerror})") from None
+    distance, elevation = [], []
+    for number, row in enumerate(rows, start=1):
+        if not row or all(not cell.strip() for cell in row):
+            continue
+        if len(row) < 2:
+            raise ConfigError(f"{path}: row {number}: expected 'distance,elevation', got {row!r}")
+        try:
+            d, e = float(row[0]), float(row[1])
+        except ValueError:
+            if number == 1 and not distance:
+                continue  # header
+            raise ConfigError(
+                f"{path}: row {number}: expected two numbers, got {','.join(row)!r}"
+            ) from None
+        if not (np.isfinite(d) and np.isfinite(e)):
+            raise ConfigError(f"{path}: row {number}: values must be finite")
+        if distance and d <= distance[-1]:
+            raise ConfigError(f"{path}: row {number}: distance must increase, got {d}")
+        distance.append(d)
+        elevation.append(e)
+    if len(distance) < 16:
+        raise ConfigError(f"{path}: a road profile needs at least 16 rows, found {len(distance)}")
+    return MeasuredRoad(np.asarray(distance), np.asarray(elevation), source=str(path))
+
+
+def temporal_psd(road, frequency, speed):
+    """One-sided PSD in time of the elevation under a contact at ``speed``.
+
+    ``G(f) = Gq(f/u) / u``.
+
+    Parameters
+    ----------
+    road : road model with ``psd(n)``
+    frequency : ndarray
+        [Hz]
+    speed : float or ndarray
+        [m/s]
+
+    Returns
+    -------
+    ndarray
+        [m^2/Hz]
+    """
+    return road.psd(frequency / speed) / speed

@@ -1,0 +1,149 @@
+"""A batch of linear(ised) systems: designs x speeds stacked into arrays for the solvers."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ridecli.errors import ModelError
+from ridecli.vehicle import assemble, static_wheel_loads
+
+
+@dataclass
+class SystemBatch:
+    """B systems with the same topology, each driven at its own speed.
+
+    Attributes
+    ----------
+    mass : ndarray (B, n)
+        Diagonal mass matrices [kg] or [kg m^2].
+    geometry : ndarray (B, L, n)
+        Link deflection per unit coordinate (G).
+    road_selection : ndarray (B, L, r)
+        Link deflection per unit road elevation (E).
+    stiffness : ndarray (B, L)
+        Link stiffnesses [N/m].
+    damping : ndarray (B, L)
+        Linear link damping [N s/m]; zero for nonlinear links.
+    nonlinear : tuple of int
+        Indices of the links with nonlinear dampers.
+    laws : list of list
+        ``laws[b][i]``: damper law of nonlinear link ``nonlinear[i]`` in system ``b``.
+    speed : ndarray (B,)
+        [m/s]
+    delays : ndarray (B, r)
+        Delay of each road contact behind the leading one [s].
+    road_x : ndarray (B, r)
+        Road contact positions [m].
+    occupant_row : ndarray (B, n)
+    suspension : dict
+        Name (``front``, ``rear``, ...) -> link index, for the working space.
+    tyres : list of (int, str)
+        Link index and axle group of each tyre.
+    wheel_load : ndarray (B, n_tyres)
+        Static load of each tyre [N].
+    design : ndarray (B,)
+        Index of the design each system belongs to.
+    """
+
+    mass: np.ndarray
+    geometry: np.ndarray
+    road_selection: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+    nonlinear: tuple
+    laws: list
+    speed: np.ndarray
+    delays: np.ndarray
+    road_x: np.ndarray
+    occupant_row: np.ndarray
+    suspension: dict
+    tyres: list
+    wheel_load: np.ndarray
+    design: np.ndarray
+
+    @property
+    def size(self):
+        """Number of systems B."""
+        return self.mass.shape[0]
+
+    def matrices(self, damping=None):
+        """Return ``K, C, K_r, C_r`` stacked over the batch.
+
+        Parameters
+        ----------
+        damping : ndarray (B, L), optional
+            Link damping replacing :attr:`damping` (statistical linearisation) [N s/m].
+        """
+        c = self.damping if damping is None else damping
+        g, e, k = self.geometry, self.road_selection, self.stiffness
+        gt = np.swapaxes(g, 1, 2)
+        stiffness = gt @ (k[:, :, None] * g)
+        damping_matrix = gt @ (c[:, :, None] * g)
+        road_stiffness = gt @ (k[:, :, None] * e)
+        road_damping = gt @ (c[:, :, None] * e)
+        return stiffness, damping_matrix, road_stiffness, road_damping
+
+
+def build_batch(vehicles, speeds, damping="nonlinear"):
+    """Stack every vehicle at every speed into one :class:`SystemBatch`.
+
+    Parameters
+    ----------
+    vehicles : sequence of Vehicle
+        Designs with the same bodies and links (values may differ).
+    speeds : sequence of float
+        [m/s]
+    damping : {"nonlinear", "equivalent"}
+
+    Returns
+    -------
+    SystemBatch
+        System ``b = design * len(speeds) + speed_index``.
+    """
+    speeds = np.asarray(speeds, dtype=float)
+    if speeds.size == 0 or np.any(speeds <= 0):
+        raise ModelError("speeds must be positive")
+    assemblies = [assemble(vehicle, damping) for vehicle in vehicles]
+    first = assemblies[0]
+    for other in assemblies[1:]:
+        if other.geometry.shape != first.geometry.shape or other.nonlinear != first.nonlinear:
+            raise ModelError("all designs of a batch must share bodies and links")
+    reference = vehicles[0]
+    suspension = {
+        link.name.split(".", 1)[-1]: index
+        for index, link in enumerate(reference.links)
+        if link.role == "suspension"
+    }
+    tyres = [(index, link.axle) for index, link in enumerate(reference.links) if link.role == "tyre"]
+    n_speeds = speeds.size
+    repeat = np.repeat
+
+    def stack(name):
+        return repeat(np.stack([getattr(a, name) for a in assemblies]), n_speeds, axis=0)
+
+    laws = []
+    for vehicle, assembly in zip(vehicles, assemblies, strict=True):
+        design_laws = [vehicle.links[j].damper for j in assembly.nonlinear]
+        laws.extend([design_laws] * n_speeds)
+    wheel_load = repeat(np.stack([static_wheel_loads(v) for v in vehicles]), n_speeds, axis=0)
+    speed = np.tile(speeds, len(vehicles))
+    road_x = stack("road_x")
+    return SystemBatch(
+        mass=stack("mass"),
+        geometry=stack("geometry"),
+        road_selection=stack("road_selection"),
+        stiffness=stack("stiffness"),
+        damping=stack("damping"),
+        nonlinear=first.nonlinear,
+        laws=laws,
+        speed=speed,
+        delays=(road_x[:, :1] - road_x) / speed[:, None],
+        road_x=road_x,
+        occupant_row=stack("occupant_row"),
+        suspension=suspension,
+        tyres=tyres,
+        wheel_load=wheel_load,
+        design=repeat(np.arange(len(vehicles)), n_speeds),
+    )

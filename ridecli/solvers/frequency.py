@@ -1,0 +1,245 @@
+"""Exact stationary response of the linear model from its transfer functions and the road PSD.
+
+For a road elevation ``q0(t)`` under the leading contact, contact ``i`` sees ``q0(t - tau_i)``.
+With ``D(w) = K - w^2 M + i w C`` the coordinates respond as
+``Z(w) = D(w)^-1 (K_r + i w C_r) e(w)``, ``e_i = exp(-i w tau_i)``, and a response with
+transfer function ``H(f)`` has variance ``integral_0^inf |H(f)|^2 G_t(f) df`` with
+``G_t(f) = Gq(f/u)/u`` (spec sections 4-5).
+
+The integral is evaluated by Gauss-Legendre quadrature on panels whose edges follow the
+response: log-spaced panels, edges at the weighting's corners, at every lightly damped mode
+``f_n (1 +- k zeta)``, and panels no wider than a fraction of ``1/tau`` where the front and rear
+inputs interfere. Beyond the last panel the integrand's power-law tail is added in closed form.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import special
+
+from ridecli.comfort import PAPER_WEIGHTING_EDGES, WK_EDGES, paper_weighting, wk_weighting
+from ridecli.road import temporal_psd
+
+
+@dataclass(frozen=True)
+class FrequencyGrid:
+    """Settings of the frequency quadrature.
+
+    Parameters
+    ----------
+    f_low, f_high : float
+        First log-spaced edge and last edge [Hz]; ``[0, f_low]`` is one panel.
+    panels_per_decade : int
+    nodes : int
+        Gauss-Legendre nodes per panel.
+    interference_fraction : float
+        Panel width limit as a fraction of ``1/tau_max`` below ``interference_limit`` [-].
+    interference_limit : float
+        [Hz]
+    """
+
+    f_low: float = 0.02
+    f_high: float = 2000.0
+    panels_per_decade: int = 8
+    nodes: int = 6
+    interference_fraction: float = 0.5
+    interference_limit: float = 40.0
+
+
+#: A grid for validation against exact covariances (about 1e-9 relative).
+FINE_GRID = FrequencyGrid(f_low=1e-3, f_high=2e4, panels_per_decade=60, nodes=10,
+                          interference_fraction=0.1, interference_limit=200.0)
+
+
+def modal_edges(mass, stiffness, damping):
+    """Panel edges around the damped modes of one system [Hz].
+
+    Parameters
+    ----------
+    mass : ndarray (n,)
+    stiffness, damping : ndarray (n, n)
+    """
+    n = mass.size
+    state = np.zeros((2 * n, 2 * n))
+    state[:n, n:] = np.eye(n)
+    state[n:, :n] = -stiffness / mass[:, None]
+    state[n:, n:] = -damping / mass[:, None]
+    eigenvalues = np.linalg.eigvals(state)
+    eigenvalues = eigenvalues[eigenvalues.imag > 0]
+    natural = np.abs(eigenvalues) / (2 * np.pi)
+    zeta = -eigenvalues.real / np.abs(eigenvalues)
+    edges = [natural * (1 + k * zeta) for k in (-2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 2.0)]
+    edges = np.concatenate(edges)
+    return edges[edges > 0]
+
+
+def quadrature(grid, extra_edges=(), max_delay=0.0):
+    """Nodes [Hz] and weights [Hz] of the panel Gauss-Legendre rule on ``[0, f_high]``."""
+    decades = np.log10(grid.f_high / grid.f_low)
+    count = int(np.ceil(decades * grid.panels_per_decade)) + 1
+    edges = [np.array([0.0]), np.geomspace(grid.f_low, grid.f_high, count)]
+    edges.append(np.asarray(PAPER_WEIGHTING_EDGES + WK_EDGES))
+    edges.append(np.asarray(extra_edges, dtype=float))
+    if max_delay > 0:
+        width = grid.interference_fraction / max_delay
+        edges.append(np.arange(0.0, grid.interference_limit, width))
+    edges = np.unique(np.concatenate(edges))
+    edges = edges[(edges >= 0) & (edges <= grid.f_high)]
+    keep = np.concatenate(([True], np.diff(edges) > 1e-12 * grid.f_high))
+    edges = edges[keep]
+    x, w = special.roots_legendre(grid.nodes)
+    left, width = edges[:-1, None], np.diff(edges)[:, None]
+    nodes = (left + 0.5 * width * (x + 1)).ravel()
+    weights = (0.5 * width * w).ravel()
+    return nodes, weights
+
+
+def integrate_spectrum(density, nodes, weights, f_high):
+    """``integral_0^inf density df`` from quadrature values plus a power-law tail.
+
+    Beyond ``f_high`` the density is extrapolated as ``f^p`` with ``p`` from its last two nodes;
+    the tail ``g(f_high) f_high / (-p - 1)`` is added where ``p < -1``.
+
+    Parameters
+    ----------
+    density : ndarray (..., nf)
+    nodes, weights : ndarray (nf,)
+    f_high : float
+        [Hz]
+    """
+    total = density @ weights
+    last, before = density[..., -1], density[..., -2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slope = np.log(last / before) / np.log(nodes[-1] / nodes[-2])
+        at_edge = last * (f_high / nodes[-1]) ** slope
+        tail = np.where((slope < -1) & (last > 0), at_edge * f_high / (-slope - 1), 0.0)
+    return total + np.nan_to_num(tail)
+
+
+@dataclass
+class LinearSolution:
+    """Transfer functions of a batch on a frequency grid.
+
+    Attributes
+    ----------
+    frequency, weights : ndarray (nf,)
+        [Hz]
+    road_psd : ndarray (B, nf)
+        One-sided temporal PSD of the leading contact's elevation [m^2/Hz].
+    coordinates : ndarray (B, nf, n)
+        Z per unit road elevation [-] or [rad/m].
+    deflection : ndarray (B, nf, L)
+        Link deflection per unit road elevation [-].
+    occupant_acceleration : ndarray (B, nf)
+        Occupant point acceleration per unit road elevation [1/s^2].
+    f_high : float
+        [Hz]
+    """
+
+    frequency: np.ndarray
+    weights: np.ndarray
+    road_psd: np.ndarray
+    coordinates: np.ndarray
+    deflection: np.ndarray
+    occupant_acceleration: np.ndarray
+    f_high: float
+
+    def variance(self, transfer):
+        """Variance of a response with transfer function ``transfer`` (B, nf)."""
+        density = np.abs(transfer) ** 2 * self.road_psd
+        return integrate_spectrum(density, self.frequency, self.weights, self.f_high)
+
+
+def solve(batch, road, damping=None, grid=FrequencyGrid()):
+    """Frequency-domain solution of every system of a batch.
+
+    Parameters
+    ----------
+    batch : SystemBatch
+    road : road model with ``psd(n)``
+    damping : ndarray (B, L), optional
+        Link damping overriding the batch's linear damping [N s/m].
+    grid : FrequencyGrid
+
+    Returns
+    -------
+    LinearSolution
+    """
+    stiffness, damping_matrix, road_stiffness, road_damping = batch.matrices(damping)
+    extra = modal_edges(batch.mass[0], stiffness[0], damping_matrix[0])
+    frequency, weights = quadrature(grid, extra, float(np.max(batch.delays)))
+    omega = 2 * np.pi * frequency
+    phase = np.exp(-1j * omega[None, :, None] * batch.delays[:, None, :])  # (B, nf, r)
+    dynamic = (
+        stiffness[:, None]
+        - omega[None, :, None, None] ** 2 * np.einsum("bn,nm->bnm", batch.mass,
+                                                      np.eye(batch.mass.shape[1]))[:, None]
+        + 1j * omega[None, :, None, None] * damping_matrix[:, None]
+    )
+    forcing = road_stiffness[:, None] + 1j * omega[None, :, None, None] * road_damping[:, None]
+    rhs = np.einsum("bfnr,bfr->bfn", forcing, phase)
+    coordinates = np.linalg.solve(dynamic, rhs[..., None])[..., 0]
+    deflection = (np.einsum("bfn,bln->bfl", coordinates, batch.geometry)
+                  - np.einsum("bfr,blr->bfl", phase, batch.road_selection))
+    occupant = -(omega**2)[None, :] * np.einsum("bfn,bn->bf", coordinates, batch.occupant_row)
+    psd = temporal_psd(road, frequency[None, :], batch.speed[:, None])
+    return LinearSolution(frequency, weights, psd, coordinates, deflection, occupant, grid.f_high)
+
+
+def damper_velocity_std(solution, links):
+    """Standard deviation of each listed link's relative velocity, (B, len(links)) [m/s]."""
+    omega = 2 * np.pi * solution.frequency
+    velocity = 1j * omega[None, :, None] * solution.deflection[:, :, list(links)]
+    density = np.abs(velocity) ** 2 * solution.road_psd[:, :, None]
+    density = np.moveaxis(density, 2, 1)
+    return np.sqrt(integrate_spectrum(density, solution.frequency, solution.weights,
+                                      solution.f_high))
+
+
+def responses(batch, solution, duration, mean_deflection=None):
+    """Ride responses of a linear solution (spec section 5), each an array (B,).
+
+    Parameters
+    ----------
+    batch : SystemBatch
+    solution : LinearSolution
+    duration : float
+        Evaluated duration for the Gaussian VDV estimate [s].
+    mean_deflection : ndarray (B, L), optional
+        Static offset of each link from the mean damper forces [m].
+
+    Returns
+    -------
+    dict
+        Keys and units as in :data:`ridecli.responses.UNITS`.
+    """
+    f = solution.frequency
+    acceleration = solution.occupant_acceleration
+    out = {
+        "aw_seat": np.sqrt(solution.variance(acceleration * paper_weighting(f))),
+        "aw_seat_wk": np.sqrt(solution.variance(acceleration * wk_weighting(f))),
+        "seat_rms": np.sqrt(solution.variance(acceleration)),
+    }
+    # Gaussian a_w: E[a^4] = 3 sigma^4, so VDV = (3 sigma^4 T)^(1/4) (ISO 2631-1 clause 6.3.2)
+    out["vdv"] = (3.0 * out["aw_seat_wk"] ** 4 * duration) ** 0.25
+    out["crest_factor"] = np.full(batch.size, np.nan)
+    mean = np.zeros(batch.geometry.shape[:2]) if mean_deflection is None else mean_deflection
+    for name, link in batch.suspension.items():
+        sigma = np.sqrt(solution.variance(solution.deflection[:, :, link]))
+        offset = mean[:, link]
+        out[f"sws_{name}"] = 1e3 * np.sqrt(sigma**2 + offset**2)
+        out[f"sws_{name}_mean"] = 1e3 * offset
+    ratios = {}
+    for column, (link, axle) in enumerate(batch.tyres):
+        force = batch.stiffness[:, link, None] * solution.deflection[:, :, link]
+        ratios.setdefault(axle, []).append(
+            np.sqrt(solution.variance(force)) / batch.wheel_load[:, column]
+        )
+    for axle, values in ratios.items():
+        out[f"dtl_{axle}"] = np.max(values, axis=0)
+    # Gaussian tyre force: P(F_dyn > W) = Q(1/DTL); the worst tyre's fraction of time
+    worst = np.max(np.concatenate([np.stack(v) for v in ratios.values()]), axis=0)
+    out["lift_off"] = special.ndtr(-1.0 / worst)
+    return out
