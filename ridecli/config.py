@@ -238,7 +238,9 @@ class RunConfig(Strict):
     seed: int = Field(0, ge=0)
     realisations: PositiveInt = 1
     method: Literal["time", "frequency", "statlin"] = "time"
-    damping: Literal["nonlinear", "equivalent"] = "nonlinear"
+    damping: Literal["nonlinear", "equivalent"] | None = Field(
+        None, description="default: equivalent for method frequency, nonlinear otherwise"
+    )
 
     @field_validator("speeds", mode="before")
     @classmethod
@@ -253,6 +255,13 @@ class RunConfig(Strict):
             )
         if self.time_step > 0.05:
             raise ValueError(f"time_step must be at most 0.05 s, got {self.time_step}")
+        if self.damping is None:
+            self.damping = "equivalent" if self.method == "frequency" else "nonlinear"
+        elif self.method == "frequency" and self.damping == "nonlinear":
+            raise ValueError(
+                "method 'frequency' solves the linear model: use damping 'equivalent', or "
+                "method 'statlin' or 'time' for the nonlinear dampers"
+            )
         return self
 
 
@@ -333,9 +342,15 @@ def read_yaml(path):
 
 @dataclass
 class Override:
-    """One ``--set section.path=value`` override."""
+    """One override of a config field, from ``--set section.path=value`` or an option.
 
-    text: str
+    Attributes
+    ----------
+    label : str
+        How errors name it, e.g. ``--set road.class=B`` or ``--speeds 100:30:10``.
+    """
+
+    label: str
     section: str
     path: tuple
     value: object
@@ -361,7 +376,7 @@ def parse_override(text):
         value = yaml.safe_load(raw) if raw.strip() else ""
     except yaml.YAMLError:
         value = raw
-    return Override(text=text, section=section, path=path, value=value)
+    return Override(label=f"--set {text}", section=section, path=path, value=value)
 
 
 def _apply(document, override):
@@ -374,17 +389,22 @@ def _apply(document, override):
             node[key] = child
         if not isinstance(child, dict):
             where = ".".join(override.path[: depth + 1])
-            raise ConfigError(f"--set {override.text}: {where} is not a mapping")
+            raise ConfigError(f"{override.label}: {where} is not a mapping")
         node = child
     node[override.path[-1]] = override.value
+
+
+_LAW_TAGS = {"linear", "power", "textbook", "table"}
 
 
 def _location(loc):
     """Field path of a pydantic error location, without union-member tags."""
     parts = []
     for item in loc:
-        if isinstance(item, str) and ("[" in item or item in {"function-after", "list[float]"}):
-            continue
+        if isinstance(item, str) and ("[" in item or "-" in item):
+            continue  # a union member's type name, e.g. 'list[float]', 'function-after'
+        if parts and parts[-1] == "damper" and item in _LAW_TAGS:
+            continue  # the discriminator value of the damper law
         parts.append(str(item))
     return parts
 
@@ -416,7 +436,7 @@ def validate(section, document, source, overrides=()):
         origin = source
         for override in overrides:
             if tuple(parts[: len(override.path)]) == override.path:
-                origin = f"--set {override.text}"
+                origin = override.label
         path = " -> ".join(parts) if parts else section
         more = len(failure.errors()) - 1
         suffix = f" (and {more} more error{'s' if more > 1 else ''})" if more else ""

@@ -6,4 +6,4 @@ time_step: 0.001         # RK4 step of the time-domain method [s]
 seed: 0                  # seed of every random draw
 realisations: 1          # independent roads; values are means with standard errors
 method: time             # time | frequency | statlin
-damping: nonlinear       # nonlinear | equivalent
+# damping: nonlinear | equivalent  (default: equivalent for method frequency, else nonlinear)

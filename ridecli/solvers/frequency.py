@@ -42,9 +42,9 @@ class FrequencyGrid:
 
     f_low: float = 0.02
     f_high: float = 2000.0
-    panels_per_decade: int = 8
-    nodes: int = 6
-    interference_fraction: float = 0.5
+    panels_per_decade: int = 4
+    nodes: int = 4
+    interference_fraction: float = 1.0
     interference_limit: float = 40.0
 
 
@@ -152,7 +152,19 @@ class LinearSolution:
         return integrate_spectrum(density, self.frequency, self.weights, self.f_high)
 
 
-def solve(batch, road, damping=None, grid=FrequencyGrid()):
+def delay_phase(omega, delays):
+    """Exact phase of the delayed road inputs, ``exp(-i w tau)``, (B, nf, r)."""
+    return np.exp(-1j * omega[None, :, None] * delays[:, None, :])
+
+
+def batch_quadrature(batch, damping=None, grid=FrequencyGrid()):
+    """Quadrature nodes and weights [Hz] suited to a batch (its first system's modes)."""
+    stiffness, damping_matrix = batch.matrices(damping)[:2]
+    extra = modal_edges(batch.mass[0], stiffness[0], damping_matrix[0])
+    return quadrature(grid, extra, float(np.max(batch.delays)))
+
+
+def solve(batch, road, damping=None, grid=FrequencyGrid(), nodes=None, phase=delay_phase):
     """Frequency-domain solution of every system of a batch.
 
     Parameters
@@ -162,16 +174,21 @@ def solve(batch, road, damping=None, grid=FrequencyGrid()):
     damping : ndarray (B, L), optional
         Link damping overriding the batch's linear damping [N s/m].
     grid : FrequencyGrid
+    nodes : (ndarray, ndarray), optional
+        Quadrature nodes and weights [Hz] to reuse; default :func:`batch_quadrature`.
+    phase : callable
+        ``phase(omega, delays)`` -> (B, nf, r) transfer of the leading contact's elevation to
+        each contact's; default the exact delay (a rational approximation can be given to
+        compare with a state-space model).
 
     Returns
     -------
     LinearSolution
     """
     stiffness, damping_matrix, road_stiffness, road_damping = batch.matrices(damping)
-    extra = modal_edges(batch.mass[0], stiffness[0], damping_matrix[0])
-    frequency, weights = quadrature(grid, extra, float(np.max(batch.delays)))
+    frequency, weights = nodes if nodes is not None else batch_quadrature(batch, damping, grid)
     omega = 2 * np.pi * frequency
-    phase = np.exp(-1j * omega[None, :, None] * batch.delays[:, None, :])  # (B, nf, r)
+    phase = phase(omega, batch.delays)  # (B, nf, r)
     dynamic = (
         stiffness[:, None]
         - omega[None, :, None, None] ** 2 * np.einsum("bn,nm->bnm", batch.mass,

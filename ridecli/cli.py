@@ -1,0 +1,280 @@
+"""The ``ride`` command line: parse options, load configs, call one study function, write.
+
+The only module that imports typer and rich. Heavy modules (numpy, scipy, numba, pydantic) are
+imported inside the commands so that ``ride --help`` answers at once.
+"""
+
+from __future__ import annotations
+
+import functools
+import sys
+from enum import Enum
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+app = typer.Typer(
+    name="ride",
+    help=(
+        "Ride comfort simulation and suspension optimisation of a commercial vehicle "
+        "(He et al., Shock and Vibration 2019). Configs are YAML; speeds are km/h, all other "
+        "quantities SI. Exit codes: 0 success, 1 bad input or failed run, 2 bad usage."
+    ),
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    rich_markup_mode=None,
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+
+
+class Method(str, Enum):
+    """Solution methods."""
+
+    time = "time"
+    frequency = "frequency"
+    statlin = "statlin"
+
+
+class Damping(str, Enum):
+    """Damper models."""
+
+    nonlinear = "nonlinear"
+    equivalent = "equivalent"
+
+
+class RoadMethod(str, Enum):
+    """Road profile generators."""
+
+    ou = "ou"
+    spectral = "spectral"
+    file = "file"
+
+
+VehicleOption = Annotated[Path | None, typer.Option(
+    "--vehicle", help="Vehicle YAML (bodies, links, dampers). Default: the paper's 7-DOF truck.",
+    show_default=False)]
+RoadOption = Annotated[Path | None, typer.Option(
+    "--road", help="Road YAML (ISO 8608 class, method, dx). Default: class C, method ou.",
+    show_default=False)]
+RunOption = Annotated[Path | None, typer.Option(
+    "--config", help="Run-settings YAML (speeds, duration, method, ...). Default: built-in.",
+    show_default=False)]
+SetOption = Annotated[list[str] | None, typer.Option(
+    "--set", help="Override any config field: dotted.path=value, e.g. "
+    "suspension.front.stiffness=380000, road.class=B, run.duration=20. Repeatable.",
+    show_default=False)]
+SpeedsOption = Annotated[str | None, typer.Option(
+    "--speeds", help="Speeds [km/h]: 60, 30,60,90 or 30:100:10 (inclusive). Default: 60.",
+    show_default=False)]
+DurationOption = Annotated[float | None, typer.Option(
+    "--duration", help="Simulated time per run, transient included [s]. Default: 60.",
+    show_default=False)]
+TransientOption = Annotated[float | None, typer.Option(
+    "--transient", help="Start-up time discarded before statistics [s]. Default: 5.",
+    show_default=False)]
+StepOption = Annotated[float | None, typer.Option(
+    "--time-step", help="RK4 step of the time method [s]. Default: 0.001 (convergence study "
+    "in tests/validation).", show_default=False)]
+SeedOption = Annotated[int | None, typer.Option(
+    "--seed", help="Seed of every random draw. Default: 0.", show_default=False)]
+RealisationsOption = Annotated[int | None, typer.Option(
+    "--realisations", help="Independent road realisations; values are means with standard "
+    "errors (*_se). Default: 1.", show_default=False)]
+MethodOption = Annotated[Method | None, typer.Option(
+    "--method", help="time: compiled RK4 of the nonlinear model; frequency: exact linear "
+    "solution; statlin: statistical linearisation. Default: time.", show_default=False)]
+DampingOption = Annotated[Damping | None, typer.Option(
+    "--damping", help="nonlinear (eq. 5 power law) or equivalent (Table 1 linear). Default: "
+    "nonlinear; equivalent for --method frequency.", show_default=False)]
+JsonOption = Annotated[bool, typer.Option(
+    "--json", help="Print one JSON document on stdout and nothing else.")]
+OutOption = Annotated[Path | None, typer.Option(
+    "--out", help="Directory for the CSV and JSON results (written atomically).",
+    show_default=False)]
+
+
+def _reports_errors(command):
+    """Turn the project's errors into one line on stderr and exit code 1."""
+
+    @functools.wraps(command)
+    def wrapper(*args, **kwargs):
+        from ridecli.errors import RideError
+
+        try:
+            return command(*args, **kwargs)
+        except RideError as error:
+            typer.echo(f"error: {error}", err=True)
+            raise typer.Exit(error.exit_code) from None
+        except KeyboardInterrupt:
+            typer.echo("interrupted", err=True)
+            raise typer.Exit(130) from None
+
+    return wrapper
+
+
+#: Columns of the terminal table; the CSV and JSON carry every response.
+TERMINAL_KEYS = ("speed_kmh", "aw_seat", "aw_seat_wk", "sws_front", "sws_rear", "dtl_front",
+                 "dtl_rear", "comfort")
+
+
+def _table(document, title):
+    """A rich table of a document's rows, columns ``name [unit]``."""
+    from rich.markup import escape
+    from rich.table import Table
+
+    units = document["units"]
+    rows = document["rows"]
+    table = Table(title=title, show_lines=False)
+    keys = [k for k in TERMINAL_KEYS if k in units]
+    for key in keys:
+        unit = units[key]
+        if key == "comfort":
+            table.add_column("comfort\n(ISO 2631-1)", justify="left", min_width=14)
+        else:
+            name = "speed" if key == "speed_kmh" else key
+            table.add_column(escape(f"{name}\n[{unit}]"), justify="right", no_wrap=True)
+    for row in rows:
+        cells = []
+        for key in keys:
+            value = row.get(key)
+            if isinstance(value, str):
+                cells.append(value)
+            elif value is None or value != value:
+                cells.append("-")
+            else:
+                error = row.get(f"{key}_se")
+                text = f"{value:.4g}"
+                if error is not None and error == error:
+                    text += f"±{error:.2g}"
+                cells.append(text)
+        table.add_row(*cells)
+    return table
+
+
+def _constraints_table(document):
+    """A rich table of the constraint values and margins."""
+    from rich.table import Table
+
+    table = Table(title="constraints (eqs. 24-26)")
+    for header in ("constraint", "eq.", "value", "lower", "upper", "margin", "ok"):
+        table.add_column(header)
+    for c in document["constraints"]:
+        table.add_row(
+            c["name"], c["equation"], f"{c['value']:.4g} {c['unit']}",
+            "-" if c["lower"] is None else f"{c['lower']:.4g}",
+            "-" if c["upper"] is None else f"{c['upper']:.4g}",
+            f"{c['margin']:.3g}", "yes" if c["satisfied"] else "NO",
+        )
+    return table
+
+
+def _console():
+    """A rich console at least 120 columns wide when the output is not a terminal."""
+    from rich.console import Console
+
+    console = Console()
+    if not console.is_terminal:
+        console = Console(width=max(console.width, 120))
+    return console
+
+
+def _columns(document):
+    """CSV columns (key, header) of a document's rows."""
+    columns = []
+    for key, unit in document["units"].items():
+        header = key if key == "comfort" else f"{'speed' if key == 'speed_kmh' else key} [{unit}]"
+        columns.append((key, header))
+        if document.get("realisations", 1) > 1 and key not in ("speed_kmh", "comfort"):
+            columns.append((f"{key}_se", f"{key}_se [{unit}]"))
+    return columns
+
+
+@app.command()
+@_reports_errors
+def simulate(
+    vehicle: VehicleOption = None,
+    road: RoadOption = None,
+    config: RunOption = None,
+    speeds: SpeedsOption = None,
+    duration: DurationOption = None,
+    transient: TransientOption = None,
+    time_step: StepOption = None,
+    seed: SeedOption = None,
+    realisations: RealisationsOption = None,
+    method: MethodOption = None,
+    damping: DampingOption = None,
+    set_: SetOption = None,
+    json_output: JsonOption = False,
+    out: OutOption = None,
+):
+    """Simulate the vehicle on a random road: seat comfort, working space, tyre load per speed."""
+    from ridecli import io, study
+
+    options = {
+        "speeds": speeds, "duration": duration, "transient": transient, "time_step": time_step,
+        "seed": seed, "realisations": realisations,
+        "method": method.value if method else None, "damping": damping.value if damping else None,
+    }
+    setup = study.load_setup(vehicle, road, config, set_ or (), options)
+    document = study.simulate(setup)
+    if out is not None:
+        io.atomic_write(out / "simulate.csv", io.csv_text(document["rows"], _columns(document)))
+        io.atomic_write(out / "simulate.json", io.json_text(document))
+    if json_output:
+        sys.stdout.write(io.json_text(document))
+        return
+    console = _console()
+    title = (f"ride simulate: {setup.vehicle.name or 'vehicle'}, method {document['method']}, "
+             f"damping {document['damping']}, {document['realisations']} realisation(s)")
+    console.print(_table(document, title))
+    if document["constraints"]:
+        console.print(_constraints_table(document))
+    if out is not None:
+        console.print(f"wrote {out / 'simulate.csv'} and {out / 'simulate.json'}")
+
+
+@app.command()
+@_reports_errors
+def road(
+    road_class: Annotated[str | None, typer.Option(
+        "--class", help="ISO 8608 class A-H. Default: C (or the road YAML's).",
+        show_default=False)] = None,
+    length: Annotated[float | None, typer.Option(
+        "--length", help="Profile length [m]. Default: what a 60 s run at the fastest speed "
+        "needs.", show_default=False)] = None,
+    dx: Annotated[float | None, typer.Option(
+        "--dx", help="Sample spacing [m]. Default: 0.02.", show_default=False)] = None,
+    method: Annotated[RoadMethod | None, typer.Option(
+        "--method", help="ou (eq. 3, exact discretisation) or spectral (random-phase "
+        "harmonics). Default: ou.", show_default=False)] = None,
+    seed: SeedOption = None,
+    road_file: RoadOption = None,
+    set_: SetOption = None,
+    out: Annotated[Path | None, typer.Option(
+        "--out", help="CSV file 'distance [m],elevation [m]'. Default: standard output.",
+        show_default=False)] = None,
+):
+    """Export the road profile the simulator drives over (CSV distance, elevation)."""
+    from ridecli import io, study
+
+    overrides = list(set_ or ())
+    for key, value in (("class", road_class), ("dx", dx), ("length", length),
+                       ("method", method.value if method else None)):
+        if value is not None:
+            overrides.append(f"road.{key}={value}")
+    setup = study.load_setup(None, road_file, None, overrides, {"seed": seed})
+    distance, elevation = study.road_profile(setup)
+    rows = [{"d": float(d), "e": float(e)} for d, e in zip(distance, elevation, strict=True)]
+    text = io.csv_text(rows, [("d", "distance [m]"), ("e", "elevation [m]")])
+    if out is None:
+        sys.stdout.write(text)
+    else:
+        io.atomic_write(out, text)
+        typer.echo(f"wrote {out} ({distance.size} points, dx = {setup.road.dx} m)", err=True)
+
+
+def main():
+    """Console-script entry point."""
+    app()

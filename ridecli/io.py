@@ -1,0 +1,86 @@
+"""Atomic file output and provenance."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import tempfile
+from pathlib import Path
+
+from ridecli import __version__
+from ridecli.errors import RideError
+
+
+def atomic_write(path, data):
+    """Write text or bytes to ``path`` atomically: a temporary file, then a rename.
+
+    A reader sees either the old file or the complete new one, never a partial one.
+    """
+    path = Path(path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        mode = "wb" if isinstance(data, bytes) else "w"
+        handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        try:
+            with os.fdopen(handle, mode) as stream:
+                stream.write(data)
+                stream.flush()
+                os.fsync(stream.fileno())
+            os.replace(temporary, path)
+        except BaseException:
+            Path(temporary).unlink(missing_ok=True)
+            raise
+    except OSError as error:
+        raise RideError(f"{path}: cannot write ({error.strerror})") from None
+
+
+def clean(value):
+    """Make a value JSON-safe: NaN and infinities become None, numpy scalars plain numbers."""
+    if isinstance(value, dict):
+        return {str(k): clean(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [clean(v) for v in value]
+    if hasattr(value, "tolist"):
+        return clean(value.tolist())
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def json_text(document):
+    """JSON text of a document (NaN as null), with a final newline."""
+    return json.dumps(clean(document), indent=2, allow_nan=False) + "\n"
+
+
+def csv_text(rows, columns):
+    """CSV text of rows.
+
+    Parameters
+    ----------
+    rows : list of dict
+    columns : list of (key, header)
+        e.g. ``("aw_seat", "aw_seat [m/s^2]")``.
+    """
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow([header for _, header in columns])
+    for row in rows:
+        writer.writerow([_cell(row.get(key)) for key, _ in columns])
+    return buffer.getvalue()
+
+
+def _cell(value):
+    """Format one CSV cell: floats with full precision, missing values empty."""
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return "" if not math.isfinite(value) else repr(value)
+    return str(value)
+
+
+def provenance(command, config, seed):
+    """The fields every output document starts with."""
+    return {"ride_version": __version__, "command": command, "config": config, "seed": seed}

@@ -1,0 +1,164 @@
+"""One entry point: designs x speeds x realisations -> ride responses, by method.
+
+Methods (spec section 5, issue 2):
+
+- ``time``: the compiled RK4 kernel over independent road realisations; every design and speed
+  of a run drives over the same profiles (common random numbers), generated over distance.
+- ``frequency``: exact stationary response of the linear model (the equivalent dampers, or the
+  nonlinear links' ``damping`` coefficients).
+- ``statlin``: statistical linearisation of the nonlinear dampers.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ridecli.solvers import frequency, statlin
+from ridecli.solvers import time as time_solver
+from ridecli.solvers.batch import build_batch
+
+#: Units of every response key; working-space keys follow the suspension names.
+UNITS = {
+    "aw_seat": "m/s^2",
+    "aw_seat_wk": "m/s^2",
+    "seat_rms": "m/s^2",
+    "vdv": "m/s^1.75",
+    "crest_factor": "-",
+    "sws": "mm",
+    "dtl": "-",
+    "lift_off": "-",
+}
+
+#: What each response is, for help texts and reports.
+DESCRIPTIONS = {
+    "aw_seat": "f1: seat acceleration, paper weighting 0.5-80 Hz (eqs. 15-17)",
+    "aw_seat_wk": "seat acceleration, ISO 2631-1 Wk weighting",
+    "seat_rms": "unweighted seat acceleration RMS",
+    "vdv": "vibration dose value of the Wk-weighted seat acceleration (ISO 2631-1 6.3.2)",
+    "crest_factor": "peak / RMS of the Wk-weighted seat acceleration (time method only)",
+    "sws": "suspension working space RMS about static equilibrium (eqs. 20-21)",
+    "sws_mean": "mean suspension deflection from the asymmetric dampers (extension positive)",
+    "dtl": "RMS dynamic tyre load / static wheel load (eqs. 18-19)",
+    "lift_off": "fraction of time a tyre leaves the road (time) or Gaussian estimate, worst tyre",
+}
+
+
+def unit_of(key):
+    """Unit of a response key, e.g. ``sws_front`` -> ``mm``."""
+    if key in UNITS:
+        return UNITS[key]
+    return UNITS[key.split("_", 1)[0]]
+
+
+@dataclass
+class Evaluation:
+    """Responses of D designs at S speeds over R realisations.
+
+    Attributes
+    ----------
+    speeds : ndarray (S,)
+        [m/s]
+    samples : dict
+        Response key -> ndarray (D, S, R).
+    info : dict
+        Method-specific details (``statlin``: ``c_eq`` (D, S, m) [N s/m]).
+    """
+
+    speeds: np.ndarray
+    samples: dict
+    info: dict = field(default_factory=dict)
+
+    @property
+    def keys(self):
+        """Response keys, in output order."""
+        return list(self.samples)
+
+    def mean(self, key):
+        """Mean over realisations, (D, S)."""
+        return np.mean(self.samples[key], axis=2)
+
+    def standard_error(self, key):
+        """Standard error of the mean over realisations, (D, S); NaN with one realisation."""
+        values = self.samples[key]
+        count = values.shape[2]
+        if count < 2:
+            return np.full(values.shape[:2], np.nan)
+        return np.std(values, axis=2, ddof=1) / np.sqrt(count)
+
+
+def road_profiles(road, length, dx, seed, realisations):
+    """Independent road profiles, realisation ``r`` from child ``r`` of ``SeedSequence(seed)``.
+
+    A realisation does not depend on how many others are drawn.
+
+    Returns
+    -------
+    ndarray (R, n_samples)
+        Elevations [m] at spacing ``dx``.
+    """
+    children = np.random.SeedSequence(seed).spawn(realisations)
+    return np.concatenate(
+        [road.generate(length, dx, np.random.default_rng(child), 1) for child in children]
+    )
+
+
+def _reshape(values, designs, speeds, realisations):
+    """(D*R*S,) in batch order (design, realisation, speed) -> (D, S, R)."""
+    return np.moveaxis(values.reshape(designs, realisations, speeds), 1, 2)
+
+
+def evaluate(vehicles, road, settings, dx=0.02, length=None, profiles=None):
+    """Evaluate designs at the run's speeds with its method and damping.
+
+    Parameters
+    ----------
+    vehicles : sequence of Vehicle
+        Designs sharing one topology.
+    road : road model
+    settings : ridecli.config.RunSettings
+    dx : float
+        Profile spacing for the time method [m].
+    length : float, optional
+        Profile length [m]; default what the run needs.
+    profiles : ndarray (R, n), optional
+        Road profiles to use instead of generating them (time method).
+
+    Returns
+    -------
+    Evaluation
+    """
+    designs, speeds = len(vehicles), settings.speeds.size
+    duration = settings.duration - settings.transient
+    if settings.method == "time":
+        realisations = settings.realisations if profiles is None else profiles.shape[0]
+        repeated = [vehicle for vehicle in vehicles for _ in range(realisations)]
+        batch = build_batch(repeated, settings.speeds, settings.damping)
+        time_settings = time_solver.TimeSettings(
+            settings.duration, settings.transient, settings.time_step
+        )
+        if profiles is None:
+            needed = time_solver.required_length(batch, time_settings)
+            profiles = road_profiles(road, max(needed, length or 0.0), dx, settings.seed,
+                                     realisations)
+        road_of = np.tile(np.repeat(np.arange(realisations), speeds), designs)
+        result = time_solver.simulate(batch, profiles, dx, road_of, time_settings)
+        values = time_solver.responses(batch, result)
+        samples = {k: _reshape(v, designs, speeds, realisations) for k, v in values.items()}
+        return Evaluation(settings.speeds, samples, {"realisations": realisations})
+
+    batch = build_batch(vehicles, settings.speeds, settings.damping)
+    info = {"realisations": 1}
+    if not batch.nonlinear:  # the linear model: method frequency, or equivalent damping
+        solution = frequency.solve(batch, road)
+        values = frequency.responses(batch, solution, duration)
+    else:
+        solution, details = statlin.solve(batch, road)
+        values = frequency.responses(batch, solution, duration, details["mean_deflection"])
+        info["c_eq"] = details["c_eq"].reshape(designs, speeds, -1)
+        info["sigma_v"] = details["sigma_v"].reshape(designs, speeds, -1)
+        info["iterations"] = details["iterations"]
+        info["nonlinear_links"] = [vehicles[0].links[j].name for j in batch.nonlinear]
+    samples = {k: v.reshape(designs, speeds, 1) for k, v in values.items()}
+    return Evaluation(settings.speeds, samples, info)

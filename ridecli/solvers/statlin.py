@@ -1,0 +1,126 @@
+"""Gaussian statistical linearisation of the nonlinear dampers, iterating ``frequency``.
+
+Each nonlinear damper is replaced by the coefficient ``c_eq = E[dF/dv]`` over its Gaussian
+relative velocity ``v ~ N(0, sigma_v^2)`` (stationarity: the mean velocity is zero), and
+``sigma_v`` comes from the linear solution with those coefficients: a fixed point, found by
+iterating in ``log c`` (a contraction: ``c_eq ~ sigma_v^(c3 - 1)`` and ``sigma_v`` falls with
+``c``). The mean force ``E[F]`` of an asymmetric damper acts as a static load and shifts the
+equilibrium, ``K z_bar = -G^T F_bar``; that offset is part of the working-space RMS.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ridecli.errors import SimulationError
+from ridecli.solvers import frequency
+
+
+@dataclass(frozen=True)
+class StatlinSettings:
+    """Fixed-point settings.
+
+    Parameters
+    ----------
+    tolerance : float
+        Largest relative change of any c_eq at convergence [-].
+    max_iterations : int
+    grid : frequency.FrequencyGrid
+    """
+
+    tolerance: float = 1e-5
+    max_iterations: int = 60
+    grid: frequency.FrequencyGrid = frequency.FrequencyGrid()
+
+
+def _linearise(batch, sigma):
+    """``c_eq`` and mean force of every nonlinear damper, (B, m) each: [N s/m], [N]."""
+    c_eq = np.empty(sigma.shape)
+    mean = np.empty(sigma.shape)
+    for b, laws in enumerate(batch.laws):
+        for j, law in enumerate(laws):
+            c_eq[b, j], mean[b, j] = law.gaussian_linearisation(sigma[b, j])
+    return c_eq, mean
+
+
+def _secant_step(previous, current):
+    """Next iterate of ``x = g(x)`` (in log c), per damper: a secant step on ``g(x) - x``.
+
+    ``g``'s slope is estimated from the last two iterates and clipped to ``[-0.9, 0.9]``
+    (the map is a contraction, slope about 0.2 for the paper's dampers); without history this is
+    the plain fixed-point step.
+    """
+    x, g = current
+    if previous is None:
+        return g
+    x_old, g_old = previous
+    step = x - x_old
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slope = np.where(np.abs(step) > 1e-14, (g - g_old) / step, 0.0)
+    slope = np.clip(np.nan_to_num(slope), -0.9, 0.9)
+    return x + (g - x) / (1.0 - slope)
+
+
+def solve(batch, road, settings=StatlinSettings()):
+    """Statistically linearised stationary solution of every system of a batch.
+
+    Parameters
+    ----------
+    batch : SystemBatch
+        Assembled with ``damping="nonlinear"``.
+    road : road model with ``psd(n)``
+    settings : StatlinSettings
+
+    Returns
+    -------
+    solution : frequency.LinearSolution
+    info : dict
+        ``c_eq`` (B, m) [N s/m], ``mean_force`` (B, m) [N], ``sigma_v`` (B, m) [m/s],
+        ``mean_deflection`` (B, L) [m], ``iterations``.
+    """
+    links = list(batch.nonlinear)
+    damping = batch.damping.copy()
+    # initial guess: the coefficients at a typical suspension velocity of 0.1 m/s RMS
+    c_eq, mean_force = _linearise(batch, np.full((batch.size, len(links)), 0.1))
+    damping[:, links] = c_eq
+    nodes = frequency.batch_quadrature(batch, damping, settings.grid)
+    previous = None
+    for iterations in range(1, settings.max_iterations + 1):
+        damping[:, links] = c_eq
+        solution = frequency.solve(batch, road, damping, nodes=nodes)
+        if not links:
+            break
+        sigma = frequency.damper_velocity_std(solution, links)
+        target, mean_force = _linearise(batch, sigma)
+        if np.max(np.abs(np.log(target / c_eq))) < settings.tolerance:
+            break
+        current = (np.log(c_eq), np.log(target))
+        c_eq = np.exp(_secant_step(previous, current))
+        previous = current
+    else:
+        raise SimulationError(
+            f"statistical linearisation did not converge in {settings.max_iterations} iterations"
+        )
+    mean_deflection = static_offset(batch, mean_force)
+    info = {
+        "c_eq": c_eq,
+        "mean_force": mean_force,
+        "sigma_v": sigma,
+        "mean_deflection": mean_deflection,
+        "iterations": iterations,
+    }
+    return solution, info
+
+
+def static_offset(batch, mean_force):
+    """Link deflections from the nonlinear dampers' mean forces as static loads, (B, L) [m].
+
+    ``K z_bar = -G_nl^T F_bar`` (the damper force pulls the upper point down in extension).
+    """
+    links = list(batch.nonlinear)
+    stiffness = batch.matrices()[0]
+    load = -np.einsum("bjn,bj->bn", batch.geometry[:, links, :], mean_force)
+    offset = np.linalg.solve(stiffness, load[..., None])[..., 0]
+    return np.einsum("bln,bn->bl", batch.geometry, offset)

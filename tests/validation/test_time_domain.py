@@ -1,0 +1,98 @@
+"""The compiled time-domain solver against the exact frequency-domain solution (issue 2, test 3),
+against statistical linearisation for the nonlinear model (test 4), and its step convergence.
+
+Both comparisons use the same seeded road realisations for every speed (common random numbers),
+so the results are deterministic; the tolerances are in standard errors of the time-domain
+means, which is what the issue asks for.
+"""
+
+import numpy as np
+import pytest
+
+from ridecli.config import RunSettings
+from ridecli.responses import evaluate, road_profiles
+from ridecli.solvers import frequency, statlin
+from ridecli.solvers import time as time_solver
+from ridecli.solvers.batch import build_batch
+
+RESPONSES = ("aw_seat", "aw_seat_wk", "seat_rms", "sws_front", "sws_rear", "dtl_front",
+             "dtl_rear")
+PAPER_F = ("aw_seat", "sws_front", "sws_rear", "dtl_front", "dtl_rear")  # f1..f5
+
+
+def run_settings(speeds_kmh, realisations, method="time", damping="equivalent", seed=11,
+                 duration=60.0, time_step=1e-3):
+    return RunSettings(np.asarray(speeds_kmh, dtype=float) / 3.6, duration, 5.0, time_step,
+                       seed, realisations, method, damping)
+
+
+def test_time_matches_frequency_for_the_linear_model(truck, class_c_road):
+    """7-DOF with equivalent dampers, speeds 30-100 km/h, 16 realisations of 55 s each.
+
+    For each response the relative deviations at the eight speeds are pooled: their mean, in
+    units of its standard error (from the per-speed standard errors), must lie within 3.
+    A bias of the time method (step, road interpolation, tail of the tyre force) of 1 % would
+    show as about 2.5 standard errors here.
+    """
+    speeds = np.arange(30.0, 101.0, 10.0)
+    settings = run_settings(speeds, 16)
+    timed = evaluate([truck], class_c_road, settings)
+    batch = build_batch([truck], settings.speeds, "equivalent")
+    exact = frequency.responses(batch, frequency.solve(batch, class_c_road), 55.0)
+    for key in RESPONSES:
+        relative = timed.mean(key)[0] / exact[key] - 1.0
+        relative_se = timed.standard_error(key)[0] / exact[key]
+        pooled = relative.mean()
+        pooled_se = np.sqrt(np.sum(relative_se**2)) / speeds.size
+        assert abs(pooled) < 3 * pooled_se, (key, pooled, pooled_se)
+
+
+@pytest.mark.parametrize("speed_kmh", [30.0, 60.0, 100.0])
+def test_statlin_within_5_percent_of_nonlinear_time_domain(truck, class_c_road, speed_kmh):
+    """Nonlinear dampers (eq. 5): statlin against the time domain over 64 realisations.
+
+    The issue asks for 5 % with at least 16 realisations; with 64 the time-domain standard error
+    is about 1.3 %, so the test can tell a 5 % error from noise. Measured (2026-12-13): statlin
+    is 2-4.5 % below the time domain on aw and the front working space, within 2 % on the rest.
+    """
+    settings = run_settings([speed_kmh], 64, damping="nonlinear")
+    timed = evaluate([truck], class_c_road, settings)
+    linearised = evaluate([truck], class_c_road,
+                          run_settings([speed_kmh], 1, method="statlin", damping="nonlinear"))
+    for key in PAPER_F:
+        reference = timed.mean(key)[0, 0]
+        assert linearised.mean(key)[0, 0] == pytest.approx(reference, rel=0.05), key
+
+
+def test_default_time_step_is_converged(truck, class_c_road):
+    """The step convergence study that chose the default 1 ms step.
+
+    At 100 km/h (the highest road frequencies) on one fixed road, against a 0.25 ms reference:
+    the 1 ms step changes no response by more than 0.1 % (measured up to 3.4e-4), a twentieth
+    of the standard error of one 60 s run, while 4 ms errs by up to 3e-3. The errors do not
+    fall at a clean order: RK4 samples the piecewise-linear road (2 cm spacing) at step-dependent
+    points, so they behave like small noise.
+    """
+    batch = build_batch([truck], [100.0 / 3.6], "nonlinear")
+    settings = {dt: time_solver.TimeSettings(20.0, 5.0, dt) for dt in (2.5e-4, 1e-3, 4e-3)}
+    profiles = road_profiles(class_c_road, time_solver.required_length(batch, settings[2.5e-4]),
+                             0.02, 3, 1)
+    values = {}
+    for dt, setting in settings.items():
+        result = time_solver.simulate(batch, profiles, 0.02, np.zeros(1, int), setting)
+        values[dt] = time_solver.responses(batch, result)
+    change_default = max(abs(values[1e-3][k][0] / values[2.5e-4][k][0] - 1) for k in RESPONSES)
+    change_coarse = max(abs(values[4e-3][k][0] / values[2.5e-4][k][0] - 1) for k in RESPONSES)
+    assert change_default < 1e-3
+    assert change_coarse > 2 * change_default
+
+
+def test_statlin_fixed_point_is_self_consistent(truck, class_c_road):
+    """At convergence each damper's c_eq equals E[dF/dv] at the velocity RMS its own linear
+    solution gives (the definition of the Gaussian linearisation)."""
+    batch = build_batch([truck], [60 / 3.6], "nonlinear")
+    solution, info = statlin.solve(batch, class_c_road)
+    sigma = frequency.damper_velocity_std(solution, batch.nonlinear)
+    for j, law in enumerate(batch.laws[0]):
+        c_eq, _ = law.gaussian_linearisation(sigma[0, j])
+        assert info["c_eq"][0, j] == pytest.approx(c_eq, rel=1e-5)
