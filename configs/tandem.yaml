@@ -4,7 +4,7 @@
 name: paper truck with tandem rear bogie, 8 DOF
 gravity: 9.81
 bodies:
-  seat:       {mass: 100}
+  seat:       {mass: 100, relative_to: cab, x: 0.2}        # l1, Interpretation as in vehicle.yaml
   cab:        {mass: 850, pitch_inertia: 560, x: 2.47}
   frame:      {mass: 14238, pitch_inertia: 115000, x: 0.0}
   front_axle: {mass: 607, x: 2.1}
@@ -13,7 +13,7 @@ occupant: {body: seat}
 static_load: {front: 4000, rear: 11188}   # [kg], Interpretation as in vehicle.yaml
 seat:
   upper: {body: seat}
-  lower: {body: cab, offset: 0.2}
+  lower: {body: cab}
   stiffness: 20000
   damping: 800
 cab_mount:

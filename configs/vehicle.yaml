@@ -4,7 +4,9 @@
 name: paper truck, 7 DOF (He et al. 2019, Table 1)
 gravity: 9.81                       # [m/s^2]
 bodies:
-  seat:       {mass: 100}                                  # driver + seat, mp (heave only)
+  # Interpretation (seat position): the paper's l1 = 0.2 m has no direction; the seat sits
+  # 0.2 m forward of the cab centre (x is signed, here measured from the cab's centre).
+  seat:       {mass: 100, relative_to: cab, x: 0.2}        # driver + seat, mp, at l1
   cab:        {mass: 850, pitch_inertia: 560, x: 2.47}     # mc, Jc; centre at l4 = 2.47 m
   frame:      {mass: 14238, pitch_inertia: 115000, x: 0.0} # mb, Jb
   front_axle: {mass: 607, x: 2.1}                          # mfu at l5 = 2.1 m
@@ -16,9 +18,7 @@ occupant: {body: seat}              # the point whose vertical acceleration is w
 static_load: {front: 4000, rear: 11188}   # [kg]
 seat:
   upper: {body: seat}
-  # Interpretation (seat position): the paper's l1 = 0.2 m has no direction; the seat is
-  # mounted 0.2 m forward of the cab centre (offset is signed, from the body's centre).
-  lower: {body: cab, offset: 0.2}   # l1 [m]
+  lower: {body: cab}                # directly under the seat (lower points default to that)
   stiffness: 20000                  # kp [N/m]
   damping: 800                      # cp [N s/m]
 cab_mount:

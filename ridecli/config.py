@@ -50,11 +50,16 @@ class BodyConfig(Strict):
 
     mass: PositiveFloat = Field(description="[kg]")
     x: float = Field(0.0, description="longitudinal position of the centre [m]")
+    relative_to: str | None = Field(None, description="x is measured from this body's centre")
     pitch_inertia: PositiveFloat | None = Field(None, description="[kg m^2]; omit: no pitch DOF")
 
 
 class PointConfig(Strict):
-    """An attachment point: on a body (global x, or an offset from its centre) or the road."""
+    """An attachment point: on a body (global x, or an offset from its centre) or the road.
+
+    Without x or offset, an upper point is at its body's centre and a lower point directly
+    under the upper one (links act vertically).
+    """
 
     body: str = Field(description="body name, or 'road' for a road contact")
     x: float | None = Field(None, description="global longitudinal position [m]")
@@ -166,6 +171,13 @@ class VehicleConfig(Strict):
     def _references(self):
         if ROAD_BODY in self.bodies:
             raise ValueError(f"'{ROAD_BODY}' is reserved for road contacts, not a body name")
+        for name, body in self.bodies.items():
+            reference = self.bodies.get(body.relative_to) if body.relative_to else None
+            if body.relative_to and reference is None:
+                raise ValueError(f"bodies.{name}.relative_to: no body named {body.relative_to!r}")
+            if reference is not None and reference.relative_to:
+                raise ValueError(f"bodies.{name}.relative_to: {body.relative_to!r} is itself "
+                                 "positioned relative to another body")
         for group, name, link in self.named_links():
             for end in ("upper", "lower"):
                 body = getattr(link, end).body
@@ -480,30 +492,29 @@ def _damper(law):
     return dampers.TableDamper(tuple(v / scale for v in law.velocity), tuple(law.force))
 
 
-def _point(point, bodies, default_x):
-    """Numeric point: global x from x, offset or the default."""
-    if point.body == ROAD_BODY:
-        x = default_x if point.x is None else point.x
-        return Point(None, float(x))
-    centre = bodies[point.body].x
+def _point(point, bodies, below=None):
+    """Numeric point: global x from x, from an offset, under ``below`` [m], or the centre."""
+    body = None if point.body == ROAD_BODY else point.body
     if point.x is not None:
-        return Point(point.body, float(point.x))
-    if point.offset is not None:
-        return Point(point.body, float(centre + point.offset))
-    return Point(point.body, float(centre))
+        return Point(body, float(point.x))
+    if point.offset is not None and body is not None:
+        return Point(body, float(bodies[body].x + point.offset))
+    if below is not None:
+        return Point(body, float(below))
+    return Point(body, float(bodies[body].x))
 
 
 def to_vehicle(config):
     """Convert a validated :class:`VehicleConfig` into a numeric :class:`Vehicle`."""
-    bodies = {
-        name: Body(name, body.mass, body.x, body.pitch_inertia)
-        for name, body in config.bodies.items()
-    }
+    bodies = {}
+    for name, body in config.bodies.items():
+        x = body.x + (config.bodies[body.relative_to].x if body.relative_to else 0.0)
+        bodies[name] = Body(name, body.mass, x, body.pitch_inertia)
     links = []
     try:
         for group, name, link in config.named_links():
-            upper = _point(link.upper, bodies, None)
-            lower = _point(link.lower, bodies, upper.x)
+            upper = _point(link.upper, bodies)
+            lower = _point(link.lower, bodies, below=upper.x)
             links.append(
                 Link(
                     name=f"{group}.{name}",
@@ -521,7 +532,7 @@ def to_vehicle(config):
     return Vehicle(
         bodies=tuple(bodies.values()),
         links=tuple(links),
-        occupant=_point(config.occupant, bodies, None),
+        occupant=_point(config.occupant, bodies),
         static_load=dict(config.static_load),
         gravity=config.gravity,
     )

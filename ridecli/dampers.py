@@ -217,11 +217,18 @@ class TableDamper:
         return edges, slope, intercept
 
     def force(self, v):
-        """Force at relative velocity ``v`` [m/s]; returns [N]."""
+        """Force at relative velocity ``v`` [m/s]; returns [N].
+
+        Each segment is evaluated from its end nearer to ``v = 0`` (``F = f_a + b (v - v_a)``),
+        so both terms share the sign of ``v`` and ``F v >= 0`` holds in floating point too.
+        """
         v = np.asarray(v, dtype=float)
-        edges, slope, intercept = self._segments()
+        nodes = np.asarray(self.velocities)
+        values = np.asarray(self.forces)
+        edges, slope, _ = self._segments()
         index = np.clip(np.searchsorted(edges, v, side="right") - 1, 0, slope.size - 1)
-        return intercept[index] + slope[index] * v
+        anchor = np.where(nodes[index] >= 0.0, index, index + 1)
+        return values[anchor] + slope[index] * (v - nodes[anchor])
 
     def gaussian_linearisation(self, sigma):
         """Return ``(E[dF/dv], E[F])`` for ``v ~ N(0, sigma^2)``: [N s/m], [N].

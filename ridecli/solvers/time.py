@@ -42,13 +42,14 @@ def _damper_force(code, parameters, count, v):
         if speed >= bleed:
             return c1 * (1.0 + c2 * sign) * speed**c3
         return c1 * (1.0 + c2 * sign) * bleed ** (c3 - 1.0) * speed
-    # tabulated: parameters[:count] velocities, parameters[count:2 count] forces
+    # tabulated: parameters[:count] velocities, parameters[count:2 count] forces; evaluated
+    # from the segment end nearer to v = 0 so that F v >= 0 holds in floating point
     k = 0
     while k < count - 2 and v > parameters[k + 1]:
         k += 1
-    v0, v1 = parameters[k], parameters[k + 1]
-    f0, f1 = parameters[count + k], parameters[count + k + 1]
-    return f0 + (f1 - f0) * (v - v0) / (v1 - v0)
+    slope = (parameters[count + k + 1] - parameters[count + k]) / (parameters[k + 1] - parameters[k])
+    anchor = k if parameters[k] >= 0.0 else k + 1
+    return parameters[count + anchor] + slope * (v - parameters[anchor])
 
 
 @numba.njit(cache=True, inline="always")

@@ -1,0 +1,181 @@
+"""``python -m ridecli.bench``: speed of the solvers against the plain alternative.
+
+The baseline is what a user would write: the same assembled model and road, integrated by
+``scipy.integrate.solve_ivp`` (RK45, rtol 1e-6). Every ratio is measured in this run; times are
+medians over repetitions. The baseline integrates the first ``--baseline-seconds`` of the drive
+(default 20 s, three repetitions) and is scaled to 60 s: its cost is proportional to the
+simulated time, since the random road keeps the step size statistically the same throughout.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import time
+
+import numpy as np
+from scipy import integrate
+
+from ridecli import config
+from ridecli.responses import road_profiles
+from ridecli.solvers import frequency, statlin
+from ridecli.solvers import time as time_solver
+from ridecli.solvers.batch import build_batch
+from ridecli.vehicle import assemble
+
+
+def reference_derivative(vehicle, profile, dx, speed):
+    """Right-hand side ``f(t, y)`` of the model, written plainly for ``solve_ivp``.
+
+    ``y = [z, z']``; link force ``T = k d + c d' + F(d')`` with ``d = G z - E q``, and
+    ``M z'' = -G^T T``, the road under contact ``i`` at distance ``s_i + u t``.
+    """
+    assembly = assemble(vehicle, "nonlinear")
+    g, e = assembly.geometry, assembly.road_selection
+    k, c = assembly.stiffness, assembly.damping
+    laws = {j: vehicle.links[j].damper for j in assembly.nonlinear}
+    start = assembly.road_x - assembly.road_x[-1]
+    distance = np.arange(profile.size) * dx
+    n = assembly.mass.size
+
+    def derivative(t, y):
+        z, v = y[:n], y[n:]
+        position = start + speed * t
+        q = np.interp(position, distance, profile)
+        index = np.clip((position / dx).astype(int), 0, profile.size - 2)
+        q_rate = speed * (profile[index + 1] - profile[index]) / dx
+        deflection = g @ z - e @ q
+        rate = g @ v - e @ q_rate
+        force = k * deflection + c * rate
+        for j, law in laws.items():
+            force[j] += law.force(rate[j])
+        return np.concatenate((v, -(g.T @ force) / assembly.mass))
+
+    return derivative, assembly
+
+
+def reference_simulation(vehicle, profile, dx, speed, duration, sample_step=1e-3):
+    """Integrate with solve_ivp (RK45, rtol 1e-6, atol 1e-9) from the quasi-static start.
+
+    Returns
+    -------
+    times : ndarray
+        [s]
+    states : ndarray (2n, n_times)
+    """
+    derivative, assembly = reference_derivative(vehicle, profile, dx, speed)
+    start = assembly.road_x - assembly.road_x[-1]
+    q0 = np.interp(start, np.arange(profile.size) * dx, profile)
+    z0 = np.linalg.solve(assembly.stiffness_matrix, assembly.road_stiffness @ q0)
+    y0 = np.concatenate((z0, np.zeros_like(z0)))
+    times = np.arange(0.0, duration + 0.5 * sample_step, sample_step)
+    solution = integrate.solve_ivp(derivative, (0.0, duration), y0, method="RK45", rtol=1e-6,
+                                   atol=1e-9, t_eval=times)
+    return solution.t, solution.y
+
+
+def _median_time(function, repeats):
+    """Median wall time of ``repeats`` calls [s]."""
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        function()
+        times.append(time.perf_counter() - start)
+    return float(np.median(times))
+
+
+def _designs(vehicle, count, rng):
+    """``count`` designs with suspension stiffness and damper parameters drawn within
+    Table 2's +-10 % bounds."""
+    designs = []
+    for _ in range(count):
+        links = []
+        for link in vehicle.links:
+            if link.role == "suspension":
+                law = link.damper
+                scale = rng.uniform(0.9, 1.1, 4)
+                law = dataclasses.replace(law, c1=law.c1 * scale[1], c2=law.c2 * scale[2],
+                                          c3=law.c3 * scale[3])
+                link = dataclasses.replace(link, stiffness=link.stiffness * scale[0], damper=law)
+            links.append(link)
+        designs.append(dataclasses.replace(vehicle, links=tuple(links)))
+    return designs
+
+
+def run(baseline_seconds=20.0, repeats=7, baseline_repeats=3):
+    """Measure and print the benchmark table; returns the measured figures."""
+    vehicle_config, _ = config.load("vehicle")
+    vehicle = config.to_vehicle(vehicle_config)
+    road_config, _ = config.load("road")
+    road = config.to_road(road_config)
+    speed = 60.0 / 3.6
+    dx = road_config.dx
+    settings = time_solver.TimeSettings(60.0, 5.0, 1e-3)
+    single = build_batch([vehicle], [speed], "nonlinear")
+    profile = road_profiles(road, time_solver.required_length(single, settings), dx, 0, 1)
+    road_of = np.zeros(1, dtype=int)
+
+    start = time.perf_counter()
+    time_solver.simulate(single, profile, dx, road_of, settings)
+    first_call = time.perf_counter() - start
+    ours_single = _median_time(
+        lambda: time_solver.simulate(single, profile, dx, road_of, settings), repeats)
+
+    designs = _designs(vehicle, 40, np.random.default_rng(0))
+    batch = build_batch(designs, [speed], "nonlinear")
+    road_of_batch = np.zeros(batch.size, dtype=int)
+    ours_batch = _median_time(
+        lambda: time_solver.simulate(batch, profile, dx, road_of_batch, settings), 3)
+
+    statlin_batch = build_batch([vehicle], [speed], "nonlinear")
+
+    def one_statlin():
+        solution, info = statlin.solve(statlin_batch, road)
+        return frequency.responses(statlin_batch, solution, 55.0, info["mean_deflection"])
+
+    ours_statlin = _median_time(one_statlin, repeats * 3)
+    reference_settings = statlin.StatlinSettings(tolerance=1e-10, grid=frequency.FINE_GRID)
+    solution, info = statlin.solve(statlin_batch, road, reference_settings)
+    exact = frequency.responses(statlin_batch, solution, 55.0, info["mean_deflection"])
+    fast = one_statlin()
+    keys = ("aw_seat", "sws_front", "sws_rear", "dtl_front", "dtl_rear")
+    statlin_error = max(abs(fast[k][0] / exact[k][0] - 1) for k in keys)
+
+    baseline = _median_time(
+        lambda: reference_simulation(vehicle, profile[0], dx, speed, baseline_seconds),
+        baseline_repeats) * (60.0 / baseline_seconds)
+
+    steps = settings.steps
+    rows = [
+        ("one 60 s nonlinear simulation", ours_single, baseline / ours_single, 1000),
+        ("40-design batch, per design", ours_batch / 40, baseline / (ours_batch / 40), 2000),
+        ("statlin f1..f5 at one speed", ours_statlin, baseline / ours_statlin, 5000),
+    ]
+    print(f"baseline solve_ivp RK45 rtol 1e-6: {baseline:.1f} s per 60 s of driving "
+          f"(median of {baseline_repeats} x {baseline_seconds:g} s, scaled)")
+    print(f"{'case':34s} {'ours [s]':>10s} {'ratio':>9s} {'target':>8s}")
+    for name, seconds, ratio, target in rows:
+        flag = "ok" if ratio >= target else "BELOW"
+        print(f"{name:34s} {seconds:10.4f} {ratio:9.0f} {target:>7d}x {flag}")
+    print(f"time-domain throughput: single {steps / ours_single / 1e6:.2f} M steps/s, "
+          f"batch {40 * steps / ours_batch / 1e6:.2f} M system-steps/s (both cores)")
+    print(f"statlin accuracy against a converged fine-grid solution: {statlin_error:.1e} "
+          f"(target 1e-3)")
+    print(f"first simulate call in this process (compiled kernel loaded from cache): "
+          f"{first_call:.2f} s")
+    return {"baseline": baseline, "single": ours_single, "batch": ours_batch,
+            "statlin": ours_statlin, "statlin_error": statlin_error, "first_call": first_call}
+
+
+def main():
+    """Command-line entry point."""
+    parser = argparse.ArgumentParser(prog="python -m ridecli.bench", description=__doc__)
+    parser.add_argument("--baseline-seconds", type=float, default=20.0,
+                        help="simulated time of each baseline run [s] (default 20)")
+    parser.add_argument("--repeats", type=int, default=7, help="repetitions of our cases")
+    arguments = parser.parse_args()
+    run(arguments.baseline_seconds, arguments.repeats)
+
+
+if __name__ == "__main__":
+    main()

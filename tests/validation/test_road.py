@@ -1,0 +1,79 @@
+"""Generated road profiles against ISO 8608 (issue 2, test 6)."""
+
+import numpy as np
+import pytest
+from scipy import signal
+
+from ridecli.road import OrnsteinUhlenbeckRoad, RoadSpectrum, SpectralRoad
+from ridecli.responses import road_profiles
+
+SPECTRUM = RoadSpectrum(256e-6)  # class C
+DX = 0.02
+LENGTH = 40_000.0  # [m] per realisation
+REALISATIONS = 6
+
+
+def third_octave_bands(low=0.05, high=3.0):
+    """Centres and edges of the one-third-octave bands from ``low`` to ``high`` [cycles/m]."""
+    count = int(np.floor(np.log2(high / low) * 3)) + 1
+    centres = low * 2.0 ** (np.arange(count) / 3)
+    return centres, centres * 2 ** (-1 / 6), centres * 2 ** (1 / 6)
+
+
+def band_averages(frequency, density, lower, upper):
+    return np.array([density[(frequency >= lo) & (frequency < hi)].mean()
+                     for lo, hi in zip(lower, upper, strict=True)])
+
+
+@pytest.mark.parametrize("road", [OrnsteinUhlenbeckRoad(SPECTRUM), SpectralRoad(SPECTRUM)],
+                         ids=["ou", "spectral"])
+def test_profile_psd_follows_the_iso_8608_line(road):
+    """Welch PSD of the generated profiles, averaged over one-third-octave bands 0.05-3
+    cycles/m, within 10 % of the ISO line Gq(n0) (n/n0)^-2. The OU spectrum falls below the line
+    by n^2/(n^2 + nq^2), 4.6 % at 0.05 cycles/m (the eq. 3 cut-off), inside the 10 %; the
+    estimate's own scatter is about 2 % per band with 6 x 40 km of road."""
+    profiles = road_profiles(road, LENGTH, DX, seed=5, realisations=REALISATIONS)
+    frequency, density = signal.welch(profiles, fs=1 / DX, nperseg=2**15, axis=1)
+    density = density.mean(axis=0)
+    centres, lower, upper = third_octave_bands()
+    measured = band_averages(frequency, density, lower, upper)
+    iso = band_averages(frequency, SPECTRUM.iso(np.maximum(frequency, 1e-9)), lower, upper)
+    np.testing.assert_allclose(measured, iso, rtol=0.10)
+
+
+def test_ou_profile_variance_is_the_analytic_ou_variance():
+    """Sample variance against pi n0^2 Gq(n0) / (2 nq): 6 x 40 km hold about 16 000 correlation
+    lengths 1/(2 pi nq), so the estimate's relative standard error is about 1.3 %; 5 % is four
+    of them."""
+    road = OrnsteinUhlenbeckRoad(SPECTRUM)
+    profiles = road_profiles(road, LENGTH, DX, seed=9, realisations=REALISATIONS)
+    analytic = np.pi * SPECTRUM.n0**2 * SPECTRUM.gq_n0 / (2 * SPECTRUM.nq)
+    assert road.variance == pytest.approx(analytic, rel=1e-12)
+    assert np.mean(np.var(profiles, axis=1)) == pytest.approx(analytic, rel=0.05)
+
+
+def test_spectral_profile_variance_is_the_band_integral():
+    """A random-phase sum over a full period has variance sum A_k^2/2 exactly, a Riemann sum of
+    integral Gq(n) dn over [n_min, n_max] with dn = 1/L = 2.5e-5 cycles/m: within 0.5 %."""
+    road = SpectralRoad(SPECTRUM, n_min=0.011, n_max=10.0)
+    profile = road_profiles(road, LENGTH, DX, seed=2, realisations=1)[0]
+    analytic = SPECTRUM.gq_n0 * SPECTRUM.n0**2 * (1 / 0.011 - 1 / 10.0)
+    assert road.variance == pytest.approx(analytic, rel=1e-6)
+    assert np.var(profile) == pytest.approx(analytic, rel=0.005)
+
+
+def test_ou_discretisation_is_exact_for_any_step():
+    """Lag-one autocorrelation of the discrete OU sequence is exp(-2 pi nq dx) for a coarse
+    step too (1 m): the exact discretisation, not Euler's 1 - 2 pi nq dx."""
+    road = OrnsteinUhlenbeckRoad(SPECTRUM)
+    profile = road_profiles(road, 2_000_000.0, 1.0, seed=4, realisations=1)[0]
+    lag_one = np.corrcoef(profile[:-1], profile[1:])[0, 1]
+    # 2e6 samples: the estimate's standard error is about (1 - rho^2)/sqrt(N) = 1e-4
+    assert lag_one == pytest.approx(np.exp(-2 * np.pi * SPECTRUM.nq * 1.0), abs=1e-3)
+
+
+def test_a_realisation_does_not_depend_on_the_count_or_length_drawn():
+    road = OrnsteinUhlenbeckRoad(SPECTRUM)
+    few = road_profiles(road, 500.0, DX, seed=3, realisations=2)
+    many = road_profiles(road, 800.0, DX, seed=3, realisations=5)
+    np.testing.assert_array_equal(few, many[:2, : few.shape[1]])
