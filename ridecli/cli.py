@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import functools
 import sys
-from enum import Enum
+from enum import StrEnum
 from pathlib import Path
 from typing import Annotated
 
@@ -29,7 +29,7 @@ app = typer.Typer(
 )
 
 
-class Method(str, Enum):
+class Method(StrEnum):
     """Solution methods."""
 
     time = "time"
@@ -37,14 +37,14 @@ class Method(str, Enum):
     statlin = "statlin"
 
 
-class Damping(str, Enum):
+class Damping(StrEnum):
     """Damper models."""
 
     nonlinear = "nonlinear"
     equivalent = "equivalent"
 
 
-class RoadMethod(str, Enum):
+class RoadMethod(StrEnum):
     """Road profile generators."""
 
     ou = "ou"

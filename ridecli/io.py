@@ -23,7 +23,8 @@ def atomic_write(path, data):
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         mode = "wb" if isinstance(data, bytes) else "w"
-        handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.",
+                                             suffix=".tmp")
         try:
             with os.fdopen(handle, mode) as stream:
                 stream.write(data)

@@ -97,9 +97,11 @@ def simulate(setup):
     settings = configuration.to_run(setup.run)
     evaluation = evaluate([vehicle], road, settings, dx=setup.road.dx, length=setup.road.length)
     rows = _statistics_rows(evaluation)
-    units = {"speed_kmh": "km/h", "comfort": "ISO 2631-1"}
+    units = {"speed_kmh": "km/h"}
     for key in evaluation.keys:
         units[key] = unit_of(key)
+        if key == "aw_seat_wk":
+            units["comfort"] = "ISO 2631-1 band"
     speeds_kmh = [row["speed_kmh"] for row in rows]
     dtl = {key[4:]: evaluation.mean(key)[0] for key in evaluation.keys if key.startswith("dtl_")}
     document = provenance("simulate", setup.documents, setup.run.seed)

@@ -116,7 +116,8 @@ def build_batch(vehicles, speeds, damping="nonlinear"):
         for index, link in enumerate(reference.links)
         if link.role == "suspension"
     }
-    tyres = [(index, link.axle) for index, link in enumerate(reference.links) if link.role == "tyre"]
+    tyres = [(index, link.axle) for index, link in enumerate(reference.links)
+             if link.role == "tyre"]
     n_speeds = speeds.size
     repeat = np.repeat
 

@@ -87,7 +87,10 @@ def solve(batch, road, settings=StatlinSettings()):
     damping[:, links] = c_eq
     nodes = frequency.batch_quadrature(batch, damping, settings.grid)
     previous = None
-    for iterations in range(1, settings.max_iterations + 1):
+    sigma = np.zeros((batch.size, len(links)))
+    iterations = 0
+    while iterations < settings.max_iterations:
+        iterations += 1
         damping[:, links] = c_eq
         solution = frequency.solve(batch, road, damping, nodes=nodes)
         if not links:

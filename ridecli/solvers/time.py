@@ -47,7 +47,8 @@ def _damper_force(code, parameters, count, v):
     k = 0
     while k < count - 2 and v > parameters[k + 1]:
         k += 1
-    slope = (parameters[count + k + 1] - parameters[count + k]) / (parameters[k + 1] - parameters[k])
+    rise = parameters[count + k + 1] - parameters[count + k]
+    slope = rise / (parameters[k + 1] - parameters[k])
     anchor = k if parameters[k] >= 0.0 else k + 1
     return parameters[count + anchor] + slope * (v - parameters[anchor])
 
@@ -266,7 +267,8 @@ def simulate(batch, profiles, dx, road_of, settings):
     start = batch.road_x - batch.road_x[:, -1:]
     distance = np.arange(profiles.shape[1]) * dx
     q0 = np.stack([np.interp(start[b], distance, profiles[road_of[b]]) for b in range(batch.size)])
-    z_start = np.linalg.solve(stiffness, np.einsum("bnr,br->bn", road_stiffness, q0)[..., None])[..., 0]
+    static_load = np.einsum("bnr,br->bn", road_stiffness, q0)
+    z_start = np.linalg.solve(stiffness, static_load[..., None])[..., 0]
 
     monitors = [("sws", name) for name in batch.suspension] + [
         ("tyre", str(column)) for column in range(len(batch.tyres))

@@ -7,12 +7,12 @@ assembly of D(w), the road input, the quadrature and the tail are right.
 
 import numpy as np
 import pytest
+from statespace import covariance_model, output_std, pade_phase
 
 from ridecli.road import OrnsteinUhlenbeckRoad, RoadSpectrum
 from ridecli.solvers import frequency
 from ridecli.solvers.batch import build_batch
 from ridecli.vehicle import assemble, static_wheel_loads
-from statespace import covariance_model, output_std, pade_phase
 
 # The quadrature's own error on FINE_GRID is about 1e-9 (checked against a finer grid when it
 # was chosen), far below the 1e-6 the issue asks for.

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from ridecli.road import OrnsteinUhlenbeckRoad, RoadSpectrum, SpectralRoad
 from ridecli.responses import road_profiles
+from ridecli.road import OrnsteinUhlenbeckRoad, RoadSpectrum, SpectralRoad
 
 SPECTRUM = RoadSpectrum(256e-6)  # class C
 DX = 0.02

@@ -1,0 +1,193 @@
+"""The command line: every README and configs/ example runs; bad input exits 1 with the field
+path and no traceback; bad usage exits 2."""
+
+import csv
+import json
+import re
+import shlex
+import subprocess
+import sys
+
+import pytest
+from conftest import CONFIGS, ROOT
+
+SHORT = ["--set", "run.duration=8", "--set", "run.transient=2"]  # keep the suite fast
+
+
+def ride(*arguments, cwd=None):
+    return subprocess.run([sys.executable, "-m", "ridecli", *arguments], capture_output=True,
+                          text=True, cwd=cwd or ROOT, timeout=300)
+
+
+def readme_commands():
+    """The `ride ...` lines of README.md's shell blocks."""
+    text = (ROOT / "README.md").read_text()
+    blocks = re.findall(r"```(?:bash|sh|shell)?\n(.*?)```", text, flags=re.S)
+    lines = [line.split("#")[0].strip() for block in blocks for line in block.splitlines()]
+    return [line for line in lines if line.startswith("ride ")]
+
+
+def test_readme_starts_with_the_two_commands_and_ci_runs_the_second():
+    text = (ROOT / "README.md").read_text()
+    first_block = re.search(r"```(?:bash|sh|shell)?\n(.*?)```", text, flags=re.S).group(1)
+    commands = [line for line in first_block.splitlines() if line and not line.startswith("#")]
+    assert len(commands) == 2
+    assert commands[0].startswith("pip install") and "ride " in commands[0]
+    assert commands[1].startswith("pip install") and "pytest" in commands[1]
+    assert commands[1] in (ROOT / ".ci" / "run").read_text()
+
+
+@pytest.mark.parametrize("command", readme_commands())
+def test_readme_command_runs(command, tmp_path):
+    arguments = shlex.split(command)[1:]
+    if arguments[0] == "simulate":
+        arguments += SHORT
+    arguments = [str(tmp_path / a) if a.startswith("results/") or a == "road.csv" else a
+                 for a in arguments]
+    result = ride(*arguments)
+    assert result.returncode == 0, result.stderr
+
+
+@pytest.mark.parametrize("vehicle", sorted(p.name for p in CONFIGS.glob("*.yaml")
+                                           if not p.name.startswith(("road", "run"))))
+@pytest.mark.parametrize("method", ["time", "statlin", "frequency"])
+def test_every_vehicle_config_runs(vehicle, method):
+    result = ride("simulate", "--vehicle", str(CONFIGS / vehicle), "--method", method,
+                  "--json", *SHORT)
+    assert result.returncode == 0, result.stderr
+    document = json.loads(result.stdout)
+    assert document["rows"][0]["aw_seat"] > 0
+
+
+@pytest.mark.parametrize("road", sorted(p.name for p in CONFIGS.glob("road*.yaml")))
+def test_every_road_config_runs(road):
+    result = ride("simulate", "--road", str(CONFIGS / road), *SHORT)
+    assert result.returncode == 0, result.stderr
+
+
+@pytest.mark.parametrize("run", sorted(p.name for p in CONFIGS.glob("run*.yaml")))
+def test_every_run_config_runs(run):
+    result = ride("simulate", "--config", str(CONFIGS / run), "--realisations", "2", *SHORT)
+    assert result.returncode == 0, result.stderr
+
+
+def test_json_document_shape():
+    result = ride("simulate", "--speeds", "40,80", "--realisations", "2", "--json", *SHORT)
+    assert result.returncode == 0, result.stderr
+    document = json.loads(result.stdout)  # stdout is the JSON document and nothing else
+    assert {"ride_version", "command", "config", "seed", "units", "rows",
+            "constraints"} <= set(document)
+    assert set(document["config"]) == {"vehicle", "road", "run"}
+    assert [row["speed_kmh"] for row in document["rows"]] == [40.0, 80.0]
+    for key in ("aw_seat", "aw_seat_wk", "comfort", "sws_front", "sws_rear", "dtl_front",
+                "dtl_rear", "aw_seat_se", "lift_off", "vdv", "crest_factor"):
+        assert key in document["rows"][0]
+    assert document["units"]["sws_front"] == "mm"
+    names = {c["name"] for c in document["constraints"]}
+    assert {"static_deflection_front", "frequency_rear", "dtl_rear@80km/h"} <= names
+
+
+def test_out_writes_csv_and_json(tmp_path):
+    result = ride("simulate", "--speeds", "50", "--seed", "3", "--out", str(tmp_path), *SHORT)
+    assert result.returncode == 0, result.stderr
+    with open(tmp_path / "simulate.csv") as handle:
+        rows = list(csv.reader(handle))
+    assert rows[0][:3] == ["speed [km/h]", "aw_seat [m/s^2]", "aw_seat_wk [m/s^2]"]
+    assert float(rows[1][0]) == 50.0
+    document = json.loads((tmp_path / "simulate.json").read_text())
+    assert document["seed"] == 3 and document["config"]["run"]["seed"] == 3
+
+
+def test_same_seed_same_result():
+    first = ride("simulate", "--seed", "5", "--json", *SHORT).stdout
+    second = ride("simulate", "--seed", "5", "--json", *SHORT).stdout
+    assert first == second
+    assert first != ride("simulate", "--seed", "6", "--json", *SHORT).stdout
+
+
+def test_road_export_is_the_profile_the_simulator_uses(tmp_path):
+    out = tmp_path / "road.csv"
+    result = ride("road", "--class", "C", "--length", "200", "--dx", "0.05", "--seed", "1",
+                  "--out", str(out))
+    assert result.returncode == 0, result.stderr
+    lines = out.read_text().splitlines()
+    assert lines[0] == "distance [m],elevation [m]"
+    assert len(lines) == 1 + 4001
+    from ridecli.responses import road_profiles
+    from ridecli.road import ISO_8608_CLASSES, OrnsteinUhlenbeckRoad, RoadSpectrum
+
+    expected = road_profiles(OrnsteinUhlenbeckRoad(RoadSpectrum(ISO_8608_CLASSES["C"])), 200.0,
+                             0.05, 1, 1)[0]
+    assert float(lines[1000].split(",")[1]) == pytest.approx(expected[999], rel=1e-12)
+
+
+def test_measured_road_file_round_trip(tmp_path):
+    out = tmp_path / "road.csv"
+    assert ride("road", "--length", "600", "--out", str(out)).returncode == 0
+    result = ride("simulate", "--set", "road.method=file", "--set", f"road.file={out}",
+                  "--speeds", "40", *SHORT)
+    assert result.returncode == 0, result.stderr
+
+
+BAD_INPUTS = [
+    (["--set", "bodies.cab.mass=-850"], "[bodies -> cab -> mass]"),
+    (["--set", "suspension.rear.damper.c2=1.0"], "[suspension -> rear -> damper -> c2]"),
+    (["--set", "suspension.front.springiness=3"], "[suspension -> front -> springiness]"),
+    (["--set", "bodies.cab.mass=heavy"], "[bodies -> cab -> mass]"),
+    (["--speeds", "100:30:10"], "--speeds 100:30:10: [speeds]"),
+    (["--speeds", "30:100:0"], "[speeds]"),
+    (["--speeds", ""], "[speeds]"),
+    (["--set", "road.class=Q"], "[class]"),
+    (["--vehicle", "no-such-file.yaml"], "no-such-file.yaml: cannot read file"),
+    (["--set", "road.method=file", "--set", "road.file=missing.csv"], "missing.csv"),
+]
+
+
+@pytest.mark.parametrize(("arguments", "expected"), BAD_INPUTS)
+def test_bad_input_exits_1_with_one_clear_line(arguments, expected):
+    result = ride("simulate", *arguments)
+    assert result.returncode == 1
+    assert expected in result.stderr
+    assert "Traceback" not in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_malformed_and_wrong_yaml_files(tmp_path):
+    broken = tmp_path / "broken.yaml"
+    broken.write_text("bodies: [unclosed\n")
+    result = ride("simulate", "--vehicle", str(broken))
+    assert result.returncode == 1 and "malformed YAML at line" in result.stderr
+    listed = tmp_path / "list.yaml"
+    listed.write_text("- 1\n- 2\n")
+    result = ride("simulate", "--road", str(listed))
+    assert result.returncode == 1 and "expected a mapping" in result.stderr
+    unknown = tmp_path / "road.yaml"
+    unknown.write_text("class: C\nroughness: 3\n")
+    result = ride("simulate", "--road", str(unknown))
+    assert result.returncode == 1
+    assert f"{unknown}: [roughness] unknown field" in result.stderr
+
+
+def test_bad_road_csv_names_the_row(tmp_path):
+    profile = tmp_path / "profile.csv"
+    profile.write_text("distance [m],elevation [m]\n" + "".join(
+        f"{i},{0.001 * i}\n" for i in range(20)) + "20,abc\n")
+    result = ride("simulate", "--set", "road.method=file", "--set", f"road.file={profile}")
+    assert result.returncode == 1
+    assert "row 22" in result.stderr and "Traceback" not in result.stderr
+
+
+@pytest.mark.parametrize("arguments", [["simulate", "--bogus"], ["simulate", "--method", "euler"],
+                                       ["fly"], ["simulate", "--realisations", "many"]])
+def test_bad_usage_exits_2(arguments):
+    result = ride(*arguments)
+    assert result.returncode == 2
+    assert "Traceback" not in result.stderr
+
+
+def test_help_documents_units_and_defaults():
+    text = ride("simulate", "--help").stdout
+    for fragment in ("[km/h]", "[s]", "Default: 60", "--realisations", "--method"):
+        assert fragment in text
+    assert ride("--help").returncode == 0
+    assert ride("road", "--help").returncode == 0
