@@ -191,3 +191,14 @@ def test_help_documents_units_and_defaults():
         assert fragment in text
     assert ride("--help").returncode == 0
     assert ride("road", "--help").returncode == 0
+
+
+def test_divergence_is_a_clear_error_and_writes_nothing(tmp_path):
+    """A 50 ms step is beyond RK4's stability limit for the dampers' bleed slope (about
+    1e5 N s/m on a 1054 kg axle): the run must stop, name design and speed, write nothing."""
+    out = tmp_path / "results"
+    result = ride("simulate", "--time-step", "0.05", "--speeds", "70", "--out", str(out), *SHORT)
+    assert result.returncode == 1
+    assert "diverged for design 0 at 70 km/h" in result.stderr
+    assert "Traceback" not in result.stderr
+    assert not out.exists()
