@@ -52,47 +52,43 @@ class RoadMethod(StrEnum):
     file = "file"
 
 
-VehicleOption = Annotated[Path | None, typer.Option(
-    "--vehicle", help="Vehicle YAML (bodies, links, dampers). Default: the paper's 7-DOF truck.",
-    show_default=False)]
-RoadOption = Annotated[Path | None, typer.Option(
-    "--road", help="Road YAML (ISO 8608 class, method, dx). Default: class C, method ou.",
-    show_default=False)]
-RunOption = Annotated[Path | None, typer.Option(
-    "--config", help="Run-settings YAML (speeds, duration, method, ...). Default: built-in.",
-    show_default=False)]
-SetOption = Annotated[list[str] | None, typer.Option(
-    "--set", help="Override any config field: dotted.path=value, e.g. "
-    "suspension.front.stiffness=380000, road.class=B, run.duration=20. Repeatable.",
-    show_default=False)]
-SpeedsOption = Annotated[str | None, typer.Option(
-    "--speeds", help="Speeds [km/h]: 60, 30,60,90 or 30:100:10 (inclusive). Default: 60.",
-    show_default=False)]
-DurationOption = Annotated[float | None, typer.Option(
-    "--duration", help="Simulated time per run, transient included [s]. Default: 60.",
-    show_default=False)]
-TransientOption = Annotated[float | None, typer.Option(
-    "--transient", help="Start-up time discarded before statistics [s]. Default: 5.",
-    show_default=False)]
-StepOption = Annotated[float | None, typer.Option(
-    "--time-step", help="RK4 step of the time method [s]. Default: 0.001 (convergence study "
-    "in tests/validation).", show_default=False)]
-SeedOption = Annotated[int | None, typer.Option(
-    "--seed", help="Seed of every random draw. Default: 0.", show_default=False)]
-RealisationsOption = Annotated[int | None, typer.Option(
-    "--realisations", help="Independent road realisations; values are means with standard "
-    "errors (*_se). Default: 1.", show_default=False)]
-MethodOption = Annotated[Method | None, typer.Option(
-    "--method", help="time: compiled RK4 of the nonlinear model; frequency: exact linear "
-    "solution; statlin: statistical linearisation. Default: time.", show_default=False)]
-DampingOption = Annotated[Damping | None, typer.Option(
-    "--damping", help="nonlinear (eq. 5 power law) or equivalent (Table 1 linear). Default: "
-    "nonlinear; equivalent for --method frequency.", show_default=False)]
+def _optional(kind, flag, text):
+    """An optional command-line option whose help states its unit and default."""
+    return Annotated[kind | None, typer.Option(flag, help=text, show_default=False)]
+
+
+VehicleOption = _optional(
+    Path, "--vehicle", "Vehicle YAML (bodies, links, dampers). Default: the paper's 7-DOF truck.")
+RoadOption = _optional(
+    Path, "--road", "Road YAML (ISO 8608 class, method, dx). Default: class C, method ou.")
+RunOption = _optional(
+    Path, "--config", "Run-settings YAML (speeds, duration, method, ...). Default: built-in.")
+SetOption = _optional(
+    list[str], "--set", "Override any config field: dotted.path=value, e.g. "
+    "suspension.front.stiffness=380000, road.class=B, run.duration=20. Repeatable.")
+SpeedsOption = _optional(
+    str, "--speeds", "Speeds [km/h]: 60, 30,60,90 or 30:100:10 (inclusive). Default: 60.")
+DurationOption = _optional(
+    float, "--duration", "Simulated time per run, transient included [s]. Default: 60.")
+TransientOption = _optional(
+    float, "--transient", "Start-up time discarded before statistics [s]. Default: 5.")
+StepOption = _optional(
+    float, "--time-step", "RK4 step of the time method [s]. Default: 0.001 (convergence "
+    "study in tests/validation).")
+SeedOption = _optional(int, "--seed", "Seed of every random draw. Default: 0.")
+RealisationsOption = _optional(
+    int, "--realisations", "Independent road realisations (time method); values are means "
+    "with standard errors (*_se). Default: 1.")
+MethodOption = _optional(
+    Method, "--method", "time: compiled RK4 of the nonlinear model; frequency: exact linear "
+    "solution; statlin: statistical linearisation. Default: time.")
+DampingOption = _optional(
+    Damping, "--damping", "nonlinear (eq. 5 power law) or equivalent (Table 1 linear). "
+    "Default: nonlinear; equivalent for --method frequency.")
 JsonOption = Annotated[bool, typer.Option(
     "--json", help="Print one JSON document on stdout and nothing else.")]
-OutOption = Annotated[Path | None, typer.Option(
-    "--out", help="Directory for the CSV and JSON results (written atomically).",
-    show_default=False)]
+OutOption = _optional(Path, "--out", "Directory for the CSV and JSON results (written "
+                      "atomically).")
 
 
 def _reports_errors(command):
