@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -323,13 +324,30 @@ def _number(text):
 MODELS = {"vehicle": VehicleConfig, "road": RoadConfig, "run": RunConfig}
 
 
+class _Loader(yaml.SafeLoader):
+    """``yaml.safe_load`` without YAML 1.1's base-60 numbers: ``30:40:10`` is a speed range,
+    not the integer 110410."""
+
+
+_COLON_NUMBERS = re.compile(r"^[-+]?[0-9][0-9_.]*(?::[0-9_.]*)+$")
+_Loader.yaml_implicit_resolvers = {
+    first: [("tag:yaml.org,2002:str", _COLON_NUMBERS), *resolvers]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
+}
+
+
+def _safe_load(text):
+    """Parse YAML text with :class:`_Loader`."""
+    return yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
+
+
 # ----------------------------------------------------------------------------- loading
 
 
 def default_document(section):
     """The built-in default YAML of a section, as a dict."""
     text = resources.files("ridecli").joinpath("defaults", f"{section}.yaml").read_text()
-    return yaml.safe_load(text)
+    return _safe_load(text)
 
 
 def read_yaml(path):
@@ -339,7 +357,7 @@ def read_yaml(path):
     except OSError as error:
         raise ConfigError(f"{path}: cannot read file ({error.strerror})") from None
     try:
-        data = yaml.safe_load(text)
+        data = _safe_load(text)
     except yaml.YAMLError as error:
         mark = getattr(error, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
@@ -385,7 +403,7 @@ def parse_override(text):
     if not path:
         raise ConfigError(f"--set {text}: give a field inside {section!r}")
     try:
-        value = yaml.safe_load(raw) if raw.strip() else ""
+        value = _safe_load(raw) if raw.strip() else ""
     except yaml.YAMLError:
         value = raw
     return Override(label=f"--set {text}", section=section, path=path, value=value)

@@ -30,12 +30,20 @@ def atomic_write(path, data):
                 stream.write(data)
                 stream.flush()
                 os.fsync(stream.fileno())
+            os.chmod(temporary, 0o666 & ~_umask())  # mkstemp creates 0600; give the usual mode
             os.replace(temporary, path)
         except BaseException:
             Path(temporary).unlink(missing_ok=True)
             raise
     except OSError as error:
         raise RideError(f"{path}: cannot write ({error.strerror})") from None
+
+
+def _umask():
+    """The process's file-creation mask."""
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def clean(value):

@@ -120,3 +120,11 @@ def test_textbook_and_table_laws_from_yaml(tmp_path):
     front, rear = (link.damper for link in vehicle.links if link.role == "suspension")
     assert front.c2 == pytest.approx(1 / 0.6725)
     assert rear.force(0.5) == pytest.approx(4000.0)
+
+
+def test_yaml_speed_ranges_are_not_base_60_numbers(tmp_path):
+    """YAML 1.1 reads 30:40:10 as the base-60 integer 110410; ride reads it as a range."""
+    path = tmp_path / "run.yaml"
+    path.write_text("speeds: 30:40:10\nduration: 20\n")
+    assert load_setup(run=path).run.speeds == [30.0, 40.0]
+    assert load_setup(overrides=["run.speeds=30:40:10"]).run.speeds == [30.0, 40.0]

@@ -52,8 +52,9 @@ def test_statlin_within_5_percent_of_nonlinear_time_domain(truck, class_c_road, 
     """Nonlinear dampers (eq. 5): statlin against the time domain over 64 realisations.
 
     The issue asks for 5 % with at least 16 realisations; with 64 the time-domain standard error
-    is about 1.3 %, so the test can tell a 5 % error from noise. Measured (2026-12-13): statlin
-    is 2-4.5 % below the time domain on aw and the front working space, within 2 % on the rest.
+    is about 1.3 %, so the test can tell a 5 % error from noise. Measured (2026-12-13, this
+    seed): within 1.2 % at 30 and 60 km/h; at 100 km/h 3.4 % low on aw and the front working
+    space, within 1.2 % on the rest.
     """
     settings = run_settings([speed_kmh], 64, damping="nonlinear")
     timed = evaluate([truck], class_c_road, settings)
