@@ -156,9 +156,9 @@ def _constraints_table(document):
     table = Table(title="constraints (eqs. 24-26)")
     for header in ("constraint", "eq.", "value", "lower", "upper", "margin", "ok"):
         table.add_column(header)
-    for c in document["constraints"]:
+    for name, c in document["constraints"].items():
         table.add_row(
-            c["name"], c["equation"], f"{c['value']:.4g} {c['unit']}",
+            name, c["equation"], f"{c['value']:.4g} {c['unit']}",
             "-" if c["lower"] is None else f"{c['lower']:.4g}",
             "-" if c["upper"] is None else f"{c['upper']:.4g}",
             f"{c['margin']:.3g}", "yes" if c["satisfied"] else "NO",

@@ -241,6 +241,13 @@ class RoadConfig(Strict):
 SpeedSpec = str | float | list[float]
 
 
+class StrokeConfig(Strict):
+    """The harmonic stroke at which eq. (8) turns a nonlinear damper into a linear one."""
+
+    amplitude: PositiveFloat = Field(description="stroke amplitude X [m]")
+    frequency: PositiveFloat = Field(description="stroke frequency [Hz]")
+
+
 class RunConfig(Strict):
     """What to run."""
 
@@ -253,6 +260,10 @@ class RunConfig(Strict):
     method: Literal["time", "frequency", "statlin"] = "time"
     damping: Literal["nonlinear", "equivalent"] | None = Field(
         None, description="default: equivalent for method frequency, nonlinear otherwise"
+    )
+    equivalent_at: StrokeConfig | None = Field(
+        None, description="equivalent damping from eq. (8) at this stroke instead of the "
+        "links' damping coefficients"
     )
 
     @field_validator("speeds", mode="before")
@@ -275,6 +286,8 @@ class RunConfig(Strict):
                 "method 'frequency' solves the linear model: use damping 'equivalent', or "
                 "method 'statlin' or 'time' for the nonlinear dampers"
             )
+        if self.equivalent_at is not None and self.damping != "equivalent":
+            raise ValueError("equivalent_at applies to damping 'equivalent' only")
         return self
 
 
@@ -465,7 +478,13 @@ def validate(section, document, source, overrides=()):
         parts = _location(first["loc"])
         origin = source
         for override in overrides:
-            if tuple(parts[: len(override.path)]) == override.path:
+            # the override's field itself, a field inside it, or a sibling it left incomplete
+            shared = 0
+            for mine, theirs in zip(parts, override.path, strict=False):
+                if mine != theirs:
+                    break
+                shared += 1
+            if shared == len(override.path) or (parts and shared >= len(parts) - 1 >= 1):
                 origin = override.label
         path = " -> ".join(parts) if parts else section
         more = len(failure.errors()) - 1

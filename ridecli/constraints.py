@@ -38,9 +38,8 @@ class Constraint:
         return bool(self.margin >= 0)
 
     def as_dict(self):
-        """Plain dict for output."""
+        """Plain dict for output (without the name, which keys it)."""
         return {
-            "name": self.name,
             "equation": self.equation,
             "value": self.value,
             "lower": self.lower if np.isfinite(self.lower) else None,

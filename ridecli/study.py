@@ -13,6 +13,7 @@ from ridecli.io import provenance
 from ridecli.responses import evaluate, road_profiles, unit_of
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
+from ridecli.vehicle import with_equivalent_damping
 
 
 @dataclass
@@ -71,7 +72,8 @@ def _statistics_rows(evaluation, design=0):
 
 
 def design_constraints(vehicle_config, dtl_by_axle, speeds_kmh):
-    """Eqs. (24)-(26) for one design: list of constraint dicts (empty where not applicable)."""
+    """Eqs. (24)-(26) for one design: name -> value, limits, margin (empty where the vehicle
+    lacks a front and rear suspension)."""
     limits = vehicle_config.constraints
     suspension, loads = vehicle_config.suspension, vehicle_config.static_load
     found = []
@@ -80,7 +82,7 @@ def design_constraints(vehicle_config, dtl_by_axle, speeds_kmh):
             suspension["front"].stiffness, suspension["rear"].stiffness,
             loads["front"], loads["rear"], vehicle_config.gravity, limits)
     found += constraint_rules.tyre_load_constraints(dtl_by_axle, speeds_kmh, limits.dtl_max)
-    return [c.as_dict() for c in found]
+    return {c.name: c.as_dict() for c in found}
 
 
 def simulate(setup):
@@ -95,6 +97,10 @@ def simulate(setup):
     vehicle = configuration.to_vehicle(setup.vehicle)
     road = configuration.to_road(setup.road)
     settings = configuration.to_run(setup.run)
+    derived = None
+    if setup.run.equivalent_at is not None:
+        stroke = setup.run.equivalent_at
+        vehicle, derived = with_equivalent_damping(vehicle, stroke.amplitude, stroke.frequency)
     evaluation = evaluate([vehicle], road, settings, dx=setup.road.dx, length=setup.road.length)
     rows = _statistics_rows(evaluation)
     units = {"speed_kmh": "km/h"}
@@ -113,6 +119,8 @@ def simulate(setup):
         rows=rows,
         constraints=design_constraints(setup.vehicle, dtl, speeds_kmh),
     )
+    if derived is not None:
+        document["equivalent_damping [N s/m]"] = derived
     if "c_eq" in evaluation.info:
         document["statlin"] = {
             "iterations": evaluation.info["iterations"],

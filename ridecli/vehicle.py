@@ -16,10 +16,11 @@ forces are ``-G^T T`` (Newton's second law for each body), so that for linear da
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ridecli.dampers import equivalent_coefficient
 from ridecli.errors import ModelError
 
 
@@ -311,6 +312,34 @@ def static_wheel_loads(vehicle):
         total = (vehicle.static_load[tyre.axle] + unsprung) * vehicle.gravity
         loads.append(total / len(group))
     return np.asarray(loads)
+
+
+def with_equivalent_damping(vehicle, amplitude, frequency):
+    """The vehicle with each nonlinear damper's linear coefficient derived by eq. (8).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    amplitude : float
+        Stroke amplitude X of the harmonic stroke [m].
+    frequency : float
+        Stroke frequency [Hz].
+
+    Returns
+    -------
+    vehicle : Vehicle
+        Links with a nonlinear ``damper`` get ``damping = c_e``.
+    coefficients : dict
+        Link name -> c_e [N s/m].
+    """
+    links, coefficients = [], {}
+    for link in vehicle.links:
+        if link.damper is not None:
+            c_e = equivalent_coefficient(link.damper, amplitude, frequency)
+            coefficients[link.name] = c_e
+            link = replace(link, damping=c_e)
+        links.append(link)
+    return replace(vehicle, links=tuple(links)), coefficients
 
 
 def natural_frequencies(assembly):

@@ -83,8 +83,12 @@ def test_json_document_shape():
                 "dtl_rear", "aw_seat_se", "lift_off", "vdv", "crest_factor"):
         assert key in document["rows"][0]
     assert document["units"]["sws_front"] == "mm"
-    names = {c["name"] for c in document["constraints"]}
-    assert {"static_deflection_front", "frequency_rear", "dtl_rear@80km/h"} <= names
+    constraints = document["constraints"]
+    assert {"static_deflection_front", "frequency_rear", "dtl_rear@80km/h"} <= set(constraints)
+    rear = constraints["dtl_rear@80km/h"]
+    assert rear["value"] == pytest.approx(document["rows"][1]["dtl_rear"])
+    assert rear["margin"] == pytest.approx(1 / 3 - rear["value"])
+    assert rear["satisfied"] == (rear["value"] <= 1 / 3)
 
 
 def test_out_writes_csv_and_json(tmp_path):

@@ -1,0 +1,49 @@
+"""Library functions behind the commands, checked against hand-built equivalents."""
+
+import numpy as np
+import pytest
+
+from ridecli import config
+from ridecli.dampers import equivalent_coefficient
+from ridecli.study import design_constraints, load_setup, simulate
+
+
+def test_equivalent_at_uses_the_eq8_coefficients():
+    """Deriving the equivalent dampers by eq. (8) at a stroke equals setting those coefficients
+    by hand."""
+    stroke = ["run.equivalent_at.amplitude=0.003", "run.equivalent_at.frequency=1.7"]
+    derived = simulate(load_setup(overrides=stroke, run_options={"method": "frequency"}))
+    coefficients = derived["equivalent_damping [N s/m]"]
+    setup = load_setup()
+    vehicle = config.to_vehicle(setup.vehicle)
+    front = next(link for link in vehicle.links if link.name == "suspension.front")
+    assert coefficients["suspension.front"] == pytest.approx(
+        equivalent_coefficient(front.damper, 0.003, 1.7))
+    by_hand = simulate(load_setup(
+        overrides=[f"suspension.{side}.damping={coefficients[f'suspension.{side}']!r}"
+                   for side in ("front", "rear")],
+        run_options={"method": "frequency"}))
+    for key in ("aw_seat", "sws_front", "dtl_rear"):
+        assert derived["rows"][0][key] == pytest.approx(by_hand["rows"][0][key], rel=1e-12)
+
+
+def test_constraints_of_the_original_design_by_hand():
+    """Eqs. (24)-(25) with m_f = 4000 kg, m_r = 11188 kg, K = k/2 (docs/model.md)."""
+    setup = load_setup()
+    constraints = design_constraints(setup.vehicle, {"rear": np.array([0.4])}, [60.0])
+    g = 9.81
+    expected = {
+        "static_deflection_front": 4000 * g / (2 * 410000 / 2),
+        "static_deflection_rear": 11188 * g / (2 * 1476000 / 2),
+        "stiffness_ratio": 410000 / 1476000,
+        "frequency_front": np.sqrt(410000 / 4000) / (2 * np.pi),
+        "frequency_rear": np.sqrt(1476000 / 11188) / (2 * np.pi),
+    }
+    for name, value in expected.items():
+        assert constraints[name]["value"] == pytest.approx(value, rel=1e-12)
+        assert constraints[name]["satisfied"]  # the defaults satisfy (24)-(25) (spec sec. 5)
+    ratio = constraints["stiffness_ratio"]
+    assert ratio["lower"] == pytest.approx(0.6 * 4000 / 11188)
+    assert ratio["upper"] == pytest.approx(0.8 * 4000 / 11188)
+    rear = constraints["dtl_rear@60km/h"]
+    assert rear["margin"] == pytest.approx(1 / 3 - 0.4) and not rear["satisfied"]
