@@ -63,6 +63,11 @@ def test_statlin_within_5_percent_of_nonlinear_time_domain(truck, class_c_road, 
     for key in PAPER_F:
         reference = timed.mean(key)[0, 0]
         assert linearised.mean(key)[0, 0] == pytest.approx(reference, rel=0.05), key
+    # the asymmetric dampers' mean force shifts the equilibrium (K z_bar = -G^T F_bar); the
+    # simulated mean deflection has a standard error below 1 %, measured agreement within 1.3 %
+    for key in ("sws_front_mean", "sws_rear_mean"):
+        reference = timed.mean(key)[0, 0]
+        assert linearised.mean(key)[0, 0] == pytest.approx(reference, rel=0.05), key
 
 
 def test_default_time_step_is_converged(truck, class_c_road):
