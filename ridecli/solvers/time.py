@@ -71,17 +71,26 @@ def _road(profile, dx, position, speed, out_q, out_qd):
 
 
 @numba.njit(cache=True, inline="always")
-def _derivative(z, v, q, qd, a_z, a_v, b_q, b_qd, nl_rows, nl_road, nl_push, nl_code,
-                nl_par, nl_count, out_acc):
-    """Acceleration of every coordinate: M^-1 (-K z - C v + K_r q + C_r q' - G_nl^T F_nl)."""
+def _derivative(z, v, q, qd, linear, nonlinear, work, out_acc):
+    """Acceleration of every coordinate: M^-1 (-K z - C v + K_r q + C_r q' - G_nl^T F_nl).
+
+    ``linear``: the matrix over ``[z, v, q, q']`` as (row, column, value) triplets, since the
+    truck's 2 x 7 x 7 + 2 x 7 x 2 dense entries hold only 54 nonzeros; ``nonlinear``: rows of
+    G and E, M^-1 G^T and the law of each nonlinear damper.
+    """
+    rows, columns, values = linear
+    nl_rows, nl_road, nl_push, nl_code, nl_par, nl_count = nonlinear
     n = z.size
-    for a in range(n):
-        total = 0.0
-        for c in range(n):
-            total += a_z[a, c] * z[c] + a_v[a, c] * v[c]
-        for i in range(q.size):
-            total += b_q[a, i] * q[i] + b_qd[a, i] * qd[i]
-        out_acc[a] = total
+    r = q.size
+    for c in range(n):
+        work[c] = z[c]
+        work[n + c] = v[c]
+        out_acc[c] = 0.0
+    for i in range(r):
+        work[2 * n + i] = q[i]
+        work[2 * n + r + i] = qd[i]
+    for t in range(values.size):
+        out_acc[rows[t]] += values[t] * work[columns[t]]
     for j in range(nl_code.size):
         rate = 0.0
         for c in range(n):
@@ -94,7 +103,7 @@ def _derivative(z, v, q, qd, a_z, a_v, b_q, b_qd, nl_rows, nl_road, nl_push, nl_
 
 
 @numba.njit(cache=True, parallel=True)
-def _integrate(a_z, a_v, b_q, b_qd, nl_rows, nl_road, nl_push, nl_code, nl_par, nl_count,
+def _integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par, nl_count,
                profiles, dx, road_of, speed, start, z_start, dt, n_steps, n_skip,
                acc_row, mon_rows, mon_road, mon_scale, lift_flag,
                acc_out, mon_sum, mon_sumsq, lift_count, status):
@@ -119,15 +128,15 @@ def _integrate(a_z, a_v, b_q, b_qd, nl_rows, nl_road, nl_push, nl_code, nl_par, 
         q = np.empty(contacts)
         qd = np.empty(contacts)
         position = np.empty(contacts)
-        az, av, bq, bqd = a_z[b], a_v[b], b_q[b], b_qd[b]
-        rows, road, push = nl_rows[b], nl_road[b], nl_push[b]
-        code, par, count = nl_code[b], nl_par[b], nl_count[b]
+        linear = (rows[b], columns[b], values[b])
+        work = np.empty(2 * n + 2 * contacts)
+        nonlinear = (nl_rows[b], nl_road[b], nl_push[b], nl_code[b], nl_par[b], nl_count[b])
         for step in range(n_steps):
             t = step * dt
             for i in range(contacts):
                 position[i] = start[b, i] + u * t
             _road(profile, dx, position, u, q, qd)
-            _derivative(z, v, q, qd, az, av, bq, bqd, rows, road, push, code, par, count, k1v)
+            _derivative(z, v, q, qd, linear, nonlinear, work, k1v)
             if step >= n_skip:
                 record = step - n_skip
                 acc = 0.0
@@ -155,12 +164,12 @@ def _integrate(a_z, a_v, b_q, b_qd, nl_rows, nl_road, nl_push, nl_code, nl_par, 
             for i in range(contacts):
                 position[i] = start[b, i] + u * (t + 0.5 * dt)
             _road(profile, dx, position, u, q, qd)
-            _derivative(zt, vt, q, qd, az, av, bq, bqd, rows, road, push, code, par, count, k2v)
+            _derivative(zt, vt, q, qd, linear, nonlinear, work, k2v)
             for c in range(n):
                 k2z[c] = vt[c]
                 zt[c] = z[c] + 0.5 * dt * vt[c]
                 vt[c] = v[c] + 0.5 * dt * k2v[c]
-            _derivative(zt, vt, q, qd, az, av, bq, bqd, rows, road, push, code, par, count, k3v)
+            _derivative(zt, vt, q, qd, linear, nonlinear, work, k3v)
             for c in range(n):
                 k3z[c] = vt[c]
                 zt[c] = z[c] + dt * vt[c]
@@ -168,12 +177,12 @@ def _integrate(a_z, a_v, b_q, b_qd, nl_rows, nl_road, nl_push, nl_code, nl_par, 
             for i in range(contacts):
                 position[i] = start[b, i] + u * (t + dt)
             _road(profile, dx, position, u, q, qd)
-            _derivative(zt, vt, q, qd, az, av, bq, bqd, rows, road, push, code, par, count, k4v)
+            _derivative(zt, vt, q, qd, linear, nonlinear, work, k4v)
             finite = True
             for c in range(n):
                 z[c] += dt / 6.0 * (k1z[c] + 2.0 * k2z[c] + 2.0 * k3z[c] + vt[c])
                 v[c] += dt / 6.0 * (k1v[c] + 2.0 * k2v[c] + 2.0 * k3v[c] + k4v[c])
-                if not (abs(z[c]) < 1e3 and abs(v[c]) < 1e3):
+                if not (abs(z[c]) < DIVERGENCE_LIMIT and abs(v[c]) < DIVERGENCE_LIMIT):
                     finite = False
             if not finite:
                 status[b] = 1
@@ -215,6 +224,20 @@ def required_length(batch, settings):
     return wheelbase + np.max(batch.speed) * (settings.duration + 2 * settings.time_step) + 1.0
 
 
+def _sparse_triplets(matrices):
+    """(row, column, value) triplets of a stack of matrices, padded to a common length.
+
+    The sparsity pattern is the union over the stack; padding entries have value 0.
+    """
+    pattern = np.any(matrices != 0.0, axis=0)
+    rows, columns = np.nonzero(pattern)
+    count = matrices.shape[0]
+    values = np.ascontiguousarray(matrices[:, rows, columns])
+    tile = np.tile
+    return (tile(rows.astype(np.int64), (count, 1)), tile(columns.astype(np.int64), (count, 1)),
+            values)
+
+
 def _kernel_laws(batch):
     """Pack the nonlinear laws of a batch into padded arrays for the kernel."""
     m = len(batch.nonlinear)
@@ -254,10 +277,9 @@ def simulate(batch, profiles, dx, road_of, settings):
     """
     stiffness, damping, road_stiffness, road_damping = batch.matrices()
     inverse_mass = 1.0 / batch.mass
-    a_z = -inverse_mass[:, :, None] * stiffness
-    a_v = -inverse_mass[:, :, None] * damping
-    b_q = inverse_mass[:, :, None] * road_stiffness
-    b_qd = inverse_mass[:, :, None] * road_damping
+    linear = inverse_mass[:, :, None] * np.concatenate(
+        (-stiffness, -damping, road_stiffness, road_damping), axis=2)  # over [z, v, q, q']
+    rows, columns, values = _sparse_triplets(linear)
     nl = list(batch.nonlinear)
     nl_rows = np.ascontiguousarray(batch.geometry[:, nl, :])
     nl_road = np.ascontiguousarray(batch.road_selection[:, nl, :])
@@ -292,7 +314,7 @@ def simulate(batch, profiles, dx, road_of, settings):
     mon_sumsq = np.zeros(mon_scale.shape)
     lift_count = np.zeros(batch.size, dtype=np.int64)
     status = np.zeros(batch.size, dtype=np.int64)
-    _integrate(a_z, a_v, b_q, b_qd, nl_rows, nl_road, nl_push, code, parameters, count,
+    _integrate(rows, columns, values, nl_rows, nl_road, nl_push, code, parameters, count,
                np.ascontiguousarray(profiles), float(dx), np.asarray(road_of, dtype=np.int64),
                batch.speed, np.ascontiguousarray(start), z_start, float(settings.time_step),
                settings.steps, settings.skipped, batch.occupant_row, mon_rows, mon_road,
