@@ -34,6 +34,7 @@ from pydantic import (
 
 from ridecli import dampers, road
 from ridecli.errors import ConfigError, ModelError
+from ridecli.responses import RunSettings
 from ridecli.vehicle import Body, Link, Point, Vehicle
 
 ROAD_BODY = "road"
@@ -584,30 +585,6 @@ def to_road(config):
     if config.method == "ou":
         return road.OrnsteinUhlenbeckRoad(spectrum)
     return road.SpectralRoad(spectrum, config.n_min, config.n_max)
-
-
-@dataclass(frozen=True)
-class RunSettings:
-    """Run settings in SI units.
-
-    Attributes
-    ----------
-    speeds : ndarray
-        [m/s]
-    duration, transient, time_step : float
-        [s]
-    seed, realisations : int
-    method, damping : str
-    """
-
-    speeds: np.ndarray
-    duration: float
-    transient: float
-    time_step: float
-    seed: int
-    realisations: int
-    method: str
-    damping: str
 
 
 def to_run(config):

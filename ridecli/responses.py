@@ -52,6 +52,30 @@ def unit_of(key):
     return UNITS[key.split("_", 1)[0]]
 
 
+@dataclass(frozen=True)
+class RunSettings:
+    """Run settings in SI units.
+
+    Attributes
+    ----------
+    speeds : ndarray
+        [m/s]
+    duration, transient, time_step : float
+        [s]
+    seed, realisations : int
+    method, damping : str
+    """
+
+    speeds: np.ndarray
+    duration: float
+    transient: float
+    time_step: float
+    seed: int
+    realisations: int
+    method: str
+    damping: str
+
+
 @dataclass
 class Evaluation:
     """Responses of D designs at S speeds over R realisations.
@@ -117,7 +141,7 @@ def evaluate(vehicles, road, settings, dx=0.02, length=None, profiles=None):
     vehicles : sequence of Vehicle
         Designs sharing one topology.
     road : road model
-    settings : ridecli.config.RunSettings
+    settings : RunSettings
     dx : float
         Profile spacing for the time method [m].
     length : float, optional

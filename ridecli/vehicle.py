@@ -20,7 +20,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ridecli.dampers import equivalent_coefficient
+from ridecli.dampers import LinearDamper, equivalent_coefficient
 from ridecli.errors import ModelError
 
 
@@ -204,7 +204,7 @@ def _point_row(point, dof_index, bodies):
     return row
 
 
-def assemble(vehicle, damping="nonlinear", damping_override=None):
+def assemble(vehicle, damping="nonlinear"):
     """Assemble mass, stiffness, damping and road-input matrices of a vehicle.
 
     Parameters
@@ -213,9 +213,6 @@ def assemble(vehicle, damping="nonlinear", damping_override=None):
     damping : {"nonlinear", "equivalent"}
         ``nonlinear``: links with a nonlinear damper law are left out of C and listed in
         ``nonlinear``; ``equivalent``: every link uses its linear ``damping`` coefficient.
-    damping_override : dict, optional
-        Link index -> linear coefficient [N s/m] replacing that link's damper (used by
-        statistical linearisation and by eq. 8 equivalents).
 
     Returns
     -------
@@ -255,7 +252,6 @@ def assemble(vehicle, damping="nonlinear", damping_override=None):
     stiffness = np.zeros(n_links)
     linear_damping = np.zeros(n_links)
     nonlinear = []
-    override = damping_override or {}
     for j, link in enumerate(vehicle.links):
         geometry[j] = _point_row(link.upper, dof_index, bodies)
         if link.lower.on_road:
@@ -263,8 +259,8 @@ def assemble(vehicle, damping="nonlinear", damping_override=None):
         else:
             geometry[j] -= _point_row(link.lower, dof_index, bodies)
         stiffness[j] = link.stiffness
-        if j in override:
-            linear_damping[j] = override[j]
+        if damping == "nonlinear" and isinstance(link.damper, LinearDamper):
+            linear_damping[j] = link.damper.c  # a linear law belongs in C, in every method
         elif damping == "nonlinear" and link.damper is not None:
             nonlinear.append(j)
         else:

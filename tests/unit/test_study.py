@@ -47,3 +47,20 @@ def test_constraints_of_the_original_design_by_hand():
     assert ratio["upper"] == pytest.approx(0.8 * 4000 / 11188)
     rear = constraints["dtl_rear@60km/h"]
     assert rear["margin"] == pytest.approx(1 / 3 - 0.4) and not rear["satisfied"]
+
+
+def test_a_linear_law_as_the_damper_is_the_linear_model():
+    """A `linear` damper law is handled in C by every method: statlin then equals the exact
+    frequency solution of the same coefficients, and the time method's nonlinear and
+    equivalent runs are the same computation."""
+    linear = [f"suspension.{side}.damper={{law: linear, c: {c}}}"
+              for side, c in (("front", 12000), ("rear", 15000))]
+    short = {"duration": 8.0, "transient": 2.0}
+    statlin = simulate(load_setup(overrides=linear, run_options={"method": "statlin"}))
+    exact = simulate(load_setup(overrides=linear, run_options={"method": "frequency"}))
+    nonlinear = simulate(load_setup(overrides=linear, run_options=short))
+    equivalent = simulate(load_setup(overrides=linear,
+                                     run_options={**short, "damping": "equivalent"}))
+    for key in ("aw_seat", "sws_front", "dtl_rear"):
+        assert statlin["rows"][0][key] == exact["rows"][0][key]
+        assert nonlinear["rows"][0][key] == equivalent["rows"][0][key]

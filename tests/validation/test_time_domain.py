@@ -9,8 +9,7 @@ means, which is what the issue asks for.
 import numpy as np
 import pytest
 
-from ridecli.config import RunSettings
-from ridecli.responses import evaluate, road_profiles
+from ridecli.responses import RunSettings, evaluate, road_profiles
 from ridecli.solvers import frequency, statlin
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
