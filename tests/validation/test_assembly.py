@@ -15,7 +15,7 @@ def test_rigid_body_motions_deflect_no_link(name, request):
     bodies = {body.name: body for body in vehicle.bodies}
     heave = np.array([1.0 if n.endswith(".z") else 0.0 for n in assembly.dof_names])
     deflection = assembly.geometry @ heave - assembly.road_selection @ np.ones(assembly.road_x.size)
-    np.testing.assert_allclose(deflection, 0.0, atol=1e-12)
+    np.testing.assert_allclose(deflection, 0.0, atol=1e-12)  # exact up to rounding of x
     pitch = np.array([
         bodies[n.split(".")[0]].x if n.endswith(".z") else 1.0 for n in assembly.dof_names])
     if any(n.endswith(".theta") for n in assembly.dof_names):
@@ -65,4 +65,4 @@ def test_quarter_car_natural_frequencies(quarter_car):
     a, b, c = ms * mu, -(ks * mu + (ks + kt) * ms), ks * kt
     roots = np.sort(np.roots([a, b, c]))
     np.testing.assert_allclose(natural_frequencies(assemble(quarter_car)),
-                               np.sqrt(roots) / (2 * np.pi), rtol=1e-10)
+                               np.sqrt(roots) / (2 * np.pi), rtol=1e-10)  # eigvalsh rounding

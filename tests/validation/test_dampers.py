@@ -34,6 +34,7 @@ def test_textbook_form_is_the_same_curve(c, eta, n, v):
     law = PowerLawDamper.from_textbook(c, eta, n, 0.0)
     speed = abs(v) * 1e3  # mm/s, the unit of the parameters
     direct = c * (1 + eta * np.sign(v)) * np.sign(v) * speed**n
+    # the two forms differ by a few roundings of c1 = c eta, c2 = 1/eta and the unit scaling
     assert law.force(v) == pytest.approx(direct, rel=1e-9, abs=1e-300)
     assert law.force(v) * v >= 0.0
 
@@ -53,7 +54,7 @@ def test_table_law_opposes_motion(points, slopes, v):
 def test_rebound_compression_ratio():
     for v in (0.01, 0.3, 2.0):  # above the 1 mm/s bleed velocity
         ratio = FRONT.force(v) / -FRONT.force(-v)
-        assert ratio == pytest.approx((1 + 1.487) / (1.487 - 1), rel=1e-12)
+        assert ratio == pytest.approx((1 + 1.487) / (1.487 - 1), rel=1e-12)  # rounding only
     assert FRONT.rebound_compression_ratio() == pytest.approx(2.487 / 0.487)
 
 
@@ -62,9 +63,10 @@ def test_continuous_at_the_bleed_velocity_and_linear_inside():
     for side in (1.0, -1.0):
         inside = FRONT.force(side * bleed * (1 - 1e-12))
         outside = FRONT.force(side * bleed * (1 + 1e-12))
+        # 1e-12 apart in v, the power law's slope c3 F/v moves F by about 1e-12 relative
         assert inside == pytest.approx(outside, rel=1e-9)
         half = FRONT.force(side * bleed / 2)
-        assert half == pytest.approx(FRONT.force(side * bleed) / 2, rel=1e-12)
+        assert half == pytest.approx(FRONT.force(side * bleed) / 2, rel=1e-12)  # linear
     assert FRONT.force(0.0) == 0.0
 
 
@@ -80,11 +82,12 @@ def test_eq8_numeric_equals_gamma_closed_form(amplitude, frequency):
     law = PowerLawDamper.from_paper(36.54, 1.487, 0.5996, 0.0)
     numeric = equivalent_coefficient(law, amplitude, frequency)
     exact = power_law_equivalent_closed_form(law.c1, law.c2, law.c3, amplitude, frequency)
-    assert numeric == pytest.approx(exact, rel=1e-8)
+    assert numeric == pytest.approx(exact, rel=1e-8)  # quad is run at epsrel 1e-11
 
 
 def test_eq8_of_a_linear_law_is_its_coefficient():
     law = PowerLawDamper.from_paper(12.0, 2.0, 1.0, 0.0, velocity_scale=1.0)
+    # c3 = 1: the odd part is 24 v, the even part dissipates nothing; quad at epsrel 1e-11
     assert equivalent_coefficient(law, 0.01, 2.0) == pytest.approx(24.0, rel=1e-10)
 
 
@@ -101,7 +104,9 @@ def test_eq8_magnitude_quoted_in_the_spec():
 ], ids=["power", "table"])
 def test_gaussian_linearisation_against_monte_carlo(law, sigma):
     """Closed-form E[dF/dv] and E[F] against a Monte Carlo average over 4e6 Gaussian
-    velocities (derivative by central difference): the sampling error is below 0.3 %."""
+    velocities (derivative by central difference). Sampling error: the slope average has a
+    relative standard error below 0.1 % here, the mean force (an average of a quantity whose
+    spread exceeds its mean) up to 0.3 %; the tolerances are about four of them."""
     rng = np.random.default_rng(1)
     v = rng.normal(0.0, sigma, 4_000_000)
     h = 1e-3 * sigma

@@ -47,7 +47,7 @@ def test_band_mean_square_is_parseval():
     signal = rng.standard_normal((3, 1001))
     signal -= signal.mean(axis=1, keepdims=True)
     total = band_mean_square(signal, 100.0, lambda f: np.ones_like(f))
-    np.testing.assert_allclose(total, np.mean(signal**2, axis=1), rtol=1e-12)
+    np.testing.assert_allclose(total, np.mean(signal**2, axis=1), rtol=1e-12)  # FFT rounding
 
 
 @pytest.mark.parametrize(("aw", "label"), [
