@@ -206,3 +206,12 @@ def test_divergence_is_a_clear_error_and_writes_nothing(tmp_path):
     assert "diverged for design 0 at 70 km/h" in result.stderr
     assert "Traceback" not in result.stderr
     assert not out.exists()
+
+
+def test_console_script_is_installed():
+    import shutil
+
+    executable = shutil.which("ride")
+    assert executable is not None, "pip install -e . puts the 'ride' console script on PATH"
+    result = subprocess.run([executable, "--help"], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0 and "simulate" in result.stdout
