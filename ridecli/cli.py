@@ -241,7 +241,7 @@ def road(
         "--length", help="Profile length [m]. Default: what a 60 s run at the fastest speed "
         "needs.", show_default=False)] = None,
     dx: Annotated[float | None, typer.Option(
-        "--dx", help="Sample spacing [m]. Default: 0.02.", show_default=False)] = None,
+        "--dx", help="Sample spacing [m]. Default: 0.01.", show_default=False)] = None,
     method: Annotated[RoadMethod | None, typer.Option(
         "--method", help="ou (eq. 3, exact discretisation) or spectral (random-phase "
         "harmonics). Default: ou.", show_default=False)] = None,

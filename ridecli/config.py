@@ -221,7 +221,7 @@ class RoadConfig(Strict):
     waviness: PositiveFloat = Field(2.0, description="[-]")
     method: Literal["ou", "spectral", "file"] = "ou"
     file: str | None = Field(None, description="CSV distance [m], elevation [m] (method file)")
-    dx: PositiveFloat = Field(0.02, description="profile sample spacing [m]")
+    dx: PositiveFloat = Field(0.01, description="profile sample spacing [m]")
     length: PositiveFloat | None = Field(None, description="profile length; default: as needed")
     n_min: PositiveFloat = Field(0.011, description="spectral: lowest harmonic [cycles/m]")
     n_max: PositiveFloat = Field(10.0, description="spectral: highest harmonic [cycles/m]")

@@ -133,7 +133,7 @@ def _reshape(values, designs, speeds, realisations):
     return np.moveaxis(values.reshape(designs, realisations, speeds), 1, 2)
 
 
-def evaluate(vehicles, road, settings, dx=0.02, length=None, profiles=None):
+def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None):
     """Evaluate designs at the run's speeds with its method and damping.
 
     Parameters

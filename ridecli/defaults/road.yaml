@@ -4,4 +4,4 @@ n0: 0.1                  # reference spatial frequency [cycles/m]
 nq: 0.011                # cut-off of eq. (3) [cycles/m]
 waviness: 2.0            # exponent w [-]
 method: ou               # ou (eq. 3, exact discretisation) | spectral | file
-dx: 0.02                 # profile sample spacing [m]
+dx: 0.01                 # profile sample spacing [m] (see docs/model.md, Road)

@@ -13,7 +13,7 @@ from ridecli.responses import road_profiles
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
 
-DX = 0.02
+DX = 0.01  # the default road spacing
 
 
 def kernel_and_reference(vehicle, road, speed, duration=1.5):

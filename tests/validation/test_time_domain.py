@@ -52,8 +52,8 @@ def test_statlin_within_5_percent_of_nonlinear_time_domain(truck, class_c_road, 
 
     The issue asks for 5 % with at least 16 realisations; with 64 the time-domain standard error
     is about 1.3 %, so the test can tell a 5 % error from noise. Measured (2026-12-13, this
-    seed): within 1.2 % at 30 and 60 km/h; at 100 km/h 3.4 % low on aw and the front working
-    space, within 1.2 % on the rest.
+    seed): within 1.3 % at 30 and 60 km/h; at 100 km/h 3.0 % high on aw and 2.4 % on the front
+    working space (2.5 and 2.2 standard errors), within 0.7 % on the rest.
     """
     settings = run_settings([speed_kmh], 64, damping="nonlinear")
     timed = evaluate([truck], class_c_road, settings)
@@ -63,7 +63,7 @@ def test_statlin_within_5_percent_of_nonlinear_time_domain(truck, class_c_road, 
         reference = timed.mean(key)[0, 0]
         assert linearised.mean(key)[0, 0] == pytest.approx(reference, rel=0.05), key
     # the asymmetric dampers' mean force shifts the equilibrium (K z_bar = -G^T F_bar); the
-    # simulated mean deflection has a standard error below 1 %, measured agreement within 1.3 %
+    # simulated mean deflection has a standard error below 1 %; measured agreement within 1.3 %
     for key in ("sws_front_mean", "sws_rear_mean"):
         reference = timed.mean(key)[0, 0]
         assert linearised.mean(key)[0, 0] == pytest.approx(reference, rel=0.05), key
@@ -72,24 +72,56 @@ def test_statlin_within_5_percent_of_nonlinear_time_domain(truck, class_c_road, 
 def test_default_time_step_is_converged(truck, class_c_road):
     """The step convergence study that chose the default 1 ms step.
 
-    At 100 km/h (the highest road frequencies) on one fixed road, against a 0.25 ms reference:
-    the 1 ms step changes no response by more than 0.1 % (measured up to 3.4e-4), a twentieth
-    of the standard error of one 60 s run, while 4 ms errs by up to 3e-3. The errors do not
-    fall at a clean order: RK4 samples the piecewise-linear road (2 cm spacing) at step-dependent
-    points, so they behave like small noise.
+    At 100 km/h (the highest road frequencies) on one fixed road at the default 1 cm spacing,
+    against a 0.125 ms reference: the 1 ms step changes no response by more than 0.1 %
+    (measured up to 5.4e-4 over two roads and 30-100 km/h), a twentieth of the standard error
+    of one 60 s run, while 4 ms errs by up to 5e-3. The errors do not fall at a clean order:
+    RK4 samples the piecewise-linear road at step-dependent points, so they behave like small
+    noise.
     """
     batch = build_batch([truck], [100.0 / 3.6], "nonlinear")
-    settings = {dt: time_solver.TimeSettings(20.0, 5.0, dt) for dt in (2.5e-4, 1e-3, 4e-3)}
-    profiles = road_profiles(class_c_road, time_solver.required_length(batch, settings[2.5e-4]),
-                             0.02, 3, 1)
+    steps = (1.25e-4, 1e-3, 4e-3)
+    settings = {dt: time_solver.TimeSettings(20.0, 5.0, dt) for dt in steps}
+    profiles = road_profiles(class_c_road, time_solver.required_length(batch, settings[steps[0]]),
+                             0.01, 3, 1)
     values = {}
     for dt, setting in settings.items():
-        result = time_solver.simulate(batch, profiles, 0.02, np.zeros(1, int), setting)
+        result = time_solver.simulate(batch, profiles, 0.01, np.zeros(1, int), setting)
         values[dt] = time_solver.responses(batch, result)
-    change_default = max(abs(values[1e-3][k][0] / values[2.5e-4][k][0] - 1) for k in RESPONSES)
-    change_coarse = max(abs(values[4e-3][k][0] / values[2.5e-4][k][0] - 1) for k in RESPONSES)
+    reference = values[steps[0]]
+    change_default = max(abs(values[1e-3][k][0] / reference[k][0] - 1) for k in RESPONSES)
+    change_coarse = max(abs(values[4e-3][k][0] / reference[k][0] - 1) for k in RESPONSES)
     assert change_default < 1e-3
     assert change_coarse > 2 * change_default
+
+
+def test_default_road_spacing_keeps_the_interpolation_loss_small(truck, quarter_car,
+                                                                 class_c_road):
+    """Why dx = 1 cm: the time method drives over the linear interpolation of the sampled OU
+    road, whose PSD is ``2 dx sinc^4(n dx) S(n)`` with ``S`` the spectrum of the AR(1) samples,
+    ``var (1 - rho^2) / abs(1 - rho exp(-2 pi i n dx))^2``: less short-wavelength content than
+    the continuous road, which lowers the dynamic tyre load. With this closed form in the exact
+    frequency method the loss at 1 cm is at most 0.35 % (quarter car, 30 km/h; measured), and
+    it grows in proportion to dx (0.7 % at 2 cm). A finer road is not better with a 1 ms step:
+    RK4 sees the road only at its stages, u dt / 2 = 1.4 cm apart at 100 km/h."""
+    dx = 0.01
+    rho = np.exp(-2 * np.pi * class_c_road.spectrum.nq * dx)
+
+    class InterpolatedRoad:
+        def psd(self, n):
+            samples = class_c_road.variance * (1 - rho**2) / np.abs(
+                1 - rho * np.exp(-2j * np.pi * n * dx)) ** 2
+            return 2 * dx * np.sinc(n * dx) ** 4 * samples
+
+    for vehicle in (truck, quarter_car):
+        batch = build_batch([vehicle], np.array([30.0, 60.0, 100.0]) / 3.6, "equivalent")
+        continuous = frequency.responses(batch, frequency.solve(batch, class_c_road), 55.0)
+        interpolated = frequency.responses(batch, frequency.solve(batch, InterpolatedRoad()),
+                                           55.0)
+        for key in RESPONSES:
+            if key in continuous:
+                np.testing.assert_array_less(
+                    np.abs(interpolated[key] / continuous[key] - 1), 4e-3, err_msg=key)
 
 
 def test_statlin_fixed_point_is_self_consistent(truck, class_c_road):
