@@ -7,6 +7,7 @@ road; the contacts behind the leading one meet it delayed by their distance from
 from __future__ import annotations
 
 import csv
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -179,13 +180,31 @@ class MeasuredRoad:
     source: str = ""
 
     def psd(self, n):
-        """Welch estimate of the one-sided displacement PSD at ``n`` [cycles/m]: [m^3]."""
+        """Smoothed Welch estimate of the one-sided displacement PSD at ``n`` [cycles/m]: [m^3].
+
+        Welch over segments of about 300 m (at least eight per profile), then averaged in bands
+        of 1/24 decade and interpolated in log-log: the frequency methods sample the PSD at a
+        few hundred points, where a raw periodogram bin would scatter by tens of per cent.
+        """
+        return np.exp(np.interp(np.log(np.maximum(n, 1e-300)), *self._log_spectrum,
+                                left=-np.inf, right=-np.inf))
+
+    @functools.cached_property
+    def _log_spectrum(self):
+        """Band-averaged Welch spectrum as (log n, log G)."""
         spacing = float(np.median(np.diff(self.distance)))
         uniform = np.arange(self.distance[0], self.distance[-1], spacing)
         values = np.interp(uniform, self.distance, self.elevation)
-        segment = min(values.size, int(2 ** np.floor(np.log2(max(values.size / 4, 16)))))
+        segment = int(2 ** np.ceil(np.log2(300.0 / spacing)))
+        segment = max(16, min(segment, values.size // 8))
         frequency, density = signal.welch(values, fs=1.0 / spacing, nperseg=segment)
-        return np.interp(n, frequency, density, left=0.0, right=0.0)
+        frequency, density = frequency[1:], density[1:]
+        bands = np.floor(24 * np.log10(frequency / frequency[0])).astype(int)
+        counts = np.bincount(bands)
+        used = counts > 0
+        centre = np.bincount(bands, np.log(frequency))[used] / counts[used]
+        level = np.log(np.bincount(bands, density)[used] / counts[used])
+        return centre, level
 
     @property
     def length(self):

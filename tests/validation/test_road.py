@@ -77,3 +77,22 @@ def test_a_realisation_does_not_depend_on_the_count_or_length_drawn():
     few = road_profiles(road, 500.0, DX, seed=3, realisations=2)
     many = road_profiles(road, 800.0, DX, seed=3, realisations=5)
     np.testing.assert_array_equal(few, many[:2, : few.shape[1]])
+
+
+def test_measured_profile_psd_drives_the_frequency_method(truck):
+    """A measured profile's smoothed Welch PSD stands in for the road spectrum in the frequency
+    methods: for 30 km of an OU road the responses come within 3 % of those of the exact OU
+    spectrum (measured up to 1.6 % over three roads; the profile's own sampling scatter, which
+    falls with its length, is most of it)."""
+    from ridecli.road import MeasuredRoad
+    from ridecli.solvers import frequency
+    from ridecli.solvers.batch import build_batch
+
+    road = OrnsteinUhlenbeckRoad(SPECTRUM)
+    profile = road_profiles(road, 30_000.0, 0.01, seed=12, realisations=1)[0]
+    measured = MeasuredRoad(np.arange(profile.size) * 0.01, profile)
+    batch = build_batch([truck], [40 / 3.6, 80 / 3.6], "equivalent")
+    exact = frequency.responses(batch, frequency.solve(batch, road), 55.0)
+    estimated = frequency.responses(batch, frequency.solve(batch, measured), 55.0)
+    for key in ("aw_seat", "sws_front", "sws_rear", "dtl_front", "dtl_rear"):
+        np.testing.assert_allclose(estimated[key], exact[key], rtol=0.03, err_msg=key)

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from ridecli.responses import RunSettings, evaluate, road_profiles
+from ridecli.road import RoadSpectrum, SpectralRoad
 from ridecli.solvers import frequency, statlin
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
@@ -25,25 +26,44 @@ def run_settings(speeds_kmh, realisations, method="time", damping="equivalent", 
                        seed, realisations, method, damping)
 
 
-def test_time_matches_frequency_for_the_linear_model(truck, class_c_road):
-    """7-DOF with equivalent dampers, speeds 30-100 km/h, 16 realisations of 55 s each.
-
-    For each response the relative deviations at the eight speeds are pooled: their mean, in
-    units of its standard error (from the per-speed standard errors), must lie within 3.
-    A bias of the time method (step, road interpolation, tail of the tyre force) of 1 % would
-    show as about 2.5 standard errors here.
-    """
-    speeds = np.arange(30.0, 101.0, 10.0)
-    settings = run_settings(speeds, 16)
-    timed = evaluate([truck], class_c_road, settings)
-    batch = build_batch([truck], settings.speeds, "equivalent")
-    exact = frequency.responses(batch, frequency.solve(batch, class_c_road), 55.0)
+def assert_pooled_agreement(timed, exact, speeds):
+    """Per response, the mean over speeds of the relative deviation of the time-domain means
+    from the exact values, in units of its standard error, lies within 3."""
     for key in RESPONSES:
+        if key not in exact:
+            continue
         relative = timed.mean(key)[0] / exact[key] - 1.0
         relative_se = timed.standard_error(key)[0] / exact[key]
         pooled = relative.mean()
         pooled_se = np.sqrt(np.sum(relative_se**2)) / speeds.size
         assert abs(pooled) < 3 * pooled_se, (key, pooled, pooled_se)
+
+
+@pytest.mark.parametrize("name", ["truck", "tandem", "quarter_car"])
+def test_time_matches_frequency_for_the_linear_model(name, request, class_c_road):
+    """Equivalent dampers, speeds 30-100 km/h, 16 realisations of 55 s each, pooled over the
+    eight speeds (issue 2, test 3). A bias of the time method (step, road interpolation, tail
+    of the tyre force) of 1 % would show as about 2.5 standard errors. The tandem adds tyre
+    damping (the road's rate as input) and three road contacts."""
+    vehicle = request.getfixturevalue(name)
+    speeds = np.arange(30.0, 101.0, 10.0)
+    settings = run_settings(speeds, 16)
+    timed = evaluate([vehicle], class_c_road, settings)
+    batch = build_batch([vehicle], settings.speeds, "equivalent")
+    exact = frequency.responses(batch, frequency.solve(batch, class_c_road), 55.0)
+    assert_pooled_agreement(timed, exact, speeds)
+
+
+def test_time_matches_frequency_on_a_spectral_road(truck):
+    """The spectral road's band-limited ISO PSD, as the frequency method uses it, is the PSD of
+    the profiles it generates: 4 speeds x 16 realisations, pooled as above."""
+    road = SpectralRoad(RoadSpectrum(256e-6, waviness=2.5), n_min=0.011, n_max=10.0)
+    speeds = np.array([30.0, 50.0, 70.0, 90.0])
+    settings = run_settings(speeds, 16)
+    timed = evaluate([truck], road, settings)
+    batch = build_batch([truck], settings.speeds, "equivalent")
+    exact = frequency.responses(batch, frequency.solve(batch, road), 55.0)
+    assert_pooled_agreement(timed, exact, speeds)
 
 
 @pytest.mark.parametrize("speed_kmh", [30.0, 60.0, 100.0])
