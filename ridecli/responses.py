@@ -31,7 +31,7 @@ UNITS = {
     "lift_off": "-",
 }
 
-#: What each response is, for help texts and reports.
+#: What each response is, for output documents and reports.
 DESCRIPTIONS = {
     "aw_seat": "f1: seat acceleration, paper weighting 0.5-80 Hz (eqs. 15-17)",
     "aw_seat_wk": "seat acceleration, ISO 2631-1 Wk weighting",
@@ -50,6 +50,16 @@ def unit_of(key):
     if key in UNITS:
         return UNITS[key]
     return UNITS[key.split("_", 1)[0]]
+
+
+def description_of(key):
+    """What a response key is, e.g. ``dtl_rear`` -> the dynamic tyre load's description."""
+    if key in DESCRIPTIONS:
+        return DESCRIPTIONS[key]
+    kind, _, where = key.partition("_")
+    if where.endswith("_mean"):
+        return f"{DESCRIPTIONS[kind + '_mean']}, {where[: -len('_mean')]}"
+    return f"{DESCRIPTIONS[kind]}, {where}"
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,7 @@ from ridecli import config as configuration
 from ridecli import constraints as constraint_rules
 from ridecli.comfort import comfort_band
 from ridecli.io import provenance
-from ridecli.responses import evaluate, road_profiles, unit_of
+from ridecli.responses import description_of, evaluate, road_profiles, unit_of
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
 from ridecli.vehicle import with_equivalent_damping
@@ -116,6 +116,7 @@ def simulate(setup):
         damping=setup.run.damping,
         realisations=evaluation.info.get("realisations", 1),
         units=units,
+        descriptions={key: description_of(key) for key in evaluation.keys},
         rows=rows,
         constraints=design_constraints(setup.vehicle, dtl, speeds_kmh),
     )
@@ -131,24 +132,22 @@ def simulate(setup):
     return document
 
 
-def road_profile(setup, length=None, seed=None):
+def road_profile(setup):
     """``ride road``: the profile the simulator drives over, as (distance [m], elevation [m]).
 
-    Without ``length`` the profile is as long as the run's fastest speed and duration need;
-    with the same seed it is the profile realisation 0 of ``ride simulate`` uses.
+    Without ``road.length`` the profile is as long as the run's fastest speed and duration
+    need: then, with the same seed, it is the profile realisation 0 of ``ride simulate`` uses.
     """
     road = configuration.to_road(setup.road)
     settings = configuration.to_run(setup.run)
-    if length is None:
-        length = setup.road.length
+    length = setup.road.length
     if length is None:
         vehicle = configuration.to_vehicle(setup.vehicle)
         batch = build_batch([vehicle], settings.speeds, settings.damping)
         length = time_solver.required_length(
             batch, time_solver.TimeSettings(settings.duration, settings.transient,
                                             settings.time_step))
-    seed = setup.run.seed if seed is None else seed
     dx = setup.road.dx
-    elevation = road_profiles(road, length, dx, seed, 1)[0]
+    elevation = road_profiles(road, length, dx, setup.run.seed, 1)[0]
     distance = np.arange(elevation.size) * dx
     return distance, elevation
