@@ -19,6 +19,10 @@ from ridecli.solvers import frequency, statlin
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
 
+#: Systems integrated per call of the time-domain kernel: bounds the memory of the recorded
+#: seat accelerations (64 x 60 s at 1 kHz: 31 MB) and lets Ctrl-C act between calls.
+TIME_CHUNK = 64
+
 #: Units of every response key; working-space keys follow the suspension names.
 UNITS = {
     "aw_seat": "m/s^2",
@@ -177,8 +181,13 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None):
             profiles = road_profiles(road, max(needed, length or 0.0), dx, settings.seed,
                                      realisations)
         road_of = np.tile(np.repeat(np.arange(realisations), speeds), designs)
-        result = time_solver.simulate(batch, profiles, dx, road_of, time_settings)
-        values = time_solver.responses(batch, result)
+        chunks = []
+        for start in range(0, batch.size, TIME_CHUNK):
+            part = np.arange(start, min(start + TIME_CHUNK, batch.size))
+            piece = batch.subset(part)
+            result = time_solver.simulate(piece, profiles, dx, road_of[part], time_settings)
+            chunks.append(time_solver.responses(piece, result))
+        values = {key: np.concatenate([chunk[key] for chunk in chunks]) for key in chunks[0]}
         samples = {k: _reshape(v, designs, speeds, realisations) for k, v in values.items()}
         return Evaluation(settings.speeds, samples, {"realisations": realisations})
 

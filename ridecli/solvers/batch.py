@@ -68,6 +68,19 @@ class SystemBatch:
         """Number of systems B."""
         return self.mass.shape[0]
 
+    def subset(self, indices):
+        """The systems ``indices`` of this batch, as a batch of their own."""
+        indices = np.asarray(indices)
+        fields = {}
+        for name, value in vars(self).items():
+            if isinstance(value, np.ndarray):
+                fields[name] = value[indices]
+            elif name == "laws":
+                fields[name] = [value[i] for i in indices]
+            else:
+                fields[name] = value
+        return SystemBatch(**fields)
+
     def matrices(self, damping=None):
         """Return ``K, C, K_r, C_r`` stacked over the batch.
 

@@ -64,3 +64,16 @@ def test_a_linear_law_as_the_damper_is_the_linear_model():
     for key in ("aw_seat", "sws_front", "dtl_rear"):
         assert statlin["rows"][0][key] == exact["rows"][0][key]
         assert nonlinear["rows"][0][key] == equivalent["rows"][0][key]
+
+
+def test_time_results_do_not_depend_on_the_chunking(monkeypatch):
+    """Splitting a run's systems into kernel calls changes nothing: each system is integrated
+    on its own."""
+    from ridecli import responses
+
+    setup = load_setup(run_options={"speeds": "40,80", "realisations": 3, "duration": 6.0,
+                                    "transient": 1.0})
+    whole = simulate(setup)
+    monkeypatch.setattr(responses, "TIME_CHUNK", 4)
+    chunked = simulate(setup)
+    assert whole["rows"] == chunked["rows"]
