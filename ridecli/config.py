@@ -16,7 +16,8 @@ import re
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
-from typing import Annotated, Literal
+from types import UnionType
+from typing import Annotated, Literal, Union, get_args, get_origin
 
 import numpy as np
 import yaml
@@ -453,19 +454,57 @@ def _location(loc):
     return parts
 
 
-def _format_error(error):
+def _model_at(model, loc):
+    """The config model a pydantic error location points into, or None."""
+    current = model
+    for item in loc:
+        while get_origin(current) is Annotated or _is_optional(current):
+            current = next(a for a in get_args(current) if a is not type(None))
+        if isinstance(current, type) and issubclass(current, BaseModel):
+            field = current.model_fields.get(item)
+            if field is None:
+                field = next((f for f in current.model_fields.values() if f.alias == item), None)
+            if field is None:
+                return None
+            current = field.annotation
+        elif get_origin(current) is dict:
+            current = get_args(current)[1]
+        elif get_origin(current) in (Union, UnionType):
+            tagged = [m for m in get_args(current) if isinstance(m, type)
+                      and issubclass(m, BaseModel) and "law" in m.model_fields
+                      and get_args(m.model_fields["law"].annotation) == (item,)]
+            if not tagged:
+                return None
+            current = tagged[0]
+        else:
+            return None
+    while get_origin(current) is Annotated or _is_optional(current):
+        current = next(a for a in get_args(current) if a is not type(None))
+    return current if isinstance(current, type) and issubclass(current, BaseModel) else None
+
+
+def _is_optional(annotation):
+    """Whether an annotation is ``X | None`` with a single X."""
+    arguments = get_args(annotation)
+    return (get_origin(annotation) in (Union, UnionType) and len(arguments) == 2
+            and type(None) in arguments)
+
+
+def _format_error(error, section):
     """The message of one pydantic error: what was expected and what was given."""
     kind = error["type"]
     given = error.get("input")
     if kind == "extra_forbidden":
-        return "unknown field (not part of this config)"
+        parent = _model_at(MODELS[section], error["loc"][:-1])
+        if parent is None:
+            return "unknown field (not part of this config)"
+        names = [f.alias or name for name, f in parent.model_fields.items()]
+        return f"unknown field; expected one of: {', '.join(names)}"
     if kind == "missing":
         return "required field is missing"
     message = error["msg"]
     if message.startswith("Value error, "):
         message = message[len("Value error, "):]
-    if kind.startswith("union_tag") or kind == "literal_error":
-        return f"{message}, got {given!r}"
     return f"{message}, got {given!r}" if not isinstance(given, dict) else message
 
 
@@ -490,7 +529,8 @@ def validate(section, document, source, overrides=()):
         path = " -> ".join(parts) if parts else section
         more = len(failure.errors()) - 1
         suffix = f" (and {more} more error{'s' if more > 1 else ''})" if more else ""
-        raise ConfigError(f"{origin}: [{path}] {_format_error(first)}{suffix}") from None
+        message = _format_error(first, section)
+        raise ConfigError(f"{origin}: [{path}] {message}{suffix}") from None
 
 
 def load(section, path=None, overrides=()):

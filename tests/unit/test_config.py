@@ -71,7 +71,10 @@ def test_overrides_reach_every_section():
     ("suspension.front.damper.c2=0.9", "[suspension -> front -> damper -> c2] c2 must be "
      "greater than 1"),
     ("bodies.cab.mass=heavy", "[bodies -> cab -> mass] Input should be a valid number"),
-    ("suspension.front.colour=red", "[suspension -> front -> colour] unknown field"),
+    ("suspension.front.colour=red", "[suspension -> front -> colour] unknown field; expected "
+     "one of: upper, lower, stiffness, damping, damper, axle"),
+    ("suspension.front.damper.c4=1", "expected one of: law, c1, c2, c3, v_bleed"),
+    ("road.roughness=2", "[roughness] unknown field; expected one of: class, gq_n0"),
     ("road.class=Z", "--set road.class=Z: [class] Input should be 'A'"),
     ("run.transient=90", "transient (90.0 s) must be shorter than duration"),
     ("tyre.front.lower.body=moon", "no body named 'moon'"),
