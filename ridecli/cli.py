@@ -221,6 +221,8 @@ def simulate(
     if json_output:
         sys.stdout.write(io.json_text(document))
         return
+    for note in document.get("notes", []):
+        typer.echo(f"note: {note}", err=True)
     console = _console()
     title = (f"ride simulate: {setup.vehicle.name or 'vehicle'}, method {document['method']}, "
              f"damping {document['damping']}, {document['realisations']} realisation(s)")

@@ -120,6 +120,9 @@ def simulate(setup):
         rows=rows,
         constraints=design_constraints(setup.vehicle, dtl, speeds_kmh),
     )
+    if setup.run.realisations > 1 and setup.run.method != "time":
+        document["notes"] = [f"method {setup.run.method} is deterministic: realisations "
+                             f"({setup.run.realisations}) apply to the time method only"]
     if derived is not None:
         document["equivalent_damping [N s/m]"] = derived
     if "c_eq" in evaluation.info:

@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from ridecli import config
 from ridecli.errors import ConfigError
@@ -131,3 +133,14 @@ def test_yaml_speed_ranges_are_not_base_60_numbers(tmp_path):
     path.write_text("speeds: 30:40:10\nduration: 20\n")
     assert load_setup(run=path).run.speeds == [30.0, 40.0]
     assert load_setup(overrides=["run.speeds=30:40:10"]).run.speeds == [30.0, 40.0]
+
+
+@settings(max_examples=200, deadline=None)
+@given(start=st.integers(1, 150), count=st.integers(1, 30), step=st.integers(1, 20),
+       extra=st.floats(0.0, 0.999))
+def test_speed_ranges_include_the_end_and_keep_the_step(start, count, step, extra):
+    stop = start + (count - 1) * step + extra * step  # an end between two range points
+    speeds = config.parse_speeds(f"{start}:{stop!r}:{step}")
+    assert len(speeds) == count
+    assert speeds[0] == start and speeds[-1] <= stop + 1e-9
+    np.testing.assert_allclose(np.diff(speeds), step, rtol=1e-12, atol=1e-9)  # rounding only
