@@ -439,7 +439,9 @@ def _apply(document, override):
     node[override.path[-1]] = override.value
 
 
-_LAW_TAGS = {"linear", "power", "textbook", "table"}
+#: Damper law models by their ``law`` tag, the discriminator of :data:`DamperLaw`.
+_LAW_MODELS = {get_args(model.model_fields["law"].annotation)[0]: model
+               for model in get_args(get_args(DamperLaw)[0])}
 
 
 def _location(loc):
@@ -448,7 +450,7 @@ def _location(loc):
     for item in loc:
         if isinstance(item, str) and ("[" in item or "-" in item):
             continue  # a union member's type name, e.g. 'list[float]', 'function-after'
-        if parts and parts[-1] == "damper" and item in _LAW_TAGS:
+        if parts and parts[-1] == "damper" and item in _LAW_MODELS:
             continue  # the discriminator value of the damper law
         parts.append(str(item))
     return parts
@@ -458,8 +460,7 @@ def _model_at(model, loc):
     """The config model a pydantic error location points into, or None."""
     current = model
     for item in loc:
-        while get_origin(current) is Annotated or _is_optional(current):
-            current = next(a for a in get_args(current) if a is not type(None))
+        current = _unwrap(current)
         if isinstance(current, type) and issubclass(current, BaseModel):
             field = current.model_fields.get(item)
             if field is None:
@@ -469,25 +470,25 @@ def _model_at(model, loc):
             current = field.annotation
         elif get_origin(current) is dict:
             current = get_args(current)[1]
-        elif get_origin(current) in (Union, UnionType):
-            tagged = [m for m in get_args(current) if isinstance(m, type)
-                      and issubclass(m, BaseModel) and "law" in m.model_fields
-                      and get_args(m.model_fields["law"].annotation) == (item,)]
-            if not tagged:
-                return None
-            current = tagged[0]
+        elif get_origin(current) in (Union, UnionType) and item in _LAW_MODELS:
+            current = _LAW_MODELS[item]  # the damper law union, entered by its tag
         else:
             return None
-    while get_origin(current) is Annotated or _is_optional(current):
-        current = next(a for a in get_args(current) if a is not type(None))
+    current = _unwrap(current)
     return current if isinstance(current, type) and issubclass(current, BaseModel) else None
 
 
-def _is_optional(annotation):
-    """Whether an annotation is ``X | None`` with a single X."""
-    arguments = get_args(annotation)
-    return (get_origin(annotation) in (Union, UnionType) and len(arguments) == 2
-            and type(None) in arguments)
+def _unwrap(annotation):
+    """Strip ``Annotated[X, ...]`` and ``X | None`` down to ``X``."""
+    while True:
+        arguments = get_args(annotation)
+        if get_origin(annotation) is Annotated:
+            annotation = arguments[0]
+        elif (get_origin(annotation) in (Union, UnionType) and len(arguments) == 2
+              and type(None) in arguments):
+            annotation = next(a for a in arguments if a is not type(None))
+        else:
+            return annotation
 
 
 def _format_error(error, section):
