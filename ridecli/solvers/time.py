@@ -128,7 +128,7 @@ def _integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par
         q = np.empty(contacts)
         qd = np.empty(contacts)
         position = np.empty(contacts)
-        linear = (rows[b], columns[b], values[b])
+        linear = (rows, columns, values[b])
         work = np.empty(2 * n + 2 * contacts)
         nonlinear = (nl_rows[b], nl_road[b], nl_push[b], nl_code[b], nl_par[b], nl_count[b])
         for step in range(n_steps):
@@ -225,17 +225,14 @@ def required_length(batch, settings):
 
 
 def _sparse_triplets(matrices):
-    """(row, column, value) triplets of a stack of matrices, padded to a common length.
+    """Shared sparsity pattern of a stack of matrices and each one's values on it.
 
-    The sparsity pattern is the union over the stack; padding entries have value 0.
+    Returns ``rows``, ``columns`` (nnz,) of the union of the nonzeros and ``values``
+    (B, nnz), zero where a matrix has none.
     """
-    pattern = np.any(matrices != 0.0, axis=0)
-    rows, columns = np.nonzero(pattern)
-    count = matrices.shape[0]
+    rows, columns = np.nonzero(np.any(matrices != 0.0, axis=0))
     values = np.ascontiguousarray(matrices[:, rows, columns])
-    tile = np.tile
-    return (tile(rows.astype(np.int64), (count, 1)), tile(columns.astype(np.int64), (count, 1)),
-            values)
+    return rows.astype(np.int64), columns.astype(np.int64), values
 
 
 def _kernel_laws(batch):
