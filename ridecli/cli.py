@@ -233,6 +233,128 @@ def simulate(
         console.print(f"wrote {out / 'simulate.csv'} and {out / 'simulate.json'}")
 
 
+def _comparison_columns(document):
+    """CSV columns of a compare-damping document: each response, its SE, ratio and ratio SE."""
+    columns = [("speed_kmh", "speed [km/h]"), ("model", "model")]
+    for key, unit in document["units"].items():
+        if key in ("speed_kmh", "model"):
+            continue
+        if key == "comfort" or key.startswith("c_eq "):
+            columns.append((key, key if key == "comfort" else f"{key} [{unit}]"))
+            continue
+        columns += [(key, f"{key} [{unit}]"), (f"{key}_se", f"{key}_se [{unit}]"),
+                    (f"{key}_ratio", f"{key}_ratio [-]"),
+                    (f"{key}_ratio_se", f"{key}_ratio_se [-]")]
+    return columns
+
+
+def _value_text(row, key, error_key):
+    """A cell 'value±error' with four significant digits, '-' when missing."""
+    value = row.get(key)
+    if value is None or value != value:
+        return "-"
+    error = row.get(error_key)
+    text = f"{value:.4g}"
+    if error is not None and error == error and error > 0:
+        text += f"±{error:.2g}"
+    return text
+
+
+def _comparison_table(document, title):
+    """Rich table of a compare-damping document: one section per speed, a row per model."""
+    from rich import box
+    from rich.markup import escape
+    from rich.table import Table
+
+    units = document["units"]
+    table = Table(title=title, box=box.SIMPLE_HEAD, collapse_padding=True)
+    table.add_column("speed\n[km/h]", justify="right", no_wrap=True)
+    table.add_column("model", no_wrap=True)
+    table.add_column(escape("aw_seat\n[m/s^2]"), justify="right", no_wrap=True)
+    table.add_column("aw_seat /\nnonlinear", justify="right", no_wrap=True)
+    keys = [key for key in ("sws_front", "sws_rear", "dtl_front", "dtl_rear") if key in units]
+    for key in keys:
+        table.add_column(escape(f"{key}\n[{units[key]}]"), justify="right", no_wrap=True)
+    dampers = [key for key in units if key.startswith("c_eq ")]
+    for key in dampers:
+        table.add_column(escape(f"c_eq {key.rsplit('.', 1)[-1]}\n[{units[key]}]"),
+                         justify="right", no_wrap=True)
+    previous = None
+    for row in document["rows"]:
+        if previous is not None and row["speed_kmh"] != previous:
+            table.add_section()
+        previous = row["speed_kmh"]
+        cells = [f"{row['speed_kmh']:g}", row["model"], _value_text(row, "aw_seat", "aw_seat_se"),
+                 _value_text(row, "aw_seat_ratio", "aw_seat_ratio_se")]
+        cells += [_value_text(row, key, "") for key in keys]  # errors: in the CSV and JSON
+        cells += ["-" if row.get(key) is None else f"{row[key]:.0f}" for key in dampers]
+        table.add_row(*cells)
+    return table
+
+
+@app.command("compare-damping")
+@_reports_errors
+def compare_damping(
+    vehicle: VehicleOption = None,
+    road: RoadOption = None,
+    config: RunOption = None,
+    speeds: _optional(str, "--speeds", "Speeds [km/h]: 60, 30,60,90 or 30:100:10 (inclusive). "
+                      "Default: 30:100:10.") = None,
+    duration: DurationOption = None,
+    transient: TransientOption = None,
+    time_step: StepOption = None,
+    seed: SeedOption = None,
+    realisations: _optional(int, "--realisations", "Road realisations shared by every "
+                            "time-domain model (paired errors). Default: 8.") = None,
+    equivalent_at: _optional(str, "--equivalent-at", "Stroke of the eq. (8) coefficients: "
+                             "amplitude=<m>,frequency=<Hz>. Default: amplitude=0.005,"
+                             "frequency=1.5 (or the run config's equivalent_at).") = None,
+    reference: _optional(Path, "--reference", "CSV of measured seat aw with columns "
+                         "'speed [km/h]' and 'aw_seat [m/s^2]', overlaid and compared.") = None,
+    set_: SetOption = None,
+    json_output: JsonOption = False,
+    out: _optional(Path, "--out", "Directory for compare-damping.csv/.json and the plots "
+                   "aw-vs-speed.png, damper-curves.png, equivalent-coefficient.png.") = None,
+):
+    """Nonlinear dampers against their linear equivalents per speed (the paper's Figure 7)."""
+    from rich.markup import escape
+
+    from ridecli import config as configuration
+    from ridecli import io, study
+
+    options = {"speeds": speeds, "duration": duration, "transient": transient,
+               "time_step": time_step, "seed": seed, "realisations": realisations}
+    stroke = configuration.parse_stroke(equivalent_at) if equivalent_at is not None else None
+    setup = study.load_setup(vehicle, road, config, set_ or (), options,
+                             run_defaults={"speeds": "30:100:10", "realisations": 8})
+    document = study.compare_damping(setup, stroke, reference)
+    if out is not None:
+        io.atomic_write(out / "compare-damping.csv",
+                        io.csv_text(document["rows"], _comparison_columns(document)))
+        io.atomic_write(out / "compare-damping.json", io.json_text(document))
+        for name, data in study.compare_damping_figures(setup, document).items():
+            io.atomic_write(out / name, data)
+    if json_output:
+        sys.stdout.write(io.json_text(document))
+        return
+    for note in document.get("notes", []):
+        typer.echo(f"note: {note}", err=True)
+    console = _console()
+    stroke_used = document["stroke"]
+    title = (f"ride compare-damping: {setup.vehicle.name or 'vehicle'}, "
+             f"{document['realisations']} realisation(s) shared by the time-domain models "
+             "(±1 SE; ratios paired); "
+             f"eq. (8) at {stroke_used['amplitude [m]'] * 1e3:g} mm, "
+             f"{stroke_used['frequency [Hz]']:g} Hz")
+    console.print(_comparison_table(document, title))
+    if "reference" in document:
+        deviation = document["reference"]["rms_deviation [m/s^2]"]
+        console.print(escape("RMS deviation of aw_seat from the reference [m/s^2]: ") + ", ".join(
+            f"{model} {value:.3g}" for model, value in deviation.items()))
+    if out is not None:
+        console.print(f"wrote {out}/compare-damping.csv, .json and the plots")
+
+
 @app.command()
 @_reports_errors
 def road(

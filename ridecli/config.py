@@ -246,8 +246,34 @@ SpeedSpec = str | float | list[float]
 class StrokeConfig(Strict):
     """The harmonic stroke at which eq. (8) turns a nonlinear damper into a linear one."""
 
-    amplitude: PositiveFloat = Field(description="stroke amplitude X [m]")
-    frequency: PositiveFloat = Field(description="stroke frequency [Hz]")
+    amplitude: float = Field(gt=0, allow_inf_nan=False, description="stroke amplitude X [m]")
+    frequency: float = Field(gt=0, allow_inf_nan=False, description="stroke frequency [Hz]")
+
+
+#: The stroke at which ``compare-damping`` derives eq. (8) coefficients unless told otherwise:
+#: a few millimetres near the frame's bounce and pitch modes (1.3-2.0 Hz), where the spec
+#: (section 3) places the curves' agreement with Table 1. It gives about 12.6 and 17.1 kN s/m
+#: for the paper's front and rear dampers.
+DEFAULT_STROKE = {"amplitude": 0.005, "frequency": 1.5}
+
+
+def parse_stroke(text, label="--equivalent-at"):
+    """Parse ``amplitude=0.01,frequency=1.5`` ([m], [Hz]) into a validated StrokeConfig."""
+    document = {}
+    for item in text.split(","):
+        key, equals, value = item.partition("=")
+        if not equals or not key.strip():
+            raise ConfigError(f"{label} {text}: expected amplitude=<m>,frequency=<Hz>, "
+                              f"got {item!r}")
+        document[key.strip()] = value.strip()
+    try:
+        return StrokeConfig.model_validate(document)
+    except ValidationError as failure:
+        first = failure.errors()[0]
+        path = " -> ".join(_location(first["loc"])) or "stroke"
+        message = _format_error(first, "run") if first["type"] != "extra_forbidden" else (
+            "unknown field; expected one of: amplitude, frequency")
+        raise ConfigError(f"{label} {text}: [{path}] {message}") from None
 
 
 class RunConfig(Strict):

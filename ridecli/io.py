@@ -11,7 +11,7 @@ import tempfile
 from pathlib import Path
 
 from ridecli import __version__
-from ridecli.errors import RideError
+from ridecli.errors import ConfigError, RideError
 
 
 def atomic_write(path, data):
@@ -93,3 +93,49 @@ def _cell(value):
 def provenance(command, config, seed):
     """The fields every output document starts with."""
     return {"ride_version": __version__, "command": command, "config": config, "seed": seed}
+
+
+#: Columns a reference file of measured seat comfort must have.
+REFERENCE_COLUMNS = ("speed [km/h]", "aw_seat [m/s^2]")
+
+
+def read_reference(path):
+    """Read measured seat comfort against speed: CSV with columns ``speed [km/h]`` and
+    ``aw_seat [m/s^2]`` (others are ignored). Errors name the file and the row.
+
+    Returns
+    -------
+    list of (int, float, float)
+        Row number in the file, speed [km/h], aw_seat [m/s^2], in file order.
+    """
+    try:
+        with open(path, newline="") as handle:
+            rows = list(csv.reader(handle))
+    except OSError as error:
+        raise ConfigError(f"{path}: cannot read reference ({error.strerror})") from None
+    if not rows:
+        raise ConfigError(f"{path}: empty; expected a header {', '.join(REFERENCE_COLUMNS)}")
+    header = [cell.strip() for cell in rows[0]]
+    missing = [name for name in REFERENCE_COLUMNS if name not in header]
+    if missing:
+        raise ConfigError(f"{path}: row 1: expected columns {', '.join(REFERENCE_COLUMNS)}, "
+                        f"missing {', '.join(missing)} (header {','.join(header)!r})")
+    where = [header.index(name) for name in REFERENCE_COLUMNS]
+    entries = []
+    for number, row in enumerate(rows[1:], start=2):
+        if not row or all(not cell.strip() for cell in row):
+            continue
+        try:
+            speed, value = (float(row[i]) for i in where)
+        except (IndexError, ValueError):
+            raise ConfigError(f"{path}: row {number}: expected a number in each of "
+                            f"{', '.join(REFERENCE_COLUMNS)}, got {','.join(row)!r}") from None
+        if not (math.isfinite(speed) and speed > 0 and math.isfinite(value) and value >= 0):
+            raise ConfigError(f"{path}: row {number}: expected a positive speed and a "
+                            f"non-negative aw_seat, got {','.join(row)!r}")
+        if any(speed == known for _, known, _ in entries):
+            raise ConfigError(f"{path}: row {number}: speed {speed:g} km/h appears twice")
+        entries.append((number, speed, value))
+    if not entries:
+        raise ConfigError(f"{path}: no data rows after the header")
+    return entries

@@ -142,6 +142,25 @@ def road_profiles(road, length, dx, seed, realisations):
     )
 
 
+def time_profiles(vehicles, road, settings, dx=0.01, length=None):
+    """The road profiles a time-method evaluation of these designs drives over.
+
+    Pass them to :func:`evaluate` (``profiles=``) to run other designs or damper models over the
+    same roads (common random numbers): equal to what :func:`evaluate` draws itself.
+
+    Returns
+    -------
+    ndarray (R, n_samples)
+        Elevations [m] at spacing ``dx``.
+    """
+    batch = build_batch(list(vehicles), settings.speeds, settings.damping)
+    needed = time_solver.required_length(
+        batch, time_solver.TimeSettings(settings.duration, settings.transient, settings.time_step)
+    )
+    return road_profiles(road, max(needed, length or 0.0), dx, settings.seed,
+                         settings.realisations)
+
+
 def _reshape(values, designs, speeds, realisations):
     """(D*R*S,) in batch order (design, realisation, speed) -> (D, S, R)."""
     return np.moveaxis(values.reshape(designs, realisations, speeds), 1, 2)
@@ -177,9 +196,7 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None):
             settings.duration, settings.transient, settings.time_step
         )
         if profiles is None:
-            needed = time_solver.required_length(batch, time_settings)
-            profiles = road_profiles(road, max(needed, length or 0.0), dx, settings.seed,
-                                     realisations)
+            profiles = time_profiles(vehicles, road, settings, dx, length)
         road_of = np.tile(np.repeat(np.arange(realisations), speeds), designs)
         chunks = []
         for start in range(0, batch.size, TIME_CHUNK):

@@ -2,17 +2,16 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ridecli import config as configuration
 from ridecli import constraints as constraint_rules
 from ridecli.comfort import comfort_band
-from ridecli.io import provenance
-from ridecli.responses import description_of, evaluate, road_profiles, unit_of
-from ridecli.solvers import time as time_solver
-from ridecli.solvers.batch import build_batch
+from ridecli.errors import ConfigError
+from ridecli.io import provenance, read_reference
+from ridecli.responses import description_of, evaluate, road_profiles, time_profiles, unit_of
 from ridecli.vehicle import with_equivalent_damping
 
 
@@ -26,7 +25,8 @@ class Setup:
     documents: dict
 
 
-def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None):
+def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None,
+               run_defaults=None):
     """Load the three configs (files or built-in defaults) with ``--set`` overrides.
 
     Parameters
@@ -37,8 +37,15 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
     run_options : dict, optional
         Command-line run options (``speeds``, ``seed``, ...), applied as overrides of the run
         config; ``None`` values are left out.
+    run_defaults : dict, optional
+        A command's own defaults for the built-in run config (e.g. ``compare-damping`` runs
+        30:100:10 km/h); not applied over a run file, and overridden by ``--set`` and options.
     """
-    parsed = [configuration.parse_override(text) for text in overrides]
+    parsed = []
+    if run is None:
+        for key, value in (run_defaults or {}).items():
+            parsed.append(configuration.Override(f"default {key}", "run", (key,), value))
+    parsed += [configuration.parse_override(text) for text in overrides]
     for key, value in (run_options or {}).items():
         if value is not None:
             label = f"--{key.replace('_', '-')} {value}"
@@ -143,14 +150,232 @@ def road_profile(setup):
     """
     road = configuration.to_road(setup.road)
     settings = configuration.to_run(setup.run)
-    length = setup.road.length
-    if length is None:
-        vehicle = configuration.to_vehicle(setup.vehicle)
-        batch = build_batch([vehicle], settings.speeds, settings.damping)
-        length = time_solver.required_length(
-            batch, time_solver.TimeSettings(settings.duration, settings.transient,
-                                            settings.time_step))
     dx = setup.road.dx
-    elevation = road_profiles(road, length, dx, setup.run.seed, 1)[0]
+    if setup.road.length is None:
+        vehicle = configuration.to_vehicle(setup.vehicle)
+        elevation = time_profiles([vehicle], road, replace(settings, realisations=1), dx)[0]
+    else:
+        elevation = road_profiles(road, setup.road.length, dx, setup.run.seed, 1)[0]
     distance = np.arange(elevation.size) * dx
     return distance, elevation
+
+
+#: The damper models ``compare-damping`` evaluates, in output order, and what each one is.
+DAMPER_MODELS = {
+    "nonlinear": "eq. (5) power-law dampers, time domain (RK4) over the run's road realisations",
+    "equivalent": "the links' linear coefficients (Table 1), time domain over the same roads",
+    "equivalent-exact": "the links' linear coefficients (Table 1), exact frequency-domain "
+                        "solution",
+    "equivalent-eq8": "eq. (8) coefficients of the eq. (5) curves at the stated stroke, time "
+                      "domain over the same roads",
+    "statlin": "statistical linearisation of the eq. (5) dampers (frequency domain)",
+}
+
+
+def paired_ratio(model, baseline):
+    """Ratio of means ``mean(model) / mean(baseline)`` and its paired standard error.
+
+    Samples of one realisation index share a road, so the error comes from the paired
+    residuals ``d_i = a_i - r b_i`` (delta method): ``SE = std(d) / (sqrt(R) mean(b))``. A
+    deterministic model (one sample) is broadcast; its ratio then carries the baseline's
+    sampling error only.
+
+    Parameters
+    ----------
+    model : ndarray (S, R) or (S, 1)
+    baseline : ndarray (S, R)
+
+    Returns
+    -------
+    ratio, standard_error : ndarray (S,)
+        NaN where the baseline mean is zero or a value is missing; the error is NaN for R = 1.
+    """
+    model, baseline = np.broadcast_arrays(model, baseline)
+    count = baseline.shape[1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        scale = np.mean(baseline, axis=1)
+        ratio = np.mean(model, axis=1) / np.where(scale != 0, scale, np.nan)
+        if count < 2:
+            return ratio, np.full_like(ratio, np.nan)
+        residual = model - ratio[:, None] * baseline
+        error = np.std(residual, axis=1, ddof=1) / (np.sqrt(count) * np.abs(scale))
+    return ratio, error
+
+
+def _single(evaluation, design):
+    """Samples (S, R) of one design of an evaluation, by response key."""
+    return {key: values[design] for key, values in evaluation.samples.items()}
+
+
+def _reference_rows(reference, entries, speeds_kmh, rows):
+    """Match reference speeds to the compared ones; rows and each model's RMS deviation."""
+    found = []
+    for number, speed, value in entries:
+        match = [s for s in speeds_kmh if abs(s - speed) <= 1e-6 * max(1.0, speed)]
+        if not match:
+            raise ConfigError(
+                f"{reference}: row {number}: speed {speed:g} km/h is not among the compared "
+                f"speeds ({', '.join(f'{s:g}' for s in speeds_kmh)}); include it in --speeds")
+        found.append({"speed_kmh": match[0], "model": "reference", "aw_seat": value})
+    deviation = {}
+    for model in DAMPER_MODELS:
+        by_speed = {row["speed_kmh"]: row["aw_seat"] for row in rows if row["model"] == model}
+        errors = [by_speed[row["speed_kmh"]] - row["aw_seat"] for row in found]
+        deviation[model] = float(np.sqrt(np.mean(np.square(errors))))
+    return found, deviation
+
+
+def compare_damping(setup, stroke=None, reference=None):
+    """``ride compare-damping``: nonlinear dampers against their linear equivalents (Figure 7).
+
+    Every time-domain model drives over the same road realisations (common random numbers), so
+    each model's ratio to the nonlinear value has a paired standard error.
+
+    Parameters
+    ----------
+    setup : Setup
+        The run config's method and damping are not used: every model runs.
+    stroke : StrokeConfig, optional
+        Stroke of the eq. (8) coefficients; default ``run.equivalent_at``, else
+        :data:`ridecli.config.DEFAULT_STROKE`.
+    reference : path, optional
+        Measured seat aw against speed (see :func:`ridecli.io.read_reference`).
+
+    Returns
+    -------
+    dict
+        Provenance, ``units``, ``rows`` (one per speed x model, key ``model``), the damping
+        ``coefficients`` of every linear model and, with a reference, its rows and each model's
+        RMS deviation.
+    """
+    vehicle = configuration.to_vehicle(setup.vehicle)
+    road = configuration.to_road(setup.road)
+    settings = replace(configuration.to_run(setup.run), method="time", damping="nonlinear")
+    if stroke is None:
+        stroke = setup.run.equivalent_at or configuration.StrokeConfig(
+            **configuration.DEFAULT_STROKE)
+    entries = read_reference(reference) if reference is not None else None
+    eq8_vehicle, eq8_coefficients = with_equivalent_damping(
+        vehicle, stroke.amplitude, stroke.frequency)
+    dampers = list(eq8_coefficients)
+    profiles = time_profiles([vehicle], road, settings, setup.road.dx, setup.road.length)
+    linear = evaluate([vehicle, eq8_vehicle], road, replace(settings, damping="equivalent"),
+                      profiles=profiles)
+    statlin = evaluate([vehicle], road, replace(settings, method="statlin"))
+    exact = evaluate([vehicle], road, replace(settings, method="frequency",
+                                              damping="equivalent"))
+    nonlinear = evaluate([vehicle], road, settings, profiles=profiles)
+    samples = {
+        "nonlinear": _single(nonlinear, 0),
+        "equivalent": _single(linear, 0),
+        "equivalent-exact": _single(exact, 0),
+        "equivalent-eq8": _single(linear, 1),
+        "statlin": _single(statlin, 0),
+    }
+    table1 = {link.name: link.damping for link in vehicle.links if link.name in dampers}
+    statlin_c = {}  # link name -> c_eq per speed; a linear law is its own linearisation
+    for link in vehicle.links:
+        if link.name in dampers:
+            constant = float(link.damper.gaussian_linearisation(1.0)[0])
+            statlin_c[link.name] = [constant] * settings.speeds.size
+    sigma_v = {}  # link name -> RMS damper velocity per speed [m/s], from statlin
+    for j, name in enumerate(statlin.info.get("nonlinear_links", [])):
+        statlin_c[name] = [float(c) for c in statlin.info["c_eq"][0, :, j]]
+        sigma_v[name] = [float(v) for v in statlin.info["sigma_v"][0, :, j]]
+    coefficients = {"equivalent": table1, "equivalent-exact": table1,
+                    "equivalent-eq8": eq8_coefficients}
+    keys = nonlinear.keys
+    speeds_kmh = [float(round(speed * 3.6, 9)) for speed in settings.speeds]
+    ratios = {model: {key: paired_ratio(values[key], samples["nonlinear"][key])
+                      for key in keys} for model, values in samples.items()}
+    rows = []
+    for s, speed in enumerate(speeds_kmh):
+        for model, values in samples.items():
+            row = {"speed_kmh": speed, "model": model}
+            for key in keys:
+                row[key] = float(np.mean(values[key][s]))
+                count = values[key].shape[1]
+                if count > 1:
+                    row[f"{key}_se"] = float(np.std(values[key][s], ddof=1) / np.sqrt(count))
+                row[f"{key}_ratio"] = float(ratios[model][key][0][s])
+                row[f"{key}_ratio_se"] = float(ratios[model][key][1][s])
+                if key == "aw_seat_wk":
+                    row["comfort"] = comfort_band(row[key])
+            for name in dampers:
+                if model == "statlin":
+                    value = statlin_c[name][s]
+                else:
+                    value = coefficients.get(model, {}).get(name)
+                row[f"c_eq {name}"] = None if value is None else float(value)
+            rows.append(row)
+    units = {"speed_kmh": "km/h", "model": None}
+    for key in keys:
+        units[key] = unit_of(key)
+        if key == "aw_seat_wk":
+            units["comfort"] = "ISO 2631-1 band"
+    for name in dampers:
+        units[f"c_eq {name}"] = "N s/m"
+    document = provenance("compare-damping", setup.documents, setup.run.seed)
+    document.update(
+        realisations=settings.realisations,
+        models=DAMPER_MODELS,
+        stroke={"amplitude [m]": stroke.amplitude, "frequency [Hz]": stroke.frequency},
+        coefficients={
+            "equivalent [N s/m]": table1,
+            "equivalent-eq8 [N s/m]": eq8_coefficients,
+            "statlin [N s/m]": statlin_c,
+        },
+        statlin_sigma_v={"[m/s]": sigma_v},
+        units=units,
+        descriptions={key: description_of(key) for key in keys},
+        rows=rows,
+    )
+    notes = []
+    if not dampers:
+        notes.append("the vehicle has no nonlinear dampers: every model is the linear one")
+    if setup.run.method != "time":
+        notes.append(f"run.method {setup.run.method} is not used: compare-damping runs every "
+                     "model")
+    if settings.realisations < 2:
+        notes.append("one realisation: no standard errors; use --realisations 8 or more")
+    if notes:
+        document["notes"] = notes
+    if entries is not None:
+        found, deviation = _reference_rows(reference, entries, speeds_kmh, rows)
+        document["reference"] = {"file": str(reference), "rows": found,
+                                 "rms_deviation [m/s^2]": deviation}
+        document["rows"] = sorted(rows + found, key=lambda row: row["speed_kmh"])  # stable
+    return document
+
+
+def compare_damping_figures(setup, document):
+    """The figures of a ``compare-damping`` document: file name -> PNG bytes."""
+    from ridecli import plots
+    from ridecli.dampers import equivalent_coefficient
+
+    vehicle = configuration.to_vehicle(setup.vehicle)
+    stroke = document["stroke"]
+    amplitude, frequency = stroke["amplitude [m]"], stroke["frequency [Hz]"]
+    coefficients = document["coefficients"]
+    sigma = [v for values in document["statlin_sigma_v"]["[m/s]"].values() for v in values]
+    velocity_limit = max(0.1, 2.5 * max(sigma, default=0.0))
+    amplitudes = np.geomspace(min(5e-4, amplitude), max(0.05, amplitude), 48)
+    dampers, curves = [], []
+    for link in vehicle.links:
+        if link.damper is None:
+            continue
+        dampers.append({"name": link.name, "law": link.damper, "lines": {
+            "linear coefficient (Table 1)": coefficients["equivalent [N s/m]"][link.name],
+            f"eq. (8) at {amplitude * 1e3:g} mm, {frequency:g} Hz":
+                coefficients["equivalent-eq8 [N s/m]"][link.name],
+            "statlin c_eq (each speed)": coefficients["statlin [N s/m]"][link.name],
+        }})
+        curves.append({"name": link.name, "amplitude": amplitudes, "table": link.damping,
+                       "c_e": np.array([equivalent_coefficient(link.damper, x, frequency)
+                                        for x in amplitudes])})
+    figures = {"aw-vs-speed.png": plots.aw_against_speed(document)}
+    if dampers:
+        figures["damper-curves.png"] = plots.damper_curves(dampers, velocity_limit)
+        figures["equivalent-coefficient.png"] = plots.equivalent_coefficient(
+            curves, amplitude, frequency)
+    return figures

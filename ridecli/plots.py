@@ -1,0 +1,136 @@
+"""Figures of the result documents, one function per figure, each returning PNG bytes.
+
+Built on :class:`matplotlib.figure.Figure` with the Agg canvas: no pyplot state, no display
+needed, safe in batch scripts. The caller writes the bytes (atomically, ``io.atomic_write``).
+"""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.ticker import ScalarFormatter
+
+#: Resolution of every figure [dots per inch].
+DPI = 120
+
+#: Line styles of the damper models in the comparison figures.
+_MODEL_STYLE = {
+    "nonlinear": {"color": "C3", "marker": "o"},
+    "equivalent": {"color": "C0", "marker": "s"},
+    "equivalent-exact": {"color": "C0", "marker": "", "linestyle": "--"},
+    "equivalent-eq8": {"color": "C2", "marker": "^"},
+    "statlin": {"color": "C1", "marker": "d", "linestyle": ":"},
+}
+
+
+def _png(figure):
+    """PNG bytes of a figure."""
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=DPI, bbox_inches="tight")
+    return buffer.getvalue()
+
+
+def aw_against_speed(document):
+    """Seat aw of each damper model against speed, +-1 SE (the paper's Figure 7).
+
+    Parameters
+    ----------
+    document : dict
+        A ``compare-damping`` document; its reference rows are overlaid when present.
+    """
+    figure = Figure(figsize=(7.0, 4.5))
+    axes = figure.add_subplot()
+    for model, style in _MODEL_STYLE.items():
+        rows = [row for row in document["rows"] if row["model"] == model]
+        speed = [row["speed_kmh"] for row in rows]
+        value = [row["aw_seat"] for row in rows]
+        error = [row.get("aw_seat_se") or 0.0 for row in rows]
+        axes.errorbar(speed, value, yerr=error, capsize=3, label=model, **style)
+    reference = [row for row in document["rows"] if row["model"] == "reference"]
+    if reference:
+        axes.plot([row["speed_kmh"] for row in reference], [row["aw_seat"] for row in reference],
+                  "kx", markersize=9, label=f"reference ({document['reference']['file']})")
+    axes.set_xlabel("speed [km/h]")
+    axes.set_ylabel("aw_seat [m/s$^2$] (paper weighting, eqs. 15-17)")
+    axes.set_title(f"seat comfort by damper model, {document['realisations']} realisation(s), "
+                   "±1 SE")
+    axes.grid(True, alpha=0.3)
+    axes.legend(fontsize=8)
+    return _png(figure)
+
+
+def damper_curves(dampers, velocity_limit):
+    """Force-velocity curve of each nonlinear damper with its linear equivalents.
+
+    Parameters
+    ----------
+    dampers : list of dict
+        ``name``, ``law`` (an object with ``force(v)`` [N] and ``v_bleed`` [m/s]) and
+        ``lines``: label -> coefficient [N s/m] (a list is drawn as a band of lines).
+    velocity_limit : float
+        Half-width of the velocity axis [m/s].
+    """
+    figure = Figure(figsize=(6.0 * len(dampers), 4.5))
+    velocity = np.linspace(-velocity_limit, velocity_limit, 801)
+    for index, damper in enumerate(dampers):
+        axes = figure.add_subplot(1, len(dampers), index + 1)
+        law = damper["law"]
+        axes.plot(velocity, law.force(velocity) / 1e3, "k", linewidth=2, label="eq. (5) curve")
+        for number, (label, coefficient) in enumerate(damper["lines"].items()):
+            for k, c in enumerate(np.atleast_1d(coefficient)):
+                axes.plot(velocity, c * velocity / 1e3, color=f"C{number}",
+                          linewidth=1, alpha=1.0 if k == 0 else 0.5,
+                          label=label if k == 0 else None)
+        bleed = getattr(law, "v_bleed", 0.0)
+        axes.set_xlabel("relative velocity v [m/s] (extension positive)")
+        axes.set_ylabel("damper force F [kN]")
+        axes.set_title(damper["name"])
+        axes.grid(True, alpha=0.3)
+        axes.legend(fontsize=8, loc="upper left")
+        if bleed > 0:
+            inset = axes.inset_axes([0.62, 0.08, 0.35, 0.35])
+            close = np.linspace(-5 * bleed, 5 * bleed, 401)
+            inset.plot(close * 1e3, law.force(close), "k")
+            inset.axvspan(-bleed * 1e3, bleed * 1e3, color="0.85")
+            inset.set_title(f"bleed region |v| < {bleed * 1e3:g} mm/s", fontsize=7)
+            inset.set_xlabel("v [mm/s]", fontsize=7)
+            inset.set_ylabel("F [N]", fontsize=7)
+            inset.tick_params(labelsize=6)
+    return _png(figure)
+
+
+def equivalent_coefficient(curves, amplitude, frequency):
+    """Eq. (8) coefficient of each damper against stroke amplitude at one frequency.
+
+    Parameters
+    ----------
+    curves : list of dict
+        ``name``, ``amplitude`` (ndarray [m]), ``c_e`` (ndarray [N s/m]) and ``table``
+        (the link's linear coefficient [N s/m]).
+    amplitude : float
+        The stated stroke amplitude, marked [m].
+    frequency : float
+        The stroke frequency [Hz].
+    """
+    figure = Figure(figsize=(7.0, 4.5))
+    axes = figure.add_subplot()
+    for number, curve in enumerate(curves):
+        color = f"C{number}"
+        axes.loglog(curve["amplitude"] * 1e3, curve["c_e"] / 1e3, color=color,
+                    label=f"{curve['name']}: eq. (8)")
+        axes.axhline(curve["table"] / 1e3, color=color, linestyle="--", linewidth=1,
+                     label=f"{curve['name']}: linear coefficient")
+        marked = np.interp(np.log(amplitude), np.log(curve["amplitude"]), curve["c_e"])
+        axes.plot(amplitude * 1e3, marked / 1e3, "o", color=color)
+    axes.axvline(amplitude * 1e3, color="0.5", linewidth=0.8)
+    axes.set_xlabel("stroke amplitude X [mm]")
+    axes.set_ylabel("equivalent coefficient c_e [kN s/m]")
+    axes.set_title(f"eq. (8) at {frequency:g} Hz; marked: the stated stroke {amplitude * 1e3:g} mm")
+    for axis in (axes.xaxis, axes.yaxis):
+        axis.set_major_formatter(ScalarFormatter())
+        axis.set_minor_formatter(ScalarFormatter())
+    axes.grid(True, which="both", alpha=0.3)
+    axes.legend(fontsize=8)
+    return _png(figure)
