@@ -1,5 +1,7 @@
 """Shared fixtures: the shipped configs as numeric vehicles and the paper's road."""
 
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -9,6 +11,15 @@ from ridecli.road import OrnsteinUhlenbeckRoad, RoadSpectrum
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = ROOT / "configs"
+
+#: Shorter runs for command-line tests: 8 s with a 2 s transient keep the suite fast.
+SHORT = ["--set", "run.duration=8", "--set", "run.transient=2"]
+
+
+def ride(*arguments, cwd=None):
+    """Run ``python -m ridecli`` with arguments; the completed process."""
+    return subprocess.run([sys.executable, "-m", "ridecli", *arguments], capture_output=True,
+                          text=True, cwd=cwd or ROOT, timeout=300)
 
 
 def load_vehicle(name):

@@ -6,17 +6,9 @@ import json
 import re
 import shlex
 import subprocess
-import sys
 
 import pytest
-from conftest import CONFIGS, ROOT
-
-SHORT = ["--set", "run.duration=8", "--set", "run.transient=2"]  # keep the suite fast
-
-
-def ride(*arguments, cwd=None):
-    return subprocess.run([sys.executable, "-m", "ridecli", *arguments], capture_output=True,
-                          text=True, cwd=cwd or ROOT, timeout=300)
+from conftest import CONFIGS, ROOT, SHORT, ride
 
 
 def readme_commands():
@@ -40,7 +32,7 @@ def test_readme_starts_with_the_two_commands_and_ci_runs_the_second():
 @pytest.mark.parametrize("command", readme_commands())
 def test_readme_command_runs(command, tmp_path):
     arguments = shlex.split(command)[1:]
-    if arguments[0] == "simulate":
+    if arguments[0] in ("simulate", "compare-damping"):
         arguments += SHORT
     arguments = [str(tmp_path / a) if a.startswith("results/") or a == "road.csv" else a
                  for a in arguments]
