@@ -166,7 +166,7 @@ def _reshape(values, designs, speeds, realisations):
     return np.moveaxis(values.reshape(designs, realisations, speeds), 1, 2)
 
 
-def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None):
+def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, nodes=None):
     """Evaluate designs at the run's speeds with its method and damping.
 
     Parameters
@@ -181,6 +181,9 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None):
         Profile length [m]; default what the run needs.
     profiles : ndarray (R, n), optional
         Road profiles to use instead of generating them (time method).
+    nodes : (ndarray, ndarray), optional
+        Frequency quadrature nodes [Hz] and weights (methods frequency and statlin); fixing
+        them makes a design's result independent of the other designs of the call.
 
     Returns
     -------
@@ -211,10 +214,10 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None):
     batch = build_batch(vehicles, settings.speeds, settings.damping)
     info = {"realisations": 1}
     if not batch.nonlinear:  # the linear model: method frequency, or equivalent damping
-        solution = frequency.solve(batch, road)
+        solution = frequency.solve(batch, road, nodes=nodes)
         values = frequency.responses(batch, solution, duration)
     else:
-        solution, details = statlin.solve(batch, road)
+        solution, details = statlin.solve(batch, road, nodes=nodes)
         values = frequency.responses(batch, solution, duration, details["mean_deflection"])
         info["c_eq"] = details["c_eq"].reshape(designs, speeds, -1)
         info["sigma_v"] = details["sigma_v"].reshape(designs, speeds, -1)
@@ -222,3 +225,10 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None):
         info["nonlinear_links"] = [vehicles[0].links[j].name for j in batch.nonlinear]
     samples = {k: v.reshape(designs, speeds, 1) for k, v in values.items()}
     return Evaluation(settings.speeds, samples, info)
+
+
+def quadrature_nodes(vehicle, settings):
+    """Frequency quadrature nodes and weights [Hz] suited to one design at the run's speeds,
+    for :func:`evaluate` (``nodes=``) of designs near it."""
+    batch = build_batch([vehicle], settings.speeds, "equivalent")
+    return frequency.batch_quadrature(batch)

@@ -63,8 +63,11 @@ def _secant_step(previous, current):
     return x + (g - x) / (1.0 - slope)
 
 
-def solve(batch, road, settings=StatlinSettings()):
+def solve(batch, road, settings=StatlinSettings(), nodes=None):
     """Statistically linearised stationary solution of every system of a batch.
+
+    Each system iterates until its own coefficients have converged and is then frozen, so a
+    system's result does not depend on the other systems of its batch (given ``nodes``).
 
     Parameters
     ----------
@@ -72,22 +75,26 @@ def solve(batch, road, settings=StatlinSettings()):
         Assembled with ``damping="nonlinear"``.
     road : road model with ``psd(n)``
     settings : StatlinSettings
+    nodes : (ndarray, ndarray), optional
+        Quadrature nodes [Hz] and weights; default suited to the batch's first system.
 
     Returns
     -------
     solution : frequency.LinearSolution
     info : dict
         ``c_eq`` (B, m) [N s/m], ``mean_force`` (B, m) [N], ``sigma_v`` (B, m) [m/s],
-        ``mean_deflection`` (B, L) [m], ``iterations``.
+        ``mean_deflection`` (B, L) [m], ``iterations`` (the most any system needed).
     """
     links = list(batch.nonlinear)
     damping = batch.damping.copy()
     # initial guess: the coefficients at a typical suspension velocity of 0.1 m/s RMS
     c_eq, mean_force = _linearise(batch, np.full((batch.size, len(links)), 0.1))
     damping[:, links] = c_eq
-    nodes = frequency.batch_quadrature(batch, damping, settings.grid)
+    if nodes is None:
+        nodes = frequency.batch_quadrature(batch, damping, settings.grid)
     previous = None
     sigma = np.zeros((batch.size, len(links)))
+    active = np.ones(batch.size, dtype=bool)
     iterations = 0
     while iterations < settings.max_iterations:
         iterations += 1
@@ -97,10 +104,13 @@ def solve(batch, road, settings=StatlinSettings()):
             break
         sigma = frequency.damper_velocity_std(solution, links)
         target, mean_force = _linearise(batch, sigma)
-        if np.max(np.abs(np.log(target / c_eq))) < settings.tolerance:
+        converged = np.max(np.abs(np.log(target / c_eq)), axis=1) < settings.tolerance
+        active &= ~converged  # a converged system keeps its coefficients from now on
+        if not active.any():
             break
         current = (np.log(c_eq), np.log(target))
-        c_eq = np.exp(_secant_step(previous, current))
+        step = np.exp(_secant_step(previous, current))
+        c_eq = np.where(active[:, None], step, c_eq)
         previous = current
     else:
         raise SimulationError(

@@ -1,0 +1,312 @@
+"""The optimisation framework: problem protocol, budgeted evaluator, result, Deb's rules.
+
+In the style of pymoo, a run is a *problem* (bounds and a batched evaluation), an *algorithm*
+(one file each in this package) and a *termination*, here a budget of model evaluations that
+the :class:`Evaluator` enforces. The result carries scipy's fields (``x, fun, nfev, nit,
+success, message``) and the convergence history.
+
+Constraints are ``g(x) <= 0``; a design's violation is ``sum(max(0, g))``. Designs compare by
+Deb's feasibility rules (Deb 2000): a feasible design beats an infeasible one, two feasible ones
+compare by objective, two infeasible ones by violation. The evaluator keeps the best design by
+these rules over every evaluation, so a run never reports an infeasible design while a feasible
+one was seen, whatever the algorithm's internal bookkeeping.
+
+Checkpoints are an evaluation journal: every batch the algorithm asked for, with its results,
+saved atomically at the end of each iteration. Resuming re-runs the algorithm from its seed and
+serves the journal's results instead of evaluating again; since every algorithm is
+deterministic given its seed and the values it sees, this reproduces the uninterrupted run
+exactly, for our algorithms and for scipy's (DIRECT, differential evolution), whose internal
+state cannot be saved.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+
+from ridecli.errors import RideError
+
+
+class Problem(Protocol):
+    """What an algorithm needs of a problem.
+
+    Attributes
+    ----------
+    lower, upper : ndarray (n_var,)
+        Bounds of the design variables.
+    """
+
+    lower: np.ndarray
+    upper: np.ndarray
+
+    def evaluate(self, designs):
+        """Objectives (k,) and constraint values (k, m), ``g <= 0`` feasible, of (k, n_var)."""
+
+
+class BudgetExhausted(Exception):
+    """Raised by the evaluator when an algorithm asks for more than its budget."""
+
+
+class CheckpointError(RideError):
+    """A checkpoint is damaged or was written by a different run."""
+
+
+def violation(constraints):
+    """Total constraint violation ``sum(max(0, g))`` of each design, (k,)."""
+    constraints = np.asarray(constraints, dtype=float)
+    if constraints.shape[-1] == 0:
+        return np.zeros(constraints.shape[:-1])
+    return np.sum(np.maximum(constraints, 0.0), axis=-1)
+
+
+def deb_better(objective_a, violation_a, objective_b, violation_b):
+    """Whether ``a`` beats ``b`` by Deb's feasibility rules (elementwise)."""
+    objective_a, violation_a = np.asarray(objective_a), np.asarray(violation_a)
+    objective_b, violation_b = np.asarray(objective_b), np.asarray(violation_b)
+    both_feasible = (violation_a <= 0) & (violation_b <= 0)
+    return np.where(both_feasible, objective_a < objective_b, violation_a < violation_b)
+
+
+def deb_order(objective, violation_values):
+    """Indices that sort designs best first by Deb's rules (feasible by objective, then
+    infeasible by violation)."""
+    violation_values = np.asarray(violation_values)
+    objective = np.where(violation_values > 0, np.inf, np.asarray(objective))
+    return np.lexsort((objective, violation_values))
+
+
+@dataclass
+class Result:
+    """Outcome of one run, with scipy's field names.
+
+    Attributes
+    ----------
+    x : ndarray (n_var,)
+        The best design by Deb's rules over every evaluation.
+    fun : float
+        Its objective.
+    violation : float
+        Its total constraint violation (0: feasible).
+    nfev, nit : int
+        Evaluations and iterations used.
+    success : bool
+        Whether a feasible design was found.
+    message : str
+    history : list of dict
+        Per iteration: ``iteration``, ``nfev``, ``best`` (objective of the Deb-best design so
+        far) and ``best_feasible`` (best feasible objective so far, NaN before one is seen).
+    wall_time : float
+        [s]
+    """
+
+    x: np.ndarray
+    fun: float
+    violation: float
+    nfev: int
+    nit: int
+    success: bool
+    message: str
+    history: list = field(default_factory=list)
+    wall_time: float = 0.0
+
+    @property
+    def feasible(self):
+        """Whether the best design satisfies every constraint."""
+        return self.violation <= 0
+
+
+@dataclass
+class Journal:
+    """Every batch a run evaluated, in order: the checkpoint of that run.
+
+    Attributes
+    ----------
+    designs, objectives, constraints : list of ndarray
+        One entry per batch: (k, n_var), (k,), (k, m).
+    seconds : float
+        Wall time the live evaluations took [s].
+    """
+
+    designs: list = field(default_factory=list)
+    objectives: list = field(default_factory=list)
+    constraints: list = field(default_factory=list)
+    seconds: float = 0.0
+
+    def arrays(self):
+        """The journal as flat arrays for saving (``sizes`` splits them into batches)."""
+        sizes = np.array([len(batch) for batch in self.designs], dtype=np.int64)
+        if not self.designs:
+            return {"sizes": sizes, "designs": np.zeros((0, 0)), "objectives": np.zeros(0),
+                    "constraints": np.zeros((0, 0)), "seconds": np.array(self.seconds)}
+        return {"sizes": sizes, "designs": np.concatenate(self.designs),
+                "objectives": np.concatenate(self.objectives),
+                "constraints": np.concatenate(self.constraints),
+                "seconds": np.array(self.seconds)}
+
+    @classmethod
+    def from_arrays(cls, arrays):
+        """Inverse of :meth:`arrays`."""
+        edges = np.cumsum(arrays["sizes"])[:-1]
+        if arrays["sizes"].size == 0:
+            return cls(seconds=float(arrays["seconds"]))
+        return cls(list(np.split(arrays["designs"], edges)),
+                   list(np.split(arrays["objectives"], edges)),
+                   list(np.split(arrays["constraints"], edges)),
+                   float(arrays["seconds"]))
+
+
+class SerialExecutor:
+    """Evaluates a batch in this process."""
+
+    def evaluate(self, problem, designs):
+        """Objectives and constraints of a batch: ``problem.evaluate(designs)``."""
+        return problem.evaluate(designs)
+
+    def close(self):
+        """Nothing to release."""
+
+
+class Evaluator:
+    """A problem behind a budget, a journal and the Deb-best bookkeeping.
+
+    Parameters
+    ----------
+    problem : Problem
+    budget : int
+        Model evaluations allowed.
+    executor : object, optional
+        With ``evaluate(problem, designs)``; default :class:`SerialExecutor`.
+    replay : Journal, optional
+        A checkpoint to serve before evaluating anything new.
+    on_iteration : callable, optional
+        Called with the journal at the end of every iteration (to save a checkpoint).
+    """
+
+    def __init__(self, problem, budget, executor=None, replay=None, on_iteration=None):
+        self.problem = problem
+        self.budget = int(budget)
+        self.executor = executor or SerialExecutor()
+        self.replay = replay or Journal()
+        self.journal = Journal(seconds=self.replay.seconds)
+        self.on_iteration = on_iteration
+        self.nfev = 0
+        self.nit = 0
+        self.history = []
+        self.best = None  # (x, objective, violation)
+        self.best_feasible = np.nan
+        self._started = time.perf_counter()
+
+    @property
+    def lower(self):
+        """Lower bounds of the design variables."""
+        return np.asarray(self.problem.lower, dtype=float)
+
+    @property
+    def upper(self):
+        """Upper bounds of the design variables."""
+        return np.asarray(self.problem.upper, dtype=float)
+
+    @property
+    def remaining(self):
+        """Evaluations left in the budget."""
+        return self.budget - self.nfev
+
+    def __call__(self, designs):
+        """Evaluate a batch (k, n_var); returns objectives (k,) and violations (k,)."""
+        designs = np.array(designs, dtype=float, ndmin=2)  # a copy: callers update theirs
+        if len(designs) > self.remaining:
+            raise BudgetExhausted(f"asked for {len(designs)} evaluations, "
+                                  f"{self.remaining} left")
+        index = len(self.journal.designs)
+        if index < len(self.replay.designs):
+            if not np.array_equal(self.replay.designs[index], designs):
+                raise CheckpointError(
+                    f"the checkpoint does not match this run at batch {index + 1}: it was "
+                    "written by another version, config or seed")
+            objectives = self.replay.objectives[index]
+            constraints = self.replay.constraints[index]
+        else:
+            start = time.perf_counter()
+            objectives, constraints = self.executor.evaluate(self.problem, designs)
+            objectives = np.asarray(objectives, dtype=float).reshape(len(designs))
+            constraints = np.asarray(constraints, dtype=float).reshape(len(designs), -1)
+            self.journal.seconds += time.perf_counter() - start
+        self.journal.designs.append(designs)
+        self.journal.objectives.append(objectives)
+        self.journal.constraints.append(constraints)
+        self.nfev += len(designs)
+        violations = violation(constraints)
+        order = deb_order(objectives, violations)
+        first = order[0]
+        if self.best is None or deb_better(objectives[first], violations[first],
+                                           self.best[1], self.best[2]):
+            self.best = (designs[first].copy(), float(objectives[first]),
+                         float(violations[first]))
+        feasible = objectives[violations <= 0]
+        if feasible.size:
+            self.best_feasible = float(np.nanmin([self.best_feasible, feasible.min()]))
+        return objectives.copy(), violations  # a copy: callers may update it in place
+
+    def iteration_done(self):
+        """Mark the end of an iteration: history entry and checkpoint."""
+        self.nit += 1
+        self.history.append({"iteration": self.nit, "nfev": self.nfev, "best": self.best[1],
+                             "best_feasible": self.best_feasible,
+                             "violation": self.best[2]})
+        if self.on_iteration is not None:
+            self.on_iteration(self.journal)
+
+    def result(self, message):
+        """The run's :class:`Result`."""
+        if self.history and self.history[-1]["nfev"] != self.nfev:
+            self.iteration_done()  # a final, partial iteration
+        x, objective, violation_value = self.best
+        success = violation_value <= 0
+        if not success:
+            message += "; no feasible design was seen: the best is the least infeasible"
+        # a resumed run: the earlier sessions' evaluation time plus this session's time
+        wall = self.replay.seconds + time.perf_counter() - self._started
+        return Result(x=x, fun=objective, violation=violation_value, nfev=self.nfev,
+                      nit=self.nit, success=bool(success), message=message,
+                      history=self.history, wall_time=wall)
+
+
+def clip(designs, lower, upper):
+    """Designs clipped into the bounds."""
+    return np.minimum(np.maximum(designs, lower), upper)
+
+
+def uniform(rng, count, lower, upper):
+    """``count`` designs uniformly inside the bounds."""
+    return lower + rng.random((count, lower.size)) * (upper - lower)
+
+
+def minimize(problem, algorithm, budget, seed, executor=None, replay=None, on_iteration=None):
+    """Run one algorithm on a problem with a budget of evaluations.
+
+    Parameters
+    ----------
+    problem : Problem
+    algorithm : object
+        With ``run(evaluator, rng)`` returning a message.
+    budget : int
+    seed : int or numpy.random.SeedSequence
+    executor, replay, on_iteration
+        See :class:`Evaluator`.
+
+    Returns
+    -------
+    Result
+    """
+    evaluator = Evaluator(problem, budget, executor, replay, on_iteration)
+    rng = np.random.default_rng(seed)
+    try:
+        message = algorithm.run(evaluator, rng)
+    except BudgetExhausted:
+        message = "evaluation budget used"
+    if evaluator.best is None:
+        raise RideError(f"{algorithm.name}: the budget ({budget}) allowed no evaluation")
+    return evaluator.result(message)
