@@ -355,6 +355,187 @@ def compare_damping(
         console.print(f"wrote {out}/compare-damping.csv, .json and the plots")
 
 
+def _table3(document):
+    """Rich table of Table 3, one column per design: variables, objective, feasibility."""
+    from rich import box
+    from rich.markup import escape
+    from rich.table import Table
+
+    rows = document["rows"]
+    objective = next(key for key in rows[0] if key.startswith("objective ["))
+    checked = next(key for key in rows[0] if key.startswith("time objective ["))
+    error = checked.replace("time objective", "time objective_se")
+    speeds = ", ".join(f"{s:g}" for s in document["objective"]["speeds [km/h]"])
+    table = Table(title=f"ride optimise: Table 3 ({document['objective']['method']} objective "
+                  f"at {speeds} km/h; time-domain check over "
+                  f"{document['objective']['final_realisations']} roads)",
+                  box=box.SIMPLE_HEAD)
+    table.add_column("", no_wrap=True)
+    for row in rows:
+        table.add_column(row["design"], justify="right", no_wrap=True)
+
+    def line(label, cell):
+        table.add_row(escape(label), *[cell(row) for row in rows])
+
+    for variable in document["variables"]:
+        header = f"{variable['name']} [{variable['unit']}]"
+        line(header, lambda row, header=header: f"{row[header]:.6g}")
+    table.add_section()
+    line(objective, lambda row: f"{row[objective]:.5g}")
+    line("feasible", lambda row: "yes" if row["feasible"] else "NO")
+    line("nfev", lambda row: "-" if row["nfev"] is None else str(row["nfev"]))
+    line("wall time [s]", lambda row: "-" if row["wall time [s]"] is None
+         else f"{row['wall time [s]']:.1f}")
+    line(checked, lambda row: _value_text(row, checked, error))
+    line("time feasible", lambda row: "yes" if row["time feasible"] else "NO")
+    return table
+
+
+class _OptimiseProgress:
+    """A rich progress bar per algorithm on stderr (only when stderr is a terminal)."""
+
+    def __init__(self):
+        from rich.console import Console
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
+
+        console = Console(stderr=True)
+        self.progress = Progress(TextColumn("{task.description}"), BarColumn(),
+                                 MofNCompleteColumn(), TextColumn("{task.fields[best]}"),
+                                 console=console, disable=not console.is_terminal)
+        self.tasks = {}
+
+    def __call__(self, name, nfev, budget, best, best_feasible):
+        if name not in self.tasks:
+            self.tasks[name] = self.progress.add_task(name, total=budget, best="")
+        text = (f"best feasible {best_feasible:.5g}" if best_feasible == best_feasible
+                else f"best (infeasible) {best:.5g}")
+        self.progress.update(self.tasks[name], completed=nfev, best=text)
+
+    def __enter__(self):
+        self.progress.start()
+        return self
+
+    def __exit__(self, *exception):
+        self.progress.stop()
+
+
+class Objective(StrEnum):
+    """Eq. (22) forms."""
+
+    normalised = "normalised"
+    raw = "raw"
+
+
+class ObjectiveMethod(StrEnum):
+    """Objective evaluation methods."""
+
+    statlin = "statlin"
+    time = "time"
+
+
+@app.command("optimise")
+@_reports_errors
+def optimise_command(
+    algo: Annotated[str, typer.Option(
+        "--algo", help="pso, cs, direct, ga, de, a comma list, or all (the paper's CS, DIRECT, "
+        "GA and PSO).")] = "all",
+    vehicle: VehicleOption = None,
+    road: RoadOption = None,
+    config: _optional(Path, "--config", "Optimise YAML (variables and bounds, objective, "
+                      "budget, algorithm parameters). Default: eq. 23 with Table 2's "
+                      "bounds.") = None,
+    run: _optional(Path, "--run", "Run-settings YAML (duration, time step, seed) of the time "
+                   "evaluations.") = None,
+    speeds: _optional(str, "--speeds", "Objective speeds [km/h]; the objective is their mean. "
+                      "Default: 60.") = None,
+    objective: _optional(Objective, "--objective", "normalised (each fi over its original "
+                         "value) or raw (SI sum). Default: normalised.") = None,
+    method: _optional(ObjectiveMethod, "--method", "statlin (deterministic, fast) or time "
+                      "(nonlinear RK4 on frozen roads). Default: statlin.") = None,
+    realisations: _optional(int, "--realisations", "Frozen roads of the time objective. "
+                            "Default: 1.") = None,
+    budget: _optional(int, "--budget", "Model evaluations per algorithm. Default: "
+                      "2000.") = None,
+    final_realisations: _optional(int, "--final-realisations", "Roads of the final "
+                                  "time-domain re-evaluation. Default: 8.") = None,
+    workers: _optional(int, "--workers", "Local processes evaluating each batch. "
+                       "Default: 1.") = None,
+    seed: SeedOption = None,
+    set_: SetOption = None,
+    json_output: JsonOption = False,
+    out: _optional(Path, "--out", "Directory for table3.csv/.json, convergence.csv/.png, "
+                   "constraints.csv, best-<algo>.yaml and the checkpoints.") = None,
+    resume: _optional(Path, "--resume", "Continue the interrupted run in this directory "
+                      "(its settings come from DIR/run.json).") = None,
+):
+    """Optimise suspension stiffness and damper parameters (eqs. 22-26) with PSO, CS, DIRECT,
+    GA (and DE) at equal budgets."""
+    from ridecli import optimisation, plots, study
+    from ridecli.optimise import ALGORITHMS, PAPER_ALGORITHMS
+
+    if resume is not None:
+        given = [flag for flag, value in (
+            ("--vehicle", vehicle), ("--road", road), ("--config", config), ("--run", run),
+            ("--speeds", speeds), ("--objective", objective), ("--method", method),
+            ("--realisations", realisations), ("--budget", budget), ("--seed", seed),
+            ("--final-realisations", final_realisations), ("--workers", workers),
+            ("--set", set_), ("--out", out)) if value]
+        if given or algo != "all":
+            raise typer.BadParameter(f"--resume takes every setting from {resume}/run.json; "
+                                     f"drop {', '.join(given) or '--algo'}")
+        documents, names = optimisation.read_manifest(resume)
+        setup = study.load_resolved(documents, str(resume / optimisation.MANIFEST))
+        out = resume
+    else:
+        names = list(PAPER_ALGORITHMS) if algo == "all" else [a.strip() for a in algo.split(",")]
+        unknown = [name for name in names if name not in ALGORITHMS]
+        if unknown or not names:
+            raise typer.BadParameter(f"unknown algorithm {', '.join(unknown) or algo!r}; choose "
+                                     f"from {', '.join(ALGORITHMS)} or all", param_hint="--algo")
+        options = [
+            (f"--speeds {speeds}", "optimise", ("objective", "speeds"), speeds),
+            (f"--objective {objective}", "optimise", ("objective", "mode"),
+             objective.value if objective else None),
+            (f"--method {method}", "optimise", ("objective", "method"),
+             method.value if method else None),
+            (f"--realisations {realisations}", "optimise", ("objective", "realisations"),
+             realisations),
+            (f"--budget {budget}", "optimise", ("budget",), budget),
+            (f"--final-realisations {final_realisations}", "optimise",
+             ("final_realisations",), final_realisations),
+            (f"--workers {workers}", "optimise", ("workers",), workers),
+            (f"--seed {seed}", "run", ("seed",), seed),
+        ]
+        setup = study.load_setup(vehicle, road, run, set_ or (), optimise=config,
+                                 options=options,
+                                 sections=("vehicle", "road", "run", "optimise"))
+    try:
+        with _OptimiseProgress() as progress:
+            document = optimisation.optimise(setup, names, out, resume is not None, progress)
+    except KeyboardInterrupt:
+        where = (f"the checkpoints in {out} keep every finished iteration; continue with: "
+                 f"ride optimise --resume {out}") if out is not None else (
+                 "nothing was saved (no --out)")
+        typer.echo(f"interrupted: {where}", err=True)
+        raise typer.Exit(130) from None
+    if out is not None:
+        optimisation.write_outputs(document, out, plots.convergence(document))
+    if json_output:
+        from ridecli import io
+
+        shown = {key: value for key, value in document.items() if key != "best_designs"}
+        sys.stdout.write(io.json_text(shown))
+        return
+    console = _console()
+    console.print(_table3(document))
+    for name, result in document["results"].items():
+        if not result["success"]:
+            console.print(f"{name}: {result['message']}")
+    if out is not None:
+        console.print(f"wrote {out}/table3.csv, table3.json, convergence.csv, convergence.png, "
+                      "constraints.csv and best-<algo>.yaml")
+
+
 @app.command()
 @_reports_errors
 def road(

@@ -39,7 +39,7 @@ from ridecli.responses import RunSettings
 from ridecli.vehicle import Body, Link, Point, Vehicle
 
 ROAD_BODY = "road"
-SECTIONS = ("vehicle", "road", "run")
+SECTIONS = ("vehicle", "road", "run", "optimise")
 
 
 class Strict(BaseModel):
@@ -362,7 +362,125 @@ def _number(text):
     return number
 
 
-MODELS = {"vehicle": VehicleConfig, "road": RoadConfig, "run": RunConfig}
+#: Units of design variables inferred from the last part of their config path.
+VARIABLE_UNITS = {"stiffness": "N/m", "damping": "N s/m", "c2": "-", "c3": "-", "eta": "-",
+                  "n": "-", "mass": "kg", "pitch_inertia": "kg m^2", "x": "m", "offset": "m"}
+
+
+class VariableConfig(Strict):
+    """One design variable: a vehicle config field and its bounds (in the config's units)."""
+
+    path: str = Field(description="dotted vehicle config path, e.g. suspension.front.stiffness")
+    lower: float = Field(allow_inf_nan=False)
+    upper: float = Field(allow_inf_nan=False)
+    unit: str | None = Field(None, description="default: inferred from the path")
+
+    @model_validator(mode="after")
+    def _ordered(self):
+        if not self.lower < self.upper:
+            raise ValueError(f"lower ({self.lower}) must be below upper ({self.upper})")
+        return self
+
+
+class ObjectiveConfig(Strict):
+    """Eq. (22) and how it is evaluated."""
+
+    mode: Literal["normalised", "raw"] = Field(
+        "normalised", description="normalised: each fi over its value at the original design; "
+        "raw: the plain sum of the SI values (m/s^2, m, m, -, -)")
+    weights: dict[Literal["f1", "f2", "f3", "f4", "f5"], NonNegativeFloat] = Field(
+        default_factory=dict, description="weight of each term, default 1")
+    speeds: SpeedSpec = Field([60.0], description="[km/h]; the objective is the mean over them")
+    method: Literal["statlin", "time"] = "statlin"
+    realisations: PositiveInt = Field(1, description="frozen roads of the time method")
+
+    @field_validator("speeds", mode="before")
+    @classmethod
+    def _parse_speeds(cls, value):
+        return parse_speeds(value)
+
+
+class SwarmConfig(Strict):
+    """PSO parameters (``ridecli/optimise/swarm.py``)."""
+
+    population: int = Field(40, ge=2)
+    inertia: float = Field(0.7298, ge=0, lt=1)
+    cognitive: NonNegativeFloat = 1.49618
+    social: NonNegativeFloat = 1.49618
+    velocity_clamp: float = Field(0.2, gt=0, le=1)
+
+
+class CuckooConfig(Strict):
+    """Cuckoo-search parameters (``ridecli/optimise/cuckoo.py``)."""
+
+    nests: int = Field(25, ge=3)
+    discovery: float = Field(0.25, gt=0, lt=1)
+    step_scale: PositiveFloat = 1.0
+    levy_exponent: float = Field(1.5, gt=0, le=2)
+
+
+class GeneticConfig(Strict):
+    """GA parameters (``ridecli/optimise/genetic.py``)."""
+
+    population: int = Field(40, ge=4)
+    crossover: float = Field(0.9, ge=0, le=1)
+    eta_c: PositiveFloat = 15.0
+    eta_m: PositiveFloat = 20.0
+    mutation: float | None = Field(None, ge=0, le=1, description="default 1/n_var")
+    elites: int = Field(2, ge=0)
+
+
+class DirectConfig(Strict):
+    """DIRECT parameters (``ridecli/optimise/direct.py``)."""
+
+    penalty: PositiveFloat = 1000.0
+    locally_biased: bool = True
+    eps: PositiveFloat = 1e-4
+
+
+class DifferentialConfig(Strict):
+    """Differential-evolution parameters (``ridecli/optimise/differential.py``)."""
+
+    population: int = Field(40, ge=4)
+    mutation: tuple[NonNegativeFloat, NonNegativeFloat] = (0.5, 1.0)
+    recombination: float = Field(0.7, ge=0, le=1)
+    penalty: PositiveFloat = 1000.0
+
+
+class AlgorithmsConfig(Strict):
+    """Parameters of every algorithm."""
+
+    pso: SwarmConfig = Field(default_factory=SwarmConfig)
+    cs: CuckooConfig = Field(default_factory=CuckooConfig)
+    ga: GeneticConfig = Field(default_factory=GeneticConfig)
+    direct: DirectConfig = Field(default_factory=DirectConfig)
+    de: DifferentialConfig = Field(default_factory=DifferentialConfig)
+
+
+class OptimiseConfig(Strict):
+    """The optimisation problem and its algorithms (spec section 6)."""
+
+    variables: dict[str, VariableConfig]
+    objective: ObjectiveConfig = Field(default_factory=ObjectiveConfig)
+    budget: PositiveInt = Field(2000, description="model evaluations per algorithm")
+    final_realisations: PositiveInt = Field(
+        8, description="time-domain realisations of the final re-evaluation")
+    workers: PositiveInt = Field(1, description="local processes evaluating each batch")
+    algorithms: AlgorithmsConfig = Field(default_factory=AlgorithmsConfig)
+
+    @model_validator(mode="after")
+    def _variables(self):
+        if not self.variables:
+            raise ValueError("variables: give at least one design variable")
+        for name, variable in self.variables.items():
+            last = variable.path.rsplit(".", 1)[-1]
+            if variable.unit is None and last != "c1" and last not in VARIABLE_UNITS:
+                raise ValueError(f"variables.{name}.unit: give the unit of {variable.path}")
+        return self
+
+
+MODELS = {"vehicle": VehicleConfig, "road": RoadConfig, "run": RunConfig,
+          "optimise": OptimiseConfig}
 
 
 class _Loader(yaml.SafeLoader):
@@ -389,6 +507,13 @@ def default_document(section):
     """The built-in default YAML of a section, as a dict."""
     text = resources.files("ridecli").joinpath("defaults", f"{section}.yaml").read_text()
     return _safe_load(text)
+
+
+def yaml_text(document, header=""):
+    """YAML text of a document (block style, keys in order), after ``header`` comment lines."""
+    comments = "".join(f"# {line}\n" for line in header.splitlines())
+    return comments + yaml.safe_dump(document, sort_keys=False, default_flow_style=None,
+                                     width=100)
 
 
 def read_yaml(path):
@@ -581,6 +706,69 @@ def load(section, path=None, overrides=()):
 
 
 # ----------------------------------------------------------------------------- conversion
+
+
+class VehicleBuilder:
+    """Vehicles from design values at config paths: the bridge from a design vector to the
+    model, validated like any vehicle file (picklable, for worker processes).
+
+    Parameters
+    ----------
+    document : dict
+        A resolved vehicle document.
+    variables : dict
+        Name -> :class:`VariableConfig`.
+    source : str
+        How errors name the variables, e.g. the optimise config's file.
+    """
+
+    def __init__(self, document, variables, source="optimise config"):
+        self.document = copy.deepcopy(document)
+        self.names = list(variables)
+        self.paths = [tuple(v.path.split(".")) for v in variables.values()]
+        self.original = []
+        for name, path in zip(self.names, self.paths, strict=True):
+            node = self.document
+            for key in path:
+                node = node.get(key) if isinstance(node, dict) else None
+            if isinstance(node, bool) or not isinstance(node, int | float):
+                raise ConfigError(f"{source}: [variables -> {name} -> path] "
+                                  f"{'.'.join(path)} is not a number in the vehicle config")
+            self.original.append(float(node))
+
+    def units(self, variables):
+        """Unit of each variable: given, or inferred from its path and the vehicle config."""
+        found = []
+        for variable, path in zip(variables.values(), self.paths, strict=True):
+            if variable.unit is not None:
+                found.append(variable.unit)
+            elif path[-1] == "c1":
+                node = self.document
+                for key in path[:-1]:
+                    node = node[key]
+                found.append(f"N/({node.get('velocity_unit', 'mm/s')})^c3")
+            else:
+                found.append(VARIABLE_UNITS[path[-1]])
+        return found
+
+    def document_of(self, values):
+        """The vehicle document with the design's values set."""
+        document = copy.deepcopy(self.document)
+        for path, value in zip(self.paths, values, strict=True):
+            node = document
+            for key in path[:-1]:
+                node = node[key]
+            node[path[-1]] = float(value)
+        return document
+
+    def config(self, values, source="design"):
+        """Validated vehicle config of a design."""
+        return validate("vehicle", self.document_of(values), source)
+
+    def __call__(self, values):
+        """Numeric vehicle of a design."""
+        return to_vehicle(self.config(values))
+
 
 
 def _damper(law):

@@ -33,6 +33,16 @@ class Constraint:
         return min(self.value - self.lower, self.upper - self.value)
 
     @property
+    def normalised(self):
+        """``g <= 0`` form for optimisers: the violation over the limits' scale (their
+        distance for a two-sided constraint, the limit's magnitude for a one-sided one) [-]."""
+        if np.isfinite(self.lower) and np.isfinite(self.upper):
+            scale = self.upper - self.lower
+        else:
+            scale = abs(self.upper if np.isfinite(self.upper) else self.lower)
+        return -self.margin / scale
+
+    @property
     def satisfied(self):
         """Whether the value lies within its limits."""
         return bool(self.margin >= 0)
@@ -106,3 +116,32 @@ def tyre_load_constraints(dtl_by_axle, speeds_kmh, limit):
         for axle, values in dtl_by_axle.items()
         for i, speed in enumerate(speeds_kmh)
     ]
+
+
+def design_constraints(vehicle, limits, dtl_by_axle, speeds_kmh):
+    """Eqs. (24)-(26) of one design.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Eqs. (24)-(25) need links ``suspension.front`` and ``suspension.rear`` and static loads
+        ``front`` and ``rear``; without them only eq. (26) applies.
+    limits : object
+        See :func:`static_constraints`, plus ``dtl_max``.
+    dtl_by_axle : dict
+        Axle -> ndarray (S,) of DTL [-].
+    speeds_kmh : sequence of float
+        [km/h]
+
+    Returns
+    -------
+    list of Constraint
+    """
+    links = {link.name: link for link in vehicle.links}
+    found = []
+    if ({"suspension.front", "suspension.rear"} <= set(links)
+            and {"front", "rear"} <= set(vehicle.static_load)):
+        found += static_constraints(
+            links["suspension.front"].stiffness, links["suspension.rear"].stiffness,
+            vehicle.static_load["front"], vehicle.static_load["rear"], vehicle.gravity, limits)
+    return found + tyre_load_constraints(dtl_by_axle, speeds_kmh, limits.dtl_max)

@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import csv
+import hashlib
 import io
 import json
 import math
 import os
 import tempfile
+import zipfile
 from pathlib import Path
+
+import numpy as np
 
 from ridecli import __version__
 from ridecli.errors import ConfigError, RideError
@@ -139,3 +143,45 @@ def read_reference(path):
     if not entries:
         raise ConfigError(f"{path}: no data rows after the header")
     return entries
+
+
+def fingerprint(document):
+    """A short hash identifying a run's settings (checkpoints must match it)."""
+    return hashlib.sha256(json_text(document).encode()).hexdigest()[:16]
+
+
+def write_checkpoint(path, arrays, stamp):
+    """Save arrays and the run's fingerprint atomically as ``.npz``."""
+    buffer = io.BytesIO()
+    np.savez(buffer, fingerprint=np.array(stamp), **arrays)
+    atomic_write(path, buffer.getvalue())
+
+
+def read_checkpoint(path, stamp):
+    """Arrays of a checkpoint written by :func:`write_checkpoint` for the same run.
+
+    Raises
+    ------
+    ConfigError
+        The file is damaged, or was written by a run with other settings.
+    """
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {key: data[key] for key in data.files}
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError) as error:
+        raise ConfigError(f"{path}: damaged checkpoint ({error}); delete it to start that "
+                          "algorithm again") from None
+    if str(arrays.pop("fingerprint", "")) != stamp:
+        raise ConfigError(f"{path}: checkpoint of a run with other settings (config, seed, "
+                          "budget or version); it cannot be resumed by this run")
+    return arrays
+
+
+def read_json(path):
+    """A JSON document from a file; ConfigError naming the file when it cannot be read."""
+    try:
+        return json.loads(Path(path).read_text())
+    except OSError as error:
+        raise ConfigError(f"{path}: cannot read ({error.strerror})") from None
+    except json.JSONDecodeError as error:
+        raise ConfigError(f"{path}: malformed JSON at line {error.lineno}") from None

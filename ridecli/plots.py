@@ -134,3 +134,40 @@ def equivalent_coefficient(curves, amplitude, frequency):
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(fontsize=8)
     return _png(figure)
+
+
+def convergence(document):
+    """Best objective against iteration for every algorithm (the paper's Figure 9).
+
+    Parameters
+    ----------
+    document : dict
+        A ``ride optimise`` document; its ``convergence`` rows are plotted (best feasible
+        objective where one was seen, dashed best-by-Deb's-rules before that).
+    """
+    figure = Figure(figsize=(7.0, 4.5))
+    axes = figure.add_subplot()
+    labels = list(dict.fromkeys(row["algorithm"] for row in document["convergence"]))
+    for number, label in enumerate(labels):
+        rows = [row for row in document["convergence"] if row["algorithm"] == label]
+        iteration = np.array([row["iteration"] for row in rows])
+        feasible = np.array([np.nan if row["best_feasible"] is None else row["best_feasible"]
+                             for row in rows], dtype=float)
+        best = np.array([row["best"] for row in rows], dtype=float)
+        axes.plot(iteration, feasible, color=f"C{number}", label=f"{label} (best feasible)")
+        before = np.isnan(feasible)
+        if before.any():
+            axes.plot(iteration[before], best[before], color=f"C{number}", linestyle="--",
+                      label=f"{label} (infeasible, least violation)")
+    original = document["rows"][0]
+    key = next(k for k in original if k.startswith("objective ["))
+    axes.axhline(original[key], color="0.4", linewidth=0.8, linestyle=":",
+                 label="original design")
+    axes.set_xscale("log")
+    axes.set_xlabel("iteration")
+    axes.set_ylabel(key.replace("objective", "objective f, eq. (22)"))
+    axes.set_title(f"convergence at a budget of {document['budget']} evaluations "
+                   f"({document['objective']['method']})")
+    axes.grid(True, which="both", alpha=0.3)
+    axes.legend(fontsize=8)
+    return _png(figure)

@@ -23,15 +23,16 @@ class Setup:
     road: configuration.RoadConfig
     run: configuration.RunConfig
     documents: dict
+    optimise: configuration.OptimiseConfig | None = None
 
 
 def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None,
-               run_defaults=None):
-    """Load the three configs (files or built-in defaults) with ``--set`` overrides.
+               run_defaults=None, optimise=None, options=(), sections=("vehicle", "road", "run")):
+    """Load the configs (files or built-in defaults) with ``--set`` overrides.
 
     Parameters
     ----------
-    vehicle, road, run : path or None
+    vehicle, road, run, optimise : path or None
     overrides : sequence of str
         ``dotted.path=value``.
     run_options : dict, optional
@@ -40,6 +41,10 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
     run_defaults : dict, optional
         A command's own defaults for the built-in run config (e.g. ``compare-damping`` runs
         30:100:10 km/h); not applied over a run file, and overridden by ``--set`` and options.
+    options : sequence of (label, section, path, value)
+        Further command-line options as overrides of any section (``None`` values left out).
+    sections : tuple of str
+        The sections to load (add ``"optimise"`` for ``ride optimise``).
     """
     parsed = []
     if run is None:
@@ -50,15 +55,27 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
         if value is not None:
             label = f"--{key.replace('_', '-')} {value}"
             parsed.append(configuration.Override(label, "run", (key,), value))
-    loaded = {}
-    for section, path in (("vehicle", vehicle), ("road", road), ("run", run)):
-        loaded[section] = configuration.load(section, path, parsed)
+    for label, section, path, value in options:
+        if value is not None:
+            parsed.append(configuration.Override(label, section, tuple(path), value))
+    files = {"vehicle": vehicle, "road": road, "run": run, "optimise": optimise}
+    loaded = {section: configuration.load(section, files[section], parsed)
+              for section in sections}
     return Setup(
         vehicle=loaded["vehicle"][0],
         road=loaded["road"][0],
         run=loaded["run"][0],
         documents={section: document for section, (_, document) in loaded.items()},
+        optimise=loaded["optimise"][0] if "optimise" in loaded else None,
     )
+
+
+def load_resolved(documents, source):
+    """A Setup from the resolved documents an earlier run recorded (``run.json``)."""
+    models = {section: configuration.validate(section, document, f"{source}: {section}")
+              for section, document in documents.items()}
+    return Setup(vehicle=models["vehicle"], road=models["road"], run=models["run"],
+                 documents=documents, optimise=models.get("optimise"))
 
 
 def _statistics_rows(evaluation, design=0):
@@ -78,17 +95,10 @@ def _statistics_rows(evaluation, design=0):
     return rows
 
 
-def design_constraints(vehicle_config, dtl_by_axle, speeds_kmh):
-    """Eqs. (24)-(26) for one design: name -> value, limits, margin (empty where the vehicle
-    lacks a front and rear suspension)."""
-    limits = vehicle_config.constraints
-    suspension, loads = vehicle_config.suspension, vehicle_config.static_load
-    found = []
-    if {"front", "rear"} <= set(suspension) and {"front", "rear"} <= set(loads):
-        found += constraint_rules.static_constraints(
-            suspension["front"].stiffness, suspension["rear"].stiffness,
-            loads["front"], loads["rear"], vehicle_config.gravity, limits)
-    found += constraint_rules.tyre_load_constraints(dtl_by_axle, speeds_kmh, limits.dtl_max)
+def design_constraints(vehicle_config, vehicle, dtl_by_axle, speeds_kmh):
+    """Eqs. (24)-(26) for one design as output: name -> value, limits, margin."""
+    found = constraint_rules.design_constraints(vehicle, vehicle_config.constraints,
+                                                dtl_by_axle, speeds_kmh)
     return {c.name: c.as_dict() for c in found}
 
 
@@ -125,7 +135,7 @@ def simulate(setup):
         units=units,
         descriptions={key: description_of(key) for key in evaluation.keys},
         rows=rows,
-        constraints=design_constraints(setup.vehicle, dtl, speeds_kmh),
+        constraints=design_constraints(setup.vehicle, vehicle, dtl, speeds_kmh),
     )
     if setup.run.realisations > 1 and setup.run.method != "time":
         document["notes"] = [f"method {setup.run.method} is deterministic: realisations "

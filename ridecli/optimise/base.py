@@ -28,6 +28,7 @@ from typing import Protocol
 import numpy as np
 
 from ridecli.errors import RideError
+from ridecli.optimise.executors import SerialExecutor
 
 
 class Problem(Protocol):
@@ -158,17 +159,6 @@ class Journal:
                    float(arrays["seconds"]))
 
 
-class SerialExecutor:
-    """Evaluates a batch in this process."""
-
-    def evaluate(self, problem, designs):
-        """Objectives and constraints of a batch: ``problem.evaluate(designs)``."""
-        return problem.evaluate(designs)
-
-    def close(self):
-        """Nothing to release."""
-
-
 class Evaluator:
     """A problem behind a budget, a journal and the Deb-best bookkeeping.
 
@@ -178,11 +168,13 @@ class Evaluator:
     budget : int
         Model evaluations allowed.
     executor : object, optional
-        With ``evaluate(problem, designs)``; default :class:`SerialExecutor`.
+        With ``evaluate(problem, designs)``; default
+        :class:`ridecli.optimise.executors.SerialExecutor`.
     replay : Journal, optional
         A checkpoint to serve before evaluating anything new.
     on_iteration : callable, optional
-        Called with the journal at the end of every iteration (to save a checkpoint).
+        Called with the evaluator at the end of every iteration (to save its ``journal`` as a
+        checkpoint, to show progress).
     """
 
     def __init__(self, problem, budget, executor=None, replay=None, on_iteration=None):
@@ -257,7 +249,7 @@ class Evaluator:
                              "best_feasible": self.best_feasible,
                              "violation": self.best[2]})
         if self.on_iteration is not None:
-            self.on_iteration(self.journal)
+            self.on_iteration(self)
 
     def result(self, message):
         """The run's :class:`Result`."""

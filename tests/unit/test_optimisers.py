@@ -141,8 +141,8 @@ def test_resume_after_interruption_equals_the_uninterrupted_run(name):
     for at in (2, 5, 9):  # batches: early, middle, late (a population run has 12-20)
         saved = []
 
-        def save(journal, saved=saved):  # what a checkpoint file would hold
-            saved.append(Journal.from_arrays(journal.arrays()))
+        def save(evaluator, saved=saved):  # what a checkpoint file would hold
+            saved.append(Journal.from_arrays(evaluator.journal.arrays()))
 
         with pytest.raises(KeyboardInterrupt):
             minimize(constrained(), ALGORITHMS[name](), budget, 3, executor=Interrupting(at),
@@ -160,7 +160,7 @@ def test_resume_after_interruption_equals_the_uninterrupted_run(name):
 def test_a_checkpoint_of_another_run_is_refused():
     saved = {}
     minimize(sphere(), ALGORITHMS["ga"](), 200, 1,
-             on_iteration=lambda journal: saved.update(journal=journal))
+             on_iteration=lambda evaluator: saved.update(journal=evaluator.journal))
     with pytest.raises(CheckpointError, match="does not match this run"):
         minimize(sphere(), ALGORITHMS["ga"](), 200, 2, replay=saved["journal"])
 

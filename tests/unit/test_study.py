@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from ridecli import config
+from ridecli.config import to_vehicle
 from ridecli.dampers import equivalent_coefficient
 from ridecli.study import design_constraints, load_setup, simulate
 
@@ -30,7 +31,8 @@ def test_equivalent_at_uses_the_eq8_coefficients():
 def test_constraints_of_the_original_design_by_hand():
     """Eqs. (24)-(25) with m_f = 4000 kg, m_r = 11188 kg, K = k/2 (docs/model.md)."""
     setup = load_setup()
-    constraints = design_constraints(setup.vehicle, {"rear": np.array([0.4])}, [60.0])
+    constraints = design_constraints(setup.vehicle, to_vehicle(setup.vehicle),
+                                     {"rear": np.array([0.4])}, [60.0])
     g = 9.81
     expected = {
         "static_deflection_front": 4000 * g / (2 * 410000 / 2),

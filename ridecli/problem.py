@@ -1,0 +1,111 @@
+"""The suspension optimisation problem: design vectors -> eq. (22) objective and eqs. (24)-(26)
+constraints, for a whole batch of designs in one call (spec section 6).
+
+The problem knows nothing of algorithms; the algorithms know nothing of vehicles. A design
+vector becomes a vehicle through ``build`` (``ridecli.config.VehicleBuilder``: the values set
+at their config paths, validated like a vehicle file).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from ridecli.constraints import design_constraints
+from ridecli.responses import evaluate, quadrature_nodes, time_profiles
+
+#: Eq. (22)'s terms: name -> (response key, factor from the response's unit to SI).
+TERMS = {
+    "f1": ("aw_seat", 1.0),      # [m/s^2]
+    "f2": ("sws_front", 1e-3),   # [mm] -> [m]
+    "f3": ("sws_rear", 1e-3),    # [mm] -> [m]
+    "f4": ("dtl_front", 1.0),    # [-]
+    "f5": ("dtl_rear", 1.0),     # [-]
+}
+
+
+class SuspensionProblem:
+    """Minimise eq. (22) subject to eqs. (24)-(26).
+
+    Parameters
+    ----------
+    build : callable
+        Design values (n_var,) -> Vehicle.
+    lower, upper, original : ndarray (n_var,)
+        Bounds and the original design, in the config's units.
+    road : road model
+    settings : RunSettings
+        Objective speeds [m/s], method (``statlin`` or ``time``), realisations, time step.
+    limits : object
+        Constraint limits (``ConstraintConfig``).
+    mode : {"normalised", "raw"}
+        Eq. (22) normalised by the original design's terms at each speed, or the SI sum.
+    weights : dict, optional
+        Term name -> weight, default 1.
+    dx : float
+        Road profile spacing of the time method [m].
+    """
+
+    def __init__(self, build, lower, upper, original, road, settings, limits,
+                 mode="normalised", weights=None, dx=0.01):
+        self.build = build
+        self.lower = np.asarray(lower, dtype=float)
+        self.upper = np.asarray(upper, dtype=float)
+        self.original = np.asarray(original, dtype=float)
+        self.road = road
+        self.settings = replace(settings, damping="nonlinear")
+        self.limits = limits
+        self.mode = mode
+        self.weights = np.array([(weights or {}).get(name, 1.0) for name in TERMS])
+        self.dx = dx
+        vehicle = build(self.original)
+        if self.settings.method == "time":
+            # frozen roads: every design of a run meets the same profiles (common random numbers)
+            self.profiles = time_profiles([vehicle], road, self.settings, dx)
+            self.nodes = None
+        else:
+            # fixed quadrature: a design's value does not depend on the rest of its batch
+            self.profiles = None
+            self.nodes = quadrature_nodes(vehicle, self.settings)
+        self.reference = None
+        self.reference = self.details(self.original[None])["terms"][0]
+
+    @property
+    def speeds_kmh(self):
+        """Objective speeds [km/h]."""
+        return [float(round(speed * 3.6, 9)) for speed in self.settings.speeds]
+
+    def details(self, designs):
+        """Everything about a batch of designs.
+
+        Returns
+        -------
+        dict
+            ``objective`` (n,), ``terms`` (n, S, 5) in SI units, ``constraints`` (a list of
+            Constraint lists) and ``evaluation`` (the responses).
+        """
+        designs = np.atleast_2d(designs)
+        vehicles = [self.build(design) for design in designs]
+        evaluation = evaluate(vehicles, self.road, self.settings, dx=self.dx,
+                              profiles=self.profiles, nodes=self.nodes)
+        terms = np.stack([evaluation.mean(key) * factor for key, factor in TERMS.values()],
+                         axis=-1)
+        normalised = self.mode == "normalised" and self.reference is not None
+        scaled = terms / self.reference if normalised else terms  # eq. (22), per speed
+        objective = np.mean(np.sum(scaled * self.weights, axis=-1), axis=-1)
+        axles = {key[4:]: evaluation.mean(key) for key in evaluation.keys
+                 if key.startswith("dtl_")}
+        constraints = [
+            design_constraints(vehicle, self.limits, {axle: values[d] for axle, values in
+                                                      axles.items()}, self.speeds_kmh)
+            for d, vehicle in enumerate(vehicles)
+        ]
+        return {"objective": objective, "terms": terms, "constraints": constraints,
+                "evaluation": evaluation}
+
+    def evaluate(self, designs):
+        """Objectives (n,) and normalised constraint values (n, m), ``g <= 0`` feasible."""
+        found = self.details(designs)
+        values = np.array([[c.normalised for c in row] for row in found["constraints"]])
+        return found["objective"], values
