@@ -379,6 +379,9 @@ class VariableConfig(Strict):
     def _ordered(self):
         if not self.lower < self.upper:
             raise ValueError(f"lower ({self.lower}) must be below upper ({self.upper})")
+        last = self.path.rsplit(".", 1)[-1]
+        if self.unit is None and last != "c1" and last not in VARIABLE_UNITS:
+            raise ValueError(f"give the unit of {self.path} (none is known for {last!r})")
         return self
 
 
@@ -472,10 +475,6 @@ class OptimiseConfig(Strict):
     def _variables(self):
         if not self.variables:
             raise ValueError("variables: give at least one design variable")
-        for name, variable in self.variables.items():
-            last = variable.path.rsplit(".", 1)[-1]
-            if variable.unit is None and last != "c1" and last not in VARIABLE_UNITS:
-                raise ValueError(f"variables.{name}.unit: give the unit of {variable.path}")
         return self
 
 

@@ -3,8 +3,11 @@
 An executor has ``evaluate(problem, designs) -> (objectives, constraints)`` and ``close()``;
 algorithms and problems do not know which one runs them, so a distributed executor can be
 added here without touching either. A design's value must not depend on the other designs of
-its batch (the suspension problem fixes its quadrature and roads for this), so every executor
-gives bit-identical results.
+its batch (the suspension problem fixes its quadrature and roads for this): chunks of two or
+more designs give bit-identical values, a one-design chunk may differ by rounding (2e-16,
+numpy's 2-D code paths). The pool evaluates batches smaller than its worker count (DIRECT's
+single points) in this process, so a run's result does not depend on the worker count except
+through such rounding.
 """
 
 from __future__ import annotations

@@ -1,0 +1,151 @@
+"""`ride optimise` from the shell (issue 4): the issue's examples at small budgets, the output
+files, resumption after Ctrl-C equal to an uninterrupted run, and clear errors."""
+
+import csv
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+from conftest import CONFIGS, ROOT, SHORT, ride
+
+SMALL = ["--budget", "120", "--final-realisations", "2", *SHORT]
+
+
+def _comparable(document):
+    """A Table 3 document without what legitimately differs between sessions."""
+    for row in document["rows"]:
+        row.pop("wall time [s]")
+    for result in document["results"].values():
+        result.pop("wall_time [s]")
+    return {key: document[key] for key in ("rows", "results", "convergence", "constraints")}
+
+
+@pytest.mark.parametrize("arguments", [
+    ["--algo", "pso"],
+    ["--algo", "ga", "--config", str(CONFIGS / "optimise.yaml"), "--speeds", "40,60,80",
+     "--objective", "raw"],
+    ["--algo", "cs", "--method", "time", "--realisations", "2", "--budget", "60"],
+    ["--algo", "de"],
+])
+def test_issue_examples_run(arguments):
+    result = ride("optimise", *SMALL, *arguments, "--json")
+    assert result.returncode == 0, result.stderr
+    document = json.loads(result.stdout)
+    assert [row["design"] for row in document["rows"]][0] == "Original"
+    for name, outcome in document["results"].items():
+        assert outcome["nfev"] <= int(arguments[arguments.index("--budget") + 1]) \
+            if "--budget" in arguments else outcome["nfev"] <= 120, name
+
+
+def test_all_writes_every_output_and_best_designs_simulate(tmp_path):
+    out = tmp_path / "optimise"
+    result = ride("optimise", "--algo", "all", "--seed", "1", "--out", str(out), *SMALL)
+    assert result.returncode == 0, result.stderr
+    with open(out / "table3.csv") as handle:
+        table = list(csv.DictReader(handle))
+    assert [row["design"] for row in table] == ["Original", "CS", "DIRECT", "GA", "PSO"]
+    assert list(table[0])[:10] == ["design", "kfs [N/m]", "krs [N/m]", "cf1 [N/(mm/s)^c3]",
+                                   "cf2 [-]", "cf3 [-]", "cr1 [N/(mm/s)^c3]", "cr2 [-]",
+                                   "cr3 [-]", "objective [-]"]
+    assert float(table[0]["objective [-]"]) == pytest.approx(5.0)
+    document = json.loads((out / "table3.json").read_text())
+    assert document["seed"] == 1 and set(document["config"]) == {"vehicle", "road", "run",
+                                                                   "optimise"}
+    with open(out / "convergence.csv") as handle:
+        convergence = list(csv.DictReader(handle))
+    assert {row["algorithm"] for row in convergence} == {"CS", "DIRECT", "GA", "PSO"}
+    assert list(convergence[0]) == ["algorithm", "iteration", "nfev", "best objective",
+                                    "best feasible objective"]
+    assert (out / "convergence.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with open(out / "constraints.csv") as handle:
+        constraints = list(csv.DictReader(handle))
+    assert {row["design"] for row in constraints} == {"Original", "CS", "DIRECT", "GA", "PSO"}
+    assert {row["evaluation"] for row in constraints} == {"statlin", "time"}
+    assert not (out / "checkpoints").exists()  # a finished run leaves no checkpoint behind
+    pso = next(row for row in table if row["design"] == "PSO")
+    simulated = ride("simulate", "--vehicle", str(out / "best-pso.yaml"), "--method", "statlin",
+                     "--json")
+    assert simulated.returncode == 0, simulated.stderr
+    row = json.loads(simulated.stdout)["rows"][0]
+    # the same design through `simulate`: its own quadrature panels, within 3e-4 (see
+    # tests/validation/test_problem.py)
+    assert row["aw_seat"] == pytest.approx(float(pso["f1 aw_seat [m/s^2]"]), rel=3e-4)
+
+
+def test_same_seed_same_result():
+    first = json.loads(ride("optimise", "--algo", "ga", *SMALL, "--json").stdout)
+    second = json.loads(ride("optimise", "--algo", "ga", *SMALL, "--json").stdout)
+    assert _comparable(first) == _comparable(second)
+
+
+@pytest.mark.parametrize("when", ["ga.npz", "direct.npz"])
+def test_interrupt_and_resume_equals_an_uninterrupted_run(tmp_path, when):
+    """Ctrl-C while the GA runs, or later during DIRECT; --resume must give the same table."""
+    out = tmp_path / "run"
+    arguments = ["optimise", "--algo", "ga,direct", "--budget", "300", "--final-realisations",
+                 "2", *SHORT]
+    process = subprocess.Popen([sys.executable, "-m", "ridecli", *arguments, "--out", str(out)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               cwd=ROOT)
+    checkpoint = out / "checkpoints" / when
+    deadline = time.monotonic() + 120
+    while not checkpoint.exists() and process.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.02)
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=120)
+    assert process.returncode == 130, stderr
+    assert f"ride optimise --resume {out}" in stderr and "Traceback" not in stderr
+    resumed = ride("optimise", "--resume", str(out), "--json")
+    assert resumed.returncode == 0, resumed.stderr
+    reference = ride(*arguments, "--json")
+    assert _comparable(json.loads(resumed.stdout)) == _comparable(json.loads(reference.stdout))
+    assert (out / "table3.csv").exists() and not (out / "checkpoints").exists()
+
+
+def test_damaged_or_foreign_checkpoints_are_refused(tmp_path):
+    out = tmp_path / "run"
+    (out / "checkpoints").mkdir(parents=True)
+    (out / "checkpoints" / "pso.npz").write_bytes(b"not a checkpoint")
+    result = ride("optimise", "--algo", "pso", "--out", str(out), *SMALL)
+    assert result.returncode == 1 and "holds checkpoints of an unfinished run" in result.stderr
+    result = ride("optimise", "--resume", str(out))
+    assert result.returncode == 1 and "nothing to resume" in result.stderr
+    (out / "run.json").write_text(json.dumps({"command": "optimise", "config": json.loads(
+        ride("optimise", "--algo", "pso", *SMALL, "--json").stdout)["config"],
+        "algorithms": ["pso"]}))
+    result = ride("optimise", "--resume", str(out))
+    assert result.returncode == 1 and "damaged checkpoint" in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+BAD = [
+    (["--set", "optimise.variables.kfs.lower=500000"], "[variables -> kfs]"),
+    (["--set", "optimise.variables.kfs.path=suspension.middle.stiffness"],
+     "[variables -> kfs -> path] suspension.middle.stiffness is not a number"),
+    (["--set", "optimise.variables.kfs.path=suspension.front.stiffnes"],
+     "--set optimise.variables.kfs.path=suspension.front.stiffnes: [variables -> kfs] give "
+     "the unit"),
+    (["--set", "optimise.final_realisations=0"], "[final_realisations]"),
+    (["--set", "optimise.objective.mode=best"], "[objective -> mode]"),
+    (["--set", "optimise.algorithms.cs.discovery=1.5"], "[algorithms -> cs -> discovery]"),
+    (["--set", "optimise.variables.cf2.lower=0.9"], "[suspension -> front -> damper -> c2]"),
+    (["--speeds", "0"], "[objective -> speeds]"),
+]
+
+
+@pytest.mark.parametrize(("arguments", "expected"), BAD)
+def test_bad_configs_exit_1_with_the_field_path(arguments, expected):
+    result = ride("optimise", "--algo", "pso", *arguments, *SMALL)
+    assert result.returncode == 1, result.stderr
+    assert expected in result.stderr and "Traceback" not in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("arguments", [["--algo", "newton"], ["--budget", "many"],
+                                       ["--resume", "x", "--budget", "10"]])
+def test_bad_usage_exits_2(arguments):
+    result = ride("optimise", *arguments)
+    assert result.returncode == 2 and "Traceback" not in result.stderr
