@@ -128,7 +128,7 @@ BAD = [
     (["--set", "optimise.variables.kfs.path=suspension.front.stiffnes"],
      "--set optimise.variables.kfs.path=suspension.front.stiffnes: [variables -> kfs] give "
      "the unit"),
-    (["--set", "optimise.final_realisations=0"], "[final_realisations]"),
+    (["--set", "optimise.workers=0"], "[workers]"),
     (["--set", "optimise.objective.mode=best"], "[objective -> mode]"),
     (["--set", "optimise.algorithms.cs.discovery=1.5"], "[algorithms -> cs -> discovery]"),
     (["--set", "optimise.variables.cf2.lower=0.9"], "[suspension -> front -> damper -> c2]"),
