@@ -102,7 +102,7 @@ def _designs(vehicle, count, rng):
     return designs
 
 
-def run(baseline_seconds=20.0, repeats=7, baseline_repeats=3):
+def run(baseline_seconds=20.0, repeats=7, baseline_repeats=3, optimise=True):
     """Measure and print the benchmark table; returns the measured figures."""
     vehicle_config, _ = config.load("vehicle")
     vehicle = config.to_vehicle(vehicle_config)
@@ -163,8 +163,40 @@ def run(baseline_seconds=20.0, repeats=7, baseline_repeats=3):
           f"(target 1e-3)")
     print(f"first simulate call in this process (compiled kernel loaded from cache): "
           f"{first_call:.2f} s")
-    return {"baseline": baseline, "single": ours_single, "batch": ours_batch,
-            "statlin": ours_statlin, "statlin_error": statlin_error, "first_call": first_call}
+    figures = {"baseline": baseline, "single": ours_single, "batch": ours_batch,
+               "statlin": ours_statlin, "statlin_error": statlin_error,
+               "first_call": first_call}
+    if optimise:
+        figures.update(optimisation_figures(baseline, repeats))
+    return figures
+
+
+def optimisation_figures(baseline, repeats):
+    """Evaluations per second of a 20-design batch of the optimisation problem (statlin and
+    time objective, 60 km/h), and the wall time of the four paper algorithms at the default
+    budget (statlin), printed; returns the figures."""
+    from ridecli import optimisation, study
+    from ridecli.optimise import PAPER_ALGORITHMS
+
+    setup = study.load_setup(sections=("vehicle", "road", "run", "optimise"))
+    rates = {}
+    for method in ("statlin", "time"):
+        problem = optimisation.build_problem(setup, method=method)
+        designs = np.random.default_rng(1).uniform(problem.lower, problem.upper, (20, 8))
+        seconds = _median_time(lambda problem=problem, designs=designs:
+                               problem.evaluate(designs), repeats if method == "statlin" else 3)
+        rates[method] = 20 / seconds
+    print(f"optimisation problem, 20-design batch: statlin {rates['statlin']:.0f} "
+          f"evaluations/s ({baseline * rates['statlin']:.0f}x solve_ivp), time "
+          f"{rates['time']:.1f} evaluations/s ({baseline * rates['time']:.0f}x)")
+    start = time.perf_counter()
+    document = optimisation.optimise(setup, PAPER_ALGORITHMS)
+    wall = time.perf_counter() - start
+    flag = "ok" if wall < 60 else "ABOVE"
+    print(f"ride optimise --algo all (CS, DIRECT, GA, PSO at {document['budget']} evaluations "
+          f"each, statlin, time-domain check included): {wall:.1f} s (target 60 s) {flag}")
+    return {"statlin_rate": rates["statlin"], "time_rate": rates["time"],
+            "optimise_all": wall}
 
 
 def main():
@@ -173,8 +205,10 @@ def main():
     parser.add_argument("--baseline-seconds", type=float, default=20.0,
                         help="simulated time of each baseline run [s] (default 20)")
     parser.add_argument("--repeats", type=int, default=7, help="repetitions of our cases")
+    parser.add_argument("--no-optimise", action="store_true",
+                        help="skip the optimisation figures (about 40 s)")
     arguments = parser.parse_args()
-    run(arguments.baseline_seconds, arguments.repeats)
+    run(arguments.baseline_seconds, arguments.repeats, optimise=not arguments.no_optimise)
 
 
 if __name__ == "__main__":

@@ -34,6 +34,8 @@ def test_readme_command_runs(command, tmp_path):
     arguments = shlex.split(command)[1:]
     if arguments[0] in ("simulate", "compare-damping"):
         arguments += SHORT
+    if arguments[0] == "optimise":  # a small budget; the last option given wins
+        arguments += ["--budget", "60", "--final-realisations", "2", *SHORT]
     arguments = [str(tmp_path / a) if a.startswith("results/") or a == "road.csv" else a
                  for a in arguments]
     result = ride(*arguments)

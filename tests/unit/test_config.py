@@ -106,14 +106,27 @@ def test_frequency_method_defaults_to_equivalent_damping():
         load_setup(run_options={"method": "frequency", "damping": "nonlinear"})
 
 
-def test_packaged_default_vehicle_is_the_shipped_config():
-    """configs/vehicle.yaml documents the built-in default: they must not drift apart."""
+@pytest.mark.parametrize("name", ["vehicle.yaml", "optimise.yaml"])
+def test_packaged_defaults_are_the_shipped_configs(name):
+    """configs/vehicle.yaml and configs/optimise.yaml document the built-in defaults: they
+    must not drift apart."""
     from importlib import resources
 
     from conftest import CONFIGS
 
-    packaged = resources.files("ridecli").joinpath("defaults", "vehicle.yaml").read_text()
-    assert (CONFIGS / "vehicle.yaml").read_text() == packaged
+    packaged = resources.files("ridecli").joinpath("defaults", name).read_text()
+    assert (CONFIGS / name).read_text() == packaged
+
+
+def test_default_bounds_are_table_2():
+    """Spec section 6, Table 2: original +-10 % (c3 rounded to 0.540/0.660 in the paper)."""
+    optimise, _ = config.load("optimise")
+    table2 = {"kfs": (369000, 451000), "krs": (1328400, 1623600), "cf1": (32.886, 40.194),
+              "cf2": (1.338, 1.636), "cf3": (0.540, 0.660), "cr1": (44.694, 54.626),
+              "cr2": (1.338, 1.636), "cr3": (0.540, 0.660)}
+    assert list(optimise.variables) == list(table2)  # eq. (23)'s order
+    for name, (lower, upper) in table2.items():
+        assert (optimise.variables[name].lower, optimise.variables[name].upper) == (lower, upper)
 
 
 def test_textbook_and_table_laws_from_yaml(tmp_path):
