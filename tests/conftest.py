@@ -1,7 +1,10 @@
 """Shared fixtures: the shipped configs as numeric vehicles and the paper's road."""
 
+import contextlib
 import subprocess
 import sys
+import traceback
+from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
@@ -16,10 +19,39 @@ CONFIGS = ROOT / "configs"
 SHORT = ["--set", "run.duration=8", "--set", "run.transient=2"]
 
 
-def ride(*arguments, cwd=None):
-    """Run ``python -m ridecli`` with arguments; the completed process."""
+def ride_process(*arguments):
+    """Run ``python -m ridecli`` with arguments in a new process; the completed process."""
     return subprocess.run([sys.executable, "-m", "ridecli", *arguments], capture_output=True,
-                          text=True, cwd=cwd or ROOT, timeout=300)
+                          text=True, cwd=ROOT, timeout=300)
+
+
+@dataclass
+class Completed:
+    """What a command left: exit code, standard output and standard error."""
+
+    returncode: int
+    stdout: str
+    stderr: str
+
+
+def ride(*arguments):
+    """Run the ``ride`` command line in this process (the whole CLI: parsing, error handling,
+    exit codes; without a new interpreter per call, which kept the suite slow).
+
+    An exception that escaped the CLI is turned into its traceback on stderr, as the real
+    process would print it, so tests that forbid tracebacks still catch it.
+    """
+    from typer.testing import CliRunner
+
+    from ridecli.cli import app
+
+    with contextlib.chdir(ROOT):  # relative paths as in README, whatever pytest's directory
+        result = CliRunner().invoke(app, [str(argument) for argument in arguments])
+    stderr = result.stderr
+    if result.exception is not None and not isinstance(result.exception, SystemExit):
+        stderr += "Traceback (most recent call last):\n" + "".join(
+            traceback.format_exception(result.exception))
+    return Completed(result.exit_code, result.stdout, stderr)
 
 
 def load_vehicle(name):

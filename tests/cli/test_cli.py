@@ -8,7 +8,7 @@ import shlex
 import subprocess
 
 import pytest
-from conftest import CONFIGS, ROOT, SHORT, ride
+from conftest import CONFIGS, ROOT, SHORT, ride, ride_process
 
 
 def readme_commands():
@@ -43,7 +43,7 @@ def test_readme_command_runs(command, tmp_path):
 
 
 @pytest.mark.parametrize("vehicle", sorted(p.name for p in CONFIGS.glob("*.yaml")
-                                           if not p.name.startswith(("road", "run"))))
+                                           if not p.name.startswith(("road", "run", "optimise"))))
 @pytest.mark.parametrize("method", ["time", "statlin", "frequency"])
 def test_every_vehicle_config_runs(vehicle, method):
     result = ride("simulate", "--vehicle", str(CONFIGS / vehicle), "--method", method,
@@ -209,3 +209,14 @@ def test_console_script_is_installed():
     assert executable is not None, "pip install -e . puts the 'ride' console script on PATH"
     result = subprocess.run([executable, "--help"], capture_output=True, text=True, timeout=60)
     assert result.returncode == 0 and "simulate" in result.stdout
+
+
+def test_a_real_process_exits_0_1_and_2_without_tracebacks():
+    """The other CLI tests run in-process; this one checks `python -m ridecli` itself."""
+    good = ride_process("simulate", "--method", "statlin", "--json")
+    assert good.returncode == 0 and json.loads(good.stdout)["rows"]
+    bad = ride_process("simulate", "--set", "bodies.cab.mass=-1")
+    assert bad.returncode == 1 and "[bodies -> cab -> mass]" in bad.stderr
+    usage = ride_process("simulate", "--bogus")
+    assert usage.returncode == 2
+    assert "Traceback" not in bad.stderr + usage.stderr
