@@ -536,6 +536,100 @@ def optimise_command(
                       "constraints.csv and best-<algo>.yaml")
 
 
+def _table4(document):
+    """Rich table of Table 4: f1..f5 rows by speed, fall ratios with their average."""
+    from rich import box
+    from rich.markup import escape
+    from rich.table import Table
+
+    table = Table(title=f"ride sweep: Table 4 ({document['method']} method, "
+                  f"{document['realisations']} realisation(s); average fall ratio ± its "
+                  "paired SE; every SE in table4.json)",
+                  box=box.SIMPLE_HEAD, collapse_padding=True)
+    table.add_column("", no_wrap=True)
+    table.add_column(escape("speed [km/h]:"), no_wrap=True)
+    for column in document["columns"]:
+        table.add_column(column.replace(" km/h", "").replace("Average (%)", "Average"),
+                         justify="right", no_wrap=True)
+    errors = {(row["quantity"], row["row"]): row for row in document["table4_se"]}
+    previous, line = None, 0
+    for row in document["table4"]:
+        if previous is not None and row["quantity"] != previous:
+            table.add_section()
+        line = 0 if row["quantity"] != previous else line + 1
+        previous = row["quantity"]
+        name, unit = row["quantity"].split(" [", 1)
+        if "design" not in document:  # one row per quantity
+            name, unit = row["quantity"], ""
+        first = escape(name if line == 0 else f"[{unit}" if line == 1 else "")
+        fall = row["row"] == "Fall ratio (%)"
+        cells = []
+        for column in document["columns"]:
+            value = row[column]
+            error = errors[(row["quantity"], row["row"])].get(column)
+            if value is None:
+                cells.append("")
+            elif fall and column == "Average (%)" and error is not None and error == error:
+                cells.append(f"{value:.1f}±{error:.1f}")
+            elif fall:
+                cells.append(f"{value:.1f}")
+            else:
+                cells.append(f"{value:.4g}")
+        table.add_row(first, row["row"], *cells)
+    return table
+
+
+@app.command()
+@_reports_errors
+def sweep(
+    vehicle: VehicleOption = None,
+    road: RoadOption = None,
+    config: RunOption = None,
+    design: _optional(Path, "--design", "Vehicle YAML of the compared (Optimized) design, e.g. "
+                      "results/optimise/best-pso.yaml. Default: the original only.") = None,
+    speeds: _optional(str, "--speeds", "Speeds [km/h]: 60, 30,60,90 or 30:100:10 (inclusive). "
+                      "Default: 30:100:10.") = None,
+    duration: DurationOption = None,
+    transient: TransientOption = None,
+    time_step: StepOption = None,
+    seed: SeedOption = None,
+    realisations: _optional(int, "--realisations", "Road realisations shared by both designs "
+                            "(paired fall ratios). Default: 8.") = None,
+    method: MethodOption = None,
+    damping: DampingOption = None,
+    psd_speed: _optional(float, "--psd-speed", "Speed of the seat-acceleration PSD panel "
+                         "[km/h]. Default: 60, or the middle speed.") = None,
+    set_: SetOption = None,
+    json_output: JsonOption = False,
+    out: _optional(Path, "--out", "Directory for table4.csv, table4.json and "
+                   "f-vs-speed.png.") = None,
+):
+    """The original (and a compared design) at every speed: the paper's Table 4 and Figure 10."""
+    from ridecli import io, plots, study
+
+    options = {
+        "speeds": speeds, "duration": duration, "transient": transient, "time_step": time_step,
+        "seed": seed, "realisations": realisations,
+        "method": method.value if method else None, "damping": damping.value if damping else None,
+    }
+    setup = study.load_setup(vehicle, road, config, set_ or (), options,
+                             run_defaults={"speeds": "30:100:10", "realisations": 8})
+    document = study.sweep(setup, design, psd_speed)
+    if out is not None:
+        columns = [("quantity", "quantity"), ("row", "row")] + [
+            (column, column) for column in document["columns"]]
+        io.atomic_write(out / "table4.csv", io.csv_text(document["table4"], columns))
+        io.atomic_write(out / "table4.json", io.json_text(document))
+        io.atomic_write(out / "f-vs-speed.png", plots.f_against_speed(document))
+    if json_output:
+        sys.stdout.write(io.json_text(document))
+        return
+    console = _console()
+    console.print(_table4(document))
+    if out is not None:
+        console.print(f"wrote {out}/table4.csv, table4.json and f-vs-speed.png")
+
+
 @app.command()
 @_reports_errors
 def road(

@@ -171,3 +171,72 @@ def convergence(document):
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(fontsize=8)
     return _png(figure)
+
+
+def f_against_speed(document):
+    """f1..f5 of each design against speed, +-1 SE (the paper's Figure 10), and the seat
+    acceleration PSD of each design at one speed.
+
+    Parameters
+    ----------
+    document : dict
+        A ``ride sweep`` document.
+    """
+    figure = Figure(figsize=(13.0, 7.5), layout="constrained")
+    columns = [c for c in document["columns"] if c != "Average (%)"]
+    speeds = [float(c.split()[0]) for c in columns]
+    errors = {(row["quantity"], row["row"]): row for row in document["table4_se"]}
+    quantities = list(dict.fromkeys(row["quantity"] for row in document["table4"]))
+    for index, quantity in enumerate(quantities):
+        axes = figure.add_subplot(2, 3, index + 1)
+        for number, label in enumerate(("Original", "Optimized")):
+            row = next((r for r in document["table4"]
+                        if r["quantity"] == quantity and r["row"] == label), None)
+            if row is None:
+                continue
+            error = [errors[(quantity, label)][c] or 0.0 for c in columns]
+            axes.errorbar(speeds, [row[c] for c in columns], yerr=error, capsize=3,
+                          marker="os"[number], color=f"C{3 * (1 - number)}", label=label)
+        axes.set_xlabel("speed [km/h]")
+        axes.set_ylabel(quantity.replace("^2", "$^2$"))
+        axes.grid(True, alpha=0.3)
+        axes.legend(fontsize=8)
+    axes = figure.add_subplot(2, 3, 6)
+    psd = document["psd"]
+    frequency = np.asarray(psd["frequency [Hz]"])
+    keep = (frequency > 0.3) & (frequency < 30)
+    for number, (label, values) in enumerate(psd["seat [(m/s^2)^2/Hz]"].items()):
+        axes.loglog(frequency[keep], np.asarray(values)[keep], color=f"C{3 * (1 - number)}",
+                    label=label)
+    axes.set_xlabel("frequency [Hz]")
+    axes.set_ylabel("seat acceleration PSD [(m/s$^2$)$^2$/Hz]")
+    axes.set_title(f"at {psd['speed [km/h]']:g} km/h", fontsize=9)
+    axes.grid(True, which="both", alpha=0.3)
+    axes.legend(fontsize=8)
+    figure.suptitle(f"ride sweep: {document['method']} method, {document['realisations']} "
+                    "realisation(s), ±1 SE")
+    return _png(figure)
+
+
+def road_psd(wavenumber, measured, line, label):
+    """Spatial PSD of a road profile against its ISO 8608 line (the paper's Figure 4).
+
+    Parameters
+    ----------
+    wavenumber : ndarray
+        Spatial frequency n [cycles/m].
+    measured, line : ndarray
+        One-sided displacement PSD of the profile (Welch) and of the class, Gq(n) [m^3].
+    label : str
+        The class, e.g. ``ISO 8608 class C``.
+    """
+    figure = Figure(figsize=(7.0, 4.5))
+    axes = figure.add_subplot()
+    keep = wavenumber > 0
+    axes.loglog(wavenumber[keep], measured[keep], color="C0", label="profile (Welch)")
+    axes.loglog(wavenumber[keep], line[keep], "k--", label=label)
+    axes.set_xlabel("spatial frequency n [cycles/m]")
+    axes.set_ylabel("displacement PSD Gq(n) [m$^3$]")
+    axes.grid(True, which="both", alpha=0.3)
+    axes.legend(fontsize=8)
+    return _png(figure)

@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy import signal
 
 from ridecli.solvers import frequency, statlin
 from ridecli.solvers import time as time_solver
@@ -166,7 +167,12 @@ def _reshape(values, designs, speeds, realisations):
     return np.moveaxis(values.reshape(designs, realisations, speeds), 1, 2)
 
 
-def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, nodes=None):
+#: Welch segment of the time-domain seat PSD [s]: 0.12 Hz resolution, 6+ segments in 55 s.
+PSD_SEGMENT = 8.192
+
+
+def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, nodes=None,
+             spectra=False):
     """Evaluate designs at the run's speeds with its method and damping.
 
     Parameters
@@ -184,6 +190,10 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
     nodes : (ndarray, ndarray), optional
         Frequency quadrature nodes [Hz] and weights (methods frequency and statlin); fixing
         them makes a design's result independent of the other designs of the call.
+    spectra : bool
+        Also return the one-sided seat acceleration PSD: ``info["seat_psd"]`` (D, S, R, F)
+        [(m/s^2)^2/Hz] at ``info["psd_frequency"]`` (F,) [Hz] (Welch for the time method, the
+        exact ``|H|^2 G_q`` on the quadrature nodes otherwise).
 
     Returns
     -------
@@ -201,15 +211,27 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
         if profiles is None:
             profiles = time_profiles(vehicles, road, settings, dx, length)
         road_of = np.tile(np.repeat(np.arange(realisations), speeds), designs)
-        chunks = []
+        chunks, psd = [], []
         for start in range(0, batch.size, TIME_CHUNK):
             part = np.arange(start, min(start + TIME_CHUNK, batch.size))
             piece = batch.subset(part)
             result = time_solver.simulate(piece, profiles, dx, road_of[part], time_settings)
             chunks.append(time_solver.responses(piece, result))
+            if spectra:
+                rate = result["sample_rate"]
+                frequency_axis, power = signal.welch(
+                    result["acceleration"], fs=rate,
+                    nperseg=min(int(PSD_SEGMENT * rate), result["acceleration"].shape[1]))
+                psd.append(power)
         values = {key: np.concatenate([chunk[key] for chunk in chunks]) for key in chunks[0]}
         samples = {k: _reshape(v, designs, speeds, realisations) for k, v in values.items()}
-        return Evaluation(settings.speeds, samples, {"realisations": realisations})
+        info = {"realisations": realisations}
+        if spectra:
+            power = np.concatenate(psd)
+            info["psd_frequency"] = frequency_axis
+            info["seat_psd"] = np.moveaxis(
+                power.reshape(designs, realisations, speeds, -1), 1, 2)
+        return Evaluation(settings.speeds, samples, info)
 
     batch = build_batch(vehicles, settings.speeds, settings.damping)
     info = {"realisations": 1}
@@ -224,6 +246,10 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
         info["iterations"] = details["iterations"]
         info["nonlinear_links"] = [vehicles[0].links[j].name for j in batch.nonlinear]
     samples = {k: v.reshape(designs, speeds, 1) for k, v in values.items()}
+    if spectra:
+        power = np.abs(solution.occupant_acceleration) ** 2 * solution.road_psd
+        info["psd_frequency"] = solution.frequency
+        info["seat_psd"] = power.reshape(designs, speeds, 1, -1)
     return Evaluation(settings.speeds, samples, info)
 
 

@@ -389,3 +389,137 @@ def compare_damping_figures(setup, document):
         figures["equivalent-coefficient.png"] = plots.equivalent_coefficient(
             curves, amplitude, frequency)
     return figures
+
+
+#: Table 4's quantities: f1..f5 by response key (spec section 7).
+TABLE4_TERMS = {"f1": "aw_seat", "f2": "sws_front", "f3": "sws_rear", "f4": "dtl_front",
+                "f5": "dtl_rear"}
+
+
+def fall_ratio(original, optimised):
+    """Fall ratio ``(original - optimised) / original * 100`` per speed and its average over
+    the speeds, with paired standard errors.
+
+    Realisation ``i`` of both designs drives the same road at every speed, so the errors come
+    from the paired residuals (delta method, as :func:`paired_ratio`); the average's error
+    averages each realisation's residuals over the speeds first, which keeps the correlation
+    between speeds that share a road.
+
+    Parameters
+    ----------
+    original, optimised : ndarray (S, R) or (S, 1)
+
+    Returns
+    -------
+    dict
+        ``ratio`` (S,), ``ratio_se`` (S,), ``average``, ``average_se`` [%]; errors NaN for R = 1.
+    """
+    ratio, error = paired_ratio(optimised, original)
+    count = original.shape[1]
+    residual = (optimised - ratio[:, None] * original) / np.mean(original, axis=1)[:, None]
+    average_error = (np.std(np.mean(residual, axis=0), ddof=1) / np.sqrt(count)
+                     if count > 1 else np.nan)
+    return {"ratio": 100 * (1 - ratio), "ratio_se": 100 * error,
+            "average": float(np.mean(100 * (1 - ratio))), "average_se": float(100 * average_error)}
+
+
+def _psd_speed(speeds_kmh, chosen):
+    """The speed of the PSD panel: the chosen one (must be swept), else 60 km/h if swept,
+    else the middle one."""
+    if chosen is not None:
+        match = [s for s in speeds_kmh if abs(s - chosen) <= 1e-6 * max(1.0, chosen)]
+        if not match:
+            raise ConfigError(f"--psd-speed {chosen:g}: not among the swept speeds "
+                              f"({', '.join(f'{s:g}' for s in speeds_kmh)})")
+        return match[0]
+    return 60.0 if 60.0 in speeds_kmh else speeds_kmh[len(speeds_kmh) // 2]
+
+
+def sweep(setup, design=None, psd_speed=None):
+    """``ride sweep``: the original design, and optionally a compared one, at every speed over
+    the same roads; the paper's Table 4.
+
+    Parameters
+    ----------
+    setup : Setup
+    design : path, optional
+        A vehicle YAML of the compared ("Optimized") design, e.g. ``best-pso.yaml``; it must
+        have the original's bodies and links.
+    psd_speed : float, optional
+        Speed of the seat-acceleration PSD [km/h].
+
+    Returns
+    -------
+    dict
+        Provenance, ``table4`` rows, per-design response ``rows`` (as ``simulate``'s, key
+        ``design``), the PSD of each design at ``psd_speed`` and the comfort bands.
+    """
+    vehicles = [configuration.to_vehicle(setup.vehicle)]
+    labels = ["Original"]
+    if design is not None:
+        compared, compared_document = configuration.load("vehicle", design)
+        vehicles.append(configuration.to_vehicle(compared))
+        labels.append("Optimized")
+        def topology(vehicle):
+            return ([(body.name, body.pitch_inertia is None) for body in vehicle.bodies],
+                    [link.name for link in vehicle.links])
+
+        if topology(vehicles[0]) != topology(vehicles[1]):
+            raise ConfigError(f"{design}: the design's bodies and links differ from the "
+                              "original's; Table 4 compares two designs of one vehicle")
+    road = configuration.to_road(setup.road)
+    settings = configuration.to_run(setup.run)
+    evaluation = evaluate(vehicles, road, settings, dx=setup.road.dx, length=setup.road.length,
+                          spectra=True)
+    speeds_kmh = [float(round(speed * 3.6, 9)) for speed in settings.speeds]
+    chosen = _psd_speed(speeds_kmh, psd_speed)
+    realisations = evaluation.info.get("realisations", 1)
+    table, errors = [], []
+    for term, key in TABLE4_TERMS.items():
+        quantity = f"{term} {key} [{unit_of(key)}]"
+        samples = evaluation.samples[key]
+        for d, label in enumerate(labels):
+            row = {"quantity": quantity, "row": label}
+            row.update({f"{s:g} km/h": float(v) for s, v in zip(speeds_kmh,
+                                                                 samples[d].mean(axis=1),
+                                                                 strict=True)})
+            row["Average (%)"] = None
+            table.append(row)
+            errors.append({"quantity": quantity, "row": label, **{
+                f"{s:g} km/h": float(np.std(samples[d, i], ddof=1) / np.sqrt(realisations))
+                if realisations > 1 else None for i, s in enumerate(speeds_kmh)}})
+        if design is not None:
+            fall = fall_ratio(samples[0], samples[1])
+            table.append({"quantity": quantity, "row": "Fall ratio (%)",
+                          **{f"{s:g} km/h": float(v) for s, v in zip(speeds_kmh, fall["ratio"],
+                                                                     strict=True)},
+                          "Average (%)": fall["average"]})
+            errors.append({"quantity": quantity, "row": "Fall ratio (%)",
+                           **{f"{s:g} km/h": float(v) for s, v in zip(speeds_kmh,
+                                                                      fall["ratio_se"],
+                                                                      strict=True)},
+                           "Average (%)": fall["average_se"]})
+    s = speeds_kmh.index(chosen)
+    document = provenance("sweep", setup.documents, setup.run.seed)
+    if design is not None:
+        document["design"] = {"file": str(design), "config": compared_document}
+    units = {"speed_kmh": "km/h"}
+    for key in evaluation.keys:
+        units[key] = unit_of(key)
+        if key == "aw_seat_wk":
+            units["comfort"] = "ISO 2631-1 band"
+    document.update(
+        method=setup.run.method,
+        damping=setup.run.damping,
+        realisations=realisations,
+        columns=[f"{speed:g} km/h" for speed in speeds_kmh] + ["Average (%)"],
+        table4=table,
+        table4_se=errors,
+        units=units,
+        rows={label: _statistics_rows(evaluation, d) for d, label in enumerate(labels)},
+        psd={"speed [km/h]": chosen,
+             "frequency [Hz]": evaluation.info["psd_frequency"].tolist(),
+             "seat [(m/s^2)^2/Hz]": {label: evaluation.info["seat_psd"][d, s].mean(axis=0)
+                                     .tolist() for d, label in enumerate(labels)}},
+    )
+    return document
