@@ -176,17 +176,6 @@ def _console():
     return console
 
 
-def _columns(document):
-    """CSV columns (key, header) of a document's rows."""
-    columns = []
-    for key, unit in document["units"].items():
-        header = key if key == "comfort" else f"{'speed' if key == 'speed_kmh' else key} [{unit}]"
-        columns.append((key, header))
-        if document.get("realisations", 1) > 1 and key not in ("speed_kmh", "comfort"):
-            columns.append((f"{key}_se", f"{key}_se [{unit}]"))
-    return columns
-
-
 @app.command()
 @_reports_errors
 def simulate(
@@ -206,7 +195,7 @@ def simulate(
     out: OutOption = None,
 ):
     """Simulate the vehicle on a random road: seat comfort, working space, tyre load per speed."""
-    from ridecli import io, study
+    from ridecli import io, outputs, study
 
     options = {
         "speeds": speeds, "duration": duration, "transient": transient, "time_step": time_step,
@@ -216,8 +205,7 @@ def simulate(
     setup = study.load_setup(vehicle, road, config, set_ or (), options)
     document = study.simulate(setup)
     if out is not None:
-        io.atomic_write(out / "simulate.csv", io.csv_text(document["rows"], _columns(document)))
-        io.atomic_write(out / "simulate.json", io.json_text(document))
+        outputs.write_simulate(document, out)
     if json_output:
         sys.stdout.write(io.json_text(document))
         return
@@ -231,21 +219,6 @@ def simulate(
         console.print(_constraints_table(document))
     if out is not None:
         console.print(f"wrote {out / 'simulate.csv'} and {out / 'simulate.json'}")
-
-
-def _comparison_columns(document):
-    """CSV columns of a compare-damping document: each response, its SE, ratio and ratio SE."""
-    columns = [("speed_kmh", "speed [km/h]"), ("model", "model")]
-    for key, unit in document["units"].items():
-        if key in ("speed_kmh", "model"):
-            continue
-        if key == "comfort" or key.startswith("c_eq "):
-            columns.append((key, key if key == "comfort" else f"{key} [{unit}]"))
-            continue
-        columns += [(key, f"{key} [{unit}]"), (f"{key}_se", f"{key}_se [{unit}]"),
-                    (f"{key}_ratio", f"{key}_ratio [-]"),
-                    (f"{key}_ratio_se", f"{key}_ratio_se [-]")]
-    return columns
 
 
 def _value_text(row, key, error_key):
@@ -320,7 +293,7 @@ def compare_damping(
     from rich.markup import escape
 
     from ridecli import config as configuration
-    from ridecli import io, study
+    from ridecli import io, outputs, study
 
     options = {"speeds": speeds, "duration": duration, "transient": transient,
                "time_step": time_step, "seed": seed, "realisations": realisations}
@@ -329,11 +302,7 @@ def compare_damping(
                              run_defaults={"speeds": "30:100:10", "realisations": 8})
     document = study.compare_damping(setup, stroke, reference)
     if out is not None:
-        io.atomic_write(out / "compare-damping.csv",
-                        io.csv_text(document["rows"], _comparison_columns(document)))
-        io.atomic_write(out / "compare-damping.json", io.json_text(document))
-        for name, data in study.compare_damping_figures(setup, document).items():
-            io.atomic_write(out / name, data)
+        outputs.write_compare_damping(setup, document, out)
     if json_output:
         sys.stdout.write(io.json_text(document))
         return
@@ -605,7 +574,7 @@ def sweep(
                    "f-vs-speed.png.") = None,
 ):
     """The original (and a compared design) at every speed: the paper's Table 4 and Figure 10."""
-    from ridecli import io, plots, study
+    from ridecli import io, outputs, study
 
     options = {
         "speeds": speeds, "duration": duration, "transient": transient, "time_step": time_step,
@@ -616,11 +585,7 @@ def sweep(
                              run_defaults={"speeds": "30:100:10", "realisations": 8})
     document = study.sweep(setup, design, psd_speed)
     if out is not None:
-        columns = [("quantity", "quantity"), ("row", "row")] + [
-            (column, column) for column in document["columns"]]
-        io.atomic_write(out / "table4.csv", io.csv_text(document["table4"], columns))
-        io.atomic_write(out / "table4.json", io.json_text(document))
-        io.atomic_write(out / "f-vs-speed.png", plots.f_against_speed(document))
+        outputs.write_sweep(document, out)
     if json_output:
         sys.stdout.write(io.json_text(document))
         return
@@ -628,6 +593,63 @@ def sweep(
     console.print(_table4(document))
     if out is not None:
         console.print(f"wrote {out}/table4.csv, table4.json and f-vs-speed.png")
+
+
+@app.command()
+@_reports_errors
+def reproduce(
+    out: Annotated[Path, typer.Option(
+        "--out", help="Directory of the whole study: compare-damping/, optimise/, sweep/, "
+        "road/, report.md.")] = Path("results/paper"),
+    budget: _optional(int, "--budget", "Model evaluations per optimiser. Default: "
+                      "2000.") = None,
+    realisations: _optional(int, "--realisations", "Road realisations of compare-damping "
+                            "and sweep. Default: 8.") = None,
+    seed: SeedOption = None,
+    quick: Annotated[bool, typer.Option(
+        "--quick", help="The same pipeline with small budgets and short runs (for tests).")
+    ] = False,
+    resume: Annotated[bool, typer.Option(
+        "--resume", help="Continue the unfinished run in --out from its last finished stage "
+        "and the optimiser's checkpoint.")] = False,
+    set_: SetOption = None,
+):
+    """The paper end to end: damper models, optimisation, speed sweep, road, report.md."""
+    from ridecli import reproduce as pipeline
+    from ridecli import study
+
+    if resume:
+        given = [flag for flag, value in (("--budget", budget), ("--realisations", realisations),
+                                          ("--seed", seed), ("--quick", quick), ("--set", set_))
+                 if value]
+        if given:
+            raise typer.BadParameter(f"--resume takes every setting from {out}/"
+                                     f"{pipeline.MANIFEST}; drop {', '.join(given)}")
+        record = pipeline.read_manifest(out)
+        setup = study.load_resolved(record["config"], str(out / pipeline.MANIFEST))
+    else:
+        options = [(f"--budget {budget}", "optimise", ("budget",), budget),
+                   (f"--realisations {realisations}", "run", ("realisations",), realisations),
+                   (f"--seed {seed}", "run", ("seed",), seed)]
+        setup = pipeline.load(set_ or (), options, quick)
+
+    def stage(index, name, state, seconds):
+        total = len(pipeline.STAGES)
+        if state == "start":
+            typer.echo(f"[{index}/{total}] {name} ...", err=True)
+        elif state == "done":
+            typer.echo(f"[{index}/{total}] {name} done in {seconds:.1f} s", err=True)
+        else:
+            typer.echo(f"[{index}/{total}] {name} already done ({seconds:.1f} s)", err=True)
+
+    try:
+        with _OptimiseProgress() as progress:
+            record = pipeline.reproduce(setup, out, resume, stage, progress)
+    except KeyboardInterrupt:
+        typer.echo(f"interrupted: continue with: ride reproduce --out {out} --resume", err=True)
+        raise typer.Exit(130) from None
+    total = sum(record["seconds"].values())
+    typer.echo(f"wrote {out}/report.md and every stage's files in {total:.1f} s")
 
 
 @app.command()

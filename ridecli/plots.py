@@ -218,22 +218,32 @@ def f_against_speed(document):
     return _png(figure)
 
 
-def road_psd(wavenumber, measured, line, label):
-    """Spatial PSD of a road profile against its ISO 8608 line (the paper's Figure 4).
+def road_figure(distance, elevation, wavenumber, measured, line, model, label):
+    """A road profile and its spatial PSD against the ISO 8608 line (the paper's Figure 4).
 
     Parameters
     ----------
+    distance, elevation : ndarray
+        The profile shown [m], [m].
     wavenumber : ndarray
         Spatial frequency n [cycles/m].
-    measured, line : ndarray
-        One-sided displacement PSD of the profile (Welch) and of the class, Gq(n) [m^3].
+    measured, line, model : ndarray
+        Welch PSD of the whole profile, the ISO 8608 line and the road model's PSD, Gq(n)
+        [m^3].
     label : str
-        The class, e.g. ``ISO 8608 class C``.
+        E.g. ``ISO 8608 class C``.
     """
-    figure = Figure(figsize=(7.0, 4.5))
-    axes = figure.add_subplot()
+    figure = Figure(figsize=(12.0, 4.2), layout="constrained")
+    axes = figure.add_subplot(1, 2, 1)
+    axes.plot(distance, elevation * 1e3, color="C0", linewidth=0.8)
+    axes.set_xlabel("distance [m]")
+    axes.set_ylabel("elevation [mm]")
+    axes.set_title("road profile (realisation 0)", fontsize=9)
+    axes.grid(True, alpha=0.3)
+    axes = figure.add_subplot(1, 2, 2)
     keep = wavenumber > 0
     axes.loglog(wavenumber[keep], measured[keep], color="C0", label="profile (Welch)")
+    axes.loglog(wavenumber[keep], model[keep], color="C1", label="road model (eq. 3)")
     axes.loglog(wavenumber[keep], line[keep], "k--", label=label)
     axes.set_xlabel("spatial frequency n [cycles/m]")
     axes.set_ylabel("displacement PSD Gq(n) [m$^3$]")

@@ -1,0 +1,177 @@
+"""``ride reproduce``: the paper end to end, stage by stage, resumable.
+
+Stages, each writing into its own folder of ``out``:
+
+1. ``compare-damping/``: nonlinear against equivalent dampers (Figure 7);
+2. ``optimise/``: CS, DIRECT, GA and PSO at equal budgets (Table 3, Figure 9);
+3. ``sweep/``: the original against the best design found (Table 4, Figure 10);
+4. ``road/``: the road profile and its PSD against the ISO 8608 line (Figure 4);
+5. ``report.md``: one page for a vehicle engineer (``ridecli/report.py``).
+
+``reproduce.json`` records the resolved settings and the finished stages; ``--resume`` skips
+those and continues the optimiser from its checkpoint. Every stage calls the same library
+function as the individual command, with the same configs and seed, so its numbers are those
+of the command run alone.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy import signal
+
+from ridecli import config as configuration
+from ridecli import io, optimisation, outputs, plots, report, study
+from ridecli.errors import ConfigError
+from ridecli.optimise import PAPER_ALGORITHMS
+
+STAGES = ("compare-damping", "optimise", "sweep", "road", "report")
+MANIFEST = "reproduce.json"
+
+#: The command's own defaults for the built-in run config: the paper's speeds, and enough
+#: realisations for standard errors.
+RUN_DEFAULTS = {"speeds": "30:100:10", "realisations": 8}
+
+#: ``--quick``: the same pipeline with small budgets (for the tests), as config overrides.
+QUICK = [("--quick", "run", ("duration",), 10.0), ("--quick", "run", ("transient",), 2.0),
+         ("--quick", "run", ("realisations",), 2), ("--quick", "run", ("speeds",), "30:100:35"),
+         ("--quick", "optimise", ("budget",), 100),
+         ("--quick", "optimise", ("final_realisations",), 2)]
+
+#: Road stage: profile shown and Welch segment of the spatial PSD [m].
+PROFILE_SHOWN = 200.0
+PSD_SEGMENT = 163.84
+
+
+def load(overrides=(), options=(), quick=False):
+    """The setup of a fresh run: built-in configs, ``--set`` overrides, options."""
+    return study.load_setup(overrides=overrides, options=(*(QUICK if quick else ()), *options),
+                            run_defaults=RUN_DEFAULTS,
+                            sections=("vehicle", "road", "run", "optimise"))
+
+
+def read_manifest(out):
+    """The record of an unfinished run in ``out``."""
+    path = Path(out) / MANIFEST
+    try:
+        record = io.read_json(path)
+    except ConfigError:
+        raise ConfigError(f"{out}: nothing to resume (no readable {MANIFEST})") from None
+    if record.get("command") != "reproduce" or "config" not in record:
+        raise ConfigError(f"{path}: not the record of a ride reproduce run")
+    if record.get("complete"):
+        raise ConfigError(f"{out}: that run finished; start a new one without --resume")
+    return record
+
+
+def _best_algorithm(table3):
+    """The algorithm whose best design has the lowest objective among the feasible ones
+    (by the optimiser's method), else the least violating."""
+    rows = table3["rows"][1:]
+    key = next(k for k in rows[0] if k.startswith("objective ["))
+    feasible = [row for row in rows if row["feasible"]] or rows
+    best = min(feasible, key=lambda row: row[key])
+    return {label: name for name, label in optimisation.LABELS.items()}[best["design"]]
+
+
+def _road_stage(setup, folder):
+    """Profile and spatial PSD of realisation 0 against the ISO 8608 line (Figure 4)."""
+    distance, elevation = study.road_profile(setup)
+    dx = setup.road.dx
+    wavenumber, measured = signal.welch(elevation, fs=1.0 / dx,
+                                        nperseg=min(elevation.size, int(PSD_SEGMENT / dx)))
+    road = configuration.to_road(setup.road)
+    spectrum = road.spectrum
+    line = spectrum.iso(np.where(wavenumber > 0, wavenumber, np.nan))
+    model = road.psd(wavenumber)
+    keep = wavenumber > 0
+    rows = [{"n": float(n), "profile": float(p), "iso": float(i), "model": float(m)}
+            for n, p, i, m in zip(wavenumber[keep], measured[keep], line[keep], model[keep],
+                                  strict=True)]
+    columns = [("n", "n [cycles/m]"), ("profile", "profile Gq [m^3]"),
+               ("iso", "ISO 8608 line [m^3]"), ("model", "road model Gq [m^3]")]
+    io.atomic_write(folder / "psd.csv", io.csv_text(rows, columns))
+    shown = distance <= PROFILE_SHOWN
+    label = (f"ISO 8608 class {setup.road.road_class}" if setup.road.road_class
+             else "ISO 8608 line")
+    io.atomic_write(folder / "road.png", plots.road_figure(
+        distance[shown], elevation[shown], wavenumber, measured, line, model, label))
+    band = (wavenumber >= 0.05) & (wavenumber <= 5.0)
+    return {"class": setup.road.road_class, "gq_n0 [m^3]": spectrum.gq_n0,
+            "length [m]": float(distance[-1]), "dx [m]": dx,
+            "rms [m]": float(np.std(elevation)),
+            "psd_over_iso_median (0.05-5 cycles/m)": float(np.median(measured[band] /
+                                                                     line[band]))}
+
+
+def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=None):
+    """Run (or continue) every stage into ``out``.
+
+    Parameters
+    ----------
+    setup : Setup
+        With an optimise config.
+    out : Path
+    resume : bool
+        Skip the stages ``reproduce.json`` lists as finished; continue the optimiser.
+    stage_progress : callable, optional
+        ``stage_progress(index, name, state, seconds)``, state ``start``, ``done``, ``skip``.
+    optimise_progress : callable, optional
+        Passed to the optimiser (see :func:`ridecli.optimisation.optimise`).
+
+    Returns
+    -------
+    dict
+        The record written to ``reproduce.json``: settings, stage times, ``complete``.
+    """
+    out = Path(out)
+    path = out / MANIFEST
+    if resume:
+        record = read_manifest(out)
+    else:
+        if path.exists():
+            try:
+                earlier = io.read_json(path)
+            except ConfigError:
+                earlier = {}
+            if not earlier.get("complete", True):
+                raise ConfigError(f"{out}: holds an unfinished ride reproduce; continue it with "
+                                  f"--resume, or choose another --out")
+        record = io.provenance("reproduce", setup.documents, setup.run.seed)
+        record.update(finished=[], seconds={}, complete=False)
+        io.atomic_write(path, io.json_text(record))
+    for index, name in enumerate(STAGES, start=1):
+        if name in record["finished"]:
+            if stage_progress:
+                stage_progress(index, name, "skip", record["seconds"].get(name, 0.0))
+            continue
+        if stage_progress:
+            stage_progress(index, name, "start", 0.0)
+        start = time.perf_counter()
+        folder = out / name
+        if name == "compare-damping":
+            outputs.write_compare_damping(setup, study.compare_damping(setup), folder)
+        elif name == "optimise":
+            continuing = resume and (folder / optimisation.MANIFEST).exists()
+            document = optimisation.optimise(setup, PAPER_ALGORITHMS, folder, continuing,
+                                             optimise_progress)
+            optimisation.write_outputs(document, folder, plots.convergence(document))
+        elif name == "sweep":
+            table3 = io.read_json(out / "optimise" / "table3.json")
+            best = _best_algorithm(table3)
+            document = study.sweep(setup, out / "optimise" / f"best-{best}.yaml")
+            document["design"]["algorithm"] = optimisation.LABELS[best]
+            outputs.write_sweep(document, folder)
+        elif name == "road":
+            record["road"] = _road_stage(setup, folder)
+        else:
+            io.atomic_write(out / "report.md", report.markdown(out, record))
+        record["seconds"][name] = time.perf_counter() - start
+        record["finished"].append(name)
+        record["complete"] = len(record["finished"]) == len(STAGES)
+        io.atomic_write(path, io.json_text(record))
+        if stage_progress:
+            stage_progress(index, name, "done", record["seconds"][name])
+    return record
