@@ -76,15 +76,32 @@ def _best_algorithm(table3):
     return {label: name for name, label in optimisation.LABELS.items()}[best["design"]]
 
 
+def _bands(wavenumber, power, per_octave=12):
+    """Welch PSD averaged in log-spaced bands (``per_octave`` per octave), keeping the
+    spectrum's shape with few points: band centres (geometric mean) and mean PSD."""
+    positive = (wavenumber > 0) & (wavenumber < wavenumber[-1])  # no DC, no halved Nyquist bin
+    wavenumber, power = wavenumber[positive], power[positive]
+    edges = wavenumber[0] * 2.0 ** (np.arange(0, np.log2(wavenumber[-1] / wavenumber[0])
+                                              * per_octave + 2) / per_octave)
+    index = np.digitize(wavenumber, edges)
+    centres, means = [], []
+    for band in np.unique(index):
+        members = index == band
+        centres.append(np.exp(np.mean(np.log(wavenumber[members]))))
+        means.append(np.mean(power[members]))
+    return np.array(centres), np.array(means)
+
+
 def _road_stage(setup, folder):
     """Profile and spatial PSD of realisation 0 against the ISO 8608 line (Figure 4)."""
     distance, elevation = study.road_profile(setup)
     dx = setup.road.dx
     wavenumber, measured = signal.welch(elevation, fs=1.0 / dx,
                                         nperseg=min(elevation.size, int(PSD_SEGMENT / dx)))
+    wavenumber, measured = _bands(wavenumber, measured)
     road = configuration.to_road(setup.road)
     spectrum = road.spectrum
-    line = spectrum.iso(np.where(wavenumber > 0, wavenumber, np.nan))
+    line = spectrum.iso(wavenumber)
     model = road.psd(wavenumber)
     keep = wavenumber > 0
     rows = [{"n": float(n), "profile": float(p), "iso": float(i), "model": float(m)}

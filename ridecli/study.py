@@ -391,6 +391,9 @@ def compare_damping_figures(setup, document):
     return figures
 
 
+#: Highest frequency of the seat PSD a sweep reports: the paper weighting's upper band edge.
+PSD_LIMIT = 80.0  # [Hz]
+
 #: Table 4's quantities: f1..f5 by response key (spec section 7).
 TABLE4_TERMS = {"f1": "aw_seat", "f2": "sws_front", "f3": "sws_rear", "f4": "dtl_front",
                 "f5": "dtl_rear"}
@@ -500,6 +503,7 @@ def sweep(setup, design=None, psd_speed=None):
                                                                       strict=True)},
                            "Average (%)": fall["average_se"]})
     s = speeds_kmh.index(chosen)
+    shown = evaluation.info["psd_frequency"] <= PSD_LIMIT
     document = provenance("sweep", setup.documents, setup.run.seed)
     if design is not None:
         document["design"] = {"file": str(design), "config": compared_document}
@@ -518,8 +522,8 @@ def sweep(setup, design=None, psd_speed=None):
         units=units,
         rows={label: _statistics_rows(evaluation, d) for d, label in enumerate(labels)},
         psd={"speed [km/h]": chosen,
-             "frequency [Hz]": evaluation.info["psd_frequency"].tolist(),
-             "seat [(m/s^2)^2/Hz]": {label: evaluation.info["seat_psd"][d, s].mean(axis=0)
-                                     .tolist() for d, label in enumerate(labels)}},
+             "frequency [Hz]": evaluation.info["psd_frequency"][shown].tolist(),
+             "seat [(m/s^2)^2/Hz]": {label: evaluation.info["seat_psd"][d, s][:, shown]
+                                     .mean(axis=0).tolist() for d, label in enumerate(labels)}},
     )
     return document

@@ -32,12 +32,15 @@ def test_readme_starts_with_the_two_commands_and_ci_runs_the_second():
 @pytest.mark.parametrize("command", readme_commands())
 def test_readme_command_runs(command, tmp_path):
     arguments = shlex.split(command)[1:]
-    if arguments[0] in ("simulate", "compare-damping"):
+    if arguments[0] in ("simulate", "compare-damping", "sweep"):
         arguments += SHORT
+    if arguments[0] == "reproduce":  # never into the committed results; small budgets
+        arguments += ["--quick", "--budget", "100", "--realisations", "2", "--out",
+                      str(tmp_path / "paper")]
     if arguments[0] == "optimise":  # a small budget; the last option given wins
         arguments += ["--budget", "60", "--final-realisations", "2", *SHORT]
-    arguments = [str(tmp_path / a) if a.startswith("results/") or a == "road.csv" else a
-                 for a in arguments]
+    arguments = [str(tmp_path / a) if previous == "--out" else a  # outputs into tmp_path
+                 for previous, a in zip(["", *arguments], arguments, strict=False)]
     result = ride(*arguments)
     assert result.returncode == 0, result.stderr
 
