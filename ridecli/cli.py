@@ -68,6 +68,8 @@ SetOption = _optional(
     "suspension.front.stiffness=380000, road.class=B, run.duration=20. Repeatable.")
 SpeedsOption = _optional(
     str, "--speeds", "Speeds [km/h]: 60, 30,60,90 or 30:100:10 (inclusive). Default: 60.")
+SweepSpeedsOption = _optional(
+    str, "--speeds", "Speeds [km/h]: 60, 30,60,90 or 30:100:10 (inclusive). Default: 30:100:10.")
 DurationOption = _optional(
     float, "--duration", "Simulated time per run, transient included [s]. Default: 60.")
 TransientOption = _optional(
@@ -89,6 +91,11 @@ JsonOption = Annotated[bool, typer.Option(
     "--json", help="Print one JSON document on stdout and nothing else.")]
 OutOption = _optional(Path, "--out", "Directory for the CSV and JSON results (written "
                       "atomically).")
+
+
+def _run_options(**values):
+    """Run-config overrides from command-line options (enum choices by their value)."""
+    return {key: getattr(value, "value", value) for key, value in values.items()}
 
 
 def _reports_errors(command):
@@ -197,11 +204,9 @@ def simulate(
     """Simulate the vehicle on a random road: seat comfort, working space, tyre load per speed."""
     from ridecli import io, outputs, study
 
-    options = {
-        "speeds": speeds, "duration": duration, "transient": transient, "time_step": time_step,
-        "seed": seed, "realisations": realisations,
-        "method": method.value if method else None, "damping": damping.value if damping else None,
-    }
+    options = _run_options(speeds=speeds, duration=duration, transient=transient,
+                           time_step=time_step, seed=seed, realisations=realisations,
+                           method=method, damping=damping)
     setup = study.load_setup(vehicle, road, config, set_ or (), options)
     document = study.simulate(setup)
     if out is not None:
@@ -271,8 +276,7 @@ def compare_damping(
     vehicle: VehicleOption = None,
     road: RoadOption = None,
     config: RunOption = None,
-    speeds: _optional(str, "--speeds", "Speeds [km/h]: 60, 30,60,90 or 30:100:10 (inclusive). "
-                      "Default: 30:100:10.") = None,
+    speeds: SweepSpeedsOption = None,
     duration: DurationOption = None,
     transient: TransientOption = None,
     time_step: StepOption = None,
@@ -295,8 +299,8 @@ def compare_damping(
     from ridecli import config as configuration
     from ridecli import io, outputs, study
 
-    options = {"speeds": speeds, "duration": duration, "transient": transient,
-               "time_step": time_step, "seed": seed, "realisations": realisations}
+    options = _run_options(speeds=speeds, duration=duration, transient=transient,
+                           time_step=time_step, seed=seed, realisations=realisations)
     stroke = configuration.parse_stroke(equivalent_at) if equivalent_at is not None else None
     setup = study.load_setup(vehicle, road, config, set_ or (), options,
                              run_defaults={"speeds": "30:100:10", "realisations": 8})
@@ -556,8 +560,7 @@ def sweep(
     config: RunOption = None,
     design: _optional(Path, "--design", "Vehicle YAML of the compared (Optimized) design, e.g. "
                       "results/optimise/best-pso.yaml. Default: the original only.") = None,
-    speeds: _optional(str, "--speeds", "Speeds [km/h]: 60, 30,60,90 or 30:100:10 (inclusive). "
-                      "Default: 30:100:10.") = None,
+    speeds: SweepSpeedsOption = None,
     duration: DurationOption = None,
     transient: TransientOption = None,
     time_step: StepOption = None,
@@ -576,11 +579,9 @@ def sweep(
     """The original (and a compared design) at every speed: the paper's Table 4 and Figure 10."""
     from ridecli import io, outputs, study
 
-    options = {
-        "speeds": speeds, "duration": duration, "transient": transient, "time_step": time_step,
-        "seed": seed, "realisations": realisations,
-        "method": method.value if method else None, "damping": damping.value if damping else None,
-    }
+    options = _run_options(speeds=speeds, duration=duration, transient=transient,
+                           time_step=time_step, seed=seed, realisations=realisations,
+                           method=method, damping=damping)
     setup = study.load_setup(vehicle, road, config, set_ or (), options,
                              run_defaults={"speeds": "30:100:10", "realisations": 8})
     document = study.sweep(setup, design, psd_speed)
