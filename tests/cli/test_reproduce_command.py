@@ -108,3 +108,37 @@ def test_resume_refuses_new_settings_and_empty_directories(tmp_path):
     assert result.returncode == 2
     result = ride("reproduce", "--out", str(tmp_path), "--resume")
     assert result.returncode == 1 and "nothing to resume" in result.stderr
+
+
+def test_ctrl_c_during_the_optimiser_then_resume(tmp_path):
+    """A real Ctrl-C while DIRECT runs: exit 130, then --resume finishes the optimiser from its
+    checkpoint with the result of an uninterrupted run, and the later stages."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from conftest import ROOT
+
+    out = tmp_path / "paper"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "ridecli", "reproduce", "--quick", "--budget", "300", "--out",
+         str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    checkpoint = out / "optimise" / "checkpoints" / "direct.npz"
+    deadline = time.monotonic() + 120
+    while not checkpoint.exists() and process.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.02)
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=120)
+    assert process.returncode == 130, stderr
+    assert f"ride reproduce --out {out} --resume" in stderr and "Traceback" not in stderr
+    resumed = ride("reproduce", "--out", str(out), "--resume")
+    assert resumed.returncode == 0, resumed.stderr
+    assert "[1/5] compare-damping already done" in resumed.stderr
+    reference = json.loads(ride(
+        "optimise", "--algo", "all", "--budget", "300", "--final-realisations", "2",
+        "--set", "run.duration=10", "--set", "run.transient=2", "--json").stdout)
+    table3 = json.loads((out / "optimise" / "table3.json").read_text())
+    assert _comparable(table3["rows"]) == _comparable(reference["rows"])
+    assert table3["convergence"] == reference["convergence"]
+    assert (out / "report.md").exists()
