@@ -1,6 +1,8 @@
 """ride sweep (issue 5): Table 4 against its own definition, the paired errors against a
 bootstrap over realisations, and a one-speed sweep against `simulate`."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from conftest import ROOT
@@ -61,3 +63,27 @@ def test_one_speed_sweep_equals_simulate():
     for key in study.TABLE4_TERMS.values():
         assert rows[(key, "Original")]["60 km/h"] == simulated[key]  # the same roads: exact
     assert swept["rows"]["Original"][0] == simulated
+
+
+def test_time_domain_seat_psd_matches_the_exact_spectrum_of_the_linear_model():
+    """The PSD panel of Figure 10: Welch of the simulated seat acceleration (linear dampers,
+    24 roads) against |H(f)|^2 G_q(f) of the same model, in bands around the body modes."""
+    setup = study.load_setup(run_options={"speeds": "60", "realisations": 24, "seed": 5,
+                                          "duration": 30.0, "transient": 3.0,
+                                          "damping": "equivalent"})
+    vehicle = config.to_vehicle(setup.vehicle)
+    road = config.to_road(setup.road)
+    settings = config.to_run(setup.run)
+    timed = evaluate([vehicle], road, settings, spectra=True)
+    exact = evaluate([vehicle], road, replace(settings, method="frequency"), spectra=True)
+    welch_f, welch = timed.info["psd_frequency"], timed.info["seat_psd"][0, 0].mean(axis=0)
+    exact_f, exact_psd = exact.info["psd_frequency"], exact.info["seat_psd"][0, 0, 0]
+    for low, high in ((0.7, 1.5), (1.5, 3.0), (3.0, 8.0), (8.0, 15.0)):
+        band = (welch_f >= low) & (welch_f < high)
+        simulated = np.trapezoid(welch[band], welch_f[band])
+        fine = np.linspace(low, high, 4000)  # the exact PSD between its quadrature nodes
+        expected = np.trapezoid(np.interp(fine, exact_f, exact_psd), fine)
+        # the 24-road mean square of the seat acceleration is itself known to 4.2 % (its
+        # measured standard error); a band's power, a part of it, to roughly 5-8 %: 15 % is
+        # 2-3 of those (seen: -9 % to -1 %, with the whole sample 2.7 % below the exact value)
+        assert simulated == pytest.approx(expected, rel=0.15), (low, high)
