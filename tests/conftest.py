@@ -1,8 +1,10 @@
 """Shared fixtures: the shipped configs as numeric vehicles and the paper's road."""
 
 import contextlib
+import signal
 import subprocess
 import sys
+import time
 import traceback
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,6 +25,20 @@ def ride_process(*arguments):
     """Run ``python -m ridecli`` with arguments in a new process; the completed process."""
     return subprocess.run([sys.executable, "-m", "ridecli", *arguments], capture_output=True,
                           text=True, cwd=ROOT, timeout=300)
+
+
+def interrupt_when(arguments, appears, timeout=120):
+    """Run ``python -m ridecli`` with arguments, press Ctrl-C (SIGINT) as soon as the file
+    ``appears`` exists; returns (exit code, stderr)."""
+    process = subprocess.Popen([sys.executable, "-m", "ridecli", *map(str, arguments)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               cwd=ROOT)
+    deadline = time.monotonic() + timeout
+    while not appears.exists() and process.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.02)
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=timeout)
+    return process.returncode, stderr
 
 
 @dataclass

@@ -3,13 +3,9 @@ files, resumption after Ctrl-C equal to an uninterrupted run, and clear errors."
 
 import csv
 import json
-import signal
-import subprocess
-import sys
-import time
 
 import pytest
-from conftest import CONFIGS, ROOT, SHORT, ride
+from conftest import CONFIGS, SHORT, interrupt_when, ride
 
 SMALL = ["--budget", "120", "--final-realisations", "2", *SHORT]
 
@@ -87,16 +83,8 @@ def test_interrupt_and_resume_equals_an_uninterrupted_run(tmp_path, when):
     out = tmp_path / "run"
     arguments = ["optimise", "--algo", "ga,direct", "--budget", "300", "--final-realisations",
                  "2", *SHORT]
-    process = subprocess.Popen([sys.executable, "-m", "ridecli", *arguments, "--out", str(out)],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                               cwd=ROOT)
-    checkpoint = out / "checkpoints" / when
-    deadline = time.monotonic() + 120
-    while not checkpoint.exists() and process.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.02)
-    process.send_signal(signal.SIGINT)
-    _, stderr = process.communicate(timeout=120)
-    assert process.returncode == 130, stderr
+    code, stderr = interrupt_when([*arguments, "--out", out], out / "checkpoints" / when)
+    assert code == 130, stderr
     assert f"ride optimise --resume {out}" in stderr and "Traceback" not in stderr
     resumed = ride("optimise", "--resume", str(out), "--json")
     assert resumed.returncode == 0, resumed.stderr

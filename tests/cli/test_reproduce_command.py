@@ -5,7 +5,7 @@ import csv
 import json
 
 import pytest
-from conftest import ride
+from conftest import interrupt_when, ride
 
 # The settings --quick applies (ridecli/reproduce.py QUICK), as the individual commands take them
 QUICK_RUN = ["--duration", "10", "--transient", "2", "--realisations", "2",
@@ -113,24 +113,10 @@ def test_resume_refuses_new_settings_and_empty_directories(tmp_path):
 def test_ctrl_c_during_the_optimiser_then_resume(tmp_path):
     """A real Ctrl-C while DIRECT runs: exit 130, then --resume finishes the optimiser from its
     checkpoint with the result of an uninterrupted run, and the later stages."""
-    import signal
-    import subprocess
-    import sys
-    import time
-
-    from conftest import ROOT
-
     out = tmp_path / "paper"
-    process = subprocess.Popen(
-        [sys.executable, "-m", "ridecli", "reproduce", "--quick", "--budget", "300", "--out",
-         str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
-    checkpoint = out / "optimise" / "checkpoints" / "direct.npz"
-    deadline = time.monotonic() + 120
-    while not checkpoint.exists() and process.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.02)
-    process.send_signal(signal.SIGINT)
-    _, stderr = process.communicate(timeout=120)
-    assert process.returncode == 130, stderr
+    code, stderr = interrupt_when(["reproduce", "--quick", "--budget", "300", "--out", out],
+                                  out / "optimise" / "checkpoints" / "direct.npz")
+    assert code == 130, stderr
     assert f"ride reproduce --out {out} --resume" in stderr and "Traceback" not in stderr
     resumed = ride("reproduce", "--out", str(out), "--resume")
     assert resumed.returncode == 0, resumed.stderr
