@@ -159,7 +159,6 @@ def table3(setup, problem, results):
     designs = np.vstack([problem.original] + [results[name].x for name in names])
     labels = ["Original"] + [LABELS[name] for name in names]
     found = problem.details(designs)
-    values, constraint_values = problem.evaluate(designs)
     final = build_problem(setup, method="time", realisations=optimise.final_realisations)
     checked = final.details(designs)
     units = problem.build.units(optimise.variables)
@@ -173,7 +172,7 @@ def table3(setup, problem, results):
         row[f"objective [{objective_unit}]"] = float(found["objective"][d])
         for i, s, header, factor in _term_columns(problem):
             row[header] = float(found["terms"][d, s, i] * factor)
-        row["feasible"] = bool(np.all(constraint_values[d] <= 0))
+        row["feasible"] = all(c.satisfied for c in found["constraints"][d])
         result = results[names[d - 1]] if d else None
         row["nfev"] = result.nfev if result else None
         row["wall time [s]"] = result.wall_time if result else None

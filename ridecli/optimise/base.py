@@ -253,8 +253,8 @@ class Evaluator:
 
     def result(self, message):
         """The run's :class:`Result`."""
-        if self.history and self.history[-1]["nfev"] != self.nfev:
-            self.iteration_done()  # a final, partial iteration
+        if not self.history or self.history[-1]["nfev"] != self.nfev:
+            self.iteration_done()  # a final, partial iteration (also saves the checkpoint)
         x, objective, violation_value = self.best
         success = violation_value <= 0
         if not success:
