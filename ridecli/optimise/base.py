@@ -266,9 +266,19 @@ class Evaluator:
                       history=self.history, wall_time=wall)
 
 
-def clip(designs, lower, upper):
-    """Designs clipped into the bounds."""
-    return np.minimum(np.maximum(designs, lower), upper)
+def keep_better(evaluator, store, objective, violation, candidates, which):
+    """Evaluate ``candidates[which]`` (as many as the budget allows) and, where a candidate
+    beats the design held in its slot by Deb's rules, put it in ``store``, ``objective`` and
+    ``violation`` (in place): a nest's egg, a particle's personal best."""
+    which = which[: evaluator.remaining]
+    if which.size == 0:
+        return
+    new_objective, new_violation = evaluator(candidates[which])
+    better = deb_better(new_objective, new_violation, objective[which], violation[which])
+    chosen = which[better]
+    store[chosen] = candidates[chosen]
+    objective[chosen] = new_objective[better]
+    violation[chosen] = new_violation[better]
 
 
 def uniform(rng, count, lower, upper):

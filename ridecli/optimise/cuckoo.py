@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import gamma
 
-from ridecli.optimise.base import clip, deb_better, deb_order, uniform
+from ridecli.optimise.base import deb_order, keep_better, uniform
 
 
 def mantegna_sigma(exponent):
@@ -68,18 +68,6 @@ class CuckooSearch:
 
     name = "cs"
 
-    def _replace(self, evaluator, nests, objective, violation, candidates, which):
-        """Evaluate ``candidates`` for nests ``which``; keep the better (Deb), in place."""
-        which = which[: evaluator.remaining]
-        if which.size == 0:
-            return
-        new_objective, new_violation = evaluator(candidates[which])
-        better = deb_better(new_objective, new_violation, objective[which], violation[which])
-        chosen = which[better]
-        nests[chosen] = candidates[chosen]
-        objective[chosen] = new_objective[better]
-        violation[chosen] = new_violation[better]
-
     def run(self, evaluator, rng):
         """Iterate until the budget is spent; returns the stop message."""
         lower, upper = evaluator.lower, evaluator.upper
@@ -91,13 +79,13 @@ class CuckooSearch:
             best = nests[deb_order(objective, violation)[0]]
             steps = levy_steps(rng, nests.shape, self.levy_exponent)
             eggs = nests + self.step_scale * steps * (nests - best) * rng.normal(size=nests.shape)
-            self._replace(evaluator, nests, objective, violation, clip(eggs, lower, upper),
-                          np.arange(count))
+            keep_better(evaluator, nests, objective, violation, np.clip(eggs, lower, upper),
+                        np.arange(count))
             discovered = rng.random(nests.shape) < self.discovery
             walk = rng.random(nests.shape) * (nests[rng.permutation(count)]
                                               - nests[rng.permutation(count)])
-            self._replace(evaluator, nests, objective, violation,
-                          clip(nests + walk * discovered, lower, upper),
-                          np.flatnonzero(discovered.any(axis=1)))
+            keep_better(evaluator, nests, objective, violation,
+                        np.clip(nests + walk * discovered, lower, upper),
+                        np.flatnonzero(discovered.any(axis=1)))
             evaluator.iteration_done()
         return "evaluation budget used"

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ridecli.optimise.base import clip, deb_better, deb_order, uniform
+from ridecli.optimise.base import deb_better, deb_order, uniform
 
 
 def sbx(rng, first, second, eta):
@@ -87,8 +87,8 @@ class GeneticAlgorithm:
             child_a = np.where(crossed[:, None], child_a, first)
             child_b = np.where(crossed[:, None], child_b, second)
             children = np.concatenate([child_a, child_b])[:children_count]
-            children = clip(polynomial_mutation(rng, children, lower, upper, self.eta_m,
-                                                probability), lower, upper)
+            children = np.clip(polynomial_mutation(rng, children, lower, upper, self.eta_m,
+                                                   probability), lower, upper)
             children = children[: evaluator.remaining]
             child_objective, child_violation = evaluator(children)
             elite = deb_order(objective, violation)[: size - len(children)]

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ridecli.optimise.base import clip, deb_better, deb_order, uniform
+from ridecli.optimise.base import deb_order, keep_better, uniform
 
 
 @dataclass(frozen=True)
@@ -62,14 +62,9 @@ class ParticleSwarm:
             limit = self.velocity_clamp * width
             velocity = np.clip(velocity, -limit, limit)
             moved = position + velocity
-            position = clip(moved, lower, upper)
+            position = np.clip(moved, lower, upper)
             velocity = np.where(moved == position, velocity, 0.0)
-            active = min(count, evaluator.remaining)
-            objective, violation = evaluator(position[:active])
-            improved = deb_better(objective, violation, best_objective[:active],
-                                  best_violation[:active])
-            best_position[:active][improved] = position[:active][improved]
-            best_objective[:active] = np.where(improved, objective, best_objective[:active])
-            best_violation[:active] = np.where(improved, violation, best_violation[:active])
+            keep_better(evaluator, best_position, best_objective, best_violation, position,
+                        np.arange(count))
             evaluator.iteration_done()
         return "evaluation budget used"
