@@ -13,7 +13,7 @@ from dataclasses import replace
 import numpy as np
 
 from ridecli.constraints import design_constraints
-from ridecli.responses import evaluate, quadrature_nodes, time_profiles
+from ridecli.responses import evaluate, in_kmh, quadrature_nodes, time_profiles
 
 #: Eq. (22)'s terms: name -> (response key, factor from the response's unit to SI).
 TERMS = {
@@ -74,7 +74,7 @@ class SuspensionProblem:
     @property
     def speeds_kmh(self):
         """Objective speeds [km/h]."""
-        return [float(round(speed * 3.6, 9)) for speed in self.settings.speeds]
+        return in_kmh(self.settings.speeds)
 
     def details(self, designs):
         """Everything about a batch of designs.

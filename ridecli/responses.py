@@ -120,11 +120,26 @@ class Evaluation:
 
     def standard_error(self, key):
         """Standard error of the mean over realisations, (D, S); NaN with one realisation."""
-        values = self.samples[key]
-        count = values.shape[2]
-        if count < 2:
-            return np.full(values.shape[:2], np.nan)
-        return np.std(values, axis=2, ddof=1) / np.sqrt(count)
+        return standard_error(self.samples[key])
+
+    @property
+    def speeds_kmh(self):
+        """The speeds as outputs show them [km/h]."""
+        return in_kmh(self.speeds)
+
+
+def standard_error(values):
+    """Standard error of the mean over the last axis; NaN with fewer than two values."""
+    values = np.asarray(values)
+    count = values.shape[-1]
+    if count < 2:
+        return np.full(values.shape[:-1], np.nan)
+    return np.std(values, axis=-1, ddof=1) / np.sqrt(count)
+
+
+def in_kmh(speeds):
+    """Speeds [m/s] as outputs show them, rounded off the m/s round trip: [km/h]."""
+    return [float(round(speed * 3.6, 9)) for speed in speeds]
 
 
 def road_profiles(road, length, dx, seed, realisations):

@@ -11,7 +11,15 @@ from ridecli import constraints as constraint_rules
 from ridecli.comfort import comfort_band
 from ridecli.errors import ConfigError
 from ridecli.io import provenance, read_reference
-from ridecli.responses import description_of, evaluate, road_profiles, time_profiles, unit_of
+from ridecli.problem import TERMS
+from ridecli.responses import (
+    description_of,
+    evaluate,
+    road_profiles,
+    standard_error,
+    time_profiles,
+    unit_of,
+)
 from ridecli.vehicle import with_equivalent_damping
 
 
@@ -80,10 +88,9 @@ def load_resolved(documents, source):
 
 def _statistics_rows(evaluation, design=0):
     """One row per speed: mean of each response and, with realisations, its standard error."""
-    speeds_kmh = evaluation.speeds * 3.6
     rows = []
-    for s, speed in enumerate(speeds_kmh):
-        row = {"speed_kmh": float(round(speed, 9))}
+    for s, speed in enumerate(evaluation.speeds_kmh):
+        row = {"speed_kmh": speed}
         for key in evaluation.keys:
             row[key] = float(evaluation.mean(key)[design, s])
             if key == "aw_seat_wk":
@@ -93,6 +100,21 @@ def _statistics_rows(evaluation, design=0):
                 row[f"{key}_se"] = float(evaluation.standard_error(key)[design, s])
         rows.append(row)
     return rows
+
+
+def _units(keys):
+    """Unit of each response key, with the comfort band after the Wk-weighted value."""
+    units = {}
+    for key in keys:
+        units[key] = unit_of(key)
+        if key == "aw_seat_wk":
+            units["comfort"] = "ISO 2631-1 band"
+    return units
+
+
+def _swept(speeds_kmh, speed):
+    """The run's speed equal to ``speed`` (to rounding), or None [km/h]."""
+    return next((s for s in speeds_kmh if abs(s - speed) <= 1e-6 * max(1.0, speed)), None)
 
 
 def design_constraints(vehicle_config, vehicle, dtl_by_axle, speeds_kmh):
@@ -120,11 +142,7 @@ def simulate(setup):
         vehicle, derived = with_equivalent_damping(vehicle, stroke.amplitude, stroke.frequency)
     evaluation = evaluate([vehicle], road, settings, dx=setup.road.dx, length=setup.road.length)
     rows = _statistics_rows(evaluation)
-    units = {"speed_kmh": "km/h"}
-    for key in evaluation.keys:
-        units[key] = unit_of(key)
-        if key == "aw_seat_wk":
-            units["comfort"] = "ISO 2631-1 band"
+    units = {"speed_kmh": "km/h", **_units(evaluation.keys)}
     speeds_kmh = [row["speed_kmh"] for row in rows]
     dtl = {key[4:]: evaluation.mean(key)[0] for key in evaluation.keys if key.startswith("dtl_")}
     document = provenance("simulate", setup.documents, setup.run.seed)
@@ -207,8 +225,7 @@ def paired_ratio(model, baseline):
         ratio = np.mean(model, axis=1) / np.where(scale != 0, scale, np.nan)
         if count < 2:
             return ratio, np.full_like(ratio, np.nan)
-        residual = model - ratio[:, None] * baseline
-        error = np.std(residual, axis=1, ddof=1) / (np.sqrt(count) * np.abs(scale))
+        error = standard_error(model - ratio[:, None] * baseline) / np.abs(scale)
     return ratio, error
 
 
@@ -221,12 +238,12 @@ def _reference_rows(reference, entries, speeds_kmh, rows):
     """Match reference speeds to the compared ones; rows and each model's RMS deviation."""
     found = []
     for number, speed, value in entries:
-        match = [s for s in speeds_kmh if abs(s - speed) <= 1e-6 * max(1.0, speed)]
-        if not match:
+        match = _swept(speeds_kmh, speed)
+        if match is None:
             raise ConfigError(
                 f"{reference}: row {number}: speed {speed:g} km/h is not among the compared "
                 f"speeds ({', '.join(f'{s:g}' for s in speeds_kmh)}); include it in --speeds")
-        found.append({"speed_kmh": match[0], "model": "reference", "aw_seat": value})
+        found.append({"speed_kmh": match, "model": "reference", "aw_seat": value})
     deviation = {}
     for model in DAMPER_MODELS:
         by_speed = {row["speed_kmh"]: row["aw_seat"] for row in rows if row["model"] == model}
@@ -295,7 +312,7 @@ def compare_damping(setup, stroke=None, reference=None):
     coefficients = {"equivalent": table1, "equivalent-exact": table1,
                     "equivalent-eq8": eq8_coefficients}
     keys = nonlinear.keys
-    speeds_kmh = [float(round(speed * 3.6, 9)) for speed in settings.speeds]
+    speeds_kmh = nonlinear.speeds_kmh
     ratios = {model: {key: paired_ratio(values[key], samples["nonlinear"][key])
                       for key in keys} for model, values in samples.items()}
     rows = []
@@ -306,7 +323,7 @@ def compare_damping(setup, stroke=None, reference=None):
                 row[key] = float(np.mean(values[key][s]))
                 count = values[key].shape[1]
                 if count > 1:
-                    row[f"{key}_se"] = float(np.std(values[key][s], ddof=1) / np.sqrt(count))
+                    row[f"{key}_se"] = float(standard_error(values[key][s]))
                 row[f"{key}_ratio"] = float(ratios[model][key][0][s])
                 row[f"{key}_ratio_se"] = float(ratios[model][key][1][s])
                 if key == "aw_seat_wk":
@@ -318,11 +335,7 @@ def compare_damping(setup, stroke=None, reference=None):
                     value = coefficients.get(model, {}).get(name)
                 row[f"c_eq {name}"] = None if value is None else float(value)
             rows.append(row)
-    units = {"speed_kmh": "km/h", "model": None}
-    for key in keys:
-        units[key] = unit_of(key)
-        if key == "aw_seat_wk":
-            units["comfort"] = "ISO 2631-1 band"
+    units = {"speed_kmh": "km/h", "model": None, **_units(keys)}
     for name in dampers:
         units[f"c_eq {name}"] = "N s/m"
     document = provenance("compare-damping", setup.documents, setup.run.seed)
@@ -394,9 +407,8 @@ def compare_damping_figures(setup, document):
 #: Highest frequency of the seat PSD a sweep reports: the paper weighting's upper band edge.
 PSD_LIMIT = 80.0  # [Hz]
 
-#: Table 4's quantities: f1..f5 by response key (spec section 7).
-TABLE4_TERMS = {"f1": "aw_seat", "f2": "sws_front", "f3": "sws_rear", "f4": "dtl_front",
-                "f5": "dtl_rear"}
+#: Table 4's quantities: f1..f5 by response key (spec section 7), eq. (22)'s terms.
+TABLE4_TERMS = {term: key for term, (key, _) in TERMS.items()}
 
 
 def fall_ratio(original, optimised):
@@ -418,10 +430,8 @@ def fall_ratio(original, optimised):
         ``ratio`` (S,), ``ratio_se`` (S,), ``average``, ``average_se`` [%]; errors NaN for R = 1.
     """
     ratio, error = paired_ratio(optimised, original)
-    count = original.shape[1]
     residual = (optimised - ratio[:, None] * original) / np.mean(original, axis=1)[:, None]
-    average_error = (np.std(np.mean(residual, axis=0), ddof=1) / np.sqrt(count)
-                     if count > 1 else np.nan)
+    average_error = standard_error(np.mean(residual, axis=0))
     return {"ratio": 100 * (1 - ratio), "ratio_se": 100 * error,
             "average": float(np.mean(100 * (1 - ratio))), "average_se": float(100 * average_error)}
 
@@ -430,11 +440,11 @@ def _psd_speed(speeds_kmh, chosen):
     """The speed of the PSD panel: the chosen one (must be swept), else 60 km/h if swept,
     else the middle one."""
     if chosen is not None:
-        match = [s for s in speeds_kmh if abs(s - chosen) <= 1e-6 * max(1.0, chosen)]
-        if not match:
+        match = _swept(speeds_kmh, chosen)
+        if match is None:
             raise ConfigError(f"--psd-speed {chosen:g}: not among the swept speeds "
                               f"({', '.join(f'{s:g}' for s in speeds_kmh)})")
-        return match[0]
+        return match
     return 60.0 if 60.0 in speeds_kmh else speeds_kmh[len(speeds_kmh) // 2]
 
 
@@ -474,7 +484,7 @@ def sweep(setup, design=None, psd_speed=None):
     settings = configuration.to_run(setup.run)
     evaluation = evaluate(vehicles, road, settings, dx=setup.road.dx, length=setup.road.length,
                           spectra=True)
-    speeds_kmh = [float(round(speed * 3.6, 9)) for speed in settings.speeds]
+    speeds_kmh = evaluation.speeds_kmh
     chosen = _psd_speed(speeds_kmh, psd_speed)
     realisations = evaluation.info.get("realisations", 1)
     table, errors = [], []
@@ -489,8 +499,8 @@ def sweep(setup, design=None, psd_speed=None):
             row["Average (%)"] = None
             table.append(row)
             errors.append({"quantity": quantity, "row": label, **{
-                f"{s:g} km/h": float(np.std(samples[d, i], ddof=1) / np.sqrt(realisations))
-                if realisations > 1 else None for i, s in enumerate(speeds_kmh)}})
+                f"{s:g} km/h": float(e) if realisations > 1 else None
+                for s, e in zip(speeds_kmh, standard_error(samples[d]), strict=True)}})
         if design is not None:
             fall = fall_ratio(samples[0], samples[1])
             table.append({"quantity": quantity, "row": "Fall ratio (%)",
@@ -507,11 +517,7 @@ def sweep(setup, design=None, psd_speed=None):
     document = provenance("sweep", setup.documents, setup.run.seed)
     if design is not None:
         document["design"] = {"file": str(design), "config": compared_document}
-    units = {"speed_kmh": "km/h"}
-    for key in evaluation.keys:
-        units[key] = unit_of(key)
-        if key == "aw_seat_wk":
-            units["comfort"] = "ISO 2631-1 band"
+    units = {"speed_kmh": "km/h", **_units(evaluation.keys)}
     document.update(
         method=setup.run.method,
         damping=setup.run.damping,
