@@ -163,7 +163,9 @@ def table3(setup, problem, results):
     checked = final.details(designs)
     units = problem.build.units(optimise.variables)
     objective_unit = "-" if optimise.objective.mode == "normalised" else "SI sum"
-    per_realisation = _objective_samples(final, checked)
+    per_realisation = final.objective(np.stack(  # the objective on each road, (n, R)
+        [np.moveaxis(checked["evaluation"].samples[key], 2, 1) * factor
+         for key, factor in TERMS.values()], axis=-1))
     rows, constraint_rows = [], []
     for d, label in enumerate(labels):
         row = {"design": label}
@@ -213,14 +215,6 @@ def table3(setup, problem, results):
         best_designs={name: problem.build.document_of(results[name].x) for name in names},
     )
     return document
-
-
-def _objective_samples(problem, details):
-    """The objective of each design on each road realisation, (n, R)."""
-    terms = np.stack([details["evaluation"].samples[key] * factor
-                      for key, factor in TERMS.values()], axis=-1)  # (n, S, R, 5)
-    scale = problem.reference[None, :, None, :] if problem.mode == "normalised" else 1.0
-    return np.mean(np.sum(terms / scale * problem.weights, axis=-1), axis=1)
 
 
 CONVERGENCE_COLUMNS = [("algorithm", "algorithm"), ("iteration", "iteration"),

@@ -91,9 +91,7 @@ class SuspensionProblem:
                               profiles=self.profiles, nodes=self.nodes)
         terms = np.stack([evaluation.mean(key) * factor for key, factor in TERMS.values()],
                          axis=-1)
-        normalised = self.mode == "normalised" and self.reference is not None
-        scaled = terms / self.reference if normalised else terms  # eq. (22), per speed
-        objective = np.mean(np.sum(scaled * self.weights, axis=-1), axis=-1)
+        objective = self.objective(terms)
         axles = {key[4:]: evaluation.mean(key) for key in evaluation.keys
                  if key.startswith("dtl_")}
         constraints = [
@@ -103,6 +101,23 @@ class SuspensionProblem:
         ]
         return {"objective": objective, "terms": terms, "constraints": constraints,
                 "evaluation": evaluation}
+
+    def objective(self, terms):
+        """Eq. (22) from the terms: each normalised by the original's at its speed (mode
+        ``normalised``, once the original is known), weighted, summed, averaged over speeds.
+
+        Parameters
+        ----------
+        terms : ndarray (..., S, 5)
+            f1..f5 in SI units at each objective speed.
+
+        Returns
+        -------
+        ndarray (...)
+        """
+        normalised = self.mode == "normalised" and self.reference is not None
+        scaled = terms / self.reference if normalised else terms
+        return np.mean(np.sum(scaled * self.weights, axis=-1), axis=-1)
 
     def evaluate(self, designs):
         """Objectives (n,) and normalised constraint values (n, m), ``g <= 0`` feasible."""
