@@ -185,3 +185,21 @@ def read_json(path):
         raise ConfigError(f"{path}: cannot read ({error.strerror})") from None
     except json.JSONDecodeError as error:
         raise ConfigError(f"{path}: malformed JSON at line {error.lineno}") from None
+
+
+def read_record(directory, name, command, hint=""):
+    """The record ``name`` a ``ride command`` run left in ``directory`` to be resumed.
+
+    Raises
+    ------
+    ConfigError
+        Nothing readable to resume (``hint`` says why that may be), or another command's file.
+    """
+    path = Path(directory) / name
+    try:
+        record = read_json(path)
+    except ConfigError:
+        raise ConfigError(f"{directory}: nothing to resume (no readable {name}{hint})") from None
+    if record.get("command") != command or "config" not in record:
+        raise ConfigError(f"{path}: not the record of a ride {command} run")
+    return record

@@ -253,12 +253,5 @@ def write_outputs(document, directory, convergence_png):
 
 def read_manifest(directory):
     """The settings of an unfinished run in ``directory``: (documents, algorithms)."""
-    path = Path(directory) / MANIFEST
-    try:
-        record = io.read_json(path)
-    except ConfigError:
-        raise ConfigError(f"{directory}: nothing to resume (no readable {MANIFEST}; a "
-                          "finished run removes it)") from None
-    if record.get("command") != "optimise" or "config" not in record:
-        raise ConfigError(f"{path}: not the manifest of a ride optimise run")
+    record = io.read_record(directory, MANIFEST, "optimise", "; a finished run removes it")
     return record["config"], record.get("algorithms", [])

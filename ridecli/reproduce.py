@@ -54,13 +54,7 @@ def load(overrides=(), options=(), quick=False):
 
 def read_manifest(out):
     """The record of an unfinished run in ``out``."""
-    path = Path(out) / MANIFEST
-    try:
-        record = io.read_json(path)
-    except ConfigError:
-        raise ConfigError(f"{out}: nothing to resume (no readable {MANIFEST})") from None
-    if record.get("command") != "reproduce" or "config" not in record:
-        raise ConfigError(f"{path}: not the record of a ride reproduce run")
+    record = io.read_record(out, MANIFEST, "reproduce")
     if record.get("complete"):
         raise ConfigError(f"{out}: that run finished; start a new one without --resume")
     return record
@@ -69,11 +63,11 @@ def read_manifest(out):
 def _best_algorithm(table3):
     """The algorithm whose best design has the lowest objective among the feasible ones
     (by the optimiser's method), else the least violating."""
-    rows = table3["rows"][1:]
-    key = next(k for k in rows[0] if k.startswith("objective ["))
-    feasible = [row for row in rows if row["feasible"]] or rows
-    best = min(feasible, key=lambda row: row[key])
-    return {label: name for name, label in optimisation.LABELS.items()}[best["design"]]
+    results = table3["results"]
+    feasible = [name for name, result in results.items() if result["success"]]
+    if feasible:
+        return min(feasible, key=lambda name: results[name]["fun"])
+    return min(results, key=lambda name: results[name]["violation"])
 
 
 def _bands(wavenumber, power, per_octave=12):
