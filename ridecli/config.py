@@ -271,8 +271,7 @@ def parse_stroke(text, label="--equivalent-at"):
     except ValidationError as failure:
         first = failure.errors()[0]
         path = " -> ".join(_location(first["loc"])) or "stroke"
-        message = _format_error(first, "run") if first["type"] != "extra_forbidden" else (
-            "unknown field; expected one of: amplitude, frequency")
+        message = _format_error(first, StrokeConfig)
         raise ConfigError(f"{label} {text}: [{path}] {message}") from None
 
 
@@ -641,12 +640,12 @@ def _unwrap(annotation):
             return annotation
 
 
-def _format_error(error, section):
+def _format_error(error, model):
     """The message of one pydantic error: what was expected and what was given."""
     kind = error["type"]
     given = error.get("input")
     if kind == "extra_forbidden":
-        parent = _model_at(MODELS[section], error["loc"][:-1])
+        parent = _model_at(model, error["loc"][:-1])
         if parent is None:
             return "unknown field (not part of this config)"
         names = [f.alias or name for name, f in parent.model_fields.items()]
@@ -680,7 +679,7 @@ def validate(section, document, source, overrides=()):
         path = " -> ".join(parts) if parts else section
         more = len(failure.errors()) - 1
         suffix = f" (and {more} more error{'s' if more > 1 else ''})" if more else ""
-        message = _format_error(first, section)
+        message = _format_error(first, model)
         raise ConfigError(f"{origin}: [{path}] {message}{suffix}") from None
 
 
