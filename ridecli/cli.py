@@ -98,6 +98,16 @@ def _run_options(**values):
     return {key: getattr(value, "value", value) for key, value in values.items()}
 
 
+def _refuse_with_resume(record, options):
+    """With ``--resume`` every setting comes from the run's record: refuse any other given
+    (a value of 0 counts as given; an unset option is None, False or empty)."""
+    given = [flag for flag, value in options
+             if value is not None and value is not False and value != []]
+    if given:
+        raise typer.BadParameter(f"--resume takes every setting from {record}; drop "
+                                 f"{', '.join(given)}")
+
+
 def _reports_errors(command):
     """Turn the project's errors into one line on stderr and exit code 1."""
 
@@ -447,15 +457,12 @@ def optimise_command(
     from ridecli.optimise import ALGORITHMS, PAPER_ALGORITHMS
 
     if resume is not None:
-        given = [flag for flag, value in (
-            ("--vehicle", vehicle), ("--road", road), ("--config", config), ("--run", run),
-            ("--speeds", speeds), ("--objective", objective), ("--method", method),
-            ("--realisations", realisations), ("--budget", budget), ("--seed", seed),
-            ("--final-realisations", final_realisations), ("--workers", workers),
-            ("--set", set_), ("--out", out)) if value]
-        if given or algo != "all":
-            raise typer.BadParameter(f"--resume takes every setting from {resume}/run.json; "
-                                     f"drop {', '.join(given) or '--algo'}")
+        _refuse_with_resume(resume / "run.json", (
+            ("--algo", None if algo == "all" else algo), ("--vehicle", vehicle), ("--road", road),
+            ("--config", config), ("--run", run), ("--speeds", speeds),
+            ("--objective", objective), ("--method", method), ("--realisations", realisations),
+            ("--budget", budget), ("--seed", seed), ("--final-realisations", final_realisations),
+            ("--workers", workers), ("--set", set_), ("--out", out)))
         documents, names = optimisation.read_manifest(resume)
         setup = study.load_resolved(documents, str(resume / optimisation.MANIFEST))
         out = resume
@@ -620,12 +627,9 @@ def reproduce(
     from ridecli import study
 
     if resume:
-        given = [flag for flag, value in (("--budget", budget), ("--realisations", realisations),
-                                          ("--seed", seed), ("--quick", quick), ("--set", set_))
-                 if value]
-        if given:
-            raise typer.BadParameter(f"--resume takes every setting from {out}/"
-                                     f"{pipeline.MANIFEST}; drop {', '.join(given)}")
+        _refuse_with_resume(out / pipeline.MANIFEST, (
+            ("--budget", budget), ("--realisations", realisations), ("--seed", seed),
+            ("--quick", quick), ("--set", set_)))
         record = pipeline.read_manifest(out)
         setup = study.load_resolved(record["config"], str(out / pipeline.MANIFEST))
     else:

@@ -133,7 +133,8 @@ def test_bad_configs_exit_1_with_the_field_path(arguments, expected):
 
 
 @pytest.mark.parametrize("arguments", [["--algo", "newton"], ["--budget", "many"],
-                                       ["--resume", "x", "--budget", "10"]])
+                                       ["--resume", "x", "--budget", "10"],
+                                       ["--resume", "x", "--seed", "0"]])
 def test_bad_usage_exits_2(arguments):
     result = ride("optimise", *arguments)
     assert result.returncode == 2 and "Traceback" not in result.stderr
