@@ -313,7 +313,7 @@ def compare_damping(
                            time_step=time_step, seed=seed, realisations=realisations)
     stroke = configuration.parse_stroke(equivalent_at) if equivalent_at is not None else None
     setup = study.load_setup(vehicle, road, config, set_ or (), options,
-                             run_defaults={"speeds": "30:100:10", "realisations": 8})
+                             run_defaults=study.SWEEP_DEFAULTS)
     document = study.compare_damping(setup, stroke, reference)
     if out is not None:
         outputs.write_compare_damping(setup, document, out)
@@ -590,7 +590,7 @@ def sweep(
                            time_step=time_step, seed=seed, realisations=realisations,
                            method=method, damping=damping)
     setup = study.load_setup(vehicle, road, config, set_ or (), options,
-                             run_defaults={"speeds": "30:100:10", "realisations": 8})
+                             run_defaults=study.SWEEP_DEFAULTS)
     document = study.sweep(setup, design, psd_speed)
     if out is not None:
         outputs.write_sweep(document, out)

@@ -30,10 +30,6 @@ from ridecli.optimise import PAPER_ALGORITHMS
 STAGES = ("compare-damping", "optimise", "sweep", "road", "report")
 MANIFEST = "reproduce.json"
 
-#: The command's own defaults for the built-in run config: the paper's speeds, and enough
-#: realisations for standard errors.
-RUN_DEFAULTS = {"speeds": "30:100:10", "realisations": 8}
-
 #: ``--quick``: the same pipeline with small budgets (for the tests), as config overrides.
 QUICK = [("--quick", "run", ("duration",), 10.0), ("--quick", "run", ("transient",), 2.0),
          ("--quick", "run", ("realisations",), 2), ("--quick", "run", ("speeds",), "30:100:35"),
@@ -48,7 +44,7 @@ PSD_SEGMENT = 163.84
 def load(overrides=(), options=(), quick=False):
     """The setup of a fresh run: built-in configs, ``--set`` overrides, options."""
     return study.load_setup(overrides=overrides, options=(*(QUICK if quick else ()), *options),
-                            run_defaults=RUN_DEFAULTS,
+                            run_defaults=study.SWEEP_DEFAULTS,
                             sections=("vehicle", "road", "run", "optimise"))
 
 

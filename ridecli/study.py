@@ -22,6 +22,10 @@ from ridecli.responses import (
 )
 from ridecli.vehicle import with_equivalent_damping
 
+#: The built-in run config of the commands that sweep speeds (compare-damping, sweep,
+#: reproduce): the paper's speeds, and enough realisations for standard errors.
+SWEEP_DEFAULTS = {"speeds": "30:100:10", "realisations": 8}
+
 
 @dataclass
 class Setup:
