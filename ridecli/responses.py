@@ -90,6 +90,11 @@ class RunSettings:
     method: str
     damping: str
 
+    @property
+    def time_settings(self):
+        """The time-domain solver's settings of this run."""
+        return time_solver.TimeSettings(self.duration, self.transient, self.time_step)
+
 
 @dataclass
 class Evaluation:
@@ -170,9 +175,7 @@ def time_profiles(vehicles, road, settings, dx=0.01, length=None):
         Elevations [m] at spacing ``dx``.
     """
     batch = build_batch(list(vehicles), settings.speeds, settings.damping)
-    needed = time_solver.required_length(
-        batch, time_solver.TimeSettings(settings.duration, settings.transient, settings.time_step)
-    )
+    needed = time_solver.required_length(batch, settings.time_settings)
     return road_profiles(road, max(needed, length or 0.0), dx, settings.seed,
                          settings.realisations)
 
@@ -220,9 +223,7 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
         realisations = settings.realisations if profiles is None else profiles.shape[0]
         repeated = [vehicle for vehicle in vehicles for _ in range(realisations)]
         batch = build_batch(repeated, settings.speeds, settings.damping)
-        time_settings = time_solver.TimeSettings(
-            settings.duration, settings.transient, settings.time_step
-        )
+        time_settings = settings.time_settings
         if profiles is None:
             profiles = time_profiles(vehicles, road, settings, dx, length)
         road_of = np.tile(np.repeat(np.arange(realisations), speeds), designs)
