@@ -109,7 +109,9 @@ def integrate_spectrum(density, nodes, weights, f_high):
     f_high : float
         [Hz]
     """
-    total = density @ weights
+    # row by row, not ``density @ weights``: BLAS gemv rounds a row by its position in the
+    # matrix (seen: 1 ulp on an AMD EPYC), so a design's value would depend on its batch
+    total = np.sum(density * weights, axis=-1)
     last, before = density[..., -1], density[..., -2]
     with np.errstate(divide="ignore", invalid="ignore"):
         slope = np.log(last / before) / np.log(nodes[-1] / nodes[-2])
