@@ -89,7 +89,12 @@ def _cell(value):
     """Format one CSV cell: floats with full precision, missing values empty."""
     if value is None:
         return ""
-    if isinstance(value, float):
+    if isinstance(value, bool | np.bool_):
+        return str(bool(value))
+    if isinstance(value, np.integer):
+        return str(int(value))
+    if isinstance(value, float | np.floating):  # numpy floats: their repr is np.float64(...)
+        value = float(value)
         return "" if not math.isfinite(value) else repr(value)
     return str(value)
 
