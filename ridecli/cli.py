@@ -512,8 +512,9 @@ def optimise_command(
         if not result["success"]:
             console.print(f"{name}: {result['message']}")
     if out is not None:
+        best = ", ".join(f"best-{name}.yaml" for name in document["best_designs"])
         console.print(f"wrote {out}/table3.csv, table3.json, convergence.csv, convergence.png, "
-                      "constraints.csv and best-<algo>.yaml")
+                      f"constraints.csv and {best}")
 
 
 def _table4(document):

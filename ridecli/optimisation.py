@@ -212,8 +212,49 @@ def table3(setup, problem, results):
                         "wall_time [s]": results[name].wall_time} for name in names},
         convergence=convergence,
         constraints=constraint_rows,
-        best_designs={name: problem.build.document_of(results[name].x) for name in names},
+        best_designs={name: best_design(problem.build, results[name].x,
+                                        f"best of {LABELS[name]}, ride optimise seed "
+                                        f"{setup.run.seed}") for name in names},
     )
+    return document
+
+
+def _link_node(document, group, name):
+    """The document node of a link ``named_links`` yields as (group, name)."""
+    return document[group] if group == "seat" else document[group][name]
+
+
+def best_design(builder, values, produced_by):
+    """The vehicle document of a design, consistent with its values throughout.
+
+    Its ``name`` is the original's followed by ``produced_by``. A link's ``damping`` (the
+    equivalent linear coefficient of Table 1 that goes with a nonlinear ``damper`` law, used by
+    ``--damping equivalent``) is not a design variable unless the optimise config makes it
+    one; where it is not, it is scaled by the ratio of the eq. (8) coefficients, at
+    :data:`ridecli.config.DEFAULT_STROKE`, of the design's law to the original law:
+    ``damping = damping_original * c_e(design law) / c_e(original law)``. The original design
+    maps to itself exactly, and the coefficient is linear in ``c1`` as eq. (8) is.
+    """
+    from ridecli import dampers
+
+    document = builder.document_of(values)
+    original = configuration.validate("vehicle", builder.document, "vehicle")
+    design = builder.config(values, source="best design")
+    optimised = {path for path in builder.paths}
+    stroke = configuration.DEFAULT_STROKE
+    for (group, name, before), (_, _, after) in zip(original.named_links(),
+                                                    design.named_links(), strict=True):
+        path = (group,) if group == "seat" else (group, name)
+        if after.damper is None or (*path, "damping") in optimised or after == before:
+            continue
+        ratio = (dampers.equivalent_coefficient(configuration._damper(after.damper),
+                                                stroke["amplitude"], stroke["frequency"])
+                 / dampers.equivalent_coefficient(configuration._damper(before.damper),
+                                                  stroke["amplitude"], stroke["frequency"]))
+        node = _link_node(document, group, name)
+        node["damping"] = float(before.damping * ratio)
+    document["name"] = ", ".join(part for part in (builder.document.get("name"), produced_by)
+                                 if part)
     return document
 
 
@@ -239,12 +280,18 @@ def write_outputs(document, directory, convergence_png):
     io.atomic_write(directory / "convergence.png", convergence_png)
     io.atomic_write(directory / "constraints.csv",
                     io.csv_text(document["constraints"], CONSTRAINT_COLUMNS))
+    stroke = configuration.DEFAULT_STROKE
     for name, vehicle in document["best_designs"].items():
         result = document["results"][name]
         header = (f"Best design of {LABELS[name]} from ride optimise (ride "
                   f"{document['ride_version']}, seed {document['seed']}): objective "
                   f"{result['fun']:.6g} by {document['objective']['method']}, "
                   f"{'feasible' if result['success'] else 'INFEASIBLE'}.\n"
+                  "Each damped link's 'damping' (the equivalent linear coefficient used by "
+                  "--damping equivalent) is the original's\n"
+                  f"times c_e(optimised law) / c_e(original law), eq. (8) at a "
+                  f"{stroke['amplitude'] * 1e3:g} mm, {stroke['frequency']:g} Hz stroke "
+                  "(docs/model.md).\n"
                   f"Use it with: ride simulate --vehicle best-{name}.yaml")
         io.atomic_write(directory / f"best-{name}.yaml", configuration.yaml_text(vehicle, header))
     shutil.rmtree(directory / CHECKPOINTS, ignore_errors=True)
