@@ -19,7 +19,8 @@ app = typer.Typer(
     help=(
         "Ride comfort simulation and suspension optimisation of a commercial vehicle "
         "(He et al., Shock and Vibration 2019). Configs are YAML; speeds are km/h, all other "
-        "quantities SI. Exit codes: 0 success, 1 bad input or failed run, 2 bad usage."
+        "quantities SI. Exit codes: 0 success, 1 bad input or failed run, 2 bad usage, 130 Ctrl-C, "
+        "143 SIGTERM."
     ),
     no_args_is_help=True,
     add_completion=False,
@@ -108,21 +109,57 @@ def _refuse_with_resume(record, options):
                                  f"{', '.join(given)}")
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (what a batch scheduler sends), handled like Ctrl-C: checkpoints kept, the
+    resume command printed, exit 143 (128 + 15)."""
+
+
+def _terminate(signum, frame):
+    raise Terminated()
+
+
+def _interrupt_code(error):
+    """Exit code of an interruption: 143 for SIGTERM, 130 for Ctrl-C."""
+    return 143 if isinstance(error, Terminated) else 130
+
+
+#: Output directories this command holds (``ridecli.outdir.claim``), released at its end.
+_CLAIMS = []
+
+
+def _claim(out):
+    """Create, check and lock an output directory before the work starts."""
+    from ridecli import outdir
+
+    outdir.claim(out)
+    _CLAIMS.append(out)
+
+
 def _reports_errors(command):
-    """Turn the project's errors into one line on stderr and exit code 1."""
+    """Turn the project's errors into one line on stderr and exit code 1; SIGTERM into an
+    interruption like Ctrl-C (exit 143)."""
 
     @functools.wraps(command)
     def wrapper(*args, **kwargs):
+        import signal
+
         from ridecli.errors import RideError
 
+        previous = signal.signal(signal.SIGTERM, _terminate)
         try:
             return command(*args, **kwargs)
         except RideError as error:
             typer.echo(f"error: {error}", err=True)
             raise typer.Exit(error.exit_code) from None
-        except KeyboardInterrupt:
+        except KeyboardInterrupt as error:
             typer.echo("interrupted", err=True)
-            raise typer.Exit(130) from None
+            raise typer.Exit(_interrupt_code(error)) from None
+        finally:
+            from ridecli import outdir
+
+            while _CLAIMS:
+                outdir.release(_CLAIMS.pop())
+            signal.signal(signal.SIGTERM, previous)
 
     return wrapper
 
@@ -218,6 +255,8 @@ def simulate(
                            time_step=time_step, seed=seed, realisations=realisations,
                            method=method, damping=damping)
     setup = study.load_setup(vehicle, road, config, set_ or (), options)
+    if out is not None:
+        _claim(out)
     document = study.simulate(setup)
     if out is not None:
         outputs.write_simulate(document, out)
@@ -314,6 +353,8 @@ def compare_damping(
     stroke = configuration.parse_stroke(equivalent_at) if equivalent_at is not None else None
     setup = study.load_setup(vehicle, road, config, set_ or (), options,
                              run_defaults=study.SWEEP_DEFAULTS)
+    if out is not None:
+        _claim(out)
     document = study.compare_damping(setup, stroke, reference)
     if out is not None:
         outputs.write_compare_damping(setup, document, out)
@@ -489,15 +530,17 @@ def optimise_command(
         setup = study.load_setup(vehicle, road, run, set_ or (), optimise=config,
                                  options=options,
                                  sections=("vehicle", "road", "run", "optimise"))
+    if out is not None:
+        _claim(out)
     try:
         with _OptimiseProgress() as progress:
             document = optimisation.optimise(setup, names, out, resume is not None, progress)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as error:
         where = (f"the checkpoints in {out} keep every finished iteration; continue with: "
                  f"ride optimise --resume {out}") if out is not None else (
                  "nothing was saved (no --out)")
         typer.echo(f"interrupted: {where}", err=True)
-        raise typer.Exit(130) from None
+        raise typer.Exit(_interrupt_code(error)) from None
     if out is not None:
         optimisation.write_outputs(document, out, plots.convergence(document))
     if json_output:
@@ -592,6 +635,8 @@ def sweep(
                            method=method, damping=damping)
     setup = study.load_setup(vehicle, road, config, set_ or (), options,
                              run_defaults=study.SWEEP_DEFAULTS)
+    if out is not None:
+        _claim(out)
     document = study.sweep(setup, design, psd_speed)
     if out is not None:
         outputs.write_sweep(document, out)
@@ -638,6 +683,7 @@ def reproduce(
                    (f"--realisations {realisations}", "run", ("realisations",), realisations),
                    (f"--seed {seed}", "run", ("seed",), seed)]
         setup = pipeline.load(set_ or (), options, quick)
+    _claim(out)
 
     def stage(index, name, state, seconds):
         total = len(pipeline.STAGES)
@@ -651,9 +697,9 @@ def reproduce(
     try:
         with _OptimiseProgress() as progress:
             record = pipeline.reproduce(setup, out, resume, stage, progress)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as error:
         typer.echo(f"interrupted: continue with: ride reproduce --out {out} --resume", err=True)
-        raise typer.Exit(130) from None
+        raise typer.Exit(_interrupt_code(error)) from None
     total = sum(record["seconds"].values())
     typer.echo(f"wrote {out}/report.md and every stage's files in {total:.1f} s")
 
@@ -688,6 +734,8 @@ def road(
         if value is not None:
             overrides.append(f"road.{key}={value}")
     setup = study.load_setup(None, road_file, None, overrides, {"seed": seed})
+    if out is not None:
+        _check_file_out(out)
     distance, elevation = study.road_profile(setup)
     rows = [{"d": float(d), "e": float(e)} for d, e in zip(distance, elevation, strict=True)]
     text = io.csv_text(rows, [("d", "distance [m]"), ("e", "elevation [m]")])
@@ -696,6 +744,26 @@ def road(
     else:
         io.atomic_write(out, text)
         typer.echo(f"wrote {out} ({distance.size} points, dx = {setup.road.dx} m)", err=True)
+
+
+def _check_file_out(out):
+    """Before the work: ``--out FILE`` names a file in a writable directory; the hidden
+    temporaries of an earlier, killed write of that file are removed."""
+    import os
+
+    from ridecli.errors import RideError
+
+    if out.is_dir():
+        raise RideError(f"--out {out}: is a directory; ride road --out takes a CSV file name, "
+                        f"e.g. {out / 'road.csv'}")
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        if not os.access(out.parent, os.W_OK) or (out.exists() and not os.access(out, os.W_OK)):
+            raise PermissionError(13, "Permission denied")
+        for stale in out.parent.glob(f".{out.name}.*.tmp"):
+            stale.unlink(missing_ok=True)
+    except OSError as error:
+        raise RideError(f"--out {out}: cannot write there ({error.strerror or error})") from None
 
 
 def main():

@@ -18,7 +18,7 @@ from ridecli import config as configuration
 from ridecli import io
 from ridecli.errors import ConfigError
 from ridecli.optimise import ALGORITHMS
-from ridecli.optimise.base import Journal, minimize
+from ridecli.optimise.base import CheckpointError, Journal, minimize
 from ridecli.optimise.executors import ProcessExecutor, SerialExecutor
 from ridecli.problem import TERMS, SuspensionProblem
 from ridecli.responses import unit_of
@@ -128,10 +128,17 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
                              evaluator.best_feasible)
 
             seed = np.random.SeedSequence([setup.run.seed, SEED_INDEX[name]])
-            results[name] = minimize(problem, make_algorithm(name, setup.optimise.algorithms),
-                                     budget, seed, executor, replay, iteration)
-    finally:
-        executor.close()
+            try:
+                results[name] = minimize(problem, make_algorithm(name,
+                                                                 setup.optimise.algorithms),
+                                         budget, seed, executor, replay, iteration)
+            except CheckpointError as error:
+                raise CheckpointError(f"{path}: {error}") from None
+    except BaseException:
+        if isinstance(executor, ProcessExecutor):
+            executor.close(abort=True)  # Ctrl-C, SIGTERM or an error: no worker outlives it
+        raise
+    executor.close()
     return table3(setup, problem, results)
 
 
@@ -268,18 +275,19 @@ CONSTRAINT_COLUMNS = [(key, key) for key in ("design", "evaluation", "constraint
 
 
 def write_outputs(document, directory, convergence_png):
-    """Write Table 3, convergence, constraints and the best designs atomically, then remove
-    the run's checkpoints (only once everything they protect is on disk)."""
+    """Write Table 3, convergence, constraints and the best designs as one unit
+    (:func:`ridecli.outdir.commit`), then remove the run's checkpoints (only once everything
+    they protect is on disk)."""
+    from ridecli import outdir
+
     directory = Path(directory)
     table = [(key, key) for key in document["rows"][0]]
-    io.atomic_write(directory / "table3.csv", io.csv_text(document["rows"], table))
     shown = {key: value for key, value in document.items() if key != "best_designs"}
-    io.atomic_write(directory / "table3.json", io.json_text(shown))
-    io.atomic_write(directory / "convergence.csv",
-                    io.csv_text(document["convergence"], CONVERGENCE_COLUMNS))
-    io.atomic_write(directory / "convergence.png", convergence_png)
-    io.atomic_write(directory / "constraints.csv",
-                    io.csv_text(document["constraints"], CONSTRAINT_COLUMNS))
+    files = {"table3.csv": io.csv_text(document["rows"], table),
+             "table3.json": io.json_text(shown),
+             "convergence.csv": io.csv_text(document["convergence"], CONVERGENCE_COLUMNS),
+             "convergence.png": convergence_png,
+             "constraints.csv": io.csv_text(document["constraints"], CONSTRAINT_COLUMNS)}
     stroke = configuration.DEFAULT_STROKE
     for name, vehicle in document["best_designs"].items():
         result = document["results"][name]
@@ -293,7 +301,8 @@ def write_outputs(document, directory, convergence_png):
                   f"{stroke['amplitude'] * 1e3:g} mm, {stroke['frequency']:g} Hz stroke "
                   "(docs/model.md).\n"
                   f"Use it with: ride simulate --vehicle best-{name}.yaml")
-        io.atomic_write(directory / f"best-{name}.yaml", configuration.yaml_text(vehicle, header))
+        files[f"best-{name}.yaml"] = configuration.yaml_text(vehicle, header)
+    outdir.commit(directory, "optimise", files)
     shutil.rmtree(directory / CHECKPOINTS, ignore_errors=True)
     (directory / MANIFEST).unlink(missing_ok=True)
 

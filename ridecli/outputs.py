@@ -1,13 +1,12 @@
-"""What each command writes into ``--out``: file names, CSV columns and figures, atomically.
+"""What each command writes into ``--out``: file names, CSV columns and figures, each
+command's files as one unit (:func:`ridecli.outdir.commit`).
 
 ``ride optimise`` writes through :func:`ridecli.optimisation.write_outputs`.
 """
 
 from __future__ import annotations
 
-from pathlib import Path
-
-from ridecli import io, plots, study
+from ridecli import io, outdir, plots, study
 
 
 def simulate_columns(document):
@@ -38,28 +37,24 @@ def comparison_columns(document):
 
 def write_simulate(document, out):
     """``simulate.csv`` and ``simulate.json``."""
-    out = Path(out)
-    io.atomic_write(out / "simulate.csv", io.csv_text(document["rows"],
-                                                     simulate_columns(document)))
-    io.atomic_write(out / "simulate.json", io.json_text(document))
+    outdir.commit(out, "simulate", {
+        "simulate.csv": io.csv_text(document["rows"], simulate_columns(document)),
+        "simulate.json": io.json_text(document)})
 
 
 def write_compare_damping(setup, document, out):
     """``compare-damping.csv``, ``.json`` and the three figures."""
-    out = Path(out)
-    io.atomic_write(out / "compare-damping.csv",
-                    io.csv_text(document["rows"], comparison_columns(document)))
-    io.atomic_write(out / "compare-damping.json", io.json_text(document))
-    for name, data in study.compare_damping_figures(setup, document).items():
-        io.atomic_write(out / name, data)
+    files = {"compare-damping.csv": io.csv_text(document["rows"], comparison_columns(document)),
+             "compare-damping.json": io.json_text(document),
+             **study.compare_damping_figures(setup, document)}
+    outdir.commit(out, "compare-damping", files)
 
 
 def write_sweep(document, out):
     """``table4.csv`` (header ``quantity,row,<speed> km/h...,Average (%)``), ``table4.json``
     and ``f-vs-speed.png``."""
-    out = Path(out)
     columns = [("quantity", "quantity"), ("row", "row")] + [
         (column, column) for column in document["columns"]]
-    io.atomic_write(out / "table4.csv", io.csv_text(document["table4"], columns))
-    io.atomic_write(out / "table4.json", io.json_text(document))
-    io.atomic_write(out / "f-vs-speed.png", plots.f_against_speed(document))
+    outdir.commit(out, "sweep", {"table4.csv": io.csv_text(document["table4"], columns),
+                                 "table4.json": io.json_text(document),
+                                 "f-vs-speed.png": plots.f_against_speed(document)})

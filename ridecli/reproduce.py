@@ -23,7 +23,7 @@ import numpy as np
 from scipy import signal
 
 from ridecli import config as configuration
-from ridecli import io, optimisation, outputs, plots, report, study
+from ridecli import io, optimisation, outdir, outputs, plots, report, study
 from ridecli.errors import ConfigError
 from ridecli.optimise import PAPER_ALGORITHMS
 
@@ -99,12 +99,12 @@ def _road_stage(setup, folder):
                                   strict=True)]
     columns = [("n", "n [cycles/m]"), ("profile", "profile Gq [m^3]"),
                ("iso", "ISO 8608 line [m^3]"), ("model", "road model Gq [m^3]")]
-    io.atomic_write(folder / "psd.csv", io.csv_text(rows, columns))
     shown = distance <= PROFILE_SHOWN
     label = (f"ISO 8608 class {setup.road.road_class}" if setup.road.road_class
              else "ISO 8608 line")
-    io.atomic_write(folder / "road.png", plots.road_figure(
-        distance[shown], elevation[shown], wavenumber, measured, line, model, label))
+    outdir.commit(folder, "road", {"psd.csv": io.csv_text(rows, columns),
+                                   "road.png": plots.road_figure(
+        distance[shown], elevation[shown], wavenumber, measured, line, model, label)})
     band = (wavenumber >= 0.05) & (wavenumber <= 5.0)
     return {"class": setup.road.road_class, "gq_n0 [m^3]": spectrum.gq_n0,
             "length [m]": float(distance[-1]), "dx [m]": dx,
@@ -149,6 +149,7 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
         record = io.provenance("reproduce", setup.documents, setup.run.seed)
         record.update(finished=[], seconds={}, complete=False)
         io.atomic_write(path, io.json_text(record))
+        (out / "report.md").unlink(missing_ok=True)  # the previous run's: its stages go now
     for index, name in enumerate(STAGES, start=1):
         if name in record["finished"]:
             if stage_progress:
@@ -158,23 +159,8 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
             stage_progress(index, name, "start", 0.0)
         start = time.perf_counter()
         folder = out / name
-        if name == "compare-damping":
-            outputs.write_compare_damping(setup, study.compare_damping(setup), folder)
-        elif name == "optimise":
-            continuing = resume and (folder / optimisation.MANIFEST).exists()
-            document = optimisation.optimise(setup, PAPER_ALGORITHMS, folder, continuing,
-                                             optimise_progress)
-            optimisation.write_outputs(document, folder, plots.convergence(document))
-        elif name == "sweep":
-            table3 = io.read_json(out / "optimise" / "table3.json")
-            best = _best_algorithm(table3)
-            document = study.sweep(setup, out / "optimise" / f"best-{best}.yaml")
-            document["design"]["algorithm"] = optimisation.LABELS[best]
-            outputs.write_sweep(document, folder)
-        elif name == "road":
-            record["road"] = _road_stage(setup, folder)
-        else:
-            io.atomic_write(out / "report.md", report.markdown(out, record))
+        with outdir.claimed(out if name == "report" else folder):
+            _stage(setup, out, folder, name, resume, record, optimise_progress)
         record["seconds"][name] = time.perf_counter() - start
         record["finished"].append(name)
         record["complete"] = len(record["finished"]) == len(STAGES)
@@ -182,3 +168,24 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
         if stage_progress:
             stage_progress(index, name, "done", record["seconds"][name])
     return record
+
+
+def _stage(setup, out, folder, name, resume, record, optimise_progress):
+    """Run one stage, writing its files into ``folder`` (``report.md`` into ``out``)."""
+    if name == "compare-damping":
+        outputs.write_compare_damping(setup, study.compare_damping(setup), folder)
+    elif name == "optimise":
+        continuing = resume and (folder / optimisation.MANIFEST).exists()
+        document = optimisation.optimise(setup, PAPER_ALGORITHMS, folder, continuing,
+                                         optimise_progress)
+        optimisation.write_outputs(document, folder, plots.convergence(document))
+    elif name == "sweep":
+        table3 = io.read_json(out / "optimise" / "table3.json")
+        best = _best_algorithm(table3)
+        document = study.sweep(setup, out / "optimise" / f"best-{best}.yaml")
+        document["design"]["algorithm"] = optimisation.LABELS[best]
+        outputs.write_sweep(document, folder)
+    elif name == "road":
+        record["road"] = _road_stage(setup, folder)
+    else:
+        outdir.commit(out, "reproduce", {"report.md": report.markdown(out, record)})

@@ -13,16 +13,42 @@ through such rounding.
 from __future__ import annotations
 
 import multiprocessing
+import os
+import signal
+import sys
 from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 
 import numpy as np
 
+from ridecli.errors import RideError
+
 _PROBLEM = None  # the problem of a worker process, installed once by its initializer
 
+#: prctl option: the signal this process receives when its parent dies (linux/prctl.h).
+PR_SET_PDEATHSIG = 1
 
-def _install(problem):
-    """Worker initializer: keep the problem, one thread per process."""
+
+def _die_with(parent):
+    """Make this process end when ``parent`` does (Linux: ``PR_SET_PDEATHSIG``); elsewhere
+    the pool's own shutdown is the only guard."""
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL)  # a worker holds nothing worth saving
+    if os.getppid() != parent:  # the parent died before the request took effect
+        os._exit(1)
+
+
+def _install(problem, parent=None):
+    """Worker initializer: end with the main process, leave Ctrl-C and SIGTERM to it (it
+    checkpoints and stops the pool), keep the problem, one thread per process."""
     global _PROBLEM
+    if parent is not None:
+        _die_with(parent)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
     _PROBLEM = problem
     try:
         import numba
@@ -64,7 +90,7 @@ class ProcessExecutor:
         self.workers = workers
         self.pool = ProcessPoolExecutor(
             max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-            initializer=_install, initargs=(problem,))
+            initializer=_install, initargs=(problem, os.getpid()))
 
     def evaluate(self, problem, designs):
         """Objectives (k,) and constraints (k, m), evaluated in chunks by the pool."""
@@ -73,10 +99,18 @@ class ProcessExecutor:
         if len(designs) < self.workers:  # DIRECT's single points: no gain from shipping them
             return problem.evaluate(designs)
         chunks = [chunk for chunk in np.array_split(designs, self.workers) if len(chunk)]
-        parts = list(self.pool.map(_evaluate, chunks))
+        try:
+            parts = list(self.pool.map(_evaluate, chunks))
+        except BrokenProcessPool:
+            raise RideError("a worker process of --workers died (killed, or out of memory); "
+                            "the checkpoints keep every finished iteration") from None
         return (np.concatenate([objective for objective, _ in parts]),
                 np.concatenate([constraints for _, constraints in parts]))
 
-    def close(self):
-        """Stop the worker processes."""
-        self.pool.shutdown(cancel_futures=True)
+    def close(self, abort=False):
+        """Stop the worker processes; ``abort``: at once, without finishing their chunks
+        (an interrupted run; their results would be discarded anyway)."""
+        if abort:
+            for process in list((self.pool._processes or {}).values()):
+                process.kill()
+        self.pool.shutdown(wait=True, cancel_futures=True)
