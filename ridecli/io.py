@@ -155,10 +155,22 @@ def fingerprint(document):
     return hashlib.sha256(json_text(document).encode()).hexdigest()[:16]
 
 
+def checkpoint_digest(arrays, stamp):
+    """SHA-256 over every array of a checkpoint (name, dtype, shape, bytes), bound to the
+    run's fingerprint: a changed value, a dropped batch or another run's arrays change it."""
+    digest = hashlib.sha256(f"ride checkpoint {stamp}\n".encode())
+    for name in sorted(arrays):
+        array = np.ascontiguousarray(arrays[name])
+        digest.update(f"{name} {array.dtype.str} {array.shape}\n".encode())
+        digest.update(array.tobytes())
+    return digest.hexdigest()
+
+
 def write_checkpoint(path, arrays, stamp):
-    """Save arrays and the run's fingerprint atomically as ``.npz``."""
+    """Save arrays, the run's fingerprint and their digest atomically as ``.npz``."""
     buffer = io.BytesIO()
-    np.savez(buffer, fingerprint=np.array(stamp), **arrays)
+    np.savez(buffer, fingerprint=np.array(stamp), digest=np.array(checkpoint_digest(arrays, stamp)),
+             **arrays)
     atomic_write(path, buffer.getvalue())
 
 
@@ -168,7 +180,8 @@ def read_checkpoint(path, stamp):
     Raises
     ------
     ConfigError
-        The file is damaged, or was written by a run with other settings.
+        The file is damaged or edited (its digest does not match its arrays), or was written
+        by a run with other settings.
     """
     try:
         with np.load(path, allow_pickle=False) as data:
@@ -179,6 +192,9 @@ def read_checkpoint(path, stamp):
     if str(arrays.pop("fingerprint", "")) != stamp:
         raise ConfigError(f"{path}: checkpoint of a run with other settings (config, seed, "
                           "budget or version); it cannot be resumed by this run")
+    if str(arrays.pop("digest", "")) != checkpoint_digest(arrays, stamp):
+        raise ConfigError(f"{path}: checkpoint does not match its digest (edited or damaged); "
+                          "delete it to start that algorithm again")
     return arrays
 
 

@@ -16,7 +16,10 @@ saved atomically at the end of each iteration. Resuming re-runs the algorithm fr
 serves the journal's results instead of evaluating again; since every algorithm is
 deterministic given its seed and the values it sees, this reproduces the uninterrupted run
 exactly, for our algorithms and for scipy's (DIRECT, differential evolution), whose internal
-state cannot be saved.
+state cannot be saved. A journal is trusted only if it is intact and true: its file carries a
+SHA-256 digest of every array bound to the run's fingerprint (``ridecli.io``), and resuming
+first re-evaluates its last batch and the batch of its best design, which must give the
+recorded values to the bit (:meth:`Evaluator.verify_replay`).
 """
 
 from __future__ import annotations
@@ -191,6 +194,29 @@ class Evaluator:
         self.best_feasible = np.nan
         self._started = time.perf_counter()
 
+    def verify_replay(self):
+        """Re-evaluate the checkpoint's last batch and the batch of its Deb-best design, and
+        refuse the checkpoint unless every value is the same to the bit (evaluations are
+        deterministic): an edited journal, even with a recomputed digest, or one written by
+        another version of the model is not served."""
+        batches = len(self.replay.designs)
+        if batches == 0:
+            return
+        objectives = np.concatenate(self.replay.objectives)
+        constraints = np.concatenate(self.replay.constraints)
+        best = int(deb_order(objectives, violation(constraints))[0])
+        ends = np.cumsum([len(batch) for batch in self.replay.designs])
+        for index in sorted({batches - 1, int(np.searchsorted(ends, best, side="right"))}):
+            designs = self.replay.designs[index]
+            found, limits = self.executor.evaluate(self.problem, designs)
+            found = np.asarray(found, dtype=float).reshape(len(designs))
+            limits = np.asarray(limits, dtype=float).reshape(len(designs), -1)
+            if not (_same_bits(found, self.replay.objectives[index])
+                    and _same_bits(limits, self.replay.constraints[index])):
+                raise CheckpointError(
+                    f"checkpoint values do not match a re-evaluation (batch {index + 1}): "
+                    "edited or from another version; delete it to start that algorithm again")
+
     @property
     def lower(self):
         """Lower bounds of the design variables."""
@@ -266,6 +292,12 @@ class Evaluator:
                       history=self.history, wall_time=wall)
 
 
+def _same_bits(a, b):
+    """Whether two float arrays are identical bit for bit (NaN included)."""
+    a, b = np.ascontiguousarray(a, dtype=float), np.ascontiguousarray(b, dtype=float)
+    return a.shape == b.shape and a.tobytes() == b.tobytes()
+
+
 def keep_better(evaluator, store, objective, violation, candidates, which):
     """Evaluate ``candidates[which]`` (as many as the budget allows) and, where a candidate
     beats the design held in its slot by Deb's rules, put it in ``store``, ``objective`` and
@@ -304,6 +336,7 @@ def minimize(problem, algorithm, budget, seed, executor=None, replay=None, on_it
     Result
     """
     evaluator = Evaluator(problem, budget, executor, replay, on_iteration)
+    evaluator.verify_replay()
     rng = np.random.default_rng(seed)
     try:
         message = algorithm.run(evaluator, rng)

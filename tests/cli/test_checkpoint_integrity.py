@@ -1,0 +1,47 @@
+"""A checkpoint is tamper-evident (issue 9): a digest over the whole journal, bound to the
+run's fingerprint, and a bit-for-bit re-evaluation of recorded designs on resume."""
+
+import json
+import shutil
+
+import numpy as np
+from conftest import SHORT, interrupt_when, ride
+
+from ridecli import io
+
+
+def _edit(path, recompute_digest):
+    """Set the last recorded objective to -100, as a hostile or careless edit would."""
+    with np.load(path, allow_pickle=False) as data:
+        arrays = {key: data[key] for key in data.files}
+    arrays["objectives"] = arrays["objectives"].copy()
+    arrays["objectives"][-1] = -100.0
+    stamp = str(arrays.pop("fingerprint"))
+    digest = arrays.pop("digest", None)
+    if recompute_digest:  # knows the scheme: ridecli.io.checkpoint_digest
+        digest = np.array(io.checkpoint_digest(arrays, stamp))
+    extra = {} if digest is None else {"digest": digest}
+    np.savez(path, fingerprint=np.array(stamp), **extra, **arrays)
+
+
+def test_an_edited_checkpoint_is_refused(tmp_path):
+    run = tmp_path / "run"
+    checkpoint = run / "checkpoints" / "pso.npz"
+    arguments = ["optimise", "--algo", "pso", "--budget", "400", "--final-realisations", "2",
+                 *SHORT, "--out", run]
+    code, stderr = interrupt_when(arguments, checkpoint)
+    assert code == 130, stderr
+    for name, recompute in (("kept-digest", False), ("new-digest", True)):
+        copy = tmp_path / name
+        shutil.copytree(run, copy)
+        _edit(copy / "checkpoints" / "pso.npz", recompute)
+        result = ride("optimise", "--resume", copy, "--json")
+        assert result.returncode == 1, (name, result.stdout[:300])
+        lines = result.stderr.strip().splitlines()
+        assert len(lines) == 1, result.stderr
+        expected = ("checkpoint does not match its digest" if not recompute else
+                    "checkpoint values do not match a re-evaluation")
+        assert expected in lines[0] and str(copy / "checkpoints" / "pso.npz") in lines[0], lines
+    resumed = ride("optimise", "--resume", run, "--json")  # the untouched checkpoint resumes
+    assert resumed.returncode == 0, resumed.stderr
+    assert json.loads(resumed.stdout)["results"]["pso"]["fun"] > 0
