@@ -131,7 +131,8 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
             try:
                 results[name] = minimize(problem, make_algorithm(name,
                                                                  setup.optimise.algorithms),
-                                         budget, seed, executor, replay, iteration)
+                                         budget, seed, executor, replay, iteration,
+                                         verify_replay=True)
             except CheckpointError as error:
                 raise CheckpointError(f"{path}: {error}") from None
     except BaseException:

@@ -318,7 +318,8 @@ def uniform(rng, count, lower, upper):
     return lower + rng.random((count, lower.size)) * (upper - lower)
 
 
-def minimize(problem, algorithm, budget, seed, executor=None, replay=None, on_iteration=None):
+def minimize(problem, algorithm, budget, seed, executor=None, replay=None, on_iteration=None,
+             verify_replay=False):
     """Run one algorithm on a problem with a budget of evaluations.
 
     Parameters
@@ -330,13 +331,17 @@ def minimize(problem, algorithm, budget, seed, executor=None, replay=None, on_it
     seed : int or numpy.random.SeedSequence
     executor, replay, on_iteration
         See :class:`Evaluator`.
+    verify_replay : bool
+        Re-evaluate some of the replay's batches first and refuse it unless they agree to the
+        bit (:meth:`Evaluator.verify_replay`; ``ride optimise --resume`` does).
 
     Returns
     -------
     Result
     """
     evaluator = Evaluator(problem, budget, executor, replay, on_iteration)
-    evaluator.verify_replay()
+    if verify_replay:
+        evaluator.verify_replay()
     rng = np.random.default_rng(seed)
     try:
         message = algorithm.run(evaluator, rng)
