@@ -756,6 +756,9 @@ def _check_file_out(out):
     if out.is_dir():
         raise RideError(f"--out {out}: is a directory; ride road --out takes a CSV file name, "
                         f"e.g. {out / 'road.csv'}")
+    parent = next((folder for folder in out.parents if folder.exists()), None)
+    if parent is not None and not parent.is_dir():
+        raise RideError(f"--out {out}: cannot write there ({parent} is not a directory)")
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
         if not os.access(out.parent, os.W_OK) or (out.exists() and not os.access(out, os.W_OK)):

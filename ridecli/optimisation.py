@@ -2,8 +2,9 @@
 equal budget with checkpoints, the time-domain re-evaluation of the results, Table 3.
 
 Output files (``write_outputs``): ``table3.csv``/``.json``, ``convergence.csv``/``.png``,
-``constraints.csv`` and ``best-<algo>.yaml``, all written atomically; ``run.json`` (the resolved
-settings) and ``checkpoints/<algo>.npz`` (evaluation journals) while a run is unfinished.
+``constraints.csv`` and ``best-<algo>.yaml``, written as one unit (``ridecli.outdir``);
+``run.json`` (the resolved settings) and ``checkpoints/<algo>.npz`` (evaluation journals)
+while a run is unfinished.
 """
 
 from __future__ import annotations
