@@ -135,3 +135,14 @@ def test_two_runs_cannot_write_the_same_out_at_once(tmp_path):
     finally:
         process.kill()
         process.wait()
+
+
+@pytest.mark.parametrize("where", ["directory", "under-a-file"])
+def test_road_out_must_be_a_file_in_a_directory(tmp_path, where):
+    (tmp_path / "file").write_text("not a directory")
+    out = {"directory": tmp_path, "under-a-file": tmp_path / "file" / "road.csv"}[where]
+    result = ride("road", "--length", "50", "--out", out)
+    assert result.returncode == 1
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"error: --out {out}: "), result.stderr
+    assert [path.name for path in tmp_path.iterdir()] == ["file"]  # nothing else was left
