@@ -192,7 +192,10 @@ def read_checkpoint(path, stamp):
     if str(arrays.pop("fingerprint", "")) != stamp:
         raise ConfigError(f"{path}: checkpoint of a run with other settings (config, seed, "
                           "budget or version); it cannot be resumed by this run")
-    if str(arrays.pop("digest", "")) != checkpoint_digest(arrays, stamp):
+    if "digest" not in arrays:
+        raise ConfigError(f"{path}: checkpoint without a digest (edited, or written by an "
+                          "older ride); delete it to start that algorithm again")
+    if str(arrays.pop("digest")) != checkpoint_digest(arrays, stamp):
         raise ConfigError(f"{path}: checkpoint does not match its digest (edited or damaged); "
                           "delete it to start that algorithm again")
     return arrays
