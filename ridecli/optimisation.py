@@ -2,8 +2,9 @@
 equal budget with checkpoints, the time-domain re-evaluation of the results, Table 3.
 
 Output files (``write_outputs``): ``table3.csv``/``.json``, ``convergence.csv``/``.png``,
-``constraints.csv`` and ``best-<algo>.yaml``, all written atomically; ``run.json`` (the resolved
-settings) and ``checkpoints/<algo>.npz`` (evaluation journals) while a run is unfinished.
+``constraints.csv`` and ``best-<algo>.yaml``, written as one unit (``ridecli.outdir``);
+``run.json`` (the resolved settings) and ``checkpoints/<algo>.npz`` (evaluation journals)
+while a run is unfinished.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from ridecli import config as configuration
 from ridecli import io
 from ridecli.errors import ConfigError
 from ridecli.optimise import ALGORITHMS
-from ridecli.optimise.base import Journal, minimize
+from ridecli.optimise.base import CheckpointError, Journal, minimize
 from ridecli.optimise.executors import ProcessExecutor, SerialExecutor
 from ridecli.problem import TERMS, SuspensionProblem
 from ridecli.responses import unit_of
@@ -128,10 +129,18 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
                              evaluator.best_feasible)
 
             seed = np.random.SeedSequence([setup.run.seed, SEED_INDEX[name]])
-            results[name] = minimize(problem, make_algorithm(name, setup.optimise.algorithms),
-                                     budget, seed, executor, replay, iteration)
-    finally:
-        executor.close()
+            try:
+                results[name] = minimize(problem, make_algorithm(name,
+                                                                 setup.optimise.algorithms),
+                                         budget, seed, executor, replay, iteration,
+                                         verify_replay=True)
+            except CheckpointError as error:
+                raise CheckpointError(f"{path}: {error}") from None
+    except BaseException:
+        if isinstance(executor, ProcessExecutor):
+            executor.close(abort=True)  # Ctrl-C, SIGTERM or an error: no worker outlives it
+        raise
+    executor.close()
     return table3(setup, problem, results)
 
 
@@ -212,8 +221,49 @@ def table3(setup, problem, results):
                         "wall_time [s]": results[name].wall_time} for name in names},
         convergence=convergence,
         constraints=constraint_rows,
-        best_designs={name: problem.build.document_of(results[name].x) for name in names},
+        best_designs={name: best_design(problem.build, results[name].x,
+                                        f"best of {LABELS[name]}, ride optimise seed "
+                                        f"{setup.run.seed}") for name in names},
     )
+    return document
+
+
+def _link_node(document, group, name):
+    """The document node of a link ``named_links`` yields as (group, name)."""
+    return document[group] if group == "seat" else document[group][name]
+
+
+def best_design(builder, values, produced_by):
+    """The vehicle document of a design, consistent with its values throughout.
+
+    Its ``name`` is the original's followed by ``produced_by``. A link's ``damping`` (the
+    equivalent linear coefficient of Table 1 that goes with a nonlinear ``damper`` law, used by
+    ``--damping equivalent``) is not a design variable unless the optimise config makes it
+    one; where it is not, it is scaled by the ratio of the eq. (8) coefficients, at
+    :data:`ridecli.config.DEFAULT_STROKE`, of the design's law to the original law:
+    ``damping = damping_original * c_e(design law) / c_e(original law)``. The original design
+    maps to itself exactly, and the coefficient is linear in ``c1`` as eq. (8) is.
+    """
+    from ridecli import dampers
+
+    document = builder.document_of(values)
+    original = configuration.validate("vehicle", builder.document, "vehicle")
+    design = builder.config(values, source="best design")
+    optimised = {path for path in builder.paths}
+    stroke = configuration.DEFAULT_STROKE
+    for (group, name, before), (_, _, after) in zip(original.named_links(),
+                                                    design.named_links(), strict=True):
+        path = (group,) if group == "seat" else (group, name)
+        if after.damper is None or (*path, "damping") in optimised or after == before:
+            continue
+        ratio = (dampers.equivalent_coefficient(configuration._damper(after.damper),
+                                                stroke["amplitude"], stroke["frequency"])
+                 / dampers.equivalent_coefficient(configuration._damper(before.damper),
+                                                  stroke["amplitude"], stroke["frequency"]))
+        node = _link_node(document, group, name)
+        node["damping"] = float(before.damping * ratio)
+    document["name"] = ", ".join(part for part in (builder.document.get("name"), produced_by)
+                                 if part)
     return document
 
 
@@ -227,26 +277,34 @@ CONSTRAINT_COLUMNS = [(key, key) for key in ("design", "evaluation", "constraint
 
 
 def write_outputs(document, directory, convergence_png):
-    """Write Table 3, convergence, constraints and the best designs atomically, then remove
-    the run's checkpoints (only once everything they protect is on disk)."""
+    """Write Table 3, convergence, constraints and the best designs as one unit
+    (:func:`ridecli.outdir.commit`), then remove the run's checkpoints (only once everything
+    they protect is on disk)."""
+    from ridecli import outdir
+
     directory = Path(directory)
     table = [(key, key) for key in document["rows"][0]]
-    io.atomic_write(directory / "table3.csv", io.csv_text(document["rows"], table))
     shown = {key: value for key, value in document.items() if key != "best_designs"}
-    io.atomic_write(directory / "table3.json", io.json_text(shown))
-    io.atomic_write(directory / "convergence.csv",
-                    io.csv_text(document["convergence"], CONVERGENCE_COLUMNS))
-    io.atomic_write(directory / "convergence.png", convergence_png)
-    io.atomic_write(directory / "constraints.csv",
-                    io.csv_text(document["constraints"], CONSTRAINT_COLUMNS))
+    files = {"table3.csv": io.csv_text(document["rows"], table),
+             "table3.json": io.json_text(shown),
+             "convergence.csv": io.csv_text(document["convergence"], CONVERGENCE_COLUMNS),
+             "convergence.png": convergence_png,
+             "constraints.csv": io.csv_text(document["constraints"], CONSTRAINT_COLUMNS)}
+    stroke = configuration.DEFAULT_STROKE
     for name, vehicle in document["best_designs"].items():
         result = document["results"][name]
         header = (f"Best design of {LABELS[name]} from ride optimise (ride "
                   f"{document['ride_version']}, seed {document['seed']}): objective "
                   f"{result['fun']:.6g} by {document['objective']['method']}, "
                   f"{'feasible' if result['success'] else 'INFEASIBLE'}.\n"
+                  "Each damped link's 'damping' (the equivalent linear coefficient used by "
+                  "--damping equivalent) is the original's\n"
+                  f"times c_e(optimised law) / c_e(original law), eq. (8) at a "
+                  f"{stroke['amplitude'] * 1e3:g} mm, {stroke['frequency']:g} Hz stroke "
+                  "(docs/model.md).\n"
                   f"Use it with: ride simulate --vehicle best-{name}.yaml")
-        io.atomic_write(directory / f"best-{name}.yaml", configuration.yaml_text(vehicle, header))
+        files[f"best-{name}.yaml"] = configuration.yaml_text(vehicle, header)
+    outdir.commit(directory, "optimise", files)
     shutil.rmtree(directory / CHECKPOINTS, ignore_errors=True)
     (directory / MANIFEST).unlink(missing_ok=True)
 
