@@ -167,18 +167,22 @@ def _table(document, title):
 
 
 def _constraints_table(document):
-    """A rich table of the constraint values and margins."""
+    """A rich table of the constraint values (± their standard error when sampled over
+    roads), margins and verdicts (yes, NO, uncertain within 2 SE of the limit)."""
     from rich.table import Table
 
-    table = Table(title="constraints (eqs. 24-26)")
+    table = Table(title="constraints (eqs. 24-26; ± 1 SE over the roads)")
     for header in ("constraint", "eq.", "value", "lower", "upper", "margin", "ok"):
         table.add_column(header)
     for name, c in document["constraints"].items():
+        error = c.get("standard_error")
+        value = f"{c['value']:.4g}" + ("" if error is None else f"±{error:.2g}")
+        verdict = c.get("verdict", "yes" if c["satisfied"] else "no")
         table.add_row(
-            name, c["equation"], f"{c['value']:.4g} {c['unit']}",
+            name, c["equation"], f"{value} {c['unit']}",
             "-" if c["lower"] is None else f"{c['lower']:.4g}",
             "-" if c["upper"] is None else f"{c['upper']:.4g}",
-            f"{c['margin']:.3g}", "yes" if c["satisfied"] else "NO",
+            f"{c['margin']:.3g}", "NO" + verdict[2:] if verdict.startswith("no") else verdict,
         )
     return table
 
@@ -506,6 +510,8 @@ def optimise_command(
         shown = {key: value for key, value in document.items() if key != "best_designs"}
         sys.stdout.write(io.json_text(shown))
         return
+    for note in document.get("notes", []):
+        typer.echo(f"note: {note}", err=True)
     console = _console()
     console.print(_table3(document))
     for name, result in document["results"].items():
@@ -597,6 +603,8 @@ def sweep(
     if json_output:
         sys.stdout.write(io.json_text(document))
         return
+    for note in document.get("notes", []):
+        typer.echo(f"note: {note}", err=True)
     console = _console()
     console.print(_table4(document))
     if out is not None:

@@ -390,7 +390,12 @@ class ObjectiveConfig(Strict):
     mode: Literal["normalised", "raw"] = Field(
         "normalised", description="normalised: each fi over its value at the original design; "
         "raw: the plain sum of the SI values (m/s^2, m, m, -, -)")
-    weights: dict[Literal["f1", "f2", "f3", "f4", "f5"], NonNegativeFloat] = Field(
+    terms: dict[str, str] = Field(
+        default_factory=lambda: {"f1": "aw_seat", "f2": "sws_front", "f3": "sws_rear",
+                                 "f4": "dtl_front", "f5": "dtl_rear"},
+        description="eq. (22)'s terms: name -> response key (SI: mm become m); default the "
+        "paper's f1..f5; checked against the vehicle's responses")
+    weights: dict[str, NonNegativeFloat] = Field(
         default_factory=dict, description="weight of each term, default 1")
     speeds: SpeedSpec = Field([60.0], description="[km/h]; the objective is the mean over them")
     method: Literal["statlin", "time"] = "statlin"
@@ -400,6 +405,24 @@ class ObjectiveConfig(Strict):
     @classmethod
     def _parse_speeds(cls, value):
         return parse_speeds(value)
+
+    @field_validator("terms")
+    @classmethod
+    def _some_terms(cls, value):
+        if not value:
+            raise ValueError("expected at least one term (name: response key, e.g. f1: "
+                             "aw_seat), got none")
+        return value
+
+    @field_validator("weights")
+    @classmethod
+    def _weights_of_terms(cls, value, info):
+        terms = info.data.get("terms")
+        unknown = [name for name in value if terms is not None and name not in terms]
+        if unknown:
+            raise ValueError(f"expected weights of the terms ({', '.join(terms)}), got "
+                             f"{', '.join(unknown)}")
+        return value
 
 
 class SwarmConfig(Strict):
@@ -706,6 +729,20 @@ def load(section, path=None, overrides=()):
 # ----------------------------------------------------------------------------- conversion
 
 
+def _missing(document, path):
+    """`` (the vehicle has no a.b; its a: x, y)`` for a path the document lacks, else ''."""
+    node = document
+    for depth, key in enumerate(path):
+        if not isinstance(node, dict):
+            return ""
+        if key not in node:
+            where = ".".join(path[:depth])
+            return (f" (the vehicle has no {'.'.join(path[:depth + 1])}; its "
+                    f"{where or 'config'} has: {', '.join(map(str, node)) or 'nothing'})")
+        node = node[key]
+    return ""
+
+
 class VehicleBuilder:
     """Vehicles from design values at config paths: the bridge from a design vector to the
     model, validated like any vehicle file (picklable, for worker processes).
@@ -731,7 +768,8 @@ class VehicleBuilder:
                 node = node.get(key) if isinstance(node, dict) else None
             if isinstance(node, bool) or not isinstance(node, int | float):
                 raise ConfigError(f"{source}: [variables -> {name} -> path] "
-                                  f"{'.'.join(path)} is not a number in the vehicle config")
+                                  f"{'.'.join(path)} is not a number in the vehicle config"
+                                  f"{_missing(self.document, path)}")
             self.original.append(float(node))
 
     def units(self, variables):

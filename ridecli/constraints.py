@@ -1,10 +1,23 @@
-"""The paper's design constraints, eqs. (24)-(26), with values and margins."""
+"""The paper's design constraints, eqs. (24)-(26), with values, margins and verdicts.
+
+A constraint on a value sampled over random roads (eq. 26 by the time method) carries the
+standard error of its mean over the road realisations; its verdict is ``uncertain`` when the
+value lies within :data:`UNCERTAIN_WITHIN` standard errors of its limit, and says when no error
+can be given (one road). Deterministic values (eqs. 24-25, and eq. 26 by statlin or frequency)
+have no error: their verdict is yes or no.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
+
+#: A sampled value this many standard errors or fewer from its limit is ``uncertain``.
+UNCERTAIN_WITHIN = 2.0
+
+#: What a verdict says of a sampled value without an error (one road realisation).
+NO_ERROR = "1 road, no SE"
 
 
 @dataclass(frozen=True)
@@ -18,6 +31,11 @@ class Constraint:
     value, lower, upper : float
         In ``unit``.
     unit : str
+    standard_error : float or None
+        Of a value sampled over road realisations (its mean's), in ``unit``; None or NaN when
+        there is none (deterministic, or one road).
+    roads : int or None
+        Road realisations the value is the mean of; None for a deterministic value.
     """
 
     name: str
@@ -26,11 +44,13 @@ class Constraint:
     lower: float
     upper: float
     unit: str
+    standard_error: float | None = None
+    roads: int | None = None
 
     @property
     def margin(self):
         """Distance to the nearer limit, positive when satisfied, in ``unit``."""
-        return min(self.value - self.lower, self.upper - self.value)
+        return float(min(self.value - self.lower, self.upper - self.value))
 
     @property
     def normalised(self):
@@ -44,19 +64,46 @@ class Constraint:
 
     @property
     def satisfied(self):
-        """Whether the value lies within its limits."""
+        """Whether the value lies within its limits (the point estimate; see ``verdict``)."""
         return bool(self.margin >= 0)
 
+    @property
+    def error(self):
+        """The standard error when there is one (finite), else None."""
+        error = self.standard_error
+        return float(error) if error is not None and np.isfinite(error) else None
+
+    @property
+    def certain(self):
+        """False when a sampled value lies within ``UNCERTAIN_WITHIN`` SE of its limit."""
+        error = self.error
+        return not (error is not None and error > 0
+                    and abs(self.margin) <= UNCERTAIN_WITHIN * error)
+
+    @property
+    def verdict(self):
+        """``yes`` or ``no``; ``uncertain`` within 2 SE of the limit; ``yes (1 road, no SE)``
+        or ``no (1 road, no SE)`` for a sampled value without an error."""
+        if not self.certain:
+            return "uncertain"
+        answer = "yes" if self.satisfied else "no"
+        if self.roads is not None and self.error is None:
+            return f"{answer} ({NO_ERROR})"
+        return answer
+
     def as_dict(self):
-        """Plain dict for output (without the name, which keys it)."""
+        """Plain dict for output (without the name, which keys it); ``satisfied`` is the
+        verdict when it is certain, None when it is uncertain."""
         return {
             "equation": self.equation,
             "value": self.value,
+            "standard_error": self.error,
             "lower": self.lower if np.isfinite(self.lower) else None,
             "upper": self.upper if np.isfinite(self.upper) else None,
             "unit": self.unit,
             "margin": self.margin,
-            "satisfied": self.satisfied,
+            "satisfied": self.satisfied if self.certain else None,
+            "verdict": self.verdict,
         }
 
 
@@ -65,10 +112,10 @@ def static_constraints(front_stiffness, rear_stiffness, front_load, rear_load, g
 
     Parameters
     ----------
-    front_stiffness, rear_stiffness : float
-        kfs, krs [N/m].
-    front_load, rear_load : float
-        Sprung mass carried by each axle, m_f, m_r [kg].
+    front_stiffness, rear_stiffness : float or None
+        kfs, krs [N/m]; None for an axle the vehicle does not have.
+    front_load, rear_load : float or None
+        Sprung mass carried by each axle, m_f, m_r [kg]; None likewise.
     gravity : float
         [m/s^2]
     limits : object
@@ -78,28 +125,32 @@ def static_constraints(front_stiffness, rear_stiffness, front_load, rear_load, g
     Returns
     -------
     list of Constraint
+        Each axle's static deflection (24) and natural frequency (25) where the vehicle has
+        that axle; the stiffness ratio (24) only with both.
     """
     springs = limits.springs_per_axle
-    one_side_front = front_stiffness / springs  # Interpretation: K_f = kfs / 2
-    one_side_rear = rear_stiffness / springs
-    mass_ratio = front_load / rear_load
     low, high = limits.static_deflection_min, limits.static_deflection_max
-    return [
-        Constraint("static_deflection_front", "24", front_load * gravity / (2 * one_side_front),
-                   low, high, "m"),
-        Constraint("static_deflection_rear", "24", rear_load * gravity / (2 * one_side_rear),
-                   low, high, "m"),
-        Constraint("stiffness_ratio", "24", front_stiffness / rear_stiffness,
-                   limits.stiffness_ratio_min * mass_ratio,
-                   limits.stiffness_ratio_max * mass_ratio, "-"),
-        Constraint("frequency_front", "25", np.sqrt(front_stiffness / front_load) / (2 * np.pi),
-                   *limits.front_frequency, "Hz"),
-        Constraint("frequency_rear", "25", np.sqrt(rear_stiffness / rear_load) / (2 * np.pi),
-                   *limits.rear_frequency, "Hz"),
-    ]
+    axles = {"front": (front_stiffness, front_load, limits.front_frequency),
+             "rear": (rear_stiffness, rear_load, limits.rear_frequency)}
+    present = {axle: values for axle, values in axles.items()
+               if values[0] is not None and values[1] is not None}
+    found = []
+    for axle, (stiffness, load, _) in present.items():
+        one_side = stiffness / springs  # Interpretation: K_f = kfs / 2
+        found.append(Constraint(f"static_deflection_{axle}", "24",
+                                load * gravity / (2 * one_side), low, high, "m"))
+    if len(present) == 2:
+        mass_ratio = front_load / rear_load
+        found.append(Constraint("stiffness_ratio", "24", front_stiffness / rear_stiffness,
+                                limits.stiffness_ratio_min * mass_ratio,
+                                limits.stiffness_ratio_max * mass_ratio, "-"))
+    for axle, (stiffness, load, band) in present.items():
+        found.append(Constraint(f"frequency_{axle}", "25",
+                                float(np.sqrt(stiffness / load) / (2 * np.pi)), *band, "Hz"))
+    return found
 
 
-def tyre_load_constraints(dtl_by_axle, speeds_kmh, limit):
+def tyre_load_constraints(dtl_by_axle, speeds_kmh, limit, errors_by_axle=None, roads=None):
     """Eq. (26): RMS dynamic tyre load of each axle at most ``limit`` at every speed.
 
     Parameters
@@ -110,38 +161,52 @@ def tyre_load_constraints(dtl_by_axle, speeds_kmh, limit):
         [km/h]
     limit : float
         [-]
+    errors_by_axle : dict, optional
+        Axle -> ndarray (S,) of the DTL's standard errors over road realisations [-] (NaN
+        with one road); omit for deterministic values.
+    roads : int, optional
+        Road realisations the values are means of; None for deterministic values.
     """
     return [
-        Constraint(f"dtl_{axle}@{speed:g}km/h", "26", float(values[i]), -np.inf, limit, "-")
+        Constraint(f"dtl_{axle}@{speed:g}km/h", "26", float(values[i]), -np.inf, limit, "-",
+                   None if errors_by_axle is None else float(errors_by_axle[axle][i]), roads)
         for axle, values in dtl_by_axle.items()
         for i, speed in enumerate(speeds_kmh)
     ]
 
 
-def design_constraints(vehicle, limits, dtl_by_axle, speeds_kmh):
+def design_constraints(vehicle, limits, dtl_by_axle, speeds_kmh, dtl_errors=None, roads=None):
     """Eqs. (24)-(26) of one design.
 
     Parameters
     ----------
     vehicle : Vehicle
-        Eqs. (24)-(25) need links ``suspension.front`` and ``suspension.rear`` and static loads
-        ``front`` and ``rear``; without them only eq. (26) applies.
+        Eqs. (24)-(25) of an axle need its link ``suspension.<axle>`` and its static load
+        ``<axle>`` (axles ``front`` and ``rear``); the stiffness ratio needs both axles. A
+        vehicle without either (e.g. the quarter car has no rear) has the others only.
     limits : object
         See :func:`static_constraints`, plus ``dtl_max``.
     dtl_by_axle : dict
         Axle -> ndarray (S,) of DTL [-].
     speeds_kmh : sequence of float
         [km/h]
+    dtl_errors, roads : optional
+        The DTL's standard errors by axle and the number of road realisations, for values
+        sampled over roads (see :func:`tyre_load_constraints`).
 
     Returns
     -------
     list of Constraint
     """
     links = {link.name: link for link in vehicle.links}
-    found = []
-    if ({"suspension.front", "suspension.rear"} <= set(links)
-            and {"front", "rear"} <= set(vehicle.static_load)):
-        found += static_constraints(
-            links["suspension.front"].stiffness, links["suspension.rear"].stiffness,
-            vehicle.static_load["front"], vehicle.static_load["rear"], vehicle.gravity, limits)
-    return found + tyre_load_constraints(dtl_by_axle, speeds_kmh, limits.dtl_max)
+
+    def axle(name):
+        link = links.get(f"suspension.{name}")
+        load = vehicle.static_load.get(name)
+        return (link.stiffness, load) if link is not None and load is not None else (None, None)
+
+    (front_stiffness, front_load), (rear_stiffness, rear_load) = axle("front"), axle("rear")
+    found = static_constraints(front_stiffness, rear_stiffness, front_load, rear_load,
+                               vehicle.gravity, limits)
+    return found + tyre_load_constraints(dtl_by_axle, speeds_kmh, limits.dtl_max, dtl_errors,
+                                         roads)

@@ -20,7 +20,7 @@ from ridecli.errors import ConfigError
 from ridecli.optimise import ALGORITHMS
 from ridecli.optimise.base import Journal, minimize
 from ridecli.optimise.executors import ProcessExecutor, SerialExecutor
-from ridecli.problem import TERMS, SuspensionProblem
+from ridecli.problem import SuspensionProblem
 from ridecli.responses import unit_of
 
 #: How tables name the algorithms (the paper's abbreviations).
@@ -45,6 +45,8 @@ def build_problem(setup, method=None, realisations=None):
                        method=method or objective.method,
                        realisations=realisations or objective.realisations,
                        damping="nonlinear")
+    if setup.road.method == "file":  # a measured road repeated is still one realisation
+        settings = replace(settings, realisations=1)
     lower = [variable.lower for variable in optimise.variables.values()]
     upper = [variable.upper for variable in optimise.variables.values()]
     for name, value, low, high in zip(optimise.variables, builder.original, lower, upper,
@@ -57,7 +59,7 @@ def build_problem(setup, method=None, realisations=None):
     return SuspensionProblem(builder, lower, upper, builder.original,
                              configuration.to_road(setup.road), settings,
                              setup.vehicle.constraints, objective.mode, objective.weights,
-                             dx=setup.road.dx)
+                             dx=setup.road.dx, terms=objective.terms)
 
 
 def make_algorithm(name, parameters):
@@ -139,7 +141,7 @@ def _term_columns(problem, prefix=""):
     """(term index, speed index, header, factor to the response unit) of each f column."""
     columns = []
     several = len(problem.speeds_kmh) > 1
-    for i, (term, (key, factor)) in enumerate(TERMS.items()):
+    for i, (term, (key, factor)) in enumerate(problem.terms.items()):
         for s, speed in enumerate(problem.speeds_kmh):
             where = f" @{speed:g}km/h" if several else ""
             columns.append((i, s, f"{prefix}{term} {key}{where} [{unit_of(key)}]", 1 / factor))
@@ -165,7 +167,7 @@ def table3(setup, problem, results):
     objective_unit = "-" if optimise.objective.mode == "normalised" else "SI sum"
     per_realisation = final.objective(np.stack(  # the objective on each road, (n, R)
         [np.moveaxis(checked["evaluation"].samples[key], 2, 1) * factor
-         for key, factor in TERMS.values()], axis=-1))
+         for key, factor in final.terms.values()], axis=-1))
     rows, constraint_rows = [], []
     for d, label in enumerate(labels):
         row = {"design": label}
@@ -197,8 +199,8 @@ def table3(setup, problem, results):
         budget=optimise.budget,
         objective={"mode": optimise.objective.mode, "method": optimise.objective.method,
                    "speeds [km/h]": problem.speeds_kmh,
-                   "weights": {term: float(w) for term, w in zip(TERMS, problem.weights,
-                                                                 strict=True)},
+                   "weights": {term: float(w) for term, w in zip(problem.terms,
+                                                                 problem.weights, strict=True)},
                    "final_realisations": optimise.final_realisations},
         variables=[{"name": name, "path": v.path, "unit": unit, "lower": v.lower,
                     "upper": v.upper, "original": float(original)}
@@ -214,6 +216,10 @@ def table3(setup, problem, results):
         constraints=constraint_rows,
         best_designs={name: problem.build.document_of(results[name].x) for name in names},
     )
+    if setup.road.method == "file" and optimise.final_realisations > 1:
+        document["notes"] = [f"road.method file: a measured road is one realisation; the "
+                             f"time-domain check drove it once, not {optimise.final_realisations}"
+                             " times, so it has no standard errors"]
     return document
 
 
@@ -223,7 +229,7 @@ CONVERGENCE_COLUMNS = [("algorithm", "algorithm"), ("iteration", "iteration"),
 
 CONSTRAINT_COLUMNS = [(key, key) for key in ("design", "evaluation", "constraint", "equation",
                                              "value", "lower", "upper", "unit", "margin",
-                                             "satisfied")]
+                                             "satisfied", "standard_error", "verdict")]
 
 
 def write_outputs(document, directory, convergence_png):

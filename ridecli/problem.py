@@ -13,9 +13,11 @@ from dataclasses import replace
 import numpy as np
 
 from ridecli.constraints import design_constraints
-from ridecli.responses import evaluate, in_kmh, quadrature_nodes, time_profiles
+from ridecli.errors import ConfigError
+from ridecli.responses import evaluate, in_kmh, quadrature_nodes, time_profiles, unit_of
 
-#: Eq. (22)'s terms: name -> (response key, factor from the response's unit to SI).
+#: Eq. (22)'s terms: name -> (response key, factor from the response's unit to SI); the default
+#: of the optimise config's ``objective.terms``.
 TERMS = {
     "f1": ("aw_seat", 1.0),      # [m/s^2]
     "f2": ("sws_front", 1e-3),   # [mm] -> [m]
@@ -23,6 +25,35 @@ TERMS = {
     "f4": ("dtl_front", 1.0),    # [-]
     "f5": ("dtl_rear", 1.0),     # [-]
 }
+
+#: Factor from a response unit to SI (units not listed are SI already).
+SI_FACTORS = {"mm": 1e-3}
+
+
+def objective_terms(keys):
+    """Terms of eq. (22) from the config's mapping term name -> response key: name ->
+    (response key, factor from the response's unit to SI); the paper's :data:`TERMS` when
+    ``keys`` is None."""
+    if keys is None:
+        return dict(TERMS)
+    found = {}
+    for name, key in keys.items():
+        try:
+            unit = unit_of(key)
+        except KeyError:
+            unit = "-"  # not a response key: reported against the vehicle's responses
+        found[name] = (key, SI_FACTORS.get(unit, 1.0))
+    return found
+
+
+def check_terms(terms, available, source="optimise config"):
+    """Every term's response among the vehicle's (``available``), else a ConfigError naming
+    the config field, the missing response and the responses the vehicle has."""
+    for name, (key, _) in terms.items():
+        if key not in available:
+            raise ConfigError(
+                f"{source}: [objective -> terms -> {name}] expected a response of the vehicle "
+                f"({', '.join(available)}), got {key!r}")
 
 
 class SuspensionProblem:
@@ -45,10 +76,16 @@ class SuspensionProblem:
         Term name -> weight, default 1.
     dx : float
         Road profile spacing of the time method [m].
+    terms : dict, optional
+        Term name -> response key (the optimise config's ``objective.terms``); default the
+        paper's f1..f5 (:data:`TERMS`). Checked against the vehicle's responses here.
+    source : str
+        How errors name the optimise config.
     """
 
     def __init__(self, build, lower, upper, original, road, settings, limits,
-                 mode="normalised", weights=None, dx=0.01):
+                 mode="normalised", weights=None, dx=0.01, terms=None,
+                 source="optimise config"):
         self.build = build
         self.lower = np.asarray(lower, dtype=float)
         self.upper = np.asarray(upper, dtype=float)
@@ -57,7 +94,17 @@ class SuspensionProblem:
         self.settings = replace(settings, damping="nonlinear")
         self.limits = limits
         self.mode = mode
-        self.weights = np.array([(weights or {}).get(name, 1.0) for name in TERMS])
+        self.terms = objective_terms(terms)
+        if not self.terms:
+            raise ConfigError(f"{source}: [objective -> terms] expected at least one term, "
+                              "got none")
+        unknown = sorted(set(weights or {}) - set(self.terms))
+        if unknown:
+            raise ConfigError(f"{source}: [objective -> weights -> {unknown[0]}] expected a "
+                              f"term of objective.terms ({', '.join(self.terms)}), got "
+                              f"{unknown[0]!r}")
+        self.weights = np.array([(weights or {}).get(name, 1.0) for name in self.terms])
+        self.source = source
         self.dx = dx
         vehicle = build(self.original)
         if self.settings.method == "time":
@@ -70,6 +117,18 @@ class SuspensionProblem:
             self.nodes = quadrature_nodes(vehicle, self.settings)
         self.reference = None
         self.reference = self.details(self.original[None])["terms"][0]
+        for (name, (key, _)), values in zip(self.terms.items(), self.reference.T, strict=True):
+            shown = ", ".join(f"{v:g}" for v in values)
+            if not np.all(np.isfinite(values)):
+                raise ConfigError(
+                    f"{source}: [objective -> terms -> {name}] expected a response the "
+                    f"{self.settings.method} method gives, got {key} = {shown} at the original "
+                    "design")
+            if self.mode == "normalised" and not np.all(values > 0):
+                raise ConfigError(
+                    f"{source}: [objective -> terms -> {name}] expected a response that is "
+                    f"positive at the original design (mode normalised divides by it), got "
+                    f"{key} = {shown}; use objective.mode raw")
 
     @property
     def speeds_kmh(self):
@@ -82,21 +141,29 @@ class SuspensionProblem:
         Returns
         -------
         dict
-            ``objective`` (n,), ``terms`` (n, S, 5) in SI units, ``constraints`` (a list of
-            Constraint lists) and ``evaluation`` (the responses).
+            ``objective`` (n,), ``terms`` (n, S, T) in SI units (T terms, in the order of
+            ``self.terms``), ``constraints`` (a list of Constraint lists) and ``evaluation``
+            (the responses).
         """
         designs = np.atleast_2d(designs)
         vehicles = [self.build(design) for design in designs]
         evaluation = evaluate(vehicles, self.road, self.settings, dx=self.dx,
                               profiles=self.profiles, nodes=self.nodes)
-        terms = np.stack([evaluation.mean(key) * factor for key, factor in TERMS.values()],
+        check_terms(self.terms, evaluation.keys, self.source)
+        terms = np.stack([evaluation.mean(key) * factor for key, factor in self.terms.values()],
                          axis=-1)
         objective = self.objective(terms)
-        axles = {key[4:]: evaluation.mean(key) for key in evaluation.keys
-                 if key.startswith("dtl_")}
+        dtl = [key for key in evaluation.keys if key.startswith("dtl_")]
+        axles = {key[4:]: evaluation.mean(key) for key in dtl}
+        roads = errors = None
+        if self.settings.method == "time":  # sampled over roads: values carry their errors
+            roads = evaluation.info["realisations"]
+            errors = {key[4:]: evaluation.standard_error(key) for key in dtl}
         constraints = [
             design_constraints(vehicle, self.limits, {axle: values[d] for axle, values in
-                                                      axles.items()}, self.speeds_kmh)
+                                                      axles.items()}, self.speeds_kmh,
+                               None if errors is None else {
+                                   axle: values[d] for axle, values in errors.items()}, roads)
             for d, vehicle in enumerate(vehicles)
         ]
         return {"objective": objective, "terms": terms, "constraints": constraints,
@@ -108,8 +175,8 @@ class SuspensionProblem:
 
         Parameters
         ----------
-        terms : ndarray (..., S, 5)
-            f1..f5 in SI units at each objective speed.
+        terms : ndarray (..., S, T)
+            The terms (``self.terms``) in SI units at each objective speed.
 
         Returns
         -------

@@ -121,11 +121,25 @@ def _swept(speeds_kmh, speed):
     return next((s for s in speeds_kmh if abs(s - speed) <= 1e-6 * max(1.0, speed)), None)
 
 
-def design_constraints(vehicle_config, vehicle, dtl_by_axle, speeds_kmh):
-    """Eqs. (24)-(26) for one design as output: name -> value, limits, margin."""
+def design_constraints(vehicle_config, vehicle, dtl_by_axle, speeds_kmh, dtl_errors=None,
+                       roads=None):
+    """Eqs. (24)-(26) for one design as output: name -> value, standard error, limits, margin,
+    verdict (see :mod:`ridecli.constraints`)."""
     found = constraint_rules.design_constraints(vehicle, vehicle_config.constraints,
-                                                dtl_by_axle, speeds_kmh)
+                                                dtl_by_axle, speeds_kmh, dtl_errors, roads)
     return {c.name: c.as_dict() for c in found}
+
+
+def one_measured_road(setup, settings, notes):
+    """The run settings with one realisation when the road is measured (``road.method``
+    file): repeating one profile N times is one realisation, not N, and gives no standard
+    error. Appends a note saying so when more were asked for."""
+    if setup.road.method == "file" and settings.realisations > 1:
+        notes.append(f"road.method file: a measured road is one realisation; the "
+                     f"{settings.realisations} realisations asked for would repeat the same "
+                     "profile, so the values are of that one road, without standard errors")
+        return replace(settings, realisations=1)
+    return settings
 
 
 def simulate(setup):
@@ -139,7 +153,13 @@ def simulate(setup):
     """
     vehicle = configuration.to_vehicle(setup.vehicle)
     road = configuration.to_road(setup.road)
+    notes = []
+    if setup.run.realisations > 1 and setup.run.method != "time":
+        notes.append(f"method {setup.run.method} is deterministic: realisations "
+                     f"({setup.run.realisations}) apply to the time method only")
     settings = configuration.to_run(setup.run)
+    if setup.run.method == "time":
+        settings = one_measured_road(setup, settings, notes)
     derived = None
     if setup.run.equivalent_at is not None:
         stroke = setup.run.equivalent_at
@@ -148,7 +168,19 @@ def simulate(setup):
     rows = _statistics_rows(evaluation)
     units = {"speed_kmh": "km/h", **_units(evaluation.keys)}
     speeds_kmh = [row["speed_kmh"] for row in rows]
-    dtl = {key[4:]: evaluation.mean(key)[0] for key in evaluation.keys if key.startswith("dtl_")}
+    dtl_keys = [key for key in evaluation.keys if key.startswith("dtl_")]
+    dtl = {key[4:]: evaluation.mean(key)[0] for key in dtl_keys}
+    errors = roads = None
+    if setup.run.method == "time":  # eq. (26) sampled over the roads: with its errors
+        roads = evaluation.info["realisations"]
+        errors = {key[4:]: evaluation.standard_error(key)[0] for key in dtl_keys}
+        if roads == 1:
+            notes.append("one road realisation: the time-domain constraints (eq. 26) have no "
+                         "standard error, their verdicts say so; use --realisations 8 or more")
+    constraints = design_constraints(setup.vehicle, vehicle, dtl, speeds_kmh, errors, roads)
+    if any(c["verdict"] == "uncertain" for c in constraints.values()):
+        notes.append(f"uncertain: within {constraint_rules.UNCERTAIN_WITHIN:g} standard errors "
+                     "of the limit over these roads; more realisations narrow the error")
     document = provenance("simulate", setup.documents, setup.run.seed)
     document.update(
         method=setup.run.method,
@@ -157,11 +189,10 @@ def simulate(setup):
         units=units,
         descriptions={key: description_of(key) for key in evaluation.keys},
         rows=rows,
-        constraints=design_constraints(setup.vehicle, vehicle, dtl, speeds_kmh),
+        constraints=constraints,
     )
-    if setup.run.realisations > 1 and setup.run.method != "time":
-        document["notes"] = [f"method {setup.run.method} is deterministic: realisations "
-                             f"({setup.run.realisations}) apply to the time method only"]
+    if notes:
+        document["notes"] = notes
     if derived is not None:
         document["equivalent_damping [N s/m]"] = derived
     if "c_eq" in evaluation.info:
@@ -282,6 +313,8 @@ def compare_damping(setup, stroke=None, reference=None):
     vehicle = configuration.to_vehicle(setup.vehicle)
     road = configuration.to_road(setup.road)
     settings = replace(configuration.to_run(setup.run), method="time", damping="nonlinear")
+    road_notes = []
+    settings = one_measured_road(setup, settings, road_notes)
     if stroke is None:
         stroke = setup.run.equivalent_at or configuration.StrokeConfig(
             **configuration.DEFAULT_STROKE)
@@ -357,14 +390,15 @@ def compare_damping(setup, stroke=None, reference=None):
         descriptions={key: description_of(key) for key in keys},
         rows=rows,
     )
-    notes = []
+    notes = list(road_notes)
     if not dampers:
         notes.append("the vehicle has no nonlinear dampers: every model is the linear one")
     if setup.run.method != "time":
         notes.append(f"run.method {setup.run.method} is not used: compare-damping runs every "
                      "model")
-    if settings.realisations < 2:
-        notes.append("one realisation: no standard errors; use --realisations 8 or more")
+    if settings.realisations < 2 and not road_notes:
+        notes.append("one realisation: no standard errors" + (
+            "" if setup.road.method == "file" else "; use --realisations 8 or more"))
     if notes:
         document["notes"] = notes
     if entries is not None:
@@ -411,7 +445,8 @@ def compare_damping_figures(setup, document):
 #: Highest frequency of the seat PSD a sweep reports: the paper weighting's upper band edge.
 PSD_LIMIT = 80.0  # [Hz]
 
-#: Table 4's quantities: f1..f5 by response key (spec section 7), eq. (22)'s terms.
+#: Table 4's quantities: f1..f5 by response key (spec section 7), eq. (22)'s terms; a sweep
+#: shows those the vehicle has (the quarter car has no rear axle: f1, f2, f4).
 TABLE4_TERMS = {term: key for term, (key, _) in TERMS.items()}
 
 
@@ -486,13 +521,21 @@ def sweep(setup, design=None, psd_speed=None):
                               "original's; Table 4 compares two designs of one vehicle")
     road = configuration.to_road(setup.road)
     settings = configuration.to_run(setup.run)
+    notes = []
+    if settings.method == "time":
+        settings = one_measured_road(setup, settings, notes)
     evaluation = evaluate(vehicles, road, settings, dx=setup.road.dx, length=setup.road.length,
                           spectra=True)
     speeds_kmh = evaluation.speeds_kmh
     chosen = _psd_speed(speeds_kmh, psd_speed)
     realisations = evaluation.info.get("realisations", 1)
+    shown_terms = {term: key for term, key in TABLE4_TERMS.items() if key in evaluation.keys}
+    left_out = [f"{term} {key}" for term, key in TABLE4_TERMS.items() if term not in shown_terms]
+    if left_out:
+        notes.append(f"Table 4 leaves out {', '.join(left_out)}: the vehicle has no such "
+                     "response")
     table, errors = [], []
-    for term, key in TABLE4_TERMS.items():
+    for term, key in shown_terms.items():
         quantity = f"{term} {key} [{unit_of(key)}]"
         samples = evaluation.samples[key]
         for d, label in enumerate(labels):
@@ -536,4 +579,6 @@ def sweep(setup, design=None, psd_speed=None):
              "seat [(m/s^2)^2/Hz]": {label: evaluation.info["seat_psd"][d, s][:, shown]
                                      .mean(axis=0).tolist() for d, label in enumerate(labels)}},
     )
+    if notes:
+        document["notes"] = notes
     return document

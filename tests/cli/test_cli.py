@@ -85,7 +85,10 @@ def test_json_document_shape():
     rear = constraints["dtl_rear@80km/h"]
     assert rear["value"] == pytest.approx(document["rows"][1]["dtl_rear"])
     assert rear["margin"] == pytest.approx(1 / 3 - rear["value"])
-    assert rear["satisfied"] == (rear["value"] <= 1 / 3)
+    if rear["verdict"] == "uncertain":  # within 2 SE of the limit: no yes/no (2 roads)
+        assert rear["satisfied"] is None
+    else:
+        assert rear["satisfied"] == (rear["value"] <= 1 / 3)
 
 
 def test_out_writes_csv_and_json(tmp_path):
