@@ -171,7 +171,9 @@ def _constraints_table(document):
     roads), margins and verdicts (yes, NO, uncertain within 2 SE of the limit)."""
     from rich.table import Table
 
-    table = Table(title="constraints (eqs. 24-26; ± 1 SE over the roads)")
+    sampled = any(c.get("standard_error") is not None for c in document["constraints"].values())
+    table = Table(title="constraints (eqs. 24-26" + ("; value ± 1 SE over the roads, "
+                                                      "uncertain within 2 SE)" if sampled else ")"))
     for header in ("constraint", "eq.", "value", "lower", "upper", "margin", "ok"):
         table.add_column(header)
     for name, c in document["constraints"].items():

@@ -174,7 +174,7 @@ def simulate(setup):
     if setup.run.method == "time":  # eq. (26) sampled over the roads: with its errors
         roads = evaluation.info["realisations"]
         errors = {key[4:]: evaluation.standard_error(key)[0] for key in dtl_keys}
-        if roads == 1:
+        if roads == 1 and setup.road.method != "file":  # a measured road: noted above
             notes.append("one road realisation: the time-domain constraints (eq. 26) have no "
                          "standard error, their verdicts say so; use --realisations 8 or more")
     constraints = design_constraints(setup.vehicle, vehicle, dtl, speeds_kmh, errors, roads)
