@@ -128,10 +128,13 @@ def _margins(table3, best_label):
     rows = []
     for c in table3["constraints"]:
         if c["evaluation"] == "time" and c["design"] in ("Original", best_label):
-            rows.append((c["design"], c["constraint"], c["equation"],
-                         f"{_number(c['value'])} {c['unit']}", _number(c["margin"], 3),
-                         "yes" if c["satisfied"] else "NO"))
-    return _table(("design", "constraint", "eq.", "value", "margin", "satisfied"), rows)
+            value = _with_error(c["value"], c.get("standard_error"))
+            verdict = c.get("verdict", "yes" if c["satisfied"] else "no")
+            rows.append((c["design"], c["constraint"], c["equation"], f"{value} {c['unit']}",
+                         _number(c["margin"], 3),
+                         "NO" + verdict[2:] if verdict.startswith("no") else verdict))
+    return _table(("design", "constraint", "eq.", "value (± 1 SE)", "margin",
+                   "verdict (uncertain: within 2 SE)"), rows)
 
 
 def _table4(table4):
