@@ -216,10 +216,12 @@ def table3(setup, problem, results):
         constraints=constraint_rows,
         best_designs={name: problem.build.document_of(results[name].x) for name in names},
     )
-    if setup.road.method == "file" and optimise.final_realisations > 1:
-        document["notes"] = [f"road.method file: a measured road is one realisation; the "
-                             f"time-domain check drove it once, not {optimise.final_realisations}"
-                             " times, so it has no standard errors"]
+    asked = max(optimise.final_realisations, optimise.objective.realisations
+                if optimise.objective.method == "time" else 1)
+    if setup.road.method == "file" and asked > 1:
+        document["notes"] = ["road.method file: a measured road is one realisation; the "
+                             "time-domain evaluations drove it once, not up to "
+                             f"{asked} times, so they have no standard errors"]
     return document
 
 
