@@ -38,7 +38,12 @@ def build_problem(setup, method=None, realisations=None):
     """The suspension problem of a setup (its optimise config), optionally with another
     method or number of realisations (the final time-domain re-evaluation)."""
     optimise = setup.optimise
-    builder = configuration.VehicleBuilder(setup.documents["vehicle"], optimise.variables)
+
+    def source(*path):  # the optimise file, or the override that set the field
+        return setup.source_of("optimise", *path)
+
+    builder = configuration.VehicleBuilder(setup.documents["vehicle"], optimise.variables,
+                                           source("variables"))
     objective = optimise.objective
     settings = replace(configuration.to_run(setup.run),
                        speeds=np.asarray(objective.speeds, dtype=float) / 3.6,
@@ -52,14 +57,17 @@ def build_problem(setup, method=None, realisations=None):
     for name, value, low, high in zip(optimise.variables, builder.original, lower, upper,
                                       strict=True):
         if not low <= value <= high:
-            raise ConfigError(f"optimise config: [variables -> {name}] the original value "
-                              f"{value:g} lies outside the bounds [{low:g}, {high:g}]")
+            raise ConfigError(f"{source('variables', name)}: [variables -> {name}] the original "
+                              f"value {value:g} lies outside the bounds [{low:g}, {high:g}]")
     for values in (lower, upper):
         builder.config(values, source="optimise config: a corner of the bounds")
+    fields = [("objective", "terms"), *(("objective", "terms", name) for name in objective.terms),
+              *(("objective", "weights", name) for name in objective.weights)]
+    labels = {(): source("objective"), **{path: source(*path) for path in fields}}
     return SuspensionProblem(builder, lower, upper, builder.original,
                              configuration.to_road(setup.road), settings,
                              setup.vehicle.constraints, objective.mode, objective.weights,
-                             dx=setup.road.dx, terms=objective.terms)
+                             dx=setup.road.dx, terms=objective.terms, source=labels)
 
 
 def make_algorithm(name, parameters):

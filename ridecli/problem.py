@@ -46,14 +46,25 @@ def objective_terms(keys):
     return found
 
 
+def labeller(source):
+    """``label(*field_path)`` from a label, or from a dict field path (tuple) -> label whose
+    entry ``()`` is the default (a dict, not a closure, so that a problem pickles)."""
+    if isinstance(source, dict):
+        return lambda *path: source.get(tuple(path), source.get((), "optimise config"))
+    return lambda *path: source
+
+
 def check_terms(terms, available, source="optimise config"):
     """Every term's response among the vehicle's (``available``), else a ConfigError naming
-    the config field, the missing response and the responses the vehicle has."""
+    the config field, the missing response and the responses the vehicle has.
+
+    ``source``: how errors name the config (see :func:`labeller`)."""
+    label = labeller(source)
     for name, (key, _) in terms.items():
         if key not in available:
             raise ConfigError(
-                f"{source}: [objective -> terms -> {name}] expected a response of the vehicle "
-                f"({', '.join(available)}), got {key!r}")
+                f"{label('objective', 'terms', name)}: [objective -> terms -> {name}] "
+                f"expected a response of the vehicle ({', '.join(available)}), got {key!r}")
 
 
 class SuspensionProblem:
@@ -79,8 +90,9 @@ class SuspensionProblem:
     terms : dict, optional
         Term name -> response key (the optimise config's ``objective.terms``); default the
         paper's f1..f5 (:data:`TERMS`). Checked against the vehicle's responses here.
-    source : str
-        How errors name the optimise config.
+    source : str or dict
+        How errors name the optimise config: a label, or field path (tuple) -> the label of
+        the file or override that set that field, with the default at ``()``.
     """
 
     def __init__(self, build, lower, upper, original, road, settings, limits,
@@ -95,12 +107,14 @@ class SuspensionProblem:
         self.limits = limits
         self.mode = mode
         self.terms = objective_terms(terms)
+        label = labeller(source)
         if not self.terms:
-            raise ConfigError(f"{source}: [objective -> terms] expected at least one term, "
-                              "got none")
+            raise ConfigError(f"{label('objective', 'terms')}: [objective -> terms] expected at "
+                              "least one term, got none")
         unknown = sorted(set(weights or {}) - set(self.terms))
         if unknown:
-            raise ConfigError(f"{source}: [objective -> weights -> {unknown[0]}] expected a "
+            raise ConfigError(f"{label('objective', 'weights', unknown[0])}: "
+                              f"[objective -> weights -> {unknown[0]}] expected a "
                               f"term of objective.terms ({', '.join(self.terms)}), got "
                               f"{unknown[0]!r}")
         self.weights = np.array([(weights or {}).get(name, 1.0) for name in self.terms])
@@ -121,14 +135,14 @@ class SuspensionProblem:
             shown = ", ".join(f"{v:g}" for v in values)
             if not np.all(np.isfinite(values)):
                 raise ConfigError(
-                    f"{source}: [objective -> terms -> {name}] expected a response the "
-                    f"{self.settings.method} method gives, got {key} = {shown} at the original "
-                    "design")
+                    f"{label('objective', 'terms', name)}: [objective -> terms -> {name}] "
+                    f"expected a response the {self.settings.method} method gives, got {key} = "
+                    f"{shown} at the original design")
             if self.mode == "normalised" and not np.all(values > 0):
                 raise ConfigError(
-                    f"{source}: [objective -> terms -> {name}] expected a response that is "
-                    f"positive at the original design (mode normalised divides by it), got "
-                    f"{key} = {shown}; use objective.mode raw")
+                    f"{label('objective', 'terms', name)}: [objective -> terms -> {name}] "
+                    "expected a response that is positive at the original design (mode "
+                    f"normalised divides by it), got {key} = {shown}; use objective.mode raw")
 
     @property
     def speeds_kmh(self):

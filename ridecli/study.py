@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -36,6 +36,20 @@ class Setup:
     run: configuration.RunConfig
     documents: dict
     optimise: configuration.OptimiseConfig | None = None
+    #: How errors found after validation name each config: section -> file path or
+    #: ``built-in <section> config``, and the overrides applied (``--set`` and options).
+    sources: dict = field(default_factory=dict)
+    overrides: tuple = ()
+
+    def source_of(self, section, *path):
+        """The label of the last override that set ``path`` of ``section`` (or a field inside
+        it, or a mapping that holds it), else the section's file."""
+        path = tuple(path)
+        for override in reversed(self.overrides):
+            common = min(len(path), len(override.path))
+            if override.section == section and override.path[:common] == path[:common]:
+                return override.label
+        return self.sources.get(section, f"{section} config")
 
 
 def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None,
@@ -79,6 +93,9 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
         run=loaded["run"][0],
         documents={section: document for section, (_, document) in loaded.items()},
         optimise=loaded["optimise"][0] if "optimise" in loaded else None,
+        sources={section: str(files[section]) if files[section] is not None
+                 else f"built-in {section} config" for section in sections},
+        overrides=tuple(parsed),
     )
 
 
@@ -87,7 +104,8 @@ def load_resolved(documents, source):
     models = {section: configuration.validate(section, document, f"{source}: {section}")
               for section, document in documents.items()}
     return Setup(vehicle=models["vehicle"], road=models["road"], run=models["run"],
-                 documents=documents, optimise=models.get("optimise"))
+                 documents=documents, optimise=models.get("optimise"),
+                 sources={section: f"{source}: {section}" for section in documents})
 
 
 def _statistics_rows(evaluation, design=0):

@@ -42,6 +42,7 @@ def test_a_term_the_vehicle_lacks_is_one_line_naming_field_response_and_response
     front_only.write_text("variables:\n  kfs: {path: suspension.front.stiffness, "
                           "lower: 184500, upper: 225500}\n")
     line = _one_line_error(ride("optimise", *QUARTER, "--config", front_only, *TINY))
+    assert line.startswith(f"error: {front_only}: [objective -> terms -> f3]")  # its source
     assert "[objective -> terms -> f3]" in line and "'sws_rear'" in line
     assert "sws_front" in line and "dtl_front" in line  # the responses the vehicle has
 
@@ -56,11 +57,13 @@ def test_a_term_the_vehicle_lacks_is_one_line_naming_field_response_and_response
 ])
 def test_bad_terms_and_weights_are_one_line_errors(override, expected):
     line = _one_line_error(ride("optimise", *QUARTER_OPTIMISE, "--set", override, *TINY))
+    assert line.startswith(f"error: --set {override}: ")  # the override that set it
     assert expected in line
 
 
 def test_the_default_variables_on_the_quarter_car_name_the_missing_rear():
     line = _one_line_error(ride("optimise", *QUARTER, *TINY))
+    assert line.startswith("error: built-in optimise config: [variables -> krs -> path]")
     assert "[variables -> krs -> path]" in line and "no suspension.rear" in line
 
 
