@@ -21,7 +21,7 @@ from ridecli.errors import ConfigError
 from ridecli.optimise import ALGORITHMS
 from ridecli.optimise.base import CheckpointError, Journal, minimize
 from ridecli.optimise.executors import ProcessExecutor, SerialExecutor
-from ridecli.problem import TERMS, SuspensionProblem
+from ridecli.problem import SuspensionProblem
 from ridecli.responses import unit_of
 
 #: How tables name the algorithms (the paper's abbreviations).
@@ -39,26 +39,36 @@ def build_problem(setup, method=None, realisations=None):
     """The suspension problem of a setup (its optimise config), optionally with another
     method or number of realisations (the final time-domain re-evaluation)."""
     optimise = setup.optimise
-    builder = configuration.VehicleBuilder(setup.documents["vehicle"], optimise.variables)
+
+    def source(*path):  # the optimise file, or the override that set the field
+        return setup.source_of("optimise", *path)
+
+    builder = configuration.VehicleBuilder(setup.documents["vehicle"], optimise.variables,
+                                           source("variables"))
     objective = optimise.objective
     settings = replace(configuration.to_run(setup.run),
                        speeds=np.asarray(objective.speeds, dtype=float) / 3.6,
                        method=method or objective.method,
                        realisations=realisations or objective.realisations,
                        damping="nonlinear")
+    if setup.road.method == "file":  # a measured road repeated is still one realisation
+        settings = replace(settings, realisations=1)
     lower = [variable.lower for variable in optimise.variables.values()]
     upper = [variable.upper for variable in optimise.variables.values()]
     for name, value, low, high in zip(optimise.variables, builder.original, lower, upper,
                                       strict=True):
         if not low <= value <= high:
-            raise ConfigError(f"optimise config: [variables -> {name}] the original value "
-                              f"{value:g} lies outside the bounds [{low:g}, {high:g}]")
+            raise ConfigError(f"{source('variables', name)}: [variables -> {name}] the original "
+                              f"value {value:g} lies outside the bounds [{low:g}, {high:g}]")
     for values in (lower, upper):
         builder.config(values, source="optimise config: a corner of the bounds")
+    fields = [("objective", "terms"), *(("objective", "terms", name) for name in objective.terms),
+              *(("objective", "weights", name) for name in objective.weights)]
+    labels = {(): source("objective"), **{path: source(*path) for path in fields}}
     return SuspensionProblem(builder, lower, upper, builder.original,
                              configuration.to_road(setup.road), settings,
                              setup.vehicle.constraints, objective.mode, objective.weights,
-                             dx=setup.road.dx)
+                             dx=setup.road.dx, terms=objective.terms, source=labels)
 
 
 def make_algorithm(name, parameters):
@@ -148,7 +158,7 @@ def _term_columns(problem, prefix=""):
     """(term index, speed index, header, factor to the response unit) of each f column."""
     columns = []
     several = len(problem.speeds_kmh) > 1
-    for i, (term, (key, factor)) in enumerate(TERMS.items()):
+    for i, (term, (key, factor)) in enumerate(problem.terms.items()):
         for s, speed in enumerate(problem.speeds_kmh):
             where = f" @{speed:g}km/h" if several else ""
             columns.append((i, s, f"{prefix}{term} {key}{where} [{unit_of(key)}]", 1 / factor))
@@ -174,7 +184,7 @@ def table3(setup, problem, results):
     objective_unit = "-" if optimise.objective.mode == "normalised" else "SI sum"
     per_realisation = final.objective(np.stack(  # the objective on each road, (n, R)
         [np.moveaxis(checked["evaluation"].samples[key], 2, 1) * factor
-         for key, factor in TERMS.values()], axis=-1))
+         for key, factor in final.terms.values()], axis=-1))
     rows, constraint_rows = [], []
     for d, label in enumerate(labels):
         row = {"design": label}
@@ -206,8 +216,8 @@ def table3(setup, problem, results):
         budget=optimise.budget,
         objective={"mode": optimise.objective.mode, "method": optimise.objective.method,
                    "speeds [km/h]": problem.speeds_kmh,
-                   "weights": {term: float(w) for term, w in zip(TERMS, problem.weights,
-                                                                 strict=True)},
+                   "weights": {term: float(w) for term, w in zip(problem.terms,
+                                                                 problem.weights, strict=True)},
                    "final_realisations": optimise.final_realisations},
         variables=[{"name": name, "path": v.path, "unit": unit, "lower": v.lower,
                     "upper": v.upper, "original": float(original)}
@@ -225,6 +235,12 @@ def table3(setup, problem, results):
                                         f"best of {LABELS[name]}, ride optimise seed "
                                         f"{setup.run.seed}") for name in names},
     )
+    asked = max(optimise.final_realisations, optimise.objective.realisations
+                if optimise.objective.method == "time" else 1)
+    if setup.road.method == "file" and asked > 1:
+        document["notes"] = ["road.method file: a measured road is one realisation; the "
+                             "time-domain evaluations drove it once, not up to "
+                             f"{asked} times, so they have no standard errors"]
     return document
 
 
@@ -273,7 +289,7 @@ CONVERGENCE_COLUMNS = [("algorithm", "algorithm"), ("iteration", "iteration"),
 
 CONSTRAINT_COLUMNS = [(key, key) for key in ("design", "evaluation", "constraint", "equation",
                                              "value", "lower", "upper", "unit", "margin",
-                                             "satisfied")]
+                                             "satisfied", "standard_error", "verdict")]
 
 
 def write_outputs(document, directory, convergence_png):

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -36,6 +36,20 @@ class Setup:
     run: configuration.RunConfig
     documents: dict
     optimise: configuration.OptimiseConfig | None = None
+    #: How errors found after validation name each config: section -> file path or
+    #: ``built-in <section> config``, and the overrides applied (``--set`` and options).
+    sources: dict = field(default_factory=dict)
+    overrides: tuple = ()
+
+    def source_of(self, section, *path):
+        """The label of the last override that set ``path`` of ``section`` (or a field inside
+        it, or a mapping that holds it), else the section's file."""
+        path = tuple(path)
+        for override in reversed(self.overrides):
+            common = min(len(path), len(override.path))
+            if override.section == section and override.path[:common] == path[:common]:
+                return override.label
+        return self.sources.get(section, f"{section} config")
 
 
 def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None,
@@ -79,6 +93,9 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
         run=loaded["run"][0],
         documents={section: document for section, (_, document) in loaded.items()},
         optimise=loaded["optimise"][0] if "optimise" in loaded else None,
+        sources={section: str(files[section]) if files[section] is not None
+                 else f"built-in {section} config" for section in sections},
+        overrides=tuple(parsed),
     )
 
 
@@ -87,7 +104,8 @@ def load_resolved(documents, source):
     models = {section: configuration.validate(section, document, f"{source}: {section}")
               for section, document in documents.items()}
     return Setup(vehicle=models["vehicle"], road=models["road"], run=models["run"],
-                 documents=documents, optimise=models.get("optimise"))
+                 documents=documents, optimise=models.get("optimise"),
+                 sources={section: f"{source}: {section}" for section in documents})
 
 
 def _statistics_rows(evaluation, design=0):
@@ -121,11 +139,25 @@ def _swept(speeds_kmh, speed):
     return next((s for s in speeds_kmh if abs(s - speed) <= 1e-6 * max(1.0, speed)), None)
 
 
-def design_constraints(vehicle_config, vehicle, dtl_by_axle, speeds_kmh):
-    """Eqs. (24)-(26) for one design as output: name -> value, limits, margin."""
+def design_constraints(vehicle_config, vehicle, dtl_by_axle, speeds_kmh, dtl_errors=None,
+                       roads=None):
+    """Eqs. (24)-(26) for one design as output: name -> value, standard error, limits, margin,
+    verdict (see :mod:`ridecli.constraints`)."""
     found = constraint_rules.design_constraints(vehicle, vehicle_config.constraints,
-                                                dtl_by_axle, speeds_kmh)
+                                                dtl_by_axle, speeds_kmh, dtl_errors, roads)
     return {c.name: c.as_dict() for c in found}
+
+
+def one_measured_road(setup, settings, notes):
+    """The run settings with one realisation when the road is measured (``road.method``
+    file): repeating one profile N times is one realisation, not N, and gives no standard
+    error. Appends a note saying so when more were asked for."""
+    if setup.road.method == "file" and settings.realisations > 1:
+        notes.append(f"road.method file: a measured road is one realisation; the "
+                     f"{settings.realisations} realisations asked for would repeat the same "
+                     "profile, so the values are of that one road, without standard errors")
+        return replace(settings, realisations=1)
+    return settings
 
 
 def simulate(setup):
@@ -139,7 +171,13 @@ def simulate(setup):
     """
     vehicle = configuration.to_vehicle(setup.vehicle)
     road = configuration.to_road(setup.road)
+    notes = []
+    if setup.run.realisations > 1 and setup.run.method != "time":
+        notes.append(f"method {setup.run.method} is deterministic: realisations "
+                     f"({setup.run.realisations}) apply to the time method only")
     settings = configuration.to_run(setup.run)
+    if setup.run.method == "time":
+        settings = one_measured_road(setup, settings, notes)
     derived = None
     if setup.run.equivalent_at is not None:
         stroke = setup.run.equivalent_at
@@ -148,7 +186,19 @@ def simulate(setup):
     rows = _statistics_rows(evaluation)
     units = {"speed_kmh": "km/h", **_units(evaluation.keys)}
     speeds_kmh = [row["speed_kmh"] for row in rows]
-    dtl = {key[4:]: evaluation.mean(key)[0] for key in evaluation.keys if key.startswith("dtl_")}
+    dtl_keys = [key for key in evaluation.keys if key.startswith("dtl_")]
+    dtl = {key[4:]: evaluation.mean(key)[0] for key in dtl_keys}
+    errors = roads = None
+    if setup.run.method == "time":  # eq. (26) sampled over the roads: with its errors
+        roads = evaluation.info["realisations"]
+        errors = {key[4:]: evaluation.standard_error(key)[0] for key in dtl_keys}
+        if roads == 1 and setup.road.method != "file":  # a measured road: noted above
+            notes.append("one road realisation: the time-domain constraints (eq. 26) have no "
+                         "standard error, their verdicts say so; use --realisations 8 or more")
+    constraints = design_constraints(setup.vehicle, vehicle, dtl, speeds_kmh, errors, roads)
+    if any(c["verdict"] == "uncertain" for c in constraints.values()):
+        notes.append(f"uncertain: within {constraint_rules.UNCERTAIN_WITHIN:g} standard errors "
+                     "of the limit over these roads; more realisations narrow the error")
     document = provenance("simulate", setup.documents, setup.run.seed)
     document.update(
         method=setup.run.method,
@@ -157,11 +207,10 @@ def simulate(setup):
         units=units,
         descriptions={key: description_of(key) for key in evaluation.keys},
         rows=rows,
-        constraints=design_constraints(setup.vehicle, vehicle, dtl, speeds_kmh),
+        constraints=constraints,
     )
-    if setup.run.realisations > 1 and setup.run.method != "time":
-        document["notes"] = [f"method {setup.run.method} is deterministic: realisations "
-                             f"({setup.run.realisations}) apply to the time method only"]
+    if notes:
+        document["notes"] = notes
     if derived is not None:
         document["equivalent_damping [N s/m]"] = derived
     if "c_eq" in evaluation.info:
@@ -282,6 +331,8 @@ def compare_damping(setup, stroke=None, reference=None):
     vehicle = configuration.to_vehicle(setup.vehicle)
     road = configuration.to_road(setup.road)
     settings = replace(configuration.to_run(setup.run), method="time", damping="nonlinear")
+    road_notes = []
+    settings = one_measured_road(setup, settings, road_notes)
     if stroke is None:
         stroke = setup.run.equivalent_at or configuration.StrokeConfig(
             **configuration.DEFAULT_STROKE)
@@ -357,14 +408,15 @@ def compare_damping(setup, stroke=None, reference=None):
         descriptions={key: description_of(key) for key in keys},
         rows=rows,
     )
-    notes = []
+    notes = list(road_notes)
     if not dampers:
         notes.append("the vehicle has no nonlinear dampers: every model is the linear one")
     if setup.run.method != "time":
         notes.append(f"run.method {setup.run.method} is not used: compare-damping runs every "
                      "model")
-    if settings.realisations < 2:
-        notes.append("one realisation: no standard errors; use --realisations 8 or more")
+    if settings.realisations < 2 and not road_notes:
+        notes.append("one realisation: no standard errors" + (
+            "" if setup.road.method == "file" else "; use --realisations 8 or more"))
     if notes:
         document["notes"] = notes
     if entries is not None:
@@ -411,7 +463,8 @@ def compare_damping_figures(setup, document):
 #: Highest frequency of the seat PSD a sweep reports: the paper weighting's upper band edge.
 PSD_LIMIT = 80.0  # [Hz]
 
-#: Table 4's quantities: f1..f5 by response key (spec section 7), eq. (22)'s terms.
+#: Table 4's quantities: f1..f5 by response key (spec section 7), eq. (22)'s terms; a sweep
+#: shows those the vehicle has (the quarter car has no rear axle: f1, f2, f4).
 TABLE4_TERMS = {term: key for term, (key, _) in TERMS.items()}
 
 
@@ -486,13 +539,21 @@ def sweep(setup, design=None, psd_speed=None):
                               "original's; Table 4 compares two designs of one vehicle")
     road = configuration.to_road(setup.road)
     settings = configuration.to_run(setup.run)
+    notes = []
+    if settings.method == "time":
+        settings = one_measured_road(setup, settings, notes)
     evaluation = evaluate(vehicles, road, settings, dx=setup.road.dx, length=setup.road.length,
                           spectra=True)
     speeds_kmh = evaluation.speeds_kmh
     chosen = _psd_speed(speeds_kmh, psd_speed)
     realisations = evaluation.info.get("realisations", 1)
+    shown_terms = {term: key for term, key in TABLE4_TERMS.items() if key in evaluation.keys}
+    left_out = [f"{term} {key}" for term, key in TABLE4_TERMS.items() if term not in shown_terms]
+    if left_out:
+        notes.append(f"Table 4 leaves out {', '.join(left_out)}: the vehicle has no such "
+                     "response")
     table, errors = [], []
-    for term, key in TABLE4_TERMS.items():
+    for term, key in shown_terms.items():
         quantity = f"{term} {key} [{unit_of(key)}]"
         samples = evaluation.samples[key]
         for d, label in enumerate(labels):
@@ -536,4 +597,6 @@ def sweep(setup, design=None, psd_speed=None):
              "seat [(m/s^2)^2/Hz]": {label: evaluation.info["seat_psd"][d, s][:, shown]
                                      .mean(axis=0).tolist() for d, label in enumerate(labels)}},
     )
+    if notes:
+        document["notes"] = notes
     return document
