@@ -154,8 +154,12 @@ class PowerLawDamper:
         ``E[p(|v|)] = (2 sigma^2)^(c3/2) Gamma((c3+1)/2, t_b)/sqrt(pi)
         + v_bleed^(c3-1) sqrt(2/pi) sigma (1 - exp(-t_b))``.
         """
-        sigma = np.maximum(np.asarray(sigma, dtype=float), 1e-300)
+        sigma = np.asarray(sigma, dtype=float)
         c3, vb = self.c3, self.v_bleed
+        # no motion (sigma -> 0, e.g. a flat road): inside the bleed band, E[p'] = v_bleed^(c3-1)
+        # and E[p] = 0; below 1e-150 m/s 2 sigma^2 would underflow, so the limit is used there
+        still = sigma < 1e-150
+        sigma = np.where(still, 1.0, sigma) if vb > 0.0 else np.maximum(sigma, 1e-150)
         tb = vb**2 / (2.0 * sigma**2)
         two_var = 2.0 * sigma**2
         slope = c3 * two_var ** ((c3 - 1.0) / 2.0) * _upper_gamma(c3 / 2.0, tb) / _SQRT_PI
@@ -165,6 +169,8 @@ class PowerLawDamper:
             mean_profile = mean_profile + vb ** (c3 - 1.0) * np.sqrt(2.0 / np.pi) * sigma * (
                 -np.expm1(-tb)
             )
+            slope = np.where(still, vb ** (c3 - 1.0), slope)
+            mean_profile = np.where(still, 0.0, mean_profile)
         return self.c1 * self.c2 * slope, self.c1 * mean_profile
 
     def kernel_parameters(self):

@@ -69,38 +69,59 @@ class SuspensionProblem:
             self.profiles = None
             self.nodes = quadrature_nodes(vehicle, self.settings)
         self.reference = None
-        self.reference = self.details(self.original[None])["terms"][0]
+        self.failures = {}  # design (tuple) -> why it has no result, from evaluate()
+        original = self.details(self.original[None])
+        self.reference = original["terms"][0]
+        self.reference_constraints = original["constraints"][0]
 
     @property
     def speeds_kmh(self):
         """Objective speeds [km/h]."""
         return in_kmh(self.settings.speeds)
 
-    def details(self, designs):
+    def details(self, designs, failures="raise"):
         """Everything about a batch of designs.
+
+        Parameters
+        ----------
+        designs : ndarray (n, n_var)
+        failures : {"raise", "report"}
+            ``raise``: a design whose simulation fails stops the call (SimulationError);
+            ``report``: it gets objective ``+inf``, NaN terms and no constraints (None), and
+            its reason in ``reasons``.
 
         Returns
         -------
         dict
             ``objective`` (n,), ``terms`` (n, S, 5) in SI units, ``constraints`` (a list of
-            Constraint lists) and ``evaluation`` (the responses).
+            Constraint lists), ``evaluation`` (the responses) and ``reasons`` (n,) (None for a
+            design with a result).
         """
         designs = np.atleast_2d(designs)
         vehicles = [self.build(design) for design in designs]
         evaluation = evaluate(vehicles, self.road, self.settings, dx=self.dx,
-                              profiles=self.profiles, nodes=self.nodes)
+                              profiles=self.profiles, nodes=self.nodes, failures=failures)
+        reasons = [None] * len(vehicles)
+        if "failed" in evaluation.info:  # time method: the first failed system of each design
+            failed = evaluation.info["failed"].reshape(len(vehicles), -1)
+            systems = failed.shape[1]
+            for d in np.flatnonzero(failed.any(axis=1)):
+                reasons[d] = next(r for r in evaluation.info["reasons"][d * systems:
+                                                                         (d + 1) * systems] if r)
         terms = np.stack([evaluation.mean(key) * factor for key, factor in TERMS.values()],
                          axis=-1)
         objective = self.objective(terms)
         axles = {key[4:]: evaluation.mean(key) for key in evaluation.keys
                  if key.startswith("dtl_")}
         constraints = [
+            None if reasons[d] is not None else
             design_constraints(vehicle, self.limits, {axle: values[d] for axle, values in
                                                       axles.items()}, self.speeds_kmh)
             for d, vehicle in enumerate(vehicles)
         ]
+        objective = np.where([r is not None for r in reasons], np.inf, objective)
         return {"objective": objective, "terms": terms, "constraints": constraints,
-                "evaluation": evaluation}
+                "evaluation": evaluation, "reasons": reasons}
 
     def objective(self, terms):
         """Eq. (22) from the terms: each normalised by the original's at its speed (mode
@@ -120,7 +141,18 @@ class SuspensionProblem:
         return np.mean(np.sum(scaled * self.weights, axis=-1), axis=-1)
 
     def evaluate(self, designs):
-        """Objectives (n,) and normalised constraint values (n, m), ``g <= 0`` feasible."""
-        found = self.details(designs)
-        values = np.array([[c.normalised for c in row] for row in found["constraints"]])
+        """Objectives (n,) and normalised constraint values (n, m), ``g <= 0`` feasible.
+
+        A design whose simulation fails (time method: a step beyond RK4's limit, a diverging
+        state) is infeasible: objective ``+inf`` and every constraint ``+inf`` (violation
+        ``+inf``), which Deb's rules rank below every design with a result; its reason is kept
+        in :attr:`failures` (of this process: with worker processes, of theirs).
+        """
+        found = self.details(designs, failures="report")
+        count = len(self.reference_constraints)
+        values = np.array([[c.normalised for c in row] if row is not None else [np.inf] * count
+                           for row in found["constraints"]], dtype=float).reshape(-1, count)
+        for design, reason in zip(np.atleast_2d(designs), found["reasons"], strict=True):
+            if reason is not None:
+                self.failures[tuple(float(x) for x in design)] = reason
         return found["objective"], values

@@ -16,12 +16,15 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import signal
 
+from ridecli import budget, stability
+from ridecli.errors import SimulationError
 from ridecli.solvers import frequency, statlin
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
 
 #: Systems integrated per call of the time-domain kernel: bounds the memory of the recorded
-#: seat accelerations (64 x 60 s at 1 kHz: 31 MB) and lets Ctrl-C act between calls.
+#: seat accelerations (64 x 60 s at 1 kHz: 31 MB) and lets Ctrl-C act between calls. Fewer when
+#: the records of 64 would not fit the memory budget (a long drive: down to one at a time).
 TIME_CHUNK = 64
 
 #: Units of every response key; working-space keys follow the suspension names.
@@ -157,6 +160,12 @@ def road_profiles(road, length, dx, seed, realisations):
     ndarray (R, n_samples)
         Elevations [m] at spacing ``dx``.
     """
+    samples = float(np.ceil(length / dx)) + 1.0  # as the generators count them
+    budget.check_memory(
+        "the road profiles", 8.0 * samples * (2 * realisations + 2),
+        f"{realisations} realisation(s) x {samples:.3g} samples of {length:.4g} m at dx = "
+        f"{dx:g} m x 8 bytes, twice while drawn", "shorten the road (road.length, "
+        "run.duration or the speeds), raise road.dx or draw fewer run.realisations")
     children = np.random.SeedSequence(seed).spawn(realisations)
     return np.concatenate(
         [road.generate(length, dx, np.random.default_rng(child), 1) for child in children]
@@ -190,7 +199,7 @@ PSD_SEGMENT = 8.192
 
 
 def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, nodes=None,
-             spectra=False):
+             spectra=False, failures="raise"):
     """Evaluate designs at the run's speeds with its method and damping.
 
     Parameters
@@ -212,6 +221,11 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
         Also return the one-sided seat acceleration PSD: ``info["seat_psd"]`` (D, S, R, F)
         [(m/s^2)^2/Hz] at ``info["psd_frequency"]`` (F,) [Hz] (Welch for the time method, the
         exact ``|H|^2 G_q`` on the quadrature nodes otherwise).
+    failures : {"raise", "report"}
+        Time method: ``raise`` stops at the first system whose step is unstable or whose
+        simulation diverges (SimulationError); ``report`` gives such systems NaN responses and
+        lists them in ``info["failed"]`` (D, S, R) and ``info["reasons"]``. Every response
+        returned otherwise is finite (SimulationError if not).
 
     Returns
     -------
@@ -219,20 +233,29 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
     """
     designs, speeds = len(vehicles), settings.speeds.size
     duration = settings.duration - settings.transient
+    if failures not in ("raise", "report"):
+        raise ValueError(f"failures must be 'raise' or 'report', got {failures!r}")
     if settings.method == "time":
         realisations = settings.realisations if profiles is None else profiles.shape[0]
+        time_settings = settings.time_settings
+        systems = designs * realisations * speeds
+        chunk = time_chunk(systems, time_settings, profiles, road, vehicles, settings, dx,
+                           length)
         repeated = [vehicle for vehicle in vehicles for _ in range(realisations)]
         batch = build_batch(repeated, settings.speeds, settings.damping)
-        time_settings = settings.time_settings
         if profiles is None:
             profiles = time_profiles(vehicles, road, settings, dx, length)
         road_of = np.tile(np.repeat(np.arange(realisations), speeds), designs)
-        chunks, psd = [], []
-        for start in range(0, batch.size, TIME_CHUNK):
-            part = np.arange(start, min(start + TIME_CHUNK, batch.size))
+        chunks, psd, failed, reasons = [], [], [], []
+        for start in range(0, batch.size, chunk):
+            part = np.arange(start, min(start + chunk, batch.size))
             piece = batch.subset(part)
-            result = time_solver.simulate(piece, profiles, dx, road_of[part], time_settings)
-            chunks.append(time_solver.responses(piece, result))
+            result = time_solver.simulate(piece, profiles, dx, road_of[part], time_settings,
+                                          failures=failures)
+            with np.errstate(over="ignore", invalid="ignore"):  # see _check_finite
+                chunks.append(time_solver.responses(piece, result))
+            failed.append(result["failed"])
+            reasons.extend(result["reasons"])
             if spectra:
                 rate = result["sample_rate"]
                 frequency_axis, power = signal.welch(
@@ -240,8 +263,15 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
                     nperseg=min(int(PSD_SEGMENT * rate), result["acceleration"].shape[1]))
                 psd.append(power)
         values = {key: np.concatenate([chunk[key] for chunk in chunks]) for key in chunks[0]}
+        failed = np.concatenate(failed)
+        for key in values:  # a failed system has no result: never its zeros
+            values[key] = np.where(failed, np.nan, values[key])
+        _check_finite(values, batch, "time", failed)
         samples = {k: _reshape(v, designs, speeds, realisations) for k, v in values.items()}
         info = {"realisations": realisations}
+        if failures == "report":
+            info["failed"] = _reshape(failed, designs, speeds, realisations)
+            info["reasons"] = reasons  # in batch order: design, realisation, speed
         if spectra:
             power = np.concatenate(psd)
             info["psd_frequency"] = frequency_axis
@@ -251,22 +281,86 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
 
     batch = build_batch(vehicles, settings.speeds, settings.damping)
     info = {"realisations": 1}
-    if not batch.nonlinear:  # the linear model: method frequency, or equivalent damping
-        solution = frequency.solve(batch, road, nodes=nodes)
-        values = frequency.responses(batch, solution, duration)
-    else:
-        solution, details = statlin.solve(batch, road, nodes=nodes)
-        values = frequency.responses(batch, solution, duration, details["mean_deflection"])
-        info["c_eq"] = details["c_eq"].reshape(designs, speeds, -1)
-        info["sigma_v"] = details["sigma_v"].reshape(designs, speeds, -1)
-        info["iterations"] = details["iterations"]
-        info["nonlinear_links"] = [vehicles[0].links[j].name for j in batch.nonlinear]
+    linear_damping = batch.damping.copy()
+    for b, laws in enumerate(batch.laws):  # nonlinear links as statlin starts them
+        for j, law in zip(batch.nonlinear, laws, strict=True):
+            linear_damping[b, j] = law.gaussian_linearisation(statlin.START_VELOCITY)[0]
+    stability.check_damped(batch, linear_damping, batch.link_names)
+    # overflow of an ill-conditioned model is reported once, by _check_finite, not as warnings
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        if not batch.nonlinear:  # the linear model: method frequency, or equivalent damping
+            solution = frequency.solve(batch, road, nodes=nodes)
+            values = frequency.responses(batch, solution, duration)
+        else:
+            solution, details = statlin.solve(batch, road, nodes=nodes)
+            values = frequency.responses(batch, solution, duration,
+                                         details["mean_deflection"])
+            info["c_eq"] = details["c_eq"].reshape(designs, speeds, -1)
+            info["sigma_v"] = details["sigma_v"].reshape(designs, speeds, -1)
+            info["iterations"] = details["iterations"]
+            info["nonlinear_links"] = [vehicles[0].links[j].name for j in batch.nonlinear]
+    _check_finite(values, batch, settings.method)
     samples = {k: v.reshape(designs, speeds, 1) for k, v in values.items()}
     if spectra:
         power = np.abs(solution.occupant_acceleration) ** 2 * solution.road_psd
         info["psd_frequency"] = solution.frequency
         info["seat_psd"] = power.reshape(designs, speeds, 1, -1)
     return Evaluation(settings.speeds, samples, info)
+
+
+#: Responses that may be undefined (NaN, written as empty): the crest factor, which the
+#: frequency methods do not give and which is 0/0 without motion (a flat road).
+MAY_BE_UNDEFINED = ("crest_factor",)
+
+
+def _check_finite(values, batch, method, failed=None):
+    """Refuse a non-finite response of any system (but those listed as ``failed``)."""
+    for key, value in values.items():
+        value = np.asarray(value, dtype=float)
+        bad = ~np.isfinite(value)
+        if key in MAY_BE_UNDEFINED:
+            bad = np.isinf(value)
+        if failed is not None:
+            bad &= ~failed
+        if not bad.any():
+            continue
+        b = int(np.flatnonzero(bad)[0])
+        cause = ("the integration overflowed: lower run.time_step" if method == "time" else
+                 "the linear model is ill-conditioned: stiffness, mass or damping values many "
+                 "decades apart, or an extreme road or speed")
+        raise SimulationError(
+            f"method {method} gave a non-finite {key} ({value[b]}) for design "
+            f"{int(batch.design[b])} at {batch.speed[b] * 3.6:g} km/h: {cause}; "
+            f"no result was written")
+
+
+def time_chunk(systems, time_settings, profiles, road, vehicles, settings, dx, length):
+    """Systems per kernel call for a time-method run, after its work and memory estimates.
+
+    At most :data:`TIME_CHUNK`, fewer when their records and responses would not fit the
+    memory budget beside the road profiles; refuses a run that even one system per call, or
+    the road profiles alone, cannot fit, and one of absurd work.
+    """
+    steps = time_settings.steps
+    advice = ("raise run.time_step, shorten run.duration, or use fewer speeds, designs or "
+              "run.realisations")
+    budget.check_work(systems, steps, advice)
+    if profiles is None:
+        batch = build_batch(list(vehicles)[:1], settings.speeds, settings.damping)
+        needed = max(time_solver.required_length(batch, time_settings), length or 0.0)
+        samples = (float(np.ceil(needed / dx)) + 1.0) * settings.realisations
+    else:
+        samples = float(profiles.size)
+    profile_bytes = 8.0 * samples * 2  # the profiles and the kernel's contiguous copy
+    record = max(steps - time_settings.skipped, 0) * float(time_solver.BYTES_PER_SAMPLE)
+    room = budget.memory_budget() - profile_bytes
+    if record > room:
+        budget.check_memory(
+            "the time method", profile_bytes + record,
+            f"road profiles {budget.size_text(profile_bytes)} and one system's record of "
+            f"{steps - time_settings.skipped} samples x {time_solver.BYTES_PER_SAMPLE} bytes",
+            "shorten run.duration or raise run.time_step")
+    return int(max(1, min(TIME_CHUNK, room // max(record, 1.0))))
 
 
 def quadrature_nodes(vehicle, settings):

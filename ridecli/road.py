@@ -203,7 +203,8 @@ class MeasuredRoad:
         counts = np.bincount(bands)
         used = counts > 0
         centre = np.bincount(bands, np.log(frequency))[used] / counts[used]
-        level = np.log(np.bincount(bands, density)[used] / counts[used])
+        with np.errstate(divide="ignore"):  # a flat profile has no power: log 0, PSD 0
+            level = np.log(np.bincount(bands, density)[used] / counts[used])
         return centre, level
 
     @property

@@ -45,6 +45,10 @@ class SystemBatch:
         Static load of each tyre [N].
     design : ndarray (B,)
         Index of the design each system belongs to.
+    dof_names : tuple of str
+        ``body.z`` or ``body.theta`` of each coordinate (for messages).
+    link_names : tuple of str
+        Name of each link, in assembly order (for messages).
     """
 
     mass: np.ndarray
@@ -62,6 +66,8 @@ class SystemBatch:
     tyres: list
     wheel_load: np.ndarray
     design: np.ndarray
+    dof_names: tuple = ()
+    link_names: tuple = ()
 
     @property
     def size(self):
@@ -160,4 +166,6 @@ def build_batch(vehicles, speeds, damping="nonlinear"):
         tyres=tyres,
         wheel_load=wheel_load,
         design=repeat(np.arange(len(vehicles)), n_speeds),
+        dof_names=first.dof_names,
+        link_names=tuple(link.name for link in reference.links),
     )

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import special
 
+from ridecli import budget
 from ridecli.comfort import PAPER_WEIGHTING_EDGES, WK_EDGES, paper_weighting, wk_weighting
 from ridecli.road import temporal_psd
 
@@ -47,6 +48,9 @@ class FrequencyGrid:
     interference_fraction: float = 1.0
     interference_limit: float = 40.0
 
+
+#: Most panel edges placed for the front-rear interference (a very slow speed has a long delay).
+MAX_INTERFERENCE_EDGES = 10000
 
 #: A grid for validation against exact covariances (about 1e-9 relative).
 FINE_GRID = FrequencyGrid(f_low=1e-3, f_high=2e4, panels_per_decade=60, nodes=10,
@@ -83,7 +87,10 @@ def quadrature(grid, extra_edges=(), max_delay=0.0):
     edges.append(np.asarray(PAPER_WEIGHTING_EDGES + WK_EDGES))
     edges.append(np.asarray(extra_edges, dtype=float))
     if max_delay > 0:
-        width = grid.interference_fraction / max_delay
+        # at most MAX_INTERFERENCE_EDGES (reached below about 0.07 km/h for the truck, where
+        # the road's content lies far below the interference band anyway)
+        width = max(grid.interference_fraction / max_delay,
+                    grid.interference_limit / MAX_INTERFERENCE_EDGES)
         edges.append(np.arange(0.0, grid.interference_limit, width))
     edges = np.unique(np.concatenate(edges))
     edges = edges[(edges >= 0) & (edges <= grid.f_high)]
@@ -189,6 +196,13 @@ def solve(batch, road, damping=None, grid=FrequencyGrid(), nodes=None, phase=del
     """
     stiffness, damping_matrix, road_stiffness, road_damping = batch.matrices(damping)
     frequency, weights = nodes if nodes is not None else batch_quadrature(batch, damping, grid)
+    n, r = batch.mass.shape[1], batch.delays.shape[1]
+    # complex (B, nf, n, n) dynamic matrix, its forcing and their solve's copies; 4x leaves room
+    needed = 16.0 * 4 * batch.size * frequency.size * (n * n + n * r + 2 * n)
+    budget.check_memory(
+        "the frequency solution", needed,
+        f"{batch.size} systems x {frequency.size} frequencies x {n} coordinates",
+        "use fewer speeds or designs per run")
     omega = 2 * np.pi * frequency
     phase = phase(omega, batch.delays)  # (B, nf, r)
     dynamic = (
@@ -260,5 +274,6 @@ def responses(batch, solution, duration, mean_deflection=None):
         out[f"dtl_{axle}"] = np.max(values, axis=0)
     # Gaussian tyre force: P(F_dyn > W) = Q(1/DTL); the worst tyre's fraction of time
     worst = np.max(np.concatenate([np.stack(v) for v in ratios.values()]), axis=0)
-    out["lift_off"] = special.ndtr(-1.0 / worst)
+    with np.errstate(divide="ignore"):  # no excitation (a flat road): DTL 0, no lift-off
+        out["lift_off"] = special.ndtr(-1.0 / worst)
     return out

@@ -17,6 +17,9 @@ import numpy as np
 from ridecli.errors import SimulationError
 from ridecli.solvers import frequency
 
+#: RMS damper velocity at which the iteration starts (a typical suspension velocity) [m/s].
+START_VELOCITY = 0.1
+
 
 @dataclass(frozen=True)
 class StatlinSettings:
@@ -88,7 +91,7 @@ def solve(batch, road, settings=StatlinSettings(), nodes=None):
     links = list(batch.nonlinear)
     damping = batch.damping.copy()
     # initial guess: the coefficients at a typical suspension velocity of 0.1 m/s RMS
-    c_eq, mean_force = _linearise(batch, np.full((batch.size, len(links)), 0.1))
+    c_eq, mean_force = _linearise(batch, np.full((batch.size, len(links)), START_VELOCITY))
     damping[:, links] = c_eq
     if nodes is None:
         nodes = frequency.batch_quadrature(batch, damping, settings.grid)

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from ridecli import budget, stability
 from ridecli.comfort import (
     band_mean_square,
     crest_factor,
@@ -30,6 +31,12 @@ from ridecli.errors import SimulationError
 
 #: A state component beyond this magnitude counts as divergence [m] or [rad] or [m/s].
 DIVERGENCE_LIMIT = 1e3
+
+#: Bytes one recorded sample of one system costs from the kernel to its responses: the float64
+#: record (8) and the spectra and weighted histories the responses compute from it (complex
+#: rfft and its weighted copy, weighted history and its powers): a peak of 43 bytes measured
+#: with tracemalloc (truck, 55 s at 1 kHz); 96 leaves room for the Welch spectra.
+BYTES_PER_SAMPLE = 96
 
 
 @numba.njit(cache=True, inline="always")
@@ -112,6 +119,8 @@ def _integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par
     contacts = start.shape[1]
     monitors = mon_scale.shape[1]
     for b in numba.prange(batch):
+        if status[b] != 0:  # refused before the run (step beyond RK4's stability limit)
+            continue
         profile = profiles[road_of[b]]
         u = speed[b]
         z = z_start[b].copy()
@@ -185,7 +194,7 @@ def _integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par
                 if not (abs(z[c]) < DIVERGENCE_LIMIT and abs(v[c]) < DIVERGENCE_LIMIT):
                     finite = False
             if not finite:
-                status[b] = 1
+                status[b] = step + 1  # the step after which the state left the bounds
                 break
 
 
@@ -251,7 +260,7 @@ def _kernel_laws(batch):
     return code, parameters, count
 
 
-def simulate(batch, profiles, dx, road_of, settings):
+def simulate(batch, profiles, dx, road_of, settings, failures="raise"):
     """Integrate every system of a batch over its road profile.
 
     Parameters
@@ -264,14 +273,31 @@ def simulate(batch, profiles, dx, road_of, settings):
     road_of : ndarray (B,) of int
         Profile row each system drives over.
     settings : TimeSettings
+    failures : {"raise", "report"}
+        ``raise``: a system whose step is beyond RK4's stability limit (checked before the run,
+        :func:`ridecli.stability.check_time_step`) or whose state diverges stops the whole
+        call with a SimulationError; ``report``: such systems are listed in ``failed`` and
+        ``reasons`` and the others are integrated as usual (the optimisation's candidates).
 
     Returns
     -------
     dict
         ``acceleration`` (B, n_recorded) occupant acceleration after the transient [m/s^2];
         ``monitor_mean``, ``monitor_rms`` (B, n_monitors); ``lift_off`` (B,) [-];
-        ``monitors``: list of (kind, name); ``sample_rate`` [Hz].
+        ``monitors``: list of (kind, name); ``sample_rate`` [Hz]; ``failed`` (B,) bool and
+        ``reasons`` (list of str or None): systems without a result (zeros in their rows).
     """
+    if failures not in ("raise", "report"):
+        raise ValueError(f"failures must be 'raise' or 'report', got {failures!r}")
+    n_record = settings.steps - settings.skipped
+    if n_record < 16:
+        raise SimulationError("the duration after the transient is too short to evaluate")
+    budget.check_memory(
+        "the time method's records", float(batch.size) * n_record * BYTES_PER_SAMPLE,
+        f"{batch.size} systems x {n_record} samples x {BYTES_PER_SAMPLE} bytes",
+        "integrate fewer systems per call")
+    reasons = stability.check_time_step(batch, settings.time_step,
+                                        raise_error=failures == "raise")
     stiffness, damping, road_stiffness, road_damping = batch.matrices()
     inverse_mass = 1.0 / batch.mass
     linear = inverse_mass[:, :, None] * np.concatenate(
@@ -303,26 +329,28 @@ def simulate(batch, profiles, dx, road_of, settings):
     lift_flag = np.zeros(mon_scale.shape, dtype=np.bool_)
     lift_flag[:, len(batch.suspension):] = True
 
-    n_record = settings.steps - settings.skipped
-    if n_record < 16:
-        raise SimulationError("the duration after the transient is too short to evaluate")
     acceleration = np.zeros((batch.size, n_record))
     mon_sum = np.zeros(mon_scale.shape)
     mon_sumsq = np.zeros(mon_scale.shape)
     lift_count = np.zeros(batch.size, dtype=np.int64)
-    status = np.zeros(batch.size, dtype=np.int64)
+    status = np.array([0 if reason is None else -1 for reason in reasons], dtype=np.int64)
     _integrate(rows, columns, values, nl_rows, nl_road, nl_push, code, parameters, count,
                np.ascontiguousarray(profiles), float(dx), np.asarray(road_of, dtype=np.int64),
                batch.speed, np.ascontiguousarray(start), z_start, float(settings.time_step),
                settings.steps, settings.skipped, batch.occupant_row, mon_rows, mon_road,
                mon_scale, lift_flag, acceleration, mon_sum, mon_sumsq, lift_count, status)
-    bad = np.flatnonzero((status != 0) | ~np.all(np.isfinite(acceleration), axis=1))
-    if bad.size:
-        b = int(bad[0])
-        raise SimulationError(
-            f"the simulation diverged for design {int(batch.design[b])} at "
-            f"{batch.speed[b] * 3.6:g} km/h (try a smaller time step)"
-        )
+    finite = np.all(np.isfinite(acceleration), axis=1)
+    for b in np.flatnonzero((status != 0) | ~finite):
+        if reasons[b] is None:
+            reasons[b] = _divergence(batch, b, status[b], settings)
+        if failures == "raise":
+            raise SimulationError(reasons[b])
+    failed = np.array([reason is not None for reason in reasons], dtype=bool)
+    # a failed system has no result: its rows are zeros, never a partial run's values
+    acceleration[failed] = 0.0
+    mon_sum[failed] = 0.0
+    mon_sumsq[failed] = 0.0
+    lift_count[failed] = 0
     return {
         "acceleration": acceleration,
         "monitor_mean": mon_sum / n_record,
@@ -330,7 +358,21 @@ def simulate(batch, profiles, dx, road_of, settings):
         "lift_off": lift_count / n_record,
         "monitors": monitors,
         "sample_rate": 1.0 / settings.time_step,
+        "failed": failed,
+        "reasons": reasons,
     }
+
+
+def _divergence(batch, b, status, settings):
+    """Why system b stopped: the kernel's divergence, after ``status`` steps."""
+    where = f"design {int(batch.design[b])} at {batch.speed[b] * 3.6:g} km/h"
+    when = f" after {status * settings.time_step:.4g} s" if status > 0 else ""
+    return (
+        f"the time simulation diverged for {where}{when} (a coordinate or velocity beyond "
+        f"{DIVERGENCE_LIMIT:g} m, rad or m/s, or not finite): lower run.time_step (now "
+        f"{settings.time_step:g} s), or check the vehicle for extreme stiffness, mass or "
+        f"damper values (c3 > 1 stiffens a damper with speed)"
+    )
 
 
 def responses(batch, result):
@@ -338,12 +380,14 @@ def responses(batch, result):
     rate = result["sample_rate"]
     acceleration = result["acceleration"]
     weighted = weighted_history(acceleration, rate, "wk")
+    with np.errstate(invalid="ignore"):  # no motion (a flat road): peak / RMS is 0 / 0, NaN
+        crest = crest_factor(weighted)
     out = {
         "aw_seat": np.sqrt(band_mean_square(acceleration, rate, paper_weighting)),
         "aw_seat_wk": np.sqrt(band_mean_square(acceleration, rate, wk_weighting)),
         "seat_rms": np.sqrt(np.mean(acceleration**2, axis=1)),
         "vdv": vibration_dose_value(weighted, rate),
-        "crest_factor": crest_factor(weighted),
+        "crest_factor": crest,
     }
     ratios = {}
     for m, (kind, name) in enumerate(result["monitors"]):

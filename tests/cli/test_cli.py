@@ -196,11 +196,13 @@ def test_help_documents_units_and_defaults():
 
 def test_divergence_is_a_clear_error_and_writes_nothing(tmp_path):
     """A 50 ms step is beyond RK4's stability limit for the dampers' bleed slope (about
-    1e5 N s/m on a 1054 kg axle): the run must stop, name design and speed, write nothing."""
+    1e5 N s/m on a 1054 kg axle): the run is refused before it starts, naming design, speed
+    and the largest stable step, and writes nothing."""
     out = tmp_path / "results"
     result = ride("simulate", "--time-step", "0.05", "--speeds", "70", "--out", str(out), *SHORT)
     assert result.returncode == 1
-    assert "diverged for design 0 at 70 km/h" in result.stderr
+    assert "too large for RK4 for design 0 at 70 km/h" in result.stderr
+    assert "run.time_step <= 0.0104 s" in result.stderr
     assert "Traceback" not in result.stderr
     assert not out.exists()
 
