@@ -183,6 +183,14 @@ def time_step_limits(batch):
     return limit, mode
 
 
+def _down(value):
+    """A positive value rounded down to three significant digits, as text."""
+    if not (np.isfinite(value) and value > 0):
+        return f"{value:g}"
+    scale = 10.0 ** (np.floor(np.log10(value)) - 2)
+    return f"{np.floor(value / scale * (1 + 1e-12)) * scale:.3g}"
+
+
 def check_time_step(batch, time_step, raise_error=True):
     """Refuse (or report) systems whose RK4 step ``time_step`` [s] is not stable.
 
@@ -202,7 +210,7 @@ def check_time_step(batch, time_step, raise_error=True):
         reason = (
             f"run.time_step {time_step:g} s is too large for RK4 for {_where(batch, b)}: its "
             f"fastest mode ({hertz:.4g} Hz, |lambda| = {rate:.4g} 1/s, mostly {dof}; nonlinear "
-            f"dampers at their largest slope) needs run.time_step <= {limits[b]:.3g} s "
+            f"dampers at their largest slope) needs run.time_step <= {_down(limits[b])} s "
             f"(half RK4's stability limit); lower the time step or soften that link"
         )
         if raise_error:
@@ -227,6 +235,7 @@ def check_damped(batch, link_damping, link_names=()):
     magnitude = np.abs(values)
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = np.where(oscillating & (magnitude > 0), -values.real / magnitude, np.inf)
+    ratio = np.where(np.isfinite(ratio), ratio, np.inf)  # overflowed: left to the solve's check
     for b in range(batch.size):
         index = int(np.argmin(ratio[b]))
         zeta = ratio[b, index]
