@@ -56,8 +56,10 @@ def size_text(count):
 
 def budget_text():
     """The budget as messages state it."""
-    return (f"the memory budget of {size_text(memory_budget())} (half the available memory, "
-            f"at most {size_text(MEMORY_CAP)})")
+    available = available_memory()
+    half = "" if available is None else f"half the available {size_text(available)}, "
+    return f"the memory budget of {size_text(memory_budget())} ({half}at most " \
+           f"{size_text(MEMORY_CAP)})"
 
 
 def check_memory(what, needed, detail, advice):

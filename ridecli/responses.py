@@ -164,8 +164,8 @@ def road_profiles(road, length, dx, seed, realisations):
     budget.check_memory(
         "the road profiles", 8.0 * samples * (2 * realisations + 2),
         f"{realisations} realisation(s) x {samples:.3g} samples of {length:.4g} m at dx = "
-        f"{dx:g} m x 8 bytes, twice while drawn", "shorten the road (road.length, "
-        "run.duration or the speeds), raise road.dx or draw fewer run.realisations")
+        f"{dx:g} m x 8 bytes x {2 * realisations + 2} copies while drawn", "shorten the road "
+        "(road.length, run.duration or the speeds), raise road.dx or draw fewer run.realisations")
     children = np.random.SeedSequence(seed).spawn(realisations)
     return np.concatenate(
         [road.generate(length, dx, np.random.default_rng(child), 1) for child in children]

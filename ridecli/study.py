@@ -8,6 +8,7 @@ import numpy as np
 
 from ridecli import config as configuration
 from ridecli import constraints as constraint_rules
+from ridecli.budget import check_memory
 from ridecli.comfort import comfort_band
 from ridecli.errors import ConfigError
 from ridecli.io import provenance, read_reference
@@ -188,8 +189,16 @@ def road_profile(setup):
         elevation = time_profiles([vehicle], road, replace(settings, realisations=1), dx)[0]
     else:
         elevation = road_profiles(road, setup.road.length, dx, setup.run.seed, 1)[0]
+    check_memory("the road's CSV export", float(elevation.size) * ROAD_EXPORT_BYTES,
+                 f"{elevation.size:.3g} points x {ROAD_EXPORT_BYTES} bytes of rows and text",
+                 "export a shorter road (--length) or a coarser one (--dx)")
     distance = np.arange(elevation.size) * dx
     return distance, elevation
+
+
+#: Memory one exported road point costs ``ride road`` (a row dict and its CSV text): 358 bytes
+#: measured with tracemalloc, rounded up.
+ROAD_EXPORT_BYTES = 512
 
 
 #: The damper models ``compare-damping`` evaluates, in output order, and what each one is.

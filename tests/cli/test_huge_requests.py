@@ -1,0 +1,66 @@
+"""Huge requests are estimated before anything is allocated (issue 9).
+
+On main each of these either raised numpy's MemoryError as a traceback (road length, dx) or
+started allocating tens of gigabytes. Here each is refused at once with one line carrying the
+estimate; and the time method's chunks adapt to the memory budget without changing a value.
+"""
+
+import numpy as np
+import pytest
+
+from ridecli import budget, responses
+from ridecli.responses import RunSettings, evaluate
+from tests.conftest import ride
+
+
+def _refused(*arguments):
+    result = ride(*arguments)
+    assert result.returncode == 1, result.stdout[-300:]
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in result.stderr, result.stderr[-2000:]
+    return lines[0]
+
+
+@pytest.mark.parametrize("arguments, estimate", [
+    (("road", "--length", "1e12"), "3.2e+03 TB"),  # 1e14 samples x 8 bytes x 4 copies
+    (("road", "--dx", "1e-9"), "TB"),
+])
+def test_huge_road_is_refused_with_its_estimate(arguments, estimate):
+    line = _refused(*arguments)
+    assert "the road profiles would need" in line and estimate in line
+    assert "memory budget" in line and "road.dx" in line
+
+
+def test_huge_time_requests_are_refused_with_their_estimates():
+    # one system's record: 3.6e10 samples x 96 bytes = 3.5e3 TB
+    line = _refused("simulate", "--time-step", "1e-6", "--duration", "36000")
+    assert "one system's record of 35995000000 samples" in line and "run.time_step" in line
+    # 8 speeds x 1000 realisations x 3.6e8 steps = 2.9e12 system-steps
+    line = _refused("simulate", "--speeds", "30:100:10", "--realisations", "1000",
+                    "--duration", "36000", "--time-step", "1e-4")
+    assert "2.88e+12 system-steps (8000 systems x 3.6e+08 steps)" in line
+    # 1e6 realisations of a 56 m road: 5.6e9 samples, 90 GB
+    line = _refused("simulate", "--realisations", "1000000", "--set", "run.duration=3",
+                    "--set", "run.transient=1")
+    assert "the time method would need" in line and "GB" in line
+
+
+def test_chunks_adapt_to_the_memory_budget_without_changing_a_value(truck, class_c_road,
+                                                                    monkeypatch):
+    settings = RunSettings(np.array([40.0, 80.0]) / 3.6, 3.0, 1.0, 1e-3, 0, 2, "time",
+                           "nonlinear")
+    default = evaluate([truck], class_c_road, settings)
+    # a budget for the profiles and one record only: 2000 samples x 96 bytes = 192 kB each
+    calls = []
+    original = responses.time_solver.simulate
+
+    def counting(batch, *args, **kwargs):
+        calls.append(batch.size)
+        return original(batch, *args, **kwargs)
+
+    monkeypatch.setattr(responses.time_solver, "simulate", counting)
+    monkeypatch.setattr(budget, "memory_budget", lambda: 600_000)
+    tight = evaluate([truck], class_c_road, settings)
+    assert calls == [1, 1, 1, 1]  # 4 systems, one per call
+    for key in default.keys:
+        assert np.array_equal(default.samples[key], tight.samples[key], equal_nan=True), key
