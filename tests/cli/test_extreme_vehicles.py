@@ -1,0 +1,92 @@
+"""Property: physically valid but extreme vehicles never give a NaN, an infinity or a traceback.
+
+Masses, stiffnesses, damping and damper parameters over many decades (log-uniform; positive and
+finite, as the config allows them), on the quarter car and the truck, with each method:
+``ride simulate --json`` either exits 0 with every response finite (and positive where it is a
+magnitude), or exits 1 with one line on stderr. On main the undamped, stiff and ill-conditioned
+corners of this space returned finite-looking numbers for models without a stationary response,
+or null (NaN) responses, or numpy warnings.
+
+Bounded for CI: 30 derandomized examples of short runs (3 s, 1 s transient), under 20 s.
+"""
+
+import json
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from tests.conftest import ride
+
+
+def _decades(low, high):
+    """Log-uniform floats from 10^low to 10^high, printed as --set accepts them."""
+    return st.floats(min_value=low, max_value=high).map(lambda e: float(f"{10.0 ** e:.3g}"))
+
+
+QUARTER_CAR = {
+    "bodies.body.mass": _decades(0, 5),
+    "bodies.wheel.mass": _decades(-1, 4),
+    "suspension.front.stiffness": _decades(2, 9),
+    "tyre.front.stiffness": _decades(3, 10),
+    "suspension.front.damping": st.one_of(st.just(0.0), _decades(-3, 7)),
+    "tyre.front.damping": st.one_of(st.just(0.0), _decades(-3, 5)),
+    "suspension.front.damper.c1": _decades(-1, 4),
+    "suspension.front.damper.c3": _decades(-1, 0.5),
+    "suspension.front.damper.v_bleed": _decades(-3, 1),
+}
+
+TRUCK = {
+    "bodies.seat.mass": _decades(-1, 4),
+    "bodies.front_axle.mass": _decades(0, 5),
+    "bodies.frame.mass": _decades(2, 6),
+    "seat.stiffness": _decades(2, 9),
+    "tyre.front.stiffness": _decades(3, 10),
+    "suspension.rear.stiffness": _decades(3, 9),
+    "seat.damping": st.one_of(st.just(0.0), _decades(-3, 6)),
+    "cab_mount.front.damping": st.one_of(st.just(0.0), _decades(-3, 6)),
+    "suspension.front.damping": _decades(-3, 7),
+    "suspension.rear.damper.c3": _decades(-1, 0.5),
+}
+
+#: Responses that are magnitudes (RMS, dose, ratio): finite and positive with any excitation.
+MAGNITUDES = ("aw_seat", "aw_seat_wk", "seat_rms", "vdv", "sws_front", "dtl_front")
+
+
+@st.composite
+def runs(draw):
+    vehicle = draw(st.sampled_from(["quarter-car", "vehicle"]))
+    space = QUARTER_CAR if vehicle == "quarter-car" else TRUCK
+    chosen = draw(st.lists(st.sampled_from(sorted(space)), min_size=1, max_size=4,
+                           unique=True))
+    overrides = [f"{path}={draw(space[path])}" for path in chosen]
+    method = draw(st.sampled_from(["frequency", "statlin", "time"]))
+    return vehicle, method, overrides
+
+
+@settings(max_examples=30, derandomize=True, deadline=None, database=None,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(runs())
+def test_extreme_vehicle_gives_finite_responses_or_one_line(run):
+    vehicle, method, overrides = run
+    arguments = ["simulate", "--vehicle", f"configs/{vehicle}.yaml", "--method", method,
+                 "--set", "run.duration=3", "--set", "run.transient=1", "--json"]
+    for override in overrides:
+        arguments += ["--set", override]
+    result = ride(*arguments)
+    assert "NaN" not in result.stdout and "Infinity" not in result.stdout
+    if result.returncode == 0:
+        assert result.stderr == "", result.stderr[-2000:]  # not even a numpy warning
+        document = json.loads(result.stdout)
+        for row in document["rows"]:
+            for key in MAGNITUDES:
+                value = row[key]
+                assert isinstance(value, float) and 0.0 < value < 1e300, (key, value)
+            for key, value in row.items():
+                if key in ("speed_kmh", "comfort") or key == "crest_factor" and value is None:
+                    continue
+                assert isinstance(value, float), (key, value)  # never null (a NaN)
+            assert 0.0 <= row["lift_off"] <= 1.0
+    else:
+        assert result.returncode == 1, result.stderr[-2000:]
+        lines = result.stderr.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith("error: "), result.stderr[-2000:]
