@@ -40,8 +40,9 @@ RK4_SAFETY = 0.5
 UNDAMPED_RATIO = 1e-3
 
 #: Velocity up to which a power law's slope is taken when it grows with velocity (c3 > 1) [m/s]:
-#: suspension velocities are 0.1-0.3 m/s RMS on class C-D roads, 1 m/s covers their peaks.
-STIFFENING_VELOCITY = 1.0
+#: the truck's suspension velocities are 0.3-0.7 m/s RMS on class C (docs/model.md), 2 m/s is
+#: about three of their RMS. Faster strokes are left to the kernel's divergence detection.
+STIFFENING_VELOCITY = 2.0
 
 #: Velocity at which a power law without bleed band (v_bleed = 0, c3 < 1, slope unbounded at
 #: v = 0) is taken [m/s]: the paper's bleed velocity, 1 mm/s.

@@ -116,8 +116,12 @@ def solve(batch, road, settings=StatlinSettings(), nodes=None):
         c_eq = np.where(active[:, None], step, c_eq)
         previous = current
     else:
+        b = int(np.flatnonzero(active)[0])
         raise SimulationError(
-            f"statistical linearisation did not converge in {settings.max_iterations} iterations"
+            f"statistical linearisation did not converge in {settings.max_iterations} "
+            f"iterations for design {int(batch.design[b])} at {batch.speed[b] * 3.6:g} km/h "
+            f"(a damper law far from linear over the velocities it meets, or a non-finite "
+            f"solution): check the damper parameters (c1, c3) or use method time"
         )
     mean_deflection = static_offset(batch, mean_force)
     info = {

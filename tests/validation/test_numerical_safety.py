@@ -223,3 +223,10 @@ def test_a_diverging_candidate_is_infeasible_and_the_run_goes_on():
     assert not deb_better(objectives[1], totals[1], objectives[0], totals[0])
     with pytest.raises(SimulationError):  # reporting paths still refuse it
         problem.details(failing[None])
+
+
+def test_statlin_failure_names_design_speed_and_what_to_change():
+    result = ride("simulate", "--method", "statlin", "--set", "suspension.front.damper.c3=10")
+    assert result.returncode == 1 and len(result.stderr.strip().splitlines()) == 1
+    assert "did not converge" in result.stderr and "design 0 at 60 km/h" in result.stderr
+    assert "c3" in result.stderr
