@@ -359,7 +359,8 @@ def time_chunk(systems, time_settings, profiles, road, vehicles, settings, dx, l
             "the time method", profile_bytes + record,
             f"road profiles {budget.size_text(profile_bytes)} and one system's record of "
             f"{steps - time_settings.skipped} samples x {time_solver.BYTES_PER_SAMPLE} bytes",
-            "shorten run.duration or raise run.time_step")
+            "shorten run.duration or raise run.time_step" if record > profile_bytes else
+            "raise road.dx, shorten run.duration, or lower the speeds or run.realisations")
     return int(max(1, min(TIME_CHUNK, room // max(record, 1.0))))
 
 

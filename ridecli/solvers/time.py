@@ -371,7 +371,8 @@ def _divergence(batch, b, status, settings):
         f"the time simulation diverged for {where}{when} (a coordinate or velocity beyond "
         f"{DIVERGENCE_LIMIT:g} m, rad or m/s, or not finite): lower run.time_step (now "
         f"{settings.time_step:g} s), or check the vehicle for extreme stiffness, mass or "
-        f"damper values (c3 > 1 stiffens a damper with speed)"
+        f"damper values (c3 > 1 stiffens a damper with speed) and the road for extreme "
+        f"roughness"
     )
 
 
