@@ -13,6 +13,7 @@ from dataclasses import replace
 import numpy as np
 
 from ridecli.constraints import design_constraints
+from ridecli.errors import SimulationError
 from ridecli.responses import evaluate, in_kmh, quadrature_nodes, time_profiles
 
 #: Eq. (22)'s terms: name -> (response key, factor from the response's unit to SI).
@@ -146,10 +147,25 @@ class SuspensionProblem:
         A design whose simulation fails (time method: a step beyond RK4's limit, a diverging
         state) is infeasible: objective ``+inf`` and every constraint ``+inf`` (violation
         ``+inf``), which Deb's rules rank below every design with a result; its reason is kept
-        in :attr:`failures` (of this process: with worker processes, of theirs).
+        in :attr:`failures` (of this process: with worker processes, of theirs). With statlin a
+        failed batch (no convergence, an undamped or non-finite model) is evaluated again one
+        design at a time to find the designs without a result.
         """
-        found = self.details(designs, failures="report")
+        designs = np.atleast_2d(designs)
         count = len(self.reference_constraints)
+        try:
+            found = self.details(designs, failures="report")
+        except SimulationError as error:
+            if self.settings.method == "time":  # failures are per system there: a real stop
+                raise
+            if len(designs) == 1:  # statlin: this design has no result
+                self.failures[tuple(float(x) for x in designs[0])] = str(error)
+                return np.array([np.inf]), np.full((1, count), np.inf)
+            # which design failed: one at a time (only on this path, so a batch's values
+            # stay independent of each other otherwise)
+            parts = [self.evaluate(design[None]) for design in designs]
+            return (np.concatenate([objective for objective, _ in parts]),
+                    np.concatenate([values for _, values in parts]))
         values = np.array([[c.normalised for c in row] if row is not None else [np.inf] * count
                            for row in found["constraints"]], dtype=float).reshape(-1, count)
         for design, reason in zip(np.atleast_2d(designs), found["reasons"], strict=True):

@@ -230,3 +230,19 @@ def test_statlin_failure_names_design_speed_and_what_to_change():
     assert result.returncode == 1 and len(result.stderr.strip().splitlines()) == 1
     assert "did not converge" in result.stderr and "design 0 at 60 km/h" in result.stderr
     assert "c3" in result.stderr
+
+
+def test_a_failing_statlin_candidate_is_infeasible_and_the_others_keep_their_values():
+    setup = study.load_setup(sections=("vehicle", "road", "run", "optimise"))
+    problem = optimisation.build_problem(setup)
+    names = list(setup.optimise.variables)
+    failing = problem.original.copy()
+    failing[names.index("cf3")] = 10.0  # statlin cannot converge (see the test above)
+    designs = np.stack([problem.original, failing, problem.original])
+    objectives, constraints = problem.evaluate(designs)
+    alone, _ = problem.evaluate(problem.original[None])
+    # the survivors are evaluated one at a time on this path: a one-design batch may differ
+    # from a batch by rounding (2e-16, see optimise/executors.py), hence 1e-14
+    assert objectives[[0, 2]] == pytest.approx([alone[0]] * 2, rel=1e-14)
+    assert objectives[1] == np.inf and np.all(constraints[1] == np.inf)
+    assert "did not converge" in problem.failures[tuple(failing)]
