@@ -21,6 +21,7 @@ from scipy import special
 
 from ridecli import budget
 from ridecli.comfort import PAPER_WEIGHTING_EDGES, WK_EDGES, paper_weighting, wk_weighting
+from ridecli.errors import SimulationError
 from ridecli.road import temporal_psd
 
 
@@ -49,8 +50,9 @@ class FrequencyGrid:
     interference_limit: float = 40.0
 
 
-#: Most panel edges placed for the front-rear interference (a very slow speed has a long delay).
-MAX_INTERFERENCE_EDGES = 10000
+#: Most panel edges placed for the front-rear interference: a very slow speed has a long delay
+#: (the truck reaches it below 0.0007 km/h; its solve would need 20 GB).
+MAX_INTERFERENCE_EDGES = 1e6
 
 #: A grid for validation against exact covariances (about 1e-9 relative).
 FINE_GRID = FrequencyGrid(f_low=1e-3, f_high=2e4, panels_per_decade=60, nodes=10,
@@ -87,10 +89,13 @@ def quadrature(grid, extra_edges=(), max_delay=0.0):
     edges.append(np.asarray(PAPER_WEIGHTING_EDGES + WK_EDGES))
     edges.append(np.asarray(extra_edges, dtype=float))
     if max_delay > 0:
-        # at most MAX_INTERFERENCE_EDGES (reached below about 0.07 km/h for the truck, where
-        # the road's content lies far below the interference band anyway)
-        width = max(grid.interference_fraction / max_delay,
-                    grid.interference_limit / MAX_INTERFERENCE_EDGES)
+        width = grid.interference_fraction / max_delay
+        count = grid.interference_limit / width
+        if count > MAX_INTERFERENCE_EDGES:
+            raise SimulationError(
+                f"the frequency quadrature would need {count:.3g} panels to resolve the "
+                f"interference of road inputs {max_delay:.4g} s apart (a speed this slow), more "
+                f"than {MAX_INTERFERENCE_EDGES:.0e}: use a higher speed, or method time")
         edges.append(np.arange(0.0, grid.interference_limit, width))
     edges = np.unique(np.concatenate(edges))
     edges = edges[(edges >= 0) & (edges <= grid.f_high)]
@@ -196,9 +201,11 @@ def solve(batch, road, damping=None, grid=FrequencyGrid(), nodes=None, phase=del
     """
     stiffness, damping_matrix, road_stiffness, road_damping = batch.matrices(damping)
     frequency, weights = nodes if nodes is not None else batch_quadrature(batch, damping, grid)
-    n, r = batch.mass.shape[1], batch.delays.shape[1]
-    # complex (B, nf, n, n) dynamic matrix, its forcing and their solve's copies; 4x leaves room
-    needed = 16.0 * 4 * batch.size * frequency.size * (n * n + n * r + 2 * n)
+    n, r, links = batch.mass.shape[1], batch.delays.shape[1], batch.geometry.shape[1]
+    # complex (B, nf, n, n) dynamic matrix, forcing, solution and deflections, 16 bytes each
+    # entry, doubled: the truck's measured peak (tracemalloc) is 1491 bytes per system and
+    # frequency, this gives 2688
+    needed = 32.0 * batch.size * frequency.size * (n * n + n * r + 2 * n + links)
     budget.check_memory(
         "the frequency solution", needed,
         f"{batch.size} systems x {frequency.size} frequencies x {n} coordinates",

@@ -64,3 +64,13 @@ def test_chunks_adapt_to_the_memory_budget_without_changing_a_value(truck, class
     assert calls == [1, 1, 1, 1]  # 4 systems, one per call
     for key in default.keys:
         assert np.array_equal(default.samples[key], tight.samples[key], equal_nan=True), key
+
+
+def test_huge_frequency_requests_are_refused():
+    # 1e5 speeds: on main numpy's MemoryError (9.66 GiB for one array) as a traceback
+    line = _refused("simulate", "--method", "frequency", "--speeds", "1:100000:1")
+    assert "the frequency solution would need" in line and "100000 systems" in line
+    # 1e-6 km/h: the front-rear delay of 1.8e7 s asked for 7e8 interference panels (main:
+    # MemoryError traceback while placing them)
+    line = _refused("simulate", "--method", "frequency", "--speeds", "1e-6")
+    assert "7.34e+08 panels" in line and "higher speed" in line
