@@ -243,6 +243,7 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
                            length)
         repeated = [vehicle for vehicle in vehicles for _ in range(realisations)]
         batch = build_batch(repeated, settings.speeds, settings.damping)
+        batch.design = batch.design // realisations  # messages name the caller's design
         if profiles is None:
             profiles = time_profiles(vehicles, road, settings, dx, length)
         road_of = np.tile(np.repeat(np.arange(realisations), speeds), designs)

@@ -246,3 +246,14 @@ def test_a_failing_statlin_candidate_is_infeasible_and_the_others_keep_their_val
     assert objectives[[0, 2]] == pytest.approx([alone[0]] * 2, rel=1e-14)
     assert objectives[1] == np.inf and np.all(constraints[1] == np.inf)
     assert "did not converge" in problem.failures[tuple(failing)]
+
+
+def test_messages_name_the_callers_design_with_several_realisations(truck, class_c_road):
+    links = list(truck.links)
+    tyre = next(i for i, link in enumerate(links) if link.role == "tyre")
+    links[tyre] = replace(links[tyre], stiffness=1e10)
+    stiff = replace(truck, links=tuple(links))
+    settings = replace(_settings(), realisations=3)
+    # main named the repeated batch's index (design x realisations): "design 3"
+    with pytest.raises(SimulationError, match="for design 1 at 60 km/h"):
+        evaluate([truck, stiff], class_c_road, settings)
