@@ -3,19 +3,39 @@
 Masses, stiffnesses, damping and damper parameters over many decades (log-uniform; positive and
 finite, as the config allows them), on the quarter car and the truck, with each method:
 ``ride simulate --json`` either exits 0 with every response finite (and positive where it is a
-magnitude), or exits 1 with one line on stderr. On main the undamped, stiff and ill-conditioned
-corners of this space returned finite-looking numbers for models without a stationary response,
-or null (NaN) responses, or numpy warnings.
+magnitude), or exits 1 with one line on stderr; the frequency method refuses exactly the
+models with an undamped mode (damping ratio below 1e-3, computed here independently). On main
+those returned finite-looking numbers for models without a stationary response.
 
 Bounded for CI: 30 derandomized examples of short runs (3 s, 1 s transient), under 20 s.
 """
 
 import json
 
+import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from scipy import linalg
 
-from tests.conftest import ride
+from ridecli import config, study
+from ridecli.errors import RideError
+from ridecli.vehicle import assemble
+from tests.conftest import CONFIGS, ride
+
+
+def _least_damping_ratio(vehicle_name, overrides):
+    """Smallest damping ratio of the complex modes of the equivalent linear model, from the
+    generalised eigenproblem [[0, I], [-K, -C]] x = s [[I, 0], [0, M]] x (scipy; the code under
+    test scales by M^-1 and uses numpy)."""
+    setup = study.load_setup(CONFIGS / f"{vehicle_name}.yaml", overrides=overrides)
+    assembly = assemble(config.to_vehicle(setup.vehicle), "equivalent")
+    n = assembly.mass.size
+    left = np.block([[np.zeros((n, n)), np.eye(n)],
+                     [-assembly.stiffness_matrix, -assembly.damping_matrix]])
+    right = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), np.diag(assembly.mass)]])
+    values = linalg.eigvals(left, right)
+    values = values[values.imag > 0]
+    return float(np.min(-values.real / np.abs(values))) if values.size else np.inf
 
 
 def _decades(low, high):
@@ -74,6 +94,15 @@ def test_extreme_vehicle_gives_finite_responses_or_one_line(run):
         arguments += ["--set", override]
     result = ride(*arguments)
     assert "NaN" not in result.stdout and "Infinity" not in result.stdout
+    if method == "frequency":
+        # a model with an undamped mode (zeta < 1e-3) has no stationary response: refused,
+        # and only then (main returned finite numbers for it)
+        try:
+            zeta = _least_damping_ratio(vehicle, overrides)
+        except RideError:  # the config or the assembly refuses it: nothing to compare
+            zeta = None
+        if zeta is not None:
+            assert (zeta < 1e-3) == ("undamped mode" in result.stderr), (zeta, result.stderr)
     if result.returncode == 0:
         assert result.stderr == "", result.stderr[-2000:]  # not even a numpy warning
         document = json.loads(result.stdout)
