@@ -13,7 +13,7 @@ from dataclasses import replace
 import numpy as np
 
 from ridecli.constraints import design_constraints
-from ridecli.errors import ConfigError
+from ridecli.errors import ConfigError, SimulationError
 from ridecli.responses import evaluate, in_kmh, quadrature_nodes, time_profiles, unit_of
 
 #: Eq. (22)'s terms: name -> (response key, factor from the response's unit to SI); the default
@@ -130,7 +130,10 @@ class SuspensionProblem:
             self.profiles = None
             self.nodes = quadrature_nodes(vehicle, self.settings)
         self.reference = None
-        self.reference = self.details(self.original[None])["terms"][0]
+        self.failures = {}  # design (tuple) -> why it has no result, from evaluate()
+        original = self.details(self.original[None])
+        self.reference = original["terms"][0]
+        self.reference_constraints = original["constraints"][0]
         for (name, (key, _)), values in zip(self.terms.items(), self.reference.T, strict=True):
             shown = ", ".join(f"{v:g}" for v in values)
             if not np.all(np.isfinite(values)):
@@ -149,21 +152,36 @@ class SuspensionProblem:
         """Objective speeds [km/h]."""
         return in_kmh(self.settings.speeds)
 
-    def details(self, designs):
+    def details(self, designs, failures="raise"):
         """Everything about a batch of designs.
+
+        Parameters
+        ----------
+        designs : ndarray (n, n_var)
+        failures : {"raise", "report"}
+            ``raise``: a design whose simulation fails stops the call (SimulationError);
+            ``report``: it gets objective ``+inf``, NaN terms and no constraints (None), and
+            its reason in ``reasons``.
 
         Returns
         -------
         dict
             ``objective`` (n,), ``terms`` (n, S, T) in SI units (T terms, in the order of
-            ``self.terms``), ``constraints`` (a list of Constraint lists) and ``evaluation``
-            (the responses).
+            ``self.terms``), ``constraints`` (a list of Constraint lists), ``evaluation``
+            (the responses) and ``reasons`` (n,) (None for a design with a result).
         """
         designs = np.atleast_2d(designs)
         vehicles = [self.build(design) for design in designs]
         evaluation = evaluate(vehicles, self.road, self.settings, dx=self.dx,
-                              profiles=self.profiles, nodes=self.nodes)
+                              profiles=self.profiles, nodes=self.nodes, failures=failures)
         check_terms(self.terms, evaluation.keys, self.source)
+        reasons = [None] * len(vehicles)
+        if "failed" in evaluation.info:  # time method: the first failed system of each design
+            failed = evaluation.info["failed"].reshape(len(vehicles), -1)
+            systems = failed.shape[1]
+            for d in np.flatnonzero(failed.any(axis=1)):
+                reasons[d] = next(r for r in evaluation.info["reasons"][d * systems:
+                                                                         (d + 1) * systems] if r)
         terms = np.stack([evaluation.mean(key) * factor for key, factor in self.terms.values()],
                          axis=-1)
         objective = self.objective(terms)
@@ -174,14 +192,16 @@ class SuspensionProblem:
             roads = evaluation.info["realisations"]
             errors = {key[4:]: evaluation.standard_error(key) for key in dtl}
         constraints = [
+            None if reasons[d] is not None else
             design_constraints(vehicle, self.limits, {axle: values[d] for axle, values in
                                                       axles.items()}, self.speeds_kmh,
                                None if errors is None else {
                                    axle: values[d] for axle, values in errors.items()}, roads)
             for d, vehicle in enumerate(vehicles)
         ]
+        objective = np.where([r is not None for r in reasons], np.inf, objective)
         return {"objective": objective, "terms": terms, "constraints": constraints,
-                "evaluation": evaluation}
+                "evaluation": evaluation, "reasons": reasons}
 
     def objective(self, terms):
         """Eq. (22) from the terms: each normalised by the original's at its speed (mode
@@ -201,7 +221,33 @@ class SuspensionProblem:
         return np.mean(np.sum(scaled * self.weights, axis=-1), axis=-1)
 
     def evaluate(self, designs):
-        """Objectives (n,) and normalised constraint values (n, m), ``g <= 0`` feasible."""
-        found = self.details(designs)
-        values = np.array([[c.normalised for c in row] for row in found["constraints"]])
+        """Objectives (n,) and normalised constraint values (n, m), ``g <= 0`` feasible.
+
+        A design whose simulation fails (time method: a step beyond RK4's limit, a diverging
+        state) is infeasible: objective ``+inf`` and every constraint ``+inf`` (violation
+        ``+inf``), which Deb's rules rank below every design with a result; its reason is kept
+        in :attr:`failures` (of this process: with worker processes, of theirs). With statlin a
+        failed batch (no convergence, an undamped or non-finite model) is evaluated again one
+        design at a time to find the designs without a result.
+        """
+        designs = np.atleast_2d(designs)
+        count = len(self.reference_constraints)
+        try:
+            found = self.details(designs, failures="report")
+        except SimulationError as error:
+            if self.settings.method == "time":  # failures are per system there: a real stop
+                raise
+            if len(designs) == 1:  # statlin: this design has no result
+                self.failures[tuple(float(x) for x in designs[0])] = str(error)
+                return np.array([np.inf]), np.full((1, count), np.inf)
+            # which design failed: one at a time (only on this path, so a batch's values
+            # stay independent of each other otherwise)
+            parts = [self.evaluate(design[None]) for design in designs]
+            return (np.concatenate([objective for objective, _ in parts]),
+                    np.concatenate([values for _, values in parts]))
+        values = np.array([[c.normalised for c in row] if row is not None else [np.inf] * count
+                           for row in found["constraints"]], dtype=float).reshape(-1, count)
+        for design, reason in zip(np.atleast_2d(designs), found["reasons"], strict=True):
+            if reason is not None:
+                self.failures[tuple(float(x) for x in design)] = reason
         return found["objective"], values

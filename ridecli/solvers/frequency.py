@@ -19,7 +19,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import special
 
+from ridecli import budget
 from ridecli.comfort import PAPER_WEIGHTING_EDGES, WK_EDGES, paper_weighting, wk_weighting
+from ridecli.errors import SimulationError
 from ridecli.road import temporal_psd
 
 
@@ -47,6 +49,10 @@ class FrequencyGrid:
     interference_fraction: float = 1.0
     interference_limit: float = 40.0
 
+
+#: Most panel edges placed for the front-rear interference: a very slow speed has a long delay
+#: (the truck reaches it below 0.0007 km/h; its solve would need 20 GB).
+MAX_INTERFERENCE_EDGES = 1e6
 
 #: A grid for validation against exact covariances (about 1e-9 relative).
 FINE_GRID = FrequencyGrid(f_low=1e-3, f_high=2e4, panels_per_decade=60, nodes=10,
@@ -84,6 +90,12 @@ def quadrature(grid, extra_edges=(), max_delay=0.0):
     edges.append(np.asarray(extra_edges, dtype=float))
     if max_delay > 0:
         width = grid.interference_fraction / max_delay
+        count = grid.interference_limit / width
+        if count > MAX_INTERFERENCE_EDGES:
+            raise SimulationError(
+                f"the frequency quadrature would need {count:.3g} panels to resolve the "
+                f"interference of road inputs {max_delay:.4g} s apart (a speed this slow), more "
+                f"than {MAX_INTERFERENCE_EDGES:.0e}: use a higher speed, or method time")
         edges.append(np.arange(0.0, grid.interference_limit, width))
     edges = np.unique(np.concatenate(edges))
     edges = edges[(edges >= 0) & (edges <= grid.f_high)]
@@ -189,6 +201,15 @@ def solve(batch, road, damping=None, grid=FrequencyGrid(), nodes=None, phase=del
     """
     stiffness, damping_matrix, road_stiffness, road_damping = batch.matrices(damping)
     frequency, weights = nodes if nodes is not None else batch_quadrature(batch, damping, grid)
+    n, r, links = batch.mass.shape[1], batch.delays.shape[1], batch.geometry.shape[1]
+    # complex (B, nf, n, n) dynamic matrix, forcing, solution and deflections, 16 bytes each
+    # entry, doubled: the truck's measured peak (tracemalloc) is 1491 bytes per system and
+    # frequency, this gives 2688
+    needed = 32.0 * batch.size * frequency.size * (n * n + n * r + 2 * n + links)
+    budget.check_memory(
+        "the frequency solution", needed,
+        f"{batch.size} systems x {frequency.size} frequencies x {n} coordinates",
+        "use fewer speeds or designs per run")
     omega = 2 * np.pi * frequency
     phase = phase(omega, batch.delays)  # (B, nf, r)
     dynamic = (
@@ -260,5 +281,6 @@ def responses(batch, solution, duration, mean_deflection=None):
         out[f"dtl_{axle}"] = np.max(values, axis=0)
     # Gaussian tyre force: P(F_dyn > W) = Q(1/DTL); the worst tyre's fraction of time
     worst = np.max(np.concatenate([np.stack(v) for v in ratios.values()]), axis=0)
-    out["lift_off"] = special.ndtr(-1.0 / worst)
+    with np.errstate(divide="ignore"):  # no excitation (a flat road): DTL 0, no lift-off
+        out["lift_off"] = special.ndtr(-1.0 / worst)
     return out
