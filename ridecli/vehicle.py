@@ -283,9 +283,16 @@ def assemble(vehicle, damping="nonlinear"):
 
 
 def _check_grounded(assembly):
-    """Reject a vehicle whose stiffness matrix is singular (a body floats free)."""
-    eigenvalues = np.linalg.eigvalsh(assembly.stiffness_matrix)
-    if eigenvalues.size == 0 or eigenvalues[0] <= 1e-9 * max(eigenvalues[-1], 1.0):
+    """Reject a vehicle whose stiffness matrix is singular (a body floats free).
+
+    ``K = G^T diag(k) G`` is singular exactly when the rows of ``G`` of the links with a
+    positive stiffness leave a motion that deflects none of them, so the rank of those rows
+    (entries 1 and lever arms [m]) decides, whatever the ratio of the stiffnesses: an eigenvalue
+    test of ``K`` relative to its largest eigenvalue calls a stiff suspension (1e15 N/m) next to
+    a soft seat singular.
+    """
+    springs = assembly.geometry[assembly.stiffness > 0]
+    if springs.shape[1] == 0 or np.linalg.matrix_rank(springs) < springs.shape[1]:
         raise ModelError(
             "the vehicle's stiffness matrix is singular: some body or pitch motion is not "
             "restrained by any spring to the road"
