@@ -16,6 +16,7 @@ import numpy as np
 
 from ridecli import __version__
 from ridecli.errors import ConfigError, RideError
+from ridecli.reading import excerpt, read_text
 
 
 def atomic_write(path, data):
@@ -112,18 +113,18 @@ def read_reference(path):
     list of (int, float, float)
         Row number in the file, speed [km/h], aw_seat [m/s^2], in file order.
     """
+    text = read_text(path, "reference")
     try:
-        with open(path, newline="") as handle:
-            rows = list(csv.reader(handle))
-    except OSError as error:
-        raise ConfigError(f"{path}: cannot read reference ({error.strerror})") from None
+        rows = list(csv.reader(io.StringIO(text, newline="")))
+    except csv.Error as error:
+        raise ConfigError(f"{path}: malformed CSV ({error})") from None
     if not rows:
         raise ConfigError(f"{path}: empty; expected a header {', '.join(REFERENCE_COLUMNS)}")
     header = [cell.strip() for cell in rows[0]]
     missing = [name for name in REFERENCE_COLUMNS if name not in header]
     if missing:
         raise ConfigError(f"{path}: row 1: expected columns {', '.join(REFERENCE_COLUMNS)}, "
-                        f"missing {', '.join(missing)} (header {','.join(header)!r})")
+                        f"missing {', '.join(missing)} (header {excerpt(','.join(header))})")
     where = [header.index(name) for name in REFERENCE_COLUMNS]
     entries = []
     for number, row in enumerate(rows[1:], start=2):
@@ -133,10 +134,11 @@ def read_reference(path):
             speed, value = (float(row[i]) for i in where)
         except (IndexError, ValueError):
             raise ConfigError(f"{path}: row {number}: expected a number in each of "
-                            f"{', '.join(REFERENCE_COLUMNS)}, got {','.join(row)!r}") from None
+                            f"{', '.join(REFERENCE_COLUMNS)}, got {excerpt(','.join(row))}"
+                              ) from None
         if not (math.isfinite(speed) and speed > 0 and math.isfinite(value) and value >= 0):
             raise ConfigError(f"{path}: row {number}: expected a positive speed and a "
-                            f"non-negative aw_seat, got {','.join(row)!r}")
+                            f"non-negative aw_seat, got {excerpt(','.join(row))}")
         if any(speed == known for _, known, _ in entries):
             raise ConfigError(f"{path}: row {number}: speed {speed:g} km/h appears twice")
         entries.append((number, speed, value))
@@ -178,13 +180,17 @@ def read_checkpoint(path, stamp):
 
 
 def read_json(path):
-    """A JSON document from a file; ConfigError naming the file when it cannot be read."""
+    """A JSON document from a file (see :func:`ridecli.reading.read_text`); ConfigError naming
+    the file when it cannot be read or parsed."""
+    text = read_text(path)
     try:
-        return json.loads(Path(path).read_text())
-    except OSError as error:
-        raise ConfigError(f"{path}: cannot read ({error.strerror})") from None
+        return json.loads(text)
     except json.JSONDecodeError as error:
         raise ConfigError(f"{path}: malformed JSON at line {error.lineno}") from None
+    except RecursionError:
+        raise ConfigError(f"{path}: malformed JSON (nested too deeply)") from None
+    except ValueError as error:  # an integer of more than 4300 digits
+        raise ConfigError(f"{path}: malformed JSON ({str(error).split(';')[0]})") from None
 
 
 def read_record(directory, name, command, hint=""):

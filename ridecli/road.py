@@ -8,12 +8,14 @@ from __future__ import annotations
 
 import csv
 import functools
+import io
 from dataclasses import dataclass
 
 import numpy as np
 from scipy import signal
 
 from ridecli.errors import ConfigError
+from ridecli.reading import PROFILE_LIMIT, excerpt, read_text
 
 #: ISO 8608 road classes: geometric mean of Gq(n0) at n0 = 0.1 cycles/m [m^3].
 ISO_8608_CLASSES = {
@@ -232,24 +234,22 @@ def read_profile_csv(path):
     -------
     MeasuredRoad
     """
-    try:
-        with open(path, newline="") as handle:
-            rows = list(csv.reader(handle))
-    except OSError as error:
-        raise ConfigError(f"{path}: cannot read road profile ({error.strerror})") from None
+    text = read_text(path, "road profile", PROFILE_LIMIT)
     distance, elevation = [], []
-    for number, row in enumerate(rows, start=1):
+    rows = csv.reader(io.StringIO(text, newline=""))
+    for number, row in enumerate(_rows(rows, path), start=1):
         if not row or all(not cell.strip() for cell in row):
             continue
         if len(row) < 2:
-            raise ConfigError(f"{path}: row {number}: expected 'distance,elevation', got {row!r}")
+            raise ConfigError(f"{path}: row {number}: expected 'distance,elevation', got "
+                              f"{excerpt(','.join(row))}")
         try:
             d, e = float(row[0]), float(row[1])
         except ValueError:
             if number == 1 and not distance:
                 continue  # header
             raise ConfigError(
-                f"{path}: row {number}: expected two numbers, got {','.join(row)!r}"
+                f"{path}: row {number}: expected two numbers, got {excerpt(','.join(row))}"
             ) from None
         if not (np.isfinite(d) and np.isfinite(e)):
             raise ConfigError(f"{path}: row {number}: values must be finite")
@@ -260,6 +260,19 @@ def read_profile_csv(path):
     if len(distance) < 16:
         raise ConfigError(f"{path}: a road profile needs at least 16 rows, found {len(distance)}")
     return MeasuredRoad(np.asarray(distance), np.asarray(elevation), source=str(path))
+
+
+def _rows(reader, path):
+    """The rows of a CSV reader; a malformed row (e.g. a cell beyond the csv module's field
+    limit) is a ConfigError naming the file and the row."""
+    while True:
+        try:
+            row = next(reader)
+        except StopIteration:
+            return
+        except csv.Error as error:
+            raise ConfigError(f"{path}: row {reader.line_num}: malformed CSV ({error})") from None
+        yield row
 
 
 def temporal_psd(road, frequency, speed):
