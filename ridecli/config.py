@@ -15,7 +15,6 @@ import math
 import re
 from dataclasses import dataclass
 from importlib import resources
-from pathlib import Path
 from types import UnionType
 from typing import Annotated, Literal, Union, get_args, get_origin
 
@@ -25,21 +24,41 @@ from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
-    NonNegativeFloat,
-    PositiveFloat,
-    PositiveInt,
     ValidationError,
     field_validator,
     model_validator,
 )
 
-from ridecli import dampers, road
+from ridecli import dampers, reading, road
 from ridecli.errors import ConfigError, ModelError
+from ridecli.reading import excerpt
 from ridecli.responses import RunSettings
 from ridecli.vehicle import Body, Link, Point, Vehicle
 
 ROAD_BODY = "road"
 SECTIONS = ("vehicle", "road", "run", "optimise")
+
+# The number types of every config field: a finite number (an int is accepted, a bool or a
+# string is not), and integers that are not bools or floats.
+Finite = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+PositiveFinite = Annotated[Finite, Field(gt=0)]
+NonNegativeFinite = Annotated[Finite, Field(ge=0)]
+StrictInt = Annotated[int, Field(strict=True)]
+PositiveInt = Annotated[StrictInt, Field(gt=0)]
+StrictBool = Annotated[bool, Field(strict=True)]
+
+#: Largest |x| of a position along the vehicle [m]: ten times the longest road train.
+POSITION_LIMIT = 1000.0
+Position = Annotated[Finite, Field(ge=-POSITION_LIMIT, le=POSITION_LIMIT)]
+
+#: Highest speed of a run [km/h]: above any road vehicle's.
+SPEED_LIMIT = 400.0
+#: Most speeds one spec may expand to.
+SPEED_COUNT_LIMIT = 1000
+#: Most samples of a run's road profiles, or of its recorded time steps, over all speeds and
+#: realisations: 800 MB of float64 values, 26 times what the paper's sweep records (8 speeds
+#: x 8 realisations x 60 s at 1 ms) and 75 times its road samples.
+SAMPLE_LIMIT = 1e8
 
 
 class Strict(BaseModel):
@@ -51,10 +70,10 @@ class Strict(BaseModel):
 class BodyConfig(Strict):
     """A rigid body."""
 
-    mass: PositiveFloat = Field(description="[kg]")
-    x: float = Field(0.0, description="longitudinal position of the centre [m]")
+    mass: PositiveFinite = Field(description="[kg]")
+    x: Position = Field(0.0, description="longitudinal position of the centre [m]")
     relative_to: str | None = Field(None, description="x is measured from this body's centre")
-    pitch_inertia: PositiveFloat | None = Field(None, description="[kg m^2]; omit: no pitch DOF")
+    pitch_inertia: PositiveFinite | None = Field(None, description="[kg m^2]; omit: no pitch DOF")
 
 
 class PointConfig(Strict):
@@ -65,31 +84,44 @@ class PointConfig(Strict):
     """
 
     body: str = Field(description="body name, or 'road' for a road contact")
-    x: float | None = Field(None, description="global longitudinal position [m]")
-    offset: float | None = Field(None, description="signed position from the body centre [m]")
+    x: Position | None = Field(None, description="global longitudinal position [m]")
+    offset: Position | None = Field(None, description="signed position from the body centre [m]")
 
     @model_validator(mode="after")
     def _one_position(self):
         if self.x is not None and self.offset is not None:
-            raise ValueError("give x or offset, not both")
+            raise FieldsError("give x or offset, not both", ("x",), ("offset",))
         return self
 
 
-class LinearLaw(Strict):
+class _Law(Strict):
+    """A damper law: one that the damper model refuses is refused here, with the config's path
+    and source."""
+
+    @model_validator(mode="after")
+    def _buildable(self):
+        try:
+            _damper(self)
+        except ModelError as error:
+            raise ValueError(str(error)) from None
+        return self
+
+
+class LinearLaw(_Law):
     """Viscous damper F = c v."""
 
     law: Literal["linear"]
-    c: NonNegativeFloat = Field(description="[N s/m]")
+    c: NonNegativeFinite = Field(description="[N s/m]")
 
 
-class PowerLaw(Strict):
+class PowerLaw(_Law):
     """Eq. (5): F = c1 [1 + c2 sgn(v)] |v|^c3, v in velocity_unit."""
 
     law: Literal["power"]
-    c1: PositiveFloat
-    c2: float = Field(description="asymmetry, must exceed 1")
-    c3: PositiveFloat
-    v_bleed: NonNegativeFloat = Field(1.0, description="bleed velocity, in velocity_unit")
+    c1: PositiveFinite
+    c2: Finite = Field(description="asymmetry, must exceed 1")
+    c3: PositiveFinite
+    v_bleed: NonNegativeFinite = Field(1.0, description="bleed velocity, in velocity_unit")
     velocity_unit: Literal["mm/s", "m/s"] = "mm/s"
 
     @field_validator("c2")
@@ -103,23 +135,23 @@ class PowerLaw(Strict):
         return value
 
 
-class TextbookLaw(Strict):
+class TextbookLaw(_Law):
     """The textbook form F = c [1 + eta sgn(v)] sgn(v) |v|^n (c = c1 c2, eta = 1/c2)."""
 
     law: Literal["textbook"]
-    c: PositiveFloat
-    eta: float = Field(gt=0.0, lt=1.0)
-    n: PositiveFloat
-    v_bleed: NonNegativeFloat = 1.0
+    c: PositiveFinite
+    eta: Finite = Field(gt=0.0, lt=1.0)
+    n: PositiveFinite
+    v_bleed: NonNegativeFinite = 1.0
     velocity_unit: Literal["mm/s", "m/s"] = "mm/s"
 
 
-class TableLaw(Strict):
+class TableLaw(_Law):
     """Measured force-velocity points, piecewise-linear."""
 
     law: Literal["table"]
-    velocity: list[float] = Field(min_length=2, description="increasing, in velocity_unit")
-    force: list[float] = Field(min_length=2, description="[N]")
+    velocity: list[Finite] = Field(min_length=2, description="increasing, in velocity_unit")
+    force: list[Finite] = Field(min_length=2, description="[N]")
     velocity_unit: Literal["mm/s", "m/s"] = "m/s"
 
 
@@ -133,8 +165,9 @@ class LinkConfig(Strict):
 
     upper: PointConfig
     lower: PointConfig
-    stiffness: PositiveFloat = Field(description="[N/m]")
-    damping: NonNegativeFloat = Field(0.0, description="equivalent linear coefficient [N s/m]")
+    stiffness: PositiveFinite = Field(le=1e10, description="[N/m]; at most 1e10 N/m, "
+                                      "thousands of times a truck tyre's")
+    damping: NonNegativeFinite = Field(0.0, description="equivalent linear coefficient [N s/m]")
     damper: DamperLaw | None = Field(None, description="nonlinear law; omit for linear")
     axle: str | None = Field(None, description="tyres: axle group (default: the tyre's key)")
 
@@ -142,26 +175,28 @@ class LinkConfig(Strict):
 class ConstraintConfig(Strict):
     """Limits of the paper's constraints, eqs. (24)-(26)."""
 
-    static_deflection_min: PositiveFloat = Field(0.05, description="eq. 24 [m]")
-    static_deflection_max: PositiveFloat = Field(0.11, description="eq. 24 [m]")
+    static_deflection_min: PositiveFinite = Field(0.05, description="eq. 24 [m]")
+    static_deflection_max: PositiveFinite = Field(0.11, description="eq. 24 [m]")
     springs_per_axle: PositiveInt = Field(
         2, description="Interpretation: one-side stiffness K = k / springs_per_axle (eq. 24)"
     )
-    stiffness_ratio_min: PositiveFloat = Field(0.6, description="eq. 24, times m_f/m_r [-]")
-    stiffness_ratio_max: PositiveFloat = Field(0.8, description="eq. 24, times m_f/m_r [-]")
-    front_frequency: tuple[PositiveFloat, PositiveFloat] = Field((1.5, 2.0), description="[Hz]")
-    rear_frequency: tuple[PositiveFloat, PositiveFloat] = Field((1.7, 2.2), description="[Hz]")
-    dtl_max: PositiveFloat = Field(1.0 / 3.0, description="eq. 26 [-]")
+    stiffness_ratio_min: PositiveFinite = Field(0.6, description="eq. 24, times m_f/m_r [-]")
+    stiffness_ratio_max: PositiveFinite = Field(0.8, description="eq. 24, times m_f/m_r [-]")
+    front_frequency: tuple[PositiveFinite, PositiveFinite] = Field((1.5, 2.0),
+                                                                   description="[Hz]")
+    rear_frequency: tuple[PositiveFinite, PositiveFinite] = Field((1.7, 2.2), description="[Hz]")
+    dtl_max: PositiveFinite = Field(1.0 / 3.0, description="eq. 26 [-]")
 
 
 class VehicleConfig(Strict):
     """Bodies, links and the data the responses need."""
 
     name: str = ""
-    gravity: PositiveFloat = Field(9.81, description="[m/s^2]")
+    gravity: PositiveFinite = Field(9.81, le=100.0, description="[m/s^2]; at most 100, ten "
+                                    "times the Earth's")
     bodies: dict[str, BodyConfig]
     occupant: PointConfig
-    static_load: dict[str, PositiveFloat] = Field(
+    static_load: dict[str, PositiveFinite] = Field(
         default_factory=dict, description="sprung mass carried by each axle group [kg]"
     )
     seat: LinkConfig | None = None
@@ -173,32 +208,36 @@ class VehicleConfig(Strict):
     @model_validator(mode="after")
     def _references(self):
         if ROAD_BODY in self.bodies:
-            raise ValueError(f"'{ROAD_BODY}' is reserved for road contacts, not a body name")
+            raise FieldsError(f"'{ROAD_BODY}' is reserved for road contacts, not a body name",
+                              ("bodies", ROAD_BODY))
         for name, body in self.bodies.items():
             reference = self.bodies.get(body.relative_to) if body.relative_to else None
+            where = ("bodies", name, "relative_to")
             if body.relative_to and reference is None:
-                raise ValueError(f"bodies.{name}.relative_to: no body named {body.relative_to!r}")
+                raise FieldsError(f"no body named {excerpt(body.relative_to)}", where)
             if reference is not None and reference.relative_to:
-                raise ValueError(f"bodies.{name}.relative_to: {body.relative_to!r} is itself "
-                                 "positioned relative to another body")
+                raise FieldsError(f"{body.relative_to!r} is itself positioned relative to "
+                                  "another body", where)
         for group, name, link in self.named_links():
+            key = () if group == "seat" else (name,)  # the seat is one link, not a mapping
             for end in ("upper", "lower"):
                 body = getattr(link, end).body
                 if body != ROAD_BODY and body not in self.bodies:
-                    raise ValueError(
-                        f"{group}.{name}.{end}.body: no body named {body!r} "
-                        f"(bodies: {', '.join(self.bodies)})"
-                    )
+                    raise FieldsError(f"no body named {excerpt(body)} (bodies: "
+                                      f"{', '.join(self.bodies)})", (group, *key, end, "body"))
             if link.upper.body == ROAD_BODY:
-                raise ValueError(f"{group}.{name}.upper: the upper point cannot be the road")
+                raise FieldsError("the upper point cannot be the road",
+                                  (group, *key, "upper", "body"))
             if (link.lower.body == ROAD_BODY) != (group == "tyre"):
-                raise ValueError(f"{group}.{name}.lower: only tyres stand on the road")
+                raise FieldsError("only tyres stand on the road", (group, *key, "lower", "body"))
         for name, tyre in self.tyre.items():
             axle = tyre.axle or name
             if axle not in self.static_load:
-                raise ValueError(f"tyre.{name}: static_load has no entry for axle {axle!r}")
+                raise FieldsError(f"static_load has no entry for axle {excerpt(axle)}",
+                                  ("static_load",), ("tyre", name))
         if self.occupant.body not in self.bodies:
-            raise ValueError(f"occupant.body: no body named {self.occupant.body!r}")
+            raise FieldsError(f"no body named {excerpt(self.occupant.body)}",
+                              ("occupant", "body"))
         return self
 
     def named_links(self):
@@ -216,27 +255,31 @@ class RoadConfig(Strict):
     road_class: Literal["A", "B", "C", "D", "E", "F", "G", "H"] | None = Field(
         "C", alias="class", description="ISO 8608 class"
     )
-    gq_n0: PositiveFloat | None = Field(None, description="Gq(n0), overrides class [m^3]")
-    n0: PositiveFloat = Field(0.1, description="[cycles/m]")
-    nq: PositiveFloat = Field(0.011, description="cut-off of eq. 3 [cycles/m]")
-    waviness: PositiveFloat = Field(2.0, description="[-]")
+    gq_n0: PositiveFinite | None = Field(None, description="Gq(n0), overrides class [m^3]")
+    n0: PositiveFinite = Field(0.1, description="[cycles/m]")
+    nq: PositiveFinite = Field(0.011, description="cut-off of eq. 3 [cycles/m]")
+    waviness: PositiveFinite = Field(2.0, description="[-]")
     method: Literal["ou", "spectral", "file"] = "ou"
     file: str | None = Field(None, description="CSV distance [m], elevation [m] (method file)")
-    dx: PositiveFloat = Field(0.01, description="profile sample spacing [m]")
-    length: PositiveFloat | None = Field(None, description="profile length; default: as needed")
-    n_min: PositiveFloat = Field(0.011, description="spectral: lowest harmonic [cycles/m]")
-    n_max: PositiveFloat = Field(10.0, description="spectral: highest harmonic [cycles/m]")
+    dx: PositiveFinite = Field(0.01, ge=1e-4, description="profile sample spacing [m]; at "
+                               "least 0.1 mm, a thousandth of a tyre's contact length, below "
+                               "which a profile only costs memory (10 million samples per km)")
+    length: PositiveFinite | None = Field(None, description="profile length; default: as needed")
+    n_min: PositiveFinite = Field(0.011, description="spectral: lowest harmonic [cycles/m]")
+    n_max: PositiveFinite = Field(10.0, description="spectral: highest harmonic [cycles/m]")
 
     @model_validator(mode="after")
     def _consistent(self):
         if self.road_class is None and self.gq_n0 is None and self.method != "file":
-            raise ValueError("give a class (A-H) or gq_n0")
+            raise FieldsError("give a class (A-H) or gq_n0", ("class",), ("gq_n0",))
         if self.method == "file" and not self.file:
-            raise ValueError("method 'file' needs file: path to a CSV profile")
+            raise FieldsError("method 'file' needs file: path to a CSV profile", ("method",),
+                              ("file",))
         if self.method == "ou" and self.waviness != 2.0:
-            raise ValueError("method 'ou' (eq. 3) has waviness 2; use 'spectral' for another w")
+            raise FieldsError("method 'ou' (eq. 3) has waviness 2; use 'spectral' for another "
+                              "w", ("method",), ("waviness",))
         if self.n_min >= self.n_max:
-            raise ValueError("n_min must be below n_max")
+            raise FieldsError("n_min must be below n_max", ("n_min",), ("n_max",))
         return self
 
 
@@ -246,8 +289,8 @@ SpeedSpec = str | float | list[float]
 class StrokeConfig(Strict):
     """The harmonic stroke at which eq. (8) turns a nonlinear damper into a linear one."""
 
-    amplitude: float = Field(gt=0, allow_inf_nan=False, description="stroke amplitude X [m]")
-    frequency: float = Field(gt=0, allow_inf_nan=False, description="stroke frequency [Hz]")
+    amplitude: PositiveFinite = Field(description="stroke amplitude X [m]")
+    frequency: PositiveFinite = Field(description="stroke frequency [Hz]")
 
 
 #: The stroke at which ``compare-damping`` derives eq. (8) coefficients unless told otherwise:
@@ -279,10 +322,13 @@ class RunConfig(Strict):
     """What to run."""
 
     speeds: SpeedSpec = Field([60.0], description="[km/h]: 60, '30,60,90' or '30:100:10'")
-    duration: PositiveFloat = Field(60.0, description="[s], transient included")
-    transient: NonNegativeFloat = Field(5.0, description="[s] discarded")
-    time_step: PositiveFloat = Field(1e-3, description="[s]")
-    seed: int = Field(0, ge=0)
+    duration: PositiveFinite = Field(60.0, le=3600.0, description="[s], transient included; "
+                                     "at most an hour, sixty times the paper's runs")
+    transient: NonNegativeFinite = Field(5.0, description="[s] discarded")
+    time_step: PositiveFinite = Field(1e-3, ge=1e-6, description="[s]; at least 1 us, a "
+                                      "thousandth of the step the convergence study needs, "
+                                      "below which a 60 s run takes days")
+    seed: StrictInt = Field(0, ge=0)
     realisations: PositiveInt = 1
     method: Literal["time", "frequency", "statlin"] = "time"
     damping: Literal["nonlinear", "equivalent"] | None = Field(
@@ -301,20 +347,27 @@ class RunConfig(Strict):
     @model_validator(mode="after")
     def _transient(self):
         if self.transient >= self.duration:
-            raise ValueError(
-                f"transient ({self.transient} s) must be shorter than duration ({self.duration} s)"
-            )
+            raise FieldsError(
+                f"transient ({self.transient} s) must be shorter than duration ({self.duration} s)",
+                ("transient",), ("duration",))
         if self.time_step > 0.05:
-            raise ValueError(f"time_step must be at most 0.05 s, got {self.time_step}")
+            raise FieldsError(f"time_step must be at most 0.05 s, got {self.time_step}",
+                              ("time_step",))
+        samples = self.duration / self.time_step * len(self.speeds) * self.realisations
+        if samples > SAMPLE_LIMIT:
+            raise FieldsError(
+                f"the run records {samples:.3g} time steps (duration / time_step x speeds x "
+                f"realisations); at most {SAMPLE_LIMIT:.0e}", ("duration",), ("time_step",),
+                ("speeds",), ("realisations",))
         if self.damping is None:
             self.damping = "equivalent" if self.method == "frequency" else "nonlinear"
         elif self.method == "frequency" and self.damping == "nonlinear":
-            raise ValueError(
+            raise FieldsError(
                 "method 'frequency' solves the linear model: use damping 'equivalent', or "
-                "method 'statlin' or 'time' for the nonlinear dampers"
-            )
+                "method 'statlin' or 'time' for the nonlinear dampers", ("method",), ("damping",))
         if self.equivalent_at is not None and self.damping != "equivalent":
-            raise ValueError("equivalent_at applies to damping 'equivalent' only")
+            raise FieldsError("equivalent_at applies to damping 'equivalent' only",
+                              ("equivalent_at",), ("damping",))
         return self
 
 
@@ -323,7 +376,7 @@ def parse_speeds(value):
     if isinstance(value, bool):
         raise ValueError(f"expected speeds in km/h, got {value!r}")
     if isinstance(value, int | float):
-        values = [float(value)]
+        values = [_number(value)]
     elif isinstance(value, list):
         values = [_number(item) for item in value]
     elif isinstance(value, str):
@@ -331,33 +384,48 @@ def parse_speeds(value):
         if ":" in text:
             parts = text.split(":")
             if len(parts) != 3:
-                raise ValueError(f"expected a range start:stop:step, got {value!r}")
+                raise ValueError(f"expected a range start:stop:step, got {excerpt(value)}")
             start, stop, step = (_number(p) for p in parts)
             if step <= 0:
-                raise ValueError(f"the step of {value!r} must be positive")
+                raise ValueError(f"the step of {excerpt(value)} must be positive")
             if stop < start:
-                raise ValueError(f"the range {value!r} is empty: stop is below start")
-            count = int(math.floor((stop - start) / step + 1e-9)) + 1
-            values = [start + i * step for i in range(count)]
+                raise ValueError(f"the range {excerpt(value)} is empty: stop is below start")
+            values = _range(start, stop, step, value)
         else:
             values = [_number(p) for p in text.split(",") if p.strip()]
     else:
-        raise ValueError(f"expected speeds in km/h, got {value!r}")
+        raise ValueError(f"expected speeds in km/h, got {excerpt(value)}")
     if not values:
-        raise ValueError(f"no speeds in {value!r}")
-    if any(not (v > 0 and math.isfinite(v)) for v in values):
-        raise ValueError(f"speeds must be positive, got {value!r}")
+        raise ValueError(f"no speeds in {excerpt(value)}")
+    if len(values) > SPEED_COUNT_LIMIT:
+        raise ValueError(f"{len(values)} speeds; at most {SPEED_COUNT_LIMIT}")
+    if any(not 0 < v <= SPEED_LIMIT for v in values):
+        raise ValueError(f"speeds must be positive and at most {SPEED_LIMIT:g} km/h, "
+                         f"got {excerpt(value)}")
     return [round(v, 9) for v in values]
 
 
+def _range(start, stop, step, spec):
+    """The speeds ``start, start + step, ...`` up to ``stop`` inclusive, refused before they
+    are made when there would be more than :data:`SPEED_COUNT_LIMIT` [km/h]."""
+    span = (stop - start) / step + 1e-9
+    if not span < SPEED_COUNT_LIMIT:
+        count = f"{math.floor(span) + 1}" if math.isfinite(span) else "more than 1e308"
+        raise ValueError(f"the range {excerpt(spec)} has {count} speeds; at most "
+                         f"{SPEED_COUNT_LIMIT}")
+    return [start + i * step for i in range(math.floor(span) + 1)]
+
+
 def _number(text):
-    """A float from a string or number, with the error text speed specs need."""
+    """A float from a string or number (not a bool), with the error text speed specs need."""
     try:
-        number = float(text)
-    except (TypeError, ValueError):
-        raise ValueError(f"expected a number, got {text!r}") from None
+        number = float(text) if not isinstance(text, bool) else None
+    except (TypeError, ValueError, OverflowError):
+        number = None
+    if number is None:
+        raise ValueError(f"expected a number, got {excerpt(text)}")
     if not math.isfinite(number):
-        raise ValueError(f"expected a finite number, got {text!r}")
+        raise ValueError(f"expected a finite number, got {excerpt(text)}")
     return number
 
 
@@ -370,17 +438,19 @@ class VariableConfig(Strict):
     """One design variable: a vehicle config field and its bounds (in the config's units)."""
 
     path: str = Field(description="dotted vehicle config path, e.g. suspension.front.stiffness")
-    lower: float = Field(allow_inf_nan=False)
-    upper: float = Field(allow_inf_nan=False)
+    lower: Finite
+    upper: Finite
     unit: str | None = Field(None, description="default: inferred from the path")
 
     @model_validator(mode="after")
     def _ordered(self):
         if not self.lower < self.upper:
-            raise ValueError(f"lower ({self.lower}) must be below upper ({self.upper})")
+            raise FieldsError(f"lower ({self.lower}) must be below upper ({self.upper})",
+                              ("lower",), ("upper",))
         last = self.path.rsplit(".", 1)[-1]
         if self.unit is None and last != "c1" and last not in VARIABLE_UNITS:
-            raise ValueError(f"give the unit of {self.path} (none is known for {last!r})")
+            raise FieldsError(f"give the unit of {excerpt(self.path)} (none is known for "
+                              f"{excerpt(last)})", ("unit",), ("path",))
         return self
 
 
@@ -390,7 +460,7 @@ class ObjectiveConfig(Strict):
     mode: Literal["normalised", "raw"] = Field(
         "normalised", description="normalised: each fi over its value at the original design; "
         "raw: the plain sum of the SI values (m/s^2, m, m, -, -)")
-    weights: dict[Literal["f1", "f2", "f3", "f4", "f5"], NonNegativeFloat] = Field(
+    weights: dict[Literal["f1", "f2", "f3", "f4", "f5"], NonNegativeFinite] = Field(
         default_factory=dict, description="weight of each term, default 1")
     speeds: SpeedSpec = Field([60.0], description="[km/h]; the objective is the mean over them")
     method: Literal["statlin", "time"] = "statlin"
@@ -405,48 +475,48 @@ class ObjectiveConfig(Strict):
 class SwarmConfig(Strict):
     """PSO parameters (``ridecli/optimise/swarm.py``)."""
 
-    population: int = Field(40, ge=2)
-    inertia: float = Field(0.7298, ge=0, lt=1)
-    cognitive: NonNegativeFloat = 1.49618
-    social: NonNegativeFloat = 1.49618
-    velocity_clamp: float = Field(0.2, gt=0, le=1)
+    population: StrictInt = Field(40, ge=2)
+    inertia: Finite = Field(0.7298, ge=0, lt=1)
+    cognitive: NonNegativeFinite = 1.49618
+    social: NonNegativeFinite = 1.49618
+    velocity_clamp: Finite = Field(0.2, gt=0, le=1)
 
 
 class CuckooConfig(Strict):
     """Cuckoo-search parameters (``ridecli/optimise/cuckoo.py``)."""
 
-    nests: int = Field(25, ge=3)
-    discovery: float = Field(0.25, gt=0, lt=1)
-    step_scale: PositiveFloat = 1.0
-    levy_exponent: float = Field(1.5, gt=0, le=2)
+    nests: StrictInt = Field(25, ge=3)
+    discovery: Finite = Field(0.25, gt=0, lt=1)
+    step_scale: PositiveFinite = 1.0
+    levy_exponent: Finite = Field(1.5, gt=0, le=2)
 
 
 class GeneticConfig(Strict):
     """GA parameters (``ridecli/optimise/genetic.py``)."""
 
-    population: int = Field(40, ge=4)
-    crossover: float = Field(0.9, ge=0, le=1)
-    eta_c: PositiveFloat = 15.0
-    eta_m: PositiveFloat = 20.0
-    mutation: float | None = Field(None, ge=0, le=1, description="default 1/n_var")
-    elites: int = Field(2, ge=0)
+    population: StrictInt = Field(40, ge=4)
+    crossover: Finite = Field(0.9, ge=0, le=1)
+    eta_c: PositiveFinite = 15.0
+    eta_m: PositiveFinite = 20.0
+    mutation: Finite | None = Field(None, ge=0, le=1, description="default 1/n_var")
+    elites: StrictInt = Field(2, ge=0)
 
 
 class DirectConfig(Strict):
     """DIRECT parameters (``ridecli/optimise/direct.py``)."""
 
-    penalty: PositiveFloat = 1000.0
-    locally_biased: bool = True
-    eps: PositiveFloat = 1e-4
+    penalty: PositiveFinite = 1000.0
+    locally_biased: StrictBool = True
+    eps: PositiveFinite = 1e-4
 
 
 class DifferentialConfig(Strict):
     """Differential-evolution parameters (``ridecli/optimise/differential.py``)."""
 
-    population: int = Field(40, ge=4)
-    mutation: tuple[NonNegativeFloat, NonNegativeFloat] = (0.5, 1.0)
-    recombination: float = Field(0.7, ge=0, le=1)
-    penalty: PositiveFloat = 1000.0
+    population: StrictInt = Field(40, ge=4)
+    mutation: tuple[NonNegativeFinite, NonNegativeFinite] = (0.5, 1.0)
+    recombination: Finite = Field(0.7, ge=0, le=1)
+    penalty: PositiveFinite = 1000.0
 
 
 class AlgorithmsConfig(Strict):
@@ -473,7 +543,7 @@ class OptimiseConfig(Strict):
     @model_validator(mode="after")
     def _variables(self):
         if not self.variables:
-            raise ValueError("variables: give at least one design variable")
+            raise FieldsError("give at least one design variable", ("variables",))
         return self
 
 
@@ -481,21 +551,103 @@ MODELS = {"vehicle": VehicleConfig, "road": RoadConfig, "run": RunConfig,
           "optimise": OptimiseConfig}
 
 
+class Refused(yaml.MarkedYAMLError):
+    """YAML that is well formed but refused: too deep, too many aliases, too large once its
+    aliases are expanded, or a mapping with a key given twice."""
+
+
 class _Loader(yaml.SafeLoader):
-    """``yaml.safe_load`` without YAML 1.1's base-60 numbers: ``30:40:10`` is a speed range,
-    not the integer 110410."""
+    """``yaml.safe_load`` without YAML 1.1's base-60 numbers (``30:40:10`` is a speed range, not
+    the integer 110410), and with limits that a config never reaches but a hostile file does:
+    a few hundred bytes of nested aliases ("billion laughs") expand to billions of values."""
+
+    #: Most alias references (``*name``) in one document.
+    MAX_ALIASES = 100
+    #: Most values in a document with every alias expanded.
+    MAX_VALUES = 100_000
+    #: Deepest nesting of lists and mappings (Python's recursion ends near 1000).
+    MAX_DEPTH = 64
+
+    def __init__(self, stream):
+        super().__init__(stream)
+        self._aliases = 0
+        self._depth = 0
+
+    def compose_node(self, parent, index):
+        """Compose a node, counting aliases and depth, weighing each node by its expanded size."""
+        if self.check_event(yaml.AliasEvent):
+            mark = self.peek_event().start_mark
+            self._aliases += 1
+            if self._aliases > self.MAX_ALIASES:
+                raise Refused(problem=f"more than {self.MAX_ALIASES} aliases", problem_mark=mark)
+            return super().compose_node(parent, index)
+        mark = self.peek_event().start_mark
+        self._depth += 1
+        if self._depth > self.MAX_DEPTH:
+            raise Refused(problem=f"nested deeper than {self.MAX_DEPTH} levels",
+                          problem_mark=mark)
+        try:
+            node = super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+        node.weight = 1 + sum(child.weight for child in _children(node))
+        if node.weight > self.MAX_VALUES:
+            raise Refused(problem=f"more than {self.MAX_VALUES} values once its aliases are "
+                          "expanded", problem_mark=mark)
+        return node
+
+    def construct_mapping(self, node, deep=False):
+        """A mapping whose keys are each given once (a repeated key is not silently dropped)."""
+        if isinstance(node, yaml.MappingNode):
+            seen = {}
+            for key_node, _ in node.value:
+                if not isinstance(key_node, yaml.ScalarNode) or key_node.tag == _MERGE:
+                    continue
+                key = self.construct_object(key_node)
+                if key in seen:
+                    raise Refused(problem=f"key {excerpt(key)} given twice (first at line "
+                                  f"{seen[key] + 1})", problem_mark=key_node.start_mark)
+                seen[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep=deep)
+
+
+_MERGE = "tag:yaml.org,2002:merge"
+
+
+def _children(node):
+    """The child nodes of a YAML node (keys and values of a mapping)."""
+    if isinstance(node, yaml.SequenceNode):
+        return node.value
+    if isinstance(node, yaml.MappingNode):
+        return [child for pair in node.value for child in pair]
+    return ()
 
 
 _COLON_NUMBERS = re.compile(r"^[-+]?[0-9][0-9_.]*(?::[0-9_.]*)+$")
+#: Floats with an exponent that YAML 1.1 reads as strings (``1e-3``, ``4.1e5``) but YAML 1.2
+#: and every user read as numbers: strict number fields would refuse the strings.
+_NUMBER_STARTS = tuple("+-.0123456789")
+_EXPONENT_FLOATS = re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$")
 _Loader.yaml_implicit_resolvers = {
-    first: [("tag:yaml.org,2002:str", _COLON_NUMBERS), *resolvers]
+    first: [("tag:yaml.org,2002:str", _COLON_NUMBERS),
+            *([("tag:yaml.org,2002:float", _EXPONENT_FLOATS)] if first in _NUMBER_STARTS else []),
+            *resolvers]
     for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
 }
 
 
 def _safe_load(text):
-    """Parse YAML text with :class:`_Loader`."""
-    return yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
+    """Parse YAML text with :class:`_Loader`.
+
+    Raises
+    ------
+    yaml.YAMLError
+        Malformed or refused YAML; also for an integer beyond Python's 4300 digits.
+    """
+    try:
+        return yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
+    except ValueError as error:  # an integer of too many digits, a date such as 2001-13-45
+        raise Refused(problem=excerpt(str(error).split(";")[0], 100, quote=False)) from None
 
 
 # ----------------------------------------------------------------------------- loading
@@ -515,23 +667,27 @@ def yaml_text(document, header=""):
 
 
 def read_yaml(path):
-    """Read a YAML mapping from ``path``; errors name the file."""
-    try:
-        text = Path(path).read_text()
-    except OSError as error:
-        raise ConfigError(f"{path}: cannot read file ({error.strerror})") from None
+    """Read a YAML mapping from ``path`` (see :func:`ridecli.reading.read_text`); errors name
+    the file."""
+    text = reading.read_text(path)
     try:
         data = _safe_load(text)
     except yaml.YAMLError as error:
-        mark = getattr(error, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(error, "problem", None) or "invalid YAML"
-        raise ConfigError(f"{path}: malformed YAML{where}: {problem}") from None
+        raise ConfigError(f"{path}: {_yaml_problem(error)}") from None
     if data is None:
         data = {}
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: expected a mapping of fields, got {type(data).__name__}")
     return data
+
+
+def _yaml_problem(error):
+    """What is wrong with a YAML text, and where."""
+    mark = getattr(error, "problem_mark", None)
+    where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+    problem = getattr(error, "problem", None) or "invalid YAML"
+    kind = "refused" if isinstance(error, Refused) else "malformed"
+    return f"{kind} YAML{where}: {problem}"
 
 
 @dataclass
@@ -556,21 +712,24 @@ def parse_override(text):
     Paths starting with ``road.`` or ``run.`` address those configs; any other path (optionally
     starting with ``vehicle.``) addresses the vehicle.
     """
+    label = f"--set {excerpt(text, quote=False)}"
     if "=" not in text:
-        raise ConfigError(f"--set {text}: expected dotted.path=value")
+        raise ConfigError(f"{label}: expected dotted.path=value")
     key, raw = text.split("=", 1)
     parts = tuple(p for p in key.strip().split("."))
     if not parts or any(not p for p in parts):
-        raise ConfigError(f"--set {text}: malformed path {key!r}")
+        raise ConfigError(f"{label}: malformed path {excerpt(key)}")
     section = parts[0] if parts[0] in SECTIONS else "vehicle"
     path = parts[1:] if parts[0] in SECTIONS else parts
     if not path:
-        raise ConfigError(f"--set {text}: give a field inside {section!r}")
+        raise ConfigError(f"{label}: give a field inside {section!r}")
     try:
         value = _safe_load(raw) if raw.strip() else ""
+    except Refused as error:
+        raise ConfigError(f"{label}: {_yaml_problem(error)}") from None
     except yaml.YAMLError:
         value = raw
-    return Override(label=f"--set {text}", section=section, path=path, value=value)
+    return Override(label=label, section=section, path=path, value=value)
 
 
 def _apply(document, override):
@@ -640,22 +799,82 @@ def _unwrap(annotation):
             return annotation
 
 
-def _format_error(error, model):
-    """The message of one pydantic error: what was expected and what was given."""
+def _format_error(error, model, unknown=None):
+    """The message of one pydantic error: what was expected and what was given.
+
+    ``unknown`` names the unknown field when the path shown goes on beyond it (an override's).
+    """
     kind = error["type"]
     given = error.get("input")
     if kind == "extra_forbidden":
         parent = _model_at(model, error["loc"][:-1])
+        field = f" {excerpt(unknown)}" if unknown is not None else ""
         if parent is None:
-            return "unknown field (not part of this config)"
+            return f"unknown field{field} (not part of this config)"
         names = [f.alias or name for name, f in parent.model_fields.items()]
-        return f"unknown field; expected one of: {', '.join(names)}"
+        return f"unknown field{field}; expected one of: {', '.join(names)}"
     if kind == "missing":
         return "required field is missing"
     message = error["msg"]
     if message.startswith("Value error, "):
         message = message[len("Value error, "):]
-    return f"{message}, got {given!r}" if not isinstance(given, dict) else message
+    return f"{message}, got {excerpt(given)}" if not isinstance(given, dict) else message
+
+
+class FieldsError(ValueError):
+    """A model validator's error about the fields at ``paths`` (tuples of keys, relative to the
+    model), so that the message names them and whoever set them: a file or an override."""
+
+    def __init__(self, message, *paths):
+        super().__init__(message)
+        self.paths = paths
+
+
+def _shared(parts, path):
+    """Number of leading keys two field paths share."""
+    count = 0
+    for mine, theirs in zip(parts, path, strict=False):
+        if mine != theirs:
+            break
+        count += 1
+    return count
+
+
+def _owner(parts, overrides, kind):
+    """The last override that set the field at ``parts``: the field itself or one inside it,
+    the unknown field it created, or (one field's error) a sibling it left incomplete."""
+    owner = None
+    for override in overrides:
+        shared = _shared(parts, override.path)
+        if (shared == len(override.path) or (kind == "extra_forbidden" and shared == len(parts))
+                or (kind != "fields" and parts and shared >= len(parts) - 1 >= 1)):
+            owner = override
+    return owner
+
+
+def _path_text(parts):
+    """``a -> b -> c``, each key cut to an excerpt."""
+    return " -> ".join(excerpt(part, quote=False) for part in parts)
+
+
+def _describe(error, model, section, source, overrides):
+    """``origin: [path] message`` of one pydantic error."""
+    parts = _location(error["loc"])
+    fields = getattr(error.get("ctx", {}).get("error"), "paths", ())
+    if fields:
+        paths = [(*parts, *field) for field in fields]
+        owners = [_owner(path, overrides, "fields") for path in paths]
+        origins = [o.label for o in owners if o is not None]
+        origins += [source] if None in owners else []
+        origin = " and ".join(dict.fromkeys(origins))
+        return f"{origin}: [{', '.join(map(_path_text, paths))}] {_format_error(error, model)}"
+    owner = _owner(parts, overrides, error["type"])
+    origin = owner.label if owner is not None else source
+    unknown = None
+    if error["type"] == "extra_forbidden" and owner is not None and owner.path[len(parts):]:
+        parts, unknown = owner.path, parts[-1]  # the whole path given, failing at ``unknown``
+    path = _path_text(parts) if parts else section
+    return f"{origin}: [{path}] {_format_error(error, model, unknown)}"
 
 
 def validate(section, document, source, overrides=()):
@@ -664,23 +883,11 @@ def validate(section, document, source, overrides=()):
     try:
         return model.model_validate(document)
     except ValidationError as failure:
-        first = failure.errors()[0]
-        parts = _location(first["loc"])
-        origin = source
-        for override in overrides:
-            # the override's field itself, a field inside it, or a sibling it left incomplete
-            shared = 0
-            for mine, theirs in zip(parts, override.path, strict=False):
-                if mine != theirs:
-                    break
-                shared += 1
-            if shared == len(override.path) or (parts and shared >= len(parts) - 1 >= 1):
-                origin = override.label
-        path = " -> ".join(parts) if parts else section
-        more = len(failure.errors()) - 1
+        errors = failure.errors()
+        more = len(errors) - 1
         suffix = f" (and {more} more error{'s' if more > 1 else ''})" if more else ""
-        message = _format_error(first, model)
-        raise ConfigError(f"{origin}: [{path}] {message}{suffix}") from None
+        message = _describe(errors[0], model, section, source, overrides)
+        raise ConfigError(f"{message}{suffix}") from None
 
 
 def load(section, path=None, overrides=()):
@@ -802,24 +1009,21 @@ def to_vehicle(config):
         x = body.x + (config.bodies[body.relative_to].x if body.relative_to else 0.0)
         bodies[name] = Body(name, body.mass, x, body.pitch_inertia)
     links = []
-    try:
-        for group, name, link in config.named_links():
-            upper = _point(link.upper, bodies)
-            lower = _point(link.lower, bodies, below=upper.x)
-            links.append(
-                Link(
-                    name=f"{group}.{name}",
-                    role=group,
-                    upper=upper,
-                    lower=lower,
-                    stiffness=link.stiffness,
-                    damping=link.damping,
-                    damper=_damper(link.damper),
-                    axle=(link.axle or name) if group == "tyre" else None,
-                )
+    for group, name, link in config.named_links():
+        upper = _point(link.upper, bodies)
+        lower = _point(link.lower, bodies, below=upper.x)
+        links.append(
+            Link(
+                name=f"{group}.{name}",
+                role=group,
+                upper=upper,
+                lower=lower,
+                stiffness=link.stiffness,
+                damping=link.damping,
+                damper=_damper(link.damper),  # a law the model refuses failed validation
+                axle=(link.axle or name) if group == "tyre" else None,
             )
-    except ModelError as error:
-        raise ConfigError(f"vehicle: [{group} -> {name} -> damper] {error}") from None
+        )
     return Vehicle(
         bodies=tuple(bodies.values()),
         links=tuple(links),
@@ -827,6 +1031,27 @@ def to_vehicle(config):
         static_load=dict(config.static_load),
         gravity=config.gravity,
     )
+
+
+def check_profile_size(road_config, run_config):
+    """Refuse a road and run whose profiles would exceed :data:`SAMPLE_LIMIT` samples.
+
+    The profile covers ``road.length`` or what the fastest speed drives in ``duration`` [m],
+    sampled every ``dx`` [m], once per realisation.
+
+    Raises
+    ------
+    ConfigError
+        Naming the fields that set the size.
+    """
+    length = max(road_config.length or 0.0, max(run_config.speeds) / 3.6 * run_config.duration)
+    samples = length / road_config.dx * run_config.realisations
+    if samples > SAMPLE_LIMIT:
+        raise ConfigError(
+            f"road and run configs: [road.dx, road.length, run.speeds, run.duration, "
+            f"run.realisations] the road profiles need {samples:.3g} samples ({length:.4g} m "
+            f"every {road_config.dx:g} m, {run_config.realisations} realisation(s)); at most "
+            f"{SAMPLE_LIMIT:.0e}")
 
 
 def to_road(config):

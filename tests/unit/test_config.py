@@ -149,8 +149,8 @@ def test_yaml_speed_ranges_are_not_base_60_numbers(tmp_path):
 
 
 @settings(max_examples=200, deadline=None)
-@given(start=st.integers(1, 150), count=st.integers(1, 30), step=st.integers(1, 20),
-       extra=st.floats(0.0, 0.999))
+@given(start=st.integers(1, 100), count=st.integers(1, 30), step=st.integers(1, 10),
+       extra=st.floats(0.0, 0.999))  # stop below 400 km/h, the highest speed accepted
 def test_speed_ranges_include_the_end_and_keep_the_step(start, count, step, extra):
     stop = start + (count - 1) * step + extra * step  # an end between two range points
     speeds = config.parse_speeds(f"{start}:{stop!r}:{step}")
