@@ -712,10 +712,10 @@ def parse_override(text):
     Paths starting with ``road.`` or ``run.`` address those configs; any other path (optionally
     starting with ``vehicle.``) addresses the vehicle.
     """
-    label = f"--set {excerpt(text, quote=False)}"
-    if "=" not in text:
+    key, equals, raw = text.partition("=")
+    label = f"--set {excerpt(key, quote=False)}{equals}{excerpt(raw, quote=False)}"
+    if not equals:
         raise ConfigError(f"{label}: expected dotted.path=value")
-    key, raw = text.split("=", 1)
     parts = tuple(p for p in key.strip().split("."))
     if not parts or any(not p for p in parts):
         raise ConfigError(f"{label}: malformed path {excerpt(key)}")

@@ -1,4 +1,5 @@
-"""Reading the files a user names: regular files only, of bounded size, decoded as UTF-8.
+"""Reading the files a user names (regular files only, of bounded size, decoded as UTF-8), and
+short excerpts of what a user gave, for error messages.
 
 Every failure becomes a :class:`ConfigError` with one line naming the file, so that a directory,
 a FIFO (which would block forever), a device such as ``/dev/zero`` (which never ends), a symlink
@@ -106,14 +107,19 @@ _REPR.maxstring = _REPR.maxother = _REPR.maxlong = EXCERPT_LIMIT
 
 
 def excerpt(value, limit=EXCERPT_LIMIT, quote=True):
-    """A short text of a given value: its repr (or, ``quote=False``, the string itself), cut to
-    about ``limit`` characters with the full length noted; bounded in time too, whatever the
-    value's size."""
-    if not quote:
-        text = str(value)
-        return text if len(text) <= limit else f"{text[:limit]}... ({len(text)} characters)"
-    text = _REPR.repr(value)
-    if len(text) <= limit:
-        return text
-    size = f" ({len(value)} characters)" if isinstance(value, str) else ""
-    return f"{text[:limit]}...{size}"
+    """A short text of a given value for an error message: its repr (``quote=False``: the
+    string itself) of at most about ``limit`` characters, a longer string's length noted;
+    bounded in time too, whatever the value's size.
+
+    Parameters
+    ----------
+    value : object
+    limit : int
+        [characters]
+    quote : bool
+    """
+    if isinstance(value, str) and len(value) > limit:
+        head = repr(value[:limit]) if quote else value[:limit]
+        return f"{head}... ({len(value)} characters)"
+    text = _REPR.repr(value) if quote else str(value)
+    return text if len(text) <= limit else f"{text[:limit]}..."
