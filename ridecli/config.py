@@ -51,6 +51,12 @@ StrictBool = Annotated[bool, Field(strict=True)]
 POSITION_LIMIT = 1000.0
 Position = Annotated[Finite, Field(ge=-POSITION_LIMIT, le=POSITION_LIMIT)]
 
+#: Largest damping coefficient [N s/m] (or power-law coefficient): 1e5 times a truck damper's.
+DAMPING_LIMIT = 1e9
+#: Largest velocity exponent of a power-law damper [-]: measured ones lie below 2, and a
+#: larger one overflows the conversion of c1 between velocity units (1000^c3).
+EXPONENT_LIMIT = 4.0
+
 #: Highest speed of a run [km/h]: above any road vehicle's.
 SPEED_LIMIT = 400.0
 #: Most speeds one spec may expand to.
@@ -111,16 +117,16 @@ class LinearLaw(_Law):
     """Viscous damper F = c v."""
 
     law: Literal["linear"]
-    c: NonNegativeFinite = Field(description="[N s/m]")
+    c: NonNegativeFinite = Field(le=DAMPING_LIMIT, description="[N s/m]")
 
 
 class PowerLaw(_Law):
     """Eq. (5): F = c1 [1 + c2 sgn(v)] |v|^c3, v in velocity_unit."""
 
     law: Literal["power"]
-    c1: PositiveFinite
+    c1: PositiveFinite = Field(le=DAMPING_LIMIT, description="[N/(velocity_unit)^c3]")
     c2: Finite = Field(description="asymmetry, must exceed 1")
-    c3: PositiveFinite
+    c3: PositiveFinite = Field(le=EXPONENT_LIMIT, description="velocity exponent [-]")
     v_bleed: NonNegativeFinite = Field(1.0, description="bleed velocity, in velocity_unit")
     velocity_unit: Literal["mm/s", "m/s"] = "mm/s"
 
@@ -139,9 +145,9 @@ class TextbookLaw(_Law):
     """The textbook form F = c [1 + eta sgn(v)] sgn(v) |v|^n (c = c1 c2, eta = 1/c2)."""
 
     law: Literal["textbook"]
-    c: PositiveFinite
+    c: PositiveFinite = Field(le=DAMPING_LIMIT, description="[N/(velocity_unit)^n]")
     eta: Finite = Field(gt=0.0, lt=1.0)
-    n: PositiveFinite
+    n: PositiveFinite = Field(le=EXPONENT_LIMIT, description="velocity exponent [-]")
     v_bleed: NonNegativeFinite = 1.0
     velocity_unit: Literal["mm/s", "m/s"] = "mm/s"
 
@@ -167,7 +173,8 @@ class LinkConfig(Strict):
     lower: PointConfig
     stiffness: PositiveFinite = Field(le=1e10, description="[N/m]; at most 1e10 N/m, "
                                       "thousands of times a truck tyre's")
-    damping: NonNegativeFinite = Field(0.0, description="equivalent linear coefficient [N s/m]")
+    damping: NonNegativeFinite = Field(0.0, le=DAMPING_LIMIT,
+                                       description="equivalent linear coefficient [N s/m]")
     damper: DamperLaw | None = Field(None, description="nonlinear law; omit for linear")
     axle: str | None = Field(None, description="tyres: axle group (default: the tyre's key)")
 
@@ -303,19 +310,28 @@ DEFAULT_STROKE = {"amplitude": 0.005, "frequency": 1.5}
 def parse_stroke(text, label="--equivalent-at"):
     """Parse ``amplitude=0.01,frequency=1.5`` ([m], [Hz]) into a validated StrokeConfig."""
     document = {}
+    label = f"{label} {excerpt(text, quote=False)}"
     for item in text.split(","):
         key, equals, value = item.partition("=")
         if not equals or not key.strip():
-            raise ConfigError(f"{label} {text}: expected amplitude=<m>,frequency=<Hz>, "
-                              f"got {item!r}")
-        document[key.strip()] = value.strip()
+            raise ConfigError(f"{label}: expected amplitude=<m>,frequency=<Hz>, "
+                              f"got {excerpt(item)}")
+        document[key.strip()] = _float_or_text(value.strip())
     try:
         return StrokeConfig.model_validate(document)
     except ValidationError as failure:
         first = failure.errors()[0]
-        path = " -> ".join(_location(first["loc"])) or "stroke"
+        path = _path_text(_location(first["loc"])) or "stroke"
         message = _format_error(first, StrokeConfig)
-        raise ConfigError(f"{label} {text}: [{path}] {message}") from None
+        raise ConfigError(f"{label}: [{path}] {message}") from None
+
+
+def _float_or_text(text):
+    """The number a command-line value spells, else the text (for the error to quote)."""
+    try:
+        return float(text)
+    except ValueError:
+        return text
 
 
 class RunConfig(Strict):
@@ -818,7 +834,9 @@ def _format_error(error, model, unknown=None):
     message = error["msg"]
     if message.startswith("Value error, "):
         message = message[len("Value error, "):]
-    return f"{message}, got {excerpt(given)}" if not isinstance(given, dict) else message
+    if isinstance(given, dict) or excerpt(given) in message:
+        return message  # a mapping is not quoted, and a quoted value not twice
+    return f"{message}, got {excerpt(given)}"
 
 
 class FieldsError(ValueError):
@@ -841,15 +859,17 @@ def _shared(parts, path):
 
 
 def _owner(parts, overrides, kind):
-    """The last override that set the field at ``parts``: the field itself or one inside it,
-    the unknown field it created, or (one field's error) a sibling it left incomplete."""
-    owner = None
+    """The last override that set the field at ``parts`` (the field itself, one inside it, or
+    the unknown field it created); failing that, for one field's error, the last override of
+    a sibling or a child of the field, which it may have left incomplete."""
+    exact = nearby = None
     for override in overrides:
         shared = _shared(parts, override.path)
-        if (shared == len(override.path) or (kind == "extra_forbidden" and shared == len(parts))
-                or (kind != "fields" and parts and shared >= len(parts) - 1 >= 1)):
-            owner = override
-    return owner
+        if shared == len(override.path) or (kind == "extra_forbidden" and shared == len(parts)):
+            exact = override
+        elif kind != "fields" and parts and shared >= len(parts) - 1 >= 1:
+            nearby = override
+    return exact or nearby
 
 
 def _path_text(parts):

@@ -92,3 +92,11 @@ def test_a_long_value_is_an_excerpt_in_time_and_length():
     text = config.excerpt(shared)
     assert len(text) <= config.reading.EXCERPT_LIMIT + 3
     assert time.perf_counter() - start < 1.0  # a full repr would take minutes
+
+
+def test_an_error_blames_the_override_of_its_own_field_not_a_later_siblings():
+    with pytest.raises(ConfigError) as caught:
+        load_setup(overrides=["suspension.front.damper.c1=-1",
+                              "suspension.front.damper.c3=0.5"])
+    assert str(caught.value).startswith("--set suspension.front.damper.c1=-1: [suspension -> "
+                                        "front -> damper -> c1] Input should be greater than 0")
