@@ -461,12 +461,11 @@ class VariableConfig(Strict):
     @model_validator(mode="after")
     def _ordered(self):
         if not self.lower < self.upper:
-            raise FieldsError(f"lower ({self.lower}) must be below upper ({self.upper})",
-                              ("lower",), ("upper",))
+            raise ValueError(f"lower ({self.lower}) must be below upper ({self.upper})")
         last = self.path.rsplit(".", 1)[-1]
         if self.unit is None and last != "c1" and last not in VARIABLE_UNITS:
-            raise FieldsError(f"give the unit of {excerpt(self.path)} (none is known for "
-                              f"{excerpt(last)})", ("unit",), ("path",))
+            raise ValueError(f"give the unit of {excerpt(self.path)} (none is known for "
+                             f"{excerpt(last)})")
         return self
 
 
