@@ -31,7 +31,7 @@ from pydantic import (
 
 from ridecli import dampers, reading, road
 from ridecli.errors import ConfigError, ModelError
-from ridecli.reading import excerpt
+from ridecli.reading import EXCERPT_LIMIT, excerpt
 from ridecli.responses import RunSettings
 from ridecli.vehicle import Body, Link, Point, Vehicle
 
@@ -59,6 +59,8 @@ EXPONENT_LIMIT = 4.0
 
 #: Highest speed of a run [km/h]: above any road vehicle's.
 SPEED_LIMIT = 400.0
+#: Most road realisations of an evaluation: standard errors a thirtieth of one road's.
+REALISATION_LIMIT = 1000
 #: Most speeds one spec may expand to.
 SPEED_COUNT_LIMIT = 1000
 #: Most samples of a run's road profiles, or of its recorded time steps, over all speeds and
@@ -479,7 +481,8 @@ class ObjectiveConfig(Strict):
         default_factory=dict, description="weight of each term, default 1")
     speeds: SpeedSpec = Field([60.0], description="[km/h]; the objective is the mean over them")
     method: Literal["statlin", "time"] = "statlin"
-    realisations: PositiveInt = Field(1, description="frozen roads of the time method")
+    realisations: PositiveInt = Field(1, le=REALISATION_LIMIT,
+                                      description="frozen roads of the time method")
 
     @field_validator("speeds", mode="before")
     @classmethod
@@ -551,8 +554,10 @@ class OptimiseConfig(Strict):
     objective: ObjectiveConfig = Field(default_factory=ObjectiveConfig)
     budget: PositiveInt = Field(2000, description="model evaluations per algorithm")
     final_realisations: PositiveInt = Field(
-        8, description="time-domain realisations of the final re-evaluation")
-    workers: PositiveInt = Field(1, description="local processes evaluating each batch")
+        8, le=REALISATION_LIMIT, description="time-domain realisations of the final "
+        "re-evaluation")
+    workers: PositiveInt = Field(1, le=256, description="local processes evaluating each "
+                                 "batch; at most 256, more than any host has cores")
     algorithms: AlgorithmsConfig = Field(default_factory=AlgorithmsConfig)
 
     @model_validator(mode="after")
@@ -871,6 +876,11 @@ def _owner(parts, overrides, kind):
     return exact or nearby
 
 
+def _label(override):
+    """How an error names an override: its label, an option's long value cut to an excerpt."""
+    return excerpt(override.label, 2 * EXCERPT_LIMIT, quote=False)
+
+
 def _path_text(parts):
     """``a -> b -> c``, each key cut to an excerpt."""
     return " -> ".join(excerpt(part, quote=False) for part in parts)
@@ -883,12 +893,12 @@ def _describe(error, model, section, source, overrides):
     if fields:
         paths = [(*parts, *field) for field in fields]
         owners = [_owner(path, overrides, "fields") for path in paths]
-        origins = [o.label for o in owners if o is not None]
+        origins = [_label(o) for o in owners if o is not None]
         origins += [source] if None in owners else []
         origin = " and ".join(dict.fromkeys(origins))
         return f"{origin}: [{', '.join(map(_path_text, paths))}] {_format_error(error, model)}"
     owner = _owner(parts, overrides, error["type"])
-    origin = owner.label if owner is not None else source
+    origin = _label(owner) if owner is not None else source
     unknown = None
     if error["type"] == "extra_forbidden" and owner is not None and owner.path[len(parts):]:
         parts, unknown = owner.path, parts[-1]  # the whole path given, failing at ``unknown``
