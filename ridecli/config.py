@@ -51,10 +51,12 @@ StrictBool = Annotated[bool, Field(strict=True)]
 POSITION_LIMIT = 1000.0
 Position = Annotated[Finite, Field(ge=-POSITION_LIMIT, le=POSITION_LIMIT)]
 
+#: Largest stiffness of a link [N/m]: thousands of times a truck tyre's (3.6e6 N/m).
+STIFFNESS_LIMIT = 1e10
 #: Largest damping coefficient [N s/m] (or power-law coefficient): 1e5 times a truck damper's.
 DAMPING_LIMIT = 1e9
-#: Largest velocity exponent of a power-law damper [-]: measured ones lie below 2, and a
-#: larger one overflows the conversion of c1 between velocity units (1000^c3).
+#: Largest velocity exponent of a power-law damper [-]: measured ones lie below 2; the
+#: conversion of c1 between velocity units (1000^c3) overflows from c3 = 103 on.
 EXPONENT_LIMIT = 4.0
 
 #: Highest speed of a run [km/h]: above any road vehicle's.
@@ -173,8 +175,7 @@ class LinkConfig(Strict):
 
     upper: PointConfig
     lower: PointConfig
-    stiffness: PositiveFinite = Field(le=1e10, description="[N/m]; at most 1e10 N/m, "
-                                      "thousands of times a truck tyre's")
+    stiffness: PositiveFinite = Field(le=STIFFNESS_LIMIT, description="[N/m]")
     damping: NonNegativeFinite = Field(0.0, le=DAMPING_LIMIT,
                                        description="equivalent linear coefficient [N s/m]")
     damper: DamperLaw | None = Field(None, description="nonlinear law; omit for linear")
@@ -347,7 +348,7 @@ class RunConfig(Strict):
                                       "thousandth of the step the convergence study needs, "
                                       "below which a 60 s run takes days")
     seed: StrictInt = Field(0, ge=0)
-    realisations: PositiveInt = 1
+    realisations: PositiveInt = Field(1, le=REALISATION_LIMIT)
     method: Literal["time", "frequency", "statlin"] = "time"
     damping: Literal["nonlinear", "equivalent"] | None = Field(
         None, description="default: equivalent for method frequency, nonlinear otherwise"
