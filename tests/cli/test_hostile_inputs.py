@@ -213,3 +213,21 @@ def test_numbers_are_strict_but_ints_are_floats(tmp_path):
 def test_a_hostile_resume_record_is_refused(content, tmp_path):
     (tmp_path / "run.json").write_bytes(content)
     refused(ride("optimise", "--resume", tmp_path), "nothing to resume (no readable run.json")
+
+
+def test_an_impossible_date_and_an_oversized_csv_cell_name_the_file(tmp_path):
+    path = tmp_path / "run.yaml"
+    path.write_text("duration: 2001-13-45\n")  # a YAML timestamp that datetime refuses
+    refused(ride("simulate", "--config", path), f"{path}: refused YAML: month must be in 1..12")
+    profile = tmp_path / "profile.csv"
+    cell = "x" * 200_000  # beyond the csv module's field limit of 131072 characters
+    profile.write_text("".join(f"{0.01 * i},0.0\n" for i in range(100)) + f'1.0,"{cell}"\n')
+    road = tmp_path / "road.yaml"
+    road.write_text(f"method: file\nfile: {profile}\n")
+    refused(ride("road", "--road", road, "--length", "0.5"), f"{profile}: row 101: malformed "
+            "CSV (field larger than field limit (131072))")
+
+
+def test_too_many_realisations_are_refused():
+    refused(ride("simulate", "--set", "run.realisations=100000"), "--set run.realisations="
+            "100000: [realisations] Input should be less than or equal to 1000")
