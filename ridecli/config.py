@@ -711,6 +711,13 @@ def _yaml_problem(error):
     return f"{kind} YAML{where}: {problem}"
 
 
+def option_label(key, value):
+    """How errors name a command-line option of a run field: ``--time-step 0.002``,
+    ``--duration 2`` (an integral float without ``.0``, as it was most likely typed)."""
+    text = repr(value) if isinstance(value, float) else str(value)
+    return f"--{key.replace('_', '-')} {text.removesuffix('.0')}"
+
+
 @dataclass
 class Override:
     """One override of a config field, from ``--set section.path=value`` or an option.

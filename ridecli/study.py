@@ -65,7 +65,7 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
     parsed += [configuration.parse_override(text) for text in overrides]
     for key, value in (run_options or {}).items():
         if value is not None:
-            label = f"--{key.replace('_', '-')} {value}"
+            label = configuration.option_label(key, value)
             parsed.append(configuration.Override(label, "run", (key,), value))
     for label, section, path, value in options:
         if value is not None:

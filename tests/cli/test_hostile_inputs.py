@@ -124,7 +124,7 @@ def test_an_unknown_path_names_the_override_and_the_fields_allowed(override, fir
 
 
 def test_a_model_error_names_the_option_that_set_the_field():
-    refused(ride("simulate", "--duration", "2"), "--duration 2", "and built-in run config: "
+    refused(ride("simulate", "--duration", "2"), "--duration 2 and built-in run config: "
             "[transient, duration] transient (5.0 s) must be shorter than duration (2.0 s)")
 
 
