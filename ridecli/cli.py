@@ -19,7 +19,8 @@ app = typer.Typer(
     help=(
         "Ride comfort simulation and suspension optimisation of a commercial vehicle "
         "(He et al., Shock and Vibration 2019). Configs are YAML; speeds are km/h, all other "
-        "quantities SI. Exit codes: 0 success, 1 bad input or failed run, 2 bad usage."
+        "quantities SI. Exit codes: 0 success, 1 bad input or failed run, 2 bad usage, 130 Ctrl-C, "
+        "143 SIGTERM."
     ),
     no_args_is_help=True,
     add_completion=False,
@@ -108,21 +109,57 @@ def _refuse_with_resume(record, options):
                                  f"{', '.join(given)}")
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (what a batch scheduler sends), handled like Ctrl-C: checkpoints kept, the
+    resume command printed, exit 143 (128 + 15)."""
+
+
+def _terminate(signum, frame):
+    raise Terminated()
+
+
+def _interrupt_code(error):
+    """Exit code of an interruption: 143 for SIGTERM, 130 for Ctrl-C."""
+    return 143 if isinstance(error, Terminated) else 130
+
+
+#: Output directories this command holds (``ridecli.outdir.claim``), released at its end.
+_CLAIMS = []
+
+
+def _claim(out):
+    """Create, check and lock an output directory before the work starts."""
+    from ridecli import outdir
+
+    outdir.claim(out)
+    _CLAIMS.append(out)
+
+
 def _reports_errors(command):
-    """Turn the project's errors into one line on stderr and exit code 1."""
+    """Turn the project's errors into one line on stderr and exit code 1; SIGTERM into an
+    interruption like Ctrl-C (exit 143)."""
 
     @functools.wraps(command)
     def wrapper(*args, **kwargs):
+        import signal
+
         from ridecli.errors import RideError
 
+        previous = signal.signal(signal.SIGTERM, _terminate)
         try:
             return command(*args, **kwargs)
         except RideError as error:
             typer.echo(f"error: {error}", err=True)
             raise typer.Exit(error.exit_code) from None
-        except KeyboardInterrupt:
+        except KeyboardInterrupt as error:
             typer.echo("interrupted", err=True)
-            raise typer.Exit(130) from None
+            raise typer.Exit(_interrupt_code(error)) from None
+        finally:
+            from ridecli import outdir
+
+            while _CLAIMS:
+                outdir.release(_CLAIMS.pop())
+            signal.signal(signal.SIGTERM, previous)
 
     return wrapper
 
@@ -167,18 +204,24 @@ def _table(document, title):
 
 
 def _constraints_table(document):
-    """A rich table of the constraint values and margins."""
+    """A rich table of the constraint values (± their standard error when sampled over
+    roads), margins and verdicts (yes, NO, uncertain within 2 SE of the limit)."""
     from rich.table import Table
 
-    table = Table(title="constraints (eqs. 24-26)")
+    sampled = any(c.get("standard_error") is not None for c in document["constraints"].values())
+    table = Table(title="constraints (eqs. 24-26" + ("; value ± 1 SE over the roads, "
+                                                      "uncertain within 2 SE)" if sampled else ")"))
     for header in ("constraint", "eq.", "value", "lower", "upper", "margin", "ok"):
         table.add_column(header)
     for name, c in document["constraints"].items():
+        error = c.get("standard_error")
+        value = f"{c['value']:.4g}" + ("" if error is None else f"±{error:.2g}")
+        verdict = c.get("verdict", "yes" if c["satisfied"] else "no")
         table.add_row(
-            name, c["equation"], f"{c['value']:.4g} {c['unit']}",
+            name, c["equation"], f"{value} {c['unit']}",
             "-" if c["lower"] is None else f"{c['lower']:.4g}",
             "-" if c["upper"] is None else f"{c['upper']:.4g}",
-            f"{c['margin']:.3g}", "yes" if c["satisfied"] else "NO",
+            f"{c['margin']:.3g}", "NO" + verdict[2:] if verdict.startswith("no") else verdict,
         )
     return table
 
@@ -218,6 +261,8 @@ def simulate(
                            time_step=time_step, seed=seed, realisations=realisations,
                            method=method, damping=damping)
     setup = study.load_setup(vehicle, road, config, set_ or (), options)
+    if out is not None:
+        _claim(out)
     document = study.simulate(setup)
     if out is not None:
         outputs.write_simulate(document, out)
@@ -314,6 +359,8 @@ def compare_damping(
     stroke = configuration.parse_stroke(equivalent_at) if equivalent_at is not None else None
     setup = study.load_setup(vehicle, road, config, set_ or (), options,
                              run_defaults=study.SWEEP_DEFAULTS)
+    if out is not None:
+        _claim(out)
     document = study.compare_damping(setup, stroke, reference)
     if out is not None:
         outputs.write_compare_damping(setup, document, out)
@@ -489,15 +536,17 @@ def optimise_command(
         setup = study.load_setup(vehicle, road, run, set_ or (), optimise=config,
                                  options=options,
                                  sections=("vehicle", "road", "run", "optimise"))
+    if out is not None:
+        _claim(out)
     try:
         with _OptimiseProgress() as progress:
             document = optimisation.optimise(setup, names, out, resume is not None, progress)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as error:
         where = (f"the checkpoints in {out} keep every finished iteration; continue with: "
                  f"ride optimise --resume {out}") if out is not None else (
                  "nothing was saved (no --out)")
         typer.echo(f"interrupted: {where}", err=True)
-        raise typer.Exit(130) from None
+        raise typer.Exit(_interrupt_code(error)) from None
     if out is not None:
         optimisation.write_outputs(document, out, plots.convergence(document))
     if json_output:
@@ -506,14 +555,17 @@ def optimise_command(
         shown = {key: value for key, value in document.items() if key != "best_designs"}
         sys.stdout.write(io.json_text(shown))
         return
+    for note in document.get("notes", []):
+        typer.echo(f"note: {note}", err=True)
     console = _console()
     console.print(_table3(document))
     for name, result in document["results"].items():
         if not result["success"]:
             console.print(f"{name}: {result['message']}")
     if out is not None:
+        best = ", ".join(f"best-{name}.yaml" for name in document["best_designs"])
         console.print(f"wrote {out}/table3.csv, table3.json, convergence.csv, convergence.png, "
-                      "constraints.csv and best-<algo>.yaml")
+                      f"constraints.csv and {best}")
 
 
 def _table4(document):
@@ -591,12 +643,16 @@ def sweep(
                            method=method, damping=damping)
     setup = study.load_setup(vehicle, road, config, set_ or (), options,
                              run_defaults=study.SWEEP_DEFAULTS)
+    if out is not None:
+        _claim(out)
     document = study.sweep(setup, design, psd_speed)
     if out is not None:
         outputs.write_sweep(document, out)
     if json_output:
         sys.stdout.write(io.json_text(document))
         return
+    for note in document.get("notes", []):
+        typer.echo(f"note: {note}", err=True)
     console = _console()
     console.print(_table4(document))
     if out is not None:
@@ -637,6 +693,7 @@ def reproduce(
                    (f"--realisations {realisations}", "run", ("realisations",), realisations),
                    (f"--seed {seed}", "run", ("seed",), seed)]
         setup = pipeline.load(set_ or (), options, quick)
+    _claim(out)
 
     def stage(index, name, state, seconds):
         total = len(pipeline.STAGES)
@@ -650,9 +707,9 @@ def reproduce(
     try:
         with _OptimiseProgress() as progress:
             record = pipeline.reproduce(setup, out, resume, stage, progress)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as error:
         typer.echo(f"interrupted: continue with: ride reproduce --out {out} --resume", err=True)
-        raise typer.Exit(130) from None
+        raise typer.Exit(_interrupt_code(error)) from None
     total = sum(record["seconds"].values())
     typer.echo(f"wrote {out}/report.md and every stage's files in {total:.1f} s")
 
@@ -687,6 +744,8 @@ def road(
         if value is not None:
             overrides.append(f"road.{key}={value}")
     setup = study.load_setup(None, road_file, None, overrides, {"seed": seed})
+    if out is not None:
+        _check_file_out(out)
     distance, elevation = study.road_profile(setup)
     rows = [{"d": float(d), "e": float(e)} for d, e in zip(distance, elevation, strict=True)]
     text = io.csv_text(rows, [("d", "distance [m]"), ("e", "elevation [m]")])
@@ -695,6 +754,29 @@ def road(
     else:
         io.atomic_write(out, text)
         typer.echo(f"wrote {out} ({distance.size} points, dx = {setup.road.dx} m)", err=True)
+
+
+def _check_file_out(out):
+    """Before the work: ``--out FILE`` names a file in a writable directory; the hidden
+    temporaries of an earlier, killed write of that file are removed."""
+    import os
+
+    from ridecli.errors import RideError
+
+    if out.is_dir():
+        raise RideError(f"--out {out}: is a directory; ride road --out takes a CSV file name, "
+                        f"e.g. {out / 'road.csv'}")
+    parent = next((folder for folder in out.parents if folder.exists()), None)
+    if parent is not None and not parent.is_dir():
+        raise RideError(f"--out {out}: cannot write there ({parent} is not a directory)")
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        if not os.access(out.parent, os.W_OK) or (out.exists() and not os.access(out, os.W_OK)):
+            raise PermissionError(13, "Permission denied")
+        for stale in out.parent.glob(f".{out.name}.*.tmp"):
+            stale.unlink(missing_ok=True)
+    except OSError as error:
+        raise RideError(f"--out {out}: cannot write there ({error.strerror or error})") from None
 
 
 def main():
