@@ -934,7 +934,11 @@ def _describe(error, model, section, source, overrides):
     if error["type"] == "extra_forbidden" and owner is not None and owner.path[len(parts):]:
         parts, unknown = owner.path, parts[-1]  # the whole path given, failing at ``unknown``
     path = _path_text(parts) if parts else section
-    return f"{origin}: [{path}] {_format_error(error, model, unknown)}"
+    message = _format_error(error, model, unknown)
+    if (error["type"] == "extra_forbidden" and owner is not None and section == "vehicle"
+            and len(error["loc"]) == 1):  # a path without a section is the vehicle's
+        message += " (or a section: road, run, optimise)"
+    return f"{origin}: [{path}] {message}"
 
 
 def validate(section, document, source, overrides=()):

@@ -120,7 +120,8 @@ def test_a_long_value_is_quoted_as_an_excerpt():
 def test_an_unknown_path_names_the_override_and_the_fields_allowed(override, first):
     path = " -> ".join(override.split("=")[0].split("."))
     refused(ride("road", "--set", override), f"--set {override}: [{path}] unknown field "
-            f"'{first}'; expected one of: name, gravity, bodies, occupant")
+            f"'{first}'; expected one of: name, gravity, bodies, occupant",
+            "tyre, constraints (or a section: road, run, optimise)")
 
 
 def test_a_model_error_names_the_option_that_set_the_field():
