@@ -869,7 +869,7 @@ def _format_error(error, model, unknown=None):
     message = error["msg"]
     if message.startswith("Value error, "):
         message = message[len("Value error, "):]
-    if isinstance(given, dict) or excerpt(given) in message:
+    if isinstance(given, dict) or f"got {excerpt(given)}" in message:
         return message  # a mapping is not quoted, and a quoted value not twice
     return f"{message}, got {excerpt(given)}"
 
