@@ -80,7 +80,7 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
     parsed += [configuration.parse_override(text) for text in overrides]
     for key, value in (run_options or {}).items():
         if value is not None:
-            label = f"--{key.replace('_', '-')} {value}"
+            label = configuration.option_label(key, value)
             parsed.append(configuration.Override(label, "run", (key,), value))
     for label, section, path, value in options:
         if value is not None:
@@ -88,6 +88,7 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
     files = {"vehicle": vehicle, "road": road, "run": run, "optimise": optimise}
     loaded = {section: configuration.load(section, files[section], parsed)
               for section in sections}
+    configuration.check_profile_size(loaded["road"][0], loaded["run"][0])
     return Setup(
         vehicle=loaded["vehicle"][0],
         road=loaded["road"][0],
