@@ -65,10 +65,6 @@ SPEED_LIMIT = 400.0
 REALISATION_LIMIT = 1000
 #: Most speeds one spec may expand to.
 SPEED_COUNT_LIMIT = 1000
-#: Most samples of a run's road profiles, or of its recorded time steps, over all speeds and
-#: realisations: 800 MB of float64 values, 26 times what the paper's sweep records (8 speeds
-#: x 8 realisations x 60 s at 1 ms) and 75 times its road samples.
-SAMPLE_LIMIT = 1e8
 
 
 class Strict(BaseModel):
@@ -372,12 +368,6 @@ class RunConfig(Strict):
         if self.time_step > 0.05:
             raise FieldsError(f"time_step must be at most 0.05 s, got {self.time_step}",
                               ("time_step",))
-        samples = self.duration / self.time_step * len(self.speeds) * self.realisations
-        if samples > SAMPLE_LIMIT:
-            raise FieldsError(
-                f"the run records {samples:.3g} time steps (duration / time_step x speeds x "
-                f"realisations); at most {SAMPLE_LIMIT:.0e}", ("duration",), ("time_step",),
-                ("speeds",), ("realisations",))
         if self.damping is None:
             self.damping = "equivalent" if self.method == "frequency" else "nonlinear"
         elif self.method == "frequency" and self.damping == "nonlinear":
@@ -1110,27 +1100,6 @@ def to_vehicle(config):
         static_load=dict(config.static_load),
         gravity=config.gravity,
     )
-
-
-def check_profile_size(road_config, run_config):
-    """Refuse a road and run whose profiles would exceed :data:`SAMPLE_LIMIT` samples.
-
-    The profile covers ``road.length`` or what the fastest speed drives in ``duration`` [m],
-    sampled every ``dx`` [m], once per realisation.
-
-    Raises
-    ------
-    ConfigError
-        Naming the fields that set the size.
-    """
-    length = max(road_config.length or 0.0, max(run_config.speeds) / 3.6 * run_config.duration)
-    samples = length / road_config.dx * run_config.realisations
-    if samples > SAMPLE_LIMIT:
-        raise ConfigError(
-            f"road and run configs: [road.dx, road.length, run.speeds, run.duration, "
-            f"run.realisations] the road profiles need {samples:.3g} samples ({length:.4g} m "
-            f"every {road_config.dx:g} m, {run_config.realisations} realisation(s)); at most "
-            f"{SAMPLE_LIMIT:.0e}")
 
 
 def to_road(config):

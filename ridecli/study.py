@@ -88,7 +88,6 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
     files = {"vehicle": vehicle, "road": road, "run": run, "optimise": optimise}
     loaded = {section: configuration.load(section, files[section], parsed)
               for section in sections}
-    configuration.check_profile_size(loaded["road"][0], loaded["run"][0])
     return Setup(
         vehicle=loaded["vehicle"][0],
         road=loaded["road"][0],

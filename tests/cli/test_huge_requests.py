@@ -23,7 +23,7 @@ def _refused(*arguments):
 
 @pytest.mark.parametrize("arguments, estimate", [
     (("road", "--length", "1e12"), "3.2e+03 TB"),  # 1e14 samples x 8 bytes x 4 copies
-    (("road", "--dx", "1e-9"), "TB"),
+    (("road", "--dx", "1e-4", "--length", "1e9"), "TB"),  # the finest dx the config allows
 ])
 def test_huge_road_is_refused_with_its_estimate(arguments, estimate):
     line = _refused(*arguments)
@@ -32,17 +32,17 @@ def test_huge_road_is_refused_with_its_estimate(arguments, estimate):
 
 
 def test_huge_time_requests_are_refused_with_their_estimates():
-    # one system's record: 3.6e10 samples x 96 bytes = 3.5e3 TB
-    line = _refused("simulate", "--time-step", "1e-6", "--duration", "36000")
-    assert "one system's record of 35995000000 samples" in line and "run.time_step" in line
+    # within the config's ranges (time_step >= 1 us, duration <= 1 h, realisations <= 1000):
+    # one system's record: 3.6e9 samples x 96 bytes = 345 GB
+    line = _refused("simulate", "--time-step", "1e-6", "--duration", "3600")
+    assert "one system's record of 3595000000 samples" in line and "run.time_step" in line
     # 8 speeds x 1000 realisations x 3.6e8 steps = 2.9e12 system-steps
     line = _refused("simulate", "--speeds", "30:100:10", "--realisations", "1000",
-                    "--duration", "36000", "--time-step", "1e-4")
+                    "--duration", "3600", "--time-step", "1e-5")
     assert "2.88e+12 system-steps (8000 systems x 3.6e+08 steps)" in line
-    # 1e6 realisations of a 56 m road: 5.6e9 samples, 90 GB
-    line = _refused("simulate", "--realisations", "1000000", "--set", "run.duration=3",
-                    "--set", "run.transient=1")
-    assert "the time method would need" in line and "GB" in line
+    # 1000 realisations of a 60 km road: 6e9 samples, 48 GB of profiles
+    line = _refused("simulate", "--realisations", "1000", "--duration", "3600")
+    assert "would need" in line and "GB" in line
 
 
 def test_chunks_adapt_to_the_memory_budget_without_changing_a_value(truck, class_c_road,
@@ -67,9 +67,9 @@ def test_chunks_adapt_to_the_memory_budget_without_changing_a_value(truck, class
 
 
 def test_huge_frequency_requests_are_refused():
-    # 1e5 speeds: on main numpy's MemoryError (9.66 GiB for one array) as a traceback
-    line = _refused("simulate", "--method", "frequency", "--speeds", "1:100000:1")
-    assert "the frequency solution would need" in line and "100000 systems" in line
+    # 998 speeds (the config allows 1000): on main numpy's MemoryError as a traceback
+    line = _refused("simulate", "--method", "frequency", "--speeds", "1:400:0.4")
+    assert "the frequency solution would need" in line and "998 systems" in line
     # 1e-6 km/h: the front-rear delay of 1.8e7 s asked for 7e8 interference panels (main:
     # MemoryError traceback while placing them)
     line = _refused("simulate", "--method", "frequency", "--speeds", "1e-6")
