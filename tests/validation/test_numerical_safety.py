@@ -211,7 +211,7 @@ def test_a_diverging_candidate_is_infeasible_and_the_run_goes_on():
     problem = optimisation.build_problem(setup)
     names = list(setup.optimise.variables)
     failing = problem.original.copy()
-    failing[names.index("cf3")] = 10.0  # c3 = 10: a damper that locks (slope ~1e31 N s/m)
+    failing[names.index("cf3")] = 4.0  # c3 = 4, the most the config allows: a damper that locks
     objectives, constraints = problem.evaluate(np.stack([problem.original, failing]))
     alone = problem.details(problem.original[None])
     assert objectives[0] == alone["objective"][0]  # the other design: bit for bit
@@ -226,7 +226,7 @@ def test_a_diverging_candidate_is_infeasible_and_the_run_goes_on():
 
 
 def test_statlin_failure_names_design_speed_and_what_to_change():
-    result = ride("simulate", "--method", "statlin", "--set", "suspension.front.damper.c3=10")
+    result = ride("simulate", "--method", "statlin", "--set", "suspension.front.damper.c3=4")
     assert result.returncode == 1 and len(result.stderr.strip().splitlines()) == 1
     assert "did not converge" in result.stderr and "design 0 at 60 km/h" in result.stderr
     assert "c3" in result.stderr
@@ -237,7 +237,7 @@ def test_a_failing_statlin_candidate_is_infeasible_and_the_others_keep_their_val
     problem = optimisation.build_problem(setup)
     names = list(setup.optimise.variables)
     failing = problem.original.copy()
-    failing[names.index("cf3")] = 10.0  # statlin cannot converge (see the test above)
+    failing[names.index("cf3")] = 4.0  # statlin cannot converge (see the test above)
     designs = np.stack([problem.original, failing, problem.original])
     objectives, constraints = problem.evaluate(designs)
     alone, _ = problem.evaluate(problem.original[None])
