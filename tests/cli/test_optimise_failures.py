@@ -1,8 +1,8 @@
 """A time-method optimisation goes on past candidates that cannot be simulated (issue 9).
 
 With c3 allowed up to 4 (the most the config allows) the GA's first population holds dampers
-that lock (RK4 cannot integrate them at any practical step); on main the first of them aborted the whole run
-("the simulation diverged for design 1"). Now they are infeasible and the run ends normally.
+that lock (RK4 cannot integrate them at any practical step); on main the first of them aborted
+the whole run ("the simulation diverged for design 1"). Now they are infeasible and the run ends normally.
 """
 
 import json
