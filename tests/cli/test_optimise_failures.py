@@ -2,7 +2,8 @@
 
 With c3 allowed up to 4 (the most the config allows) the GA's first population holds dampers
 that lock (RK4 cannot integrate them at any practical step); on main the first of them aborted
-the whole run ("the simulation diverged for design 1"). Now they are infeasible and the run ends normally.
+the whole run ("the simulation diverged for design 1"). Now they are infeasible and the run
+ends normally.
 """
 
 import json
