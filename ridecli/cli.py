@@ -736,14 +736,13 @@ def road(
         show_default=False)] = None,
 ):
     """Export the road profile the simulator drives over (CSV distance, elevation)."""
+    from ridecli import config as configuration
     from ridecli import io, study
 
-    overrides = list(set_ or ())
-    for key, value in (("class", road_class), ("dx", dx), ("length", length),
-                       ("method", method.value if method else None)):
-        if value is not None:
-            overrides.append(f"road.{key}={value}")
-    setup = study.load_setup(None, road_file, None, overrides, {"seed": seed})
+    options = [(configuration.option_label(key, value), "road", (key,), value)
+               for key, value in (("class", road_class), ("dx", dx), ("length", length),
+                                  ("method", method.value if method else None))]
+    setup = study.load_setup(None, road_file, None, set_ or (), {"seed": seed}, options=options)
     if out is not None:
         _check_file_out(out)
     distance, elevation = study.road_profile(setup)

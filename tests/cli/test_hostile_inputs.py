@@ -178,9 +178,11 @@ def test_an_infinite_seat_mass_in_a_file_is_refused(tmp_path):
 
 
 @pytest.mark.parametrize(("arguments", "expected"), [
-    (["road", "--dx", "inf"], "[dx] Input should be a valid number, got 'inf'"),
-    (["road", "--dx", "1e-300"], "[dx] Input should be greater than or equal to 0.0001"),
-    (["road", "--length", "inf"], "[length] Input should be a valid number, got 'inf'"),
+    (["road", "--dx", "inf"], "--dx inf: [dx] Input should be a finite number, got inf"),
+    (["road", "--dx", "1e-300"], "--dx 1e-300: [dx] Input should be greater than or equal to "
+                                 "0.0001"),
+    (["road", "--length", "inf"], "--length inf: [length] Input should be a finite number, "
+                                  "got inf"),
     (["road", "--length", "1e300"], "the road profiles would need 3.2e+291 TB"),
     (["simulate", "--time-step", "1e-9"], "[time_step] Input should be greater than or equal "
                                           "to 0.000001"),
