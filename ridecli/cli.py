@@ -562,6 +562,10 @@ def optimise_command(
     for name, result in document["results"].items():
         if not result["success"]:
             console.print(f"{name}: {result['message']}")
+        if result["failed_evaluations"]:
+            console.print(f"{name}: {result['failed_evaluations']} of {result['nfev']} candidates "
+                          "had no result and count as infeasible; the first: "
+                          f"{result['first_failure']['reason']}")
     if out is not None:
         best = ", ".join(f"best-{name}.yaml" for name in document["best_designs"])
         console.print(f"wrote {out}/table3.csv, table3.json, convergence.csv, convergence.png, "

@@ -170,6 +170,18 @@ def _constraint_rows(design, method, constraints):
              "equation": c.equation, **c.as_dict()} for c in constraints]
 
 
+def _failures(problem, failed):
+    """How many candidates had no result and why the first had none (evaluated again here:
+    with worker processes the reason stayed in the worker)."""
+    if not len(failed):
+        return {"failed_evaluations": 0}
+    design = failed[0]
+    problem.evaluate(design[None])
+    reason = problem.failures.get(tuple(float(x) for x in design), "unknown")
+    return {"failed_evaluations": len(failed),
+            "first_failure": {"x": design.tolist(), "reason": reason}}
+
+
 def table3(setup, problem, results):
     """The Table 3 document: original and each algorithm's best design, by the optimiser's
     method and re-evaluated in the time domain over ``final_realisations`` roads."""
@@ -228,7 +240,8 @@ def table3(setup, problem, results):
                         "violation": results[name].violation, "nfev": results[name].nfev,
                         "nit": results[name].nit, "success": results[name].success,
                         "message": results[name].message,
-                        "wall_time [s]": results[name].wall_time} for name in names},
+                        "wall_time [s]": results[name].wall_time,
+                        **_failures(problem, results[name].failed)} for name in names},
         convergence=convergence,
         constraints=constraint_rows,
         best_designs={name: best_design(problem.build, results[name].x,

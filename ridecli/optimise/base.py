@@ -104,6 +104,9 @@ class Result:
         far) and ``best_feasible`` (best feasible objective so far, NaN before one is seen).
     wall_time : float
         [s]
+    failed : ndarray (k, n_var)
+        The evaluated designs without a result (a non-finite objective: the problem could not
+        evaluate them), in evaluation order; they count as infeasible.
     """
 
     x: np.ndarray
@@ -115,6 +118,7 @@ class Result:
     message: str
     history: list = field(default_factory=list)
     wall_time: float = 0.0
+    failed: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
 
     @property
     def feasible(self):
@@ -287,9 +291,11 @@ class Evaluator:
             message += "; no feasible design was seen: the best is the least infeasible"
         # a resumed run: the earlier sessions' evaluation time plus this session's time
         wall = self.replay.seconds + time.perf_counter() - self._started
+        journal = self.journal.arrays()
+        failed = journal["designs"][~np.isfinite(journal["objectives"])]
         return Result(x=x, fun=objective, violation=violation_value, nfev=self.nfev,
                       nit=self.nit, success=bool(success), message=message,
-                      history=self.history, wall_time=wall)
+                      history=self.history, wall_time=wall, failed=failed)
 
 
 def _same_bits(a, b):

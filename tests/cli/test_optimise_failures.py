@@ -23,3 +23,14 @@ def test_time_optimisation_survives_failing_candidates():
     assert ga["nfev"] == 40
     # the reported design has a result: finite objective and violation
     assert np.isfinite(ga["fun"]) and np.isfinite(ga["violation"])
+    # the failures are counted and the first one's reason recorded, also when a worker
+    # process evaluated it (the reason is found again in the main process)
+    assert ga["failed_evaluations"] > 0
+    assert "too large for RK4" in ga["first_failure"]["reason"]
+    parallel = ride("optimise", "--algo", "ga", "--method", "time", "--budget", "40",
+                    "--final-realisations", "1", "--set", "optimise.variables.cf3.upper=4",
+                    "--set", "run.duration=3", "--set", "run.transient=1", "--workers", "2",
+                    "--json")
+    assert parallel.returncode == 0, parallel.stderr[-2000:]
+    assert json.loads(parallel.stdout)["results"]["ga"] == ga | {
+        "wall_time [s]": json.loads(parallel.stdout)["results"]["ga"]["wall_time [s]"]}
