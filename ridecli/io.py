@@ -16,7 +16,7 @@ import numpy as np
 
 from ridecli import __version__
 from ridecli.errors import ConfigError, RideError
-from ridecli.reading import excerpt, read_text
+from ridecli.reading import MIB, excerpt, read_bytes, read_text
 
 
 def atomic_write(path, data):
@@ -176,6 +176,11 @@ def write_checkpoint(path, arrays, stamp):
     atomic_write(path, buffer.getvalue())
 
 
+#: Largest checkpoint read back: a journal of a million evaluations of 8 variables and 6
+#: constraints is 120 MB [bytes].
+CHECKPOINT_LIMIT = 256 * MIB
+
+
 def read_checkpoint(path, stamp):
     """Arrays of a checkpoint written by :func:`write_checkpoint` for the same run.
 
@@ -185,8 +190,9 @@ def read_checkpoint(path, stamp):
         The file is damaged or edited (its digest does not match its arrays), or was written
         by a run with other settings.
     """
+    content = read_bytes(path, "checkpoint", CHECKPOINT_LIMIT)
     try:
-        with np.load(path, allow_pickle=False) as data:
+        with np.load(io.BytesIO(content), allow_pickle=False) as data:
             arrays = {key: data[key] for key in data.files}
     except (OSError, ValueError, zipfile.BadZipFile, EOFError) as error:
         raise ConfigError(f"{path}: damaged checkpoint ({error}); delete it to start that "

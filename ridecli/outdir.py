@@ -30,7 +30,8 @@ import signal
 from pathlib import Path
 
 from ridecli import __version__
-from ridecli.errors import RideError
+from ridecli.errors import ConfigError, RideError
+from ridecli.reading import read_text
 
 LOCK = ".ride-lock"
 MANIFEST = ".ride-files.json"
@@ -127,11 +128,8 @@ def _settle(directory):
     """Complete an interrupted commit; remove staging folders and hidden temporaries."""
     record = directory / COMMIT
     if record.exists():
-        try:
-            intent = json.loads(record.read_text())
-        except (OSError, ValueError):
-            intent = None  # a torn record cannot be: it is written atomically; be safe anyway
-        if intent is not None:
+        intent = _record(record)  # written atomically by commit(); anything else is ignored
+        if intent is not None and _valid_intent(intent):
             _apply(directory, intent)
         record.unlink(missing_ok=True)
     for folder in (directory, directory / "checkpoints"):
@@ -144,13 +142,41 @@ def _settle(directory):
                 path.unlink(missing_ok=True)
 
 
-def read_manifest(directory):
-    """The manifest of ``directory``: command -> {ride_version, files}; empty if none."""
+def _record(path):
+    """A JSON record ride left in an output directory, or None when it is not one (not a
+    regular file, not JSON, nested absurdly deep)."""
     try:
-        document = json.loads((Path(directory) / MANIFEST).read_text())
-    except (OSError, ValueError):
+        return json.loads(read_text(path, "record"))
+    except (ConfigError, ValueError, RecursionError):
+        return None
+
+
+def _plain(name):
+    """Whether ``name`` is a file name of this directory (not a path, not hidden): records
+    name only such files, so an edited record cannot move or delete anything else."""
+    return (isinstance(name, str) and name not in ("", ".", "..") and "/" not in name
+            and not name.startswith("."))
+
+
+def _valid_intent(intent):
+    """Whether a commit record has the shape :func:`commit` writes, with plain names."""
+    return (isinstance(intent, dict) and isinstance(intent.get("staging"), str)
+            and intent["staging"].startswith(STAGING) and "/" not in intent["staging"]
+            and all(isinstance(intent.get(key), list) and all(map(_plain, intent[key]))
+                    for key in ("files", "remove"))
+            and isinstance(intent.get("manifest"), dict))
+
+
+def read_manifest(directory):
+    """The manifest of ``directory``: command -> {ride_version, files} (plain file names
+    only); empty if there is none or it is not one."""
+    document = _record(Path(directory) / MANIFEST)
+    if not isinstance(document, dict):
         return {}
-    return document if isinstance(document, dict) else {}
+    return {command: {"ride_version": entry.get("ride_version"),
+                      "files": [name for name in entry.get("files", []) if _plain(name)]}
+            for command, entry in document.items()
+            if isinstance(entry, dict) and isinstance(entry.get("files", []), list)}
 
 
 def _write(path, data):

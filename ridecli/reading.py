@@ -55,7 +55,7 @@ def read_text(path, what="file", limit=TEXT_LIMIT):
     ConfigError
         ``path: cannot read <what> (reason)``.
     """
-    data = _read_bytes(path, what, limit)
+    data = read_bytes(path, what, limit)
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as error:
@@ -64,8 +64,9 @@ def read_text(path, what="file", limit=TEXT_LIMIT):
                           f"0x{data[error.start]:02x} at line {line})") from None
 
 
-def _read_bytes(path, what, limit):
-    """At most ``limit`` bytes of a regular file; ConfigError otherwise."""
+def read_bytes(path, what="file", limit=TEXT_LIMIT):
+    """The bytes of a regular file of at most ``limit`` bytes, read as :func:`read_text` reads
+    (no FIFO, device or directory); ConfigError ``path: cannot read <what> (reason)`` otherwise."""
     try:
         descriptor = os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_CLOEXEC)
     except OSError as error:

@@ -45,3 +45,27 @@ def test_an_edited_checkpoint_is_refused(tmp_path):
     resumed = ride("optimise", "--resume", run, "--json")  # the untouched checkpoint resumes
     assert resumed.returncode == 0, resumed.stderr
     assert json.loads(resumed.stdout)["results"]["pso"]["fun"] > 0
+
+
+def test_a_checkpoint_that_is_not_a_regular_file_is_refused_at_once(tmp_path):
+    """A FIFO in place of a checkpoint blocked np.load forever; now it is refused like any
+    user file that is not a regular file (in a process of its own: before the fix it hung)."""
+    import os
+    import subprocess
+    import sys
+
+    from conftest import ROOT
+
+    run = tmp_path / "run"
+    checkpoint = run / "checkpoints" / "pso.npz"
+    arguments = ["optimise", "--algo", "pso", "--budget", "400", "--final-realisations", "2",
+                 *SHORT, "--out", run]
+    code, stderr = interrupt_when(arguments, checkpoint)
+    assert code == 130, stderr
+    checkpoint.unlink()
+    os.mkfifo(checkpoint)
+    result = subprocess.run([sys.executable, "-m", "ridecli", "optimise", "--resume", str(run)],
+                            capture_output=True, text=True, cwd=ROOT, timeout=60)
+    assert result.returncode == 1 and "Traceback" not in result.stderr
+    assert result.stderr.strip().splitlines() == [
+        f"error: {checkpoint}: cannot read checkpoint (a named pipe, expected a regular file)"]

@@ -146,3 +146,36 @@ def test_road_out_must_be_a_file_in_a_directory(tmp_path, where):
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"error: --out {out}: "), result.stderr
     assert [path.name for path in tmp_path.iterdir()] == ["file"]  # nothing else was left
+
+
+def test_an_edited_manifest_or_commit_record_cannot_touch_files_outside(tmp_path):
+    """The records ride keeps in --out name the files it may replace or remove; an edited one
+    (a path outside, a hidden file, the wrong shape, a FIFO) must not make a run delete or
+    move anything but its own files, nor fail."""
+    import json
+
+    out, victim, absolute = tmp_path / "out", tmp_path / "victim.txt", tmp_path / "absolute.txt"
+    out.mkdir()
+    victim.write_text("keep me")
+    absolute.write_text("keep me")
+    (out / ".keep").write_text("keep me too")
+    (out / ".ride-files.json").write_text(json.dumps(
+        {"simulate": {"ride_version": "0", "files": ["../victim.txt", ".keep", str(absolute)]}}))
+    (out / ".ride-commit.json").write_text(json.dumps(
+        {"staging": "../", "files": ["../victim.txt"], "remove": ["../victim.txt"],
+         "manifest": {}}))
+    result = ride("simulate", "--method", "frequency", "--out", out)
+    assert result.returncode == 0, result.stderr
+    assert victim.read_text() == "keep me" and absolute.read_text() == "keep me"
+    assert (out / ".keep").read_text() == "keep me too"
+    assert (out / "simulate.csv").exists()
+    for record in ("[1, 2]", "{\"simulate\": 3}", "[" * 5000 + "]" * 5000):
+        (out / ".ride-files.json").write_text(record)
+        again = ride("simulate", "--method", "frequency", "--out", out)
+        assert again.returncode == 0 and "Traceback" not in again.stderr, again.stderr
+    (out / ".ride-files.json").unlink()
+    os.mkfifo(out / ".ride-files.json")
+    fifo = subprocess.run([sys.executable, "-m", "ridecli", "simulate", "--method", "frequency",
+                           "--out", str(out)], capture_output=True, text=True, cwd=ROOT,
+                          timeout=60)
+    assert fifo.returncode == 0, fifo.stderr
