@@ -614,7 +614,11 @@ class _Loader(yaml.SafeLoader):
             self._aliases += 1
             if self._aliases > self.MAX_ALIASES:
                 raise Refused(problem=f"more than {self.MAX_ALIASES} aliases", problem_mark=mark)
-            return super().compose_node(parent, index)
+            node = super().compose_node(parent, index)
+            if not hasattr(node, "weight"):  # its anchor's node is still being composed
+                raise Refused(problem="an alias inside the value it refers to (a recursive "
+                              "alias)", problem_mark=mark)
+            return node
         mark = self.peek_event().start_mark
         self._depth += 1
         if self._depth > self.MAX_DEPTH:

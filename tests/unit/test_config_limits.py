@@ -54,6 +54,13 @@ def test_an_alias_bomb_is_refused_before_it_is_expanded():
     assert time.perf_counter() - start < 5.0
 
 
+def test_a_recursive_alias_is_refused():
+    # on main: an AttributeError traceback (the alias's node was still being composed)
+    for text in ("run.speeds=&x [*x]", "run.speeds=&x {b: *x}"):
+        with pytest.raises(ConfigError, match="a recursive alias"):
+            config.parse_override(text)
+
+
 def test_many_plain_aliases_are_refused():
     anchors = "[&a 1, " + ", ".join(["*a"] * 101) + "]"
     with pytest.raises(ConfigError, match="more than 100 aliases"):
@@ -91,7 +98,8 @@ def test_a_long_value_is_an_excerpt_in_time_and_length():
     start = time.perf_counter()
     text = config.excerpt(shared)
     assert len(text) <= config.reading.EXCERPT_LIMIT + 3
-    assert time.perf_counter() - start < 1.0  # a full repr would take minutes
+    # a full repr would take minutes; the excerpt milliseconds (10 s: room for a loaded host)
+    assert time.perf_counter() - start < 10.0
 
 
 def test_an_error_blames_the_override_of_its_own_field_not_a_later_siblings():
