@@ -27,6 +27,7 @@ import json
 import os
 import shutil
 import signal
+import threading
 from pathlib import Path
 
 from ridecli import __version__
@@ -241,17 +242,37 @@ def commit(directory, command, files, label="--out"):
                   "manifest": manifest}
         from ridecli import io
 
-        held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
-        try:
+        with _signals_deferred():
             try:
                 io.atomic_write(directory / COMMIT, json.dumps(intent) + "\n")
             except RideError:
                 shutil.rmtree(staging, ignore_errors=True)
                 raise
-            _apply(directory, intent)
-            (directory / COMMIT).unlink(missing_ok=True)
-        except OSError as error:
-            raise OutputError(f"{directory}: cannot move {command}'s files into place "
-                              f"({_reason(error)})") from None
-        finally:
-            signal.pthread_sigmask(signal.SIG_SETMASK, held)
+            try:
+                _apply(directory, intent)
+                (directory / COMMIT).unlink(missing_ok=True)
+            except OSError as error:
+                raise OutputError(f"{directory}: cannot move {command}'s files into place "
+                                  f"({_reason(error)})") from None
+
+
+@contextlib.contextmanager
+def _signals_deferred():
+    """Hold SIGINT and SIGTERM back for the duration of the block, then act on the first one
+    that came. Handlers, not a signal mask: a mask is per thread, and the kernel delivers a
+    process signal to any thread that does not block it (numba's workers, for one), after which
+    Python runs the handler in the main thread all the same. Outside the main thread (where
+    handlers cannot be set) the block runs as it is."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught = []
+    previous = {number: signal.signal(number, lambda number, frame: caught.append(number))
+                for number in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+        if caught:
+            signal.raise_signal(caught[0])

@@ -179,3 +179,29 @@ def test_an_edited_manifest_or_commit_record_cannot_touch_files_outside(tmp_path
                            "--out", str(out)], capture_output=True, text=True, cwd=ROOT,
                           timeout=60)
     assert fifo.returncode == 0, fifo.stderr
+
+
+def test_a_signal_to_another_thread_waits_until_the_files_are_moved():
+    """numba's worker threads do not block signals, so a SIGTERM to the process may land on one
+    of them; Python then runs the handler in the main thread at once. A per-thread signal mask
+    (what main had) did not hold it back while the files moved."""
+    import signal
+    import threading
+
+    from ridecli import outdir
+
+    seen = []
+    previous = signal.signal(signal.SIGTERM, lambda number, frame: seen.append("handled"))
+    release = threading.Event()
+    worker = threading.Thread(target=release.wait)  # started before: it does not block SIGTERM
+    worker.start()
+    try:
+        with outdir._signals_deferred():
+            signal.pthread_kill(worker.ident, signal.SIGTERM)
+            time.sleep(0.2)  # the handler would run here, between two moves
+            seen.append("moved")
+        assert seen == ["moved", "handled"]
+    finally:
+        release.set()
+        worker.join()
+        signal.signal(signal.SIGTERM, previous)
