@@ -17,7 +17,7 @@ import numpy as np
 
 from ridecli import config as configuration
 from ridecli import io
-from ridecli.errors import ConfigError
+from ridecli.errors import ConfigError, SimulationError
 from ridecli.optimise import ALGORITHMS
 from ridecli.optimise.base import CheckpointError, Journal, minimize
 from ridecli.optimise.executors import ProcessExecutor, SerialExecutor
@@ -190,14 +190,18 @@ def table3(setup, problem, results):
     designs = np.vstack([problem.original] + [results[name].x for name in names])
     labels = ["Original"] + [LABELS[name] for name in names]
     found = problem.details(designs)
-    final = build_problem(setup, method="time", realisations=optimise.final_realisations)
-    checked = final.details(designs)
+    try:  # the original's check normalises every other: without it, none has a result
+        final = build_problem(setup, method="time", realisations=optimise.final_realisations)
+        checked = final.details(designs, failures="report")  # a design RK4 cannot run: a note
+        reasons = checked["reasons"]
+        per_realisation = final.objective(np.stack(  # the objective on each road, (n, R)
+            [np.moveaxis(checked["evaluation"].samples[key], 2, 1) * factor
+             for key, factor in final.terms.values()], axis=-1))
+    except SimulationError as error:
+        checked, reasons = None, [str(error)] * len(designs)
     units = problem.build.units(optimise.variables)
     objective_unit = "-" if optimise.objective.mode == "normalised" else "SI sum"
-    per_realisation = final.objective(np.stack(  # the objective on each road, (n, R)
-        [np.moveaxis(checked["evaluation"].samples[key], 2, 1) * factor
-         for key, factor in final.terms.values()], axis=-1))
-    rows, constraint_rows = [], []
+    rows, constraint_rows, failures = [], [], []
     for d, label in enumerate(labels):
         row = {"design": label}
         for name, unit, value in zip(optimise.variables, units, designs[d], strict=True):
@@ -209,17 +213,22 @@ def table3(setup, problem, results):
         result = results[names[d - 1]] if d else None
         row["nfev"] = result.nfev if result else None
         row["wall time [s]"] = result.wall_time if result else None
-        row[f"time objective [{objective_unit}]"] = float(checked["objective"][d])
+        failure = reasons[d]
+        row[f"time objective [{objective_unit}]"] = (
+            None if failure else float(checked["objective"][d]))
         row[f"time objective_se [{objective_unit}]"] = float(
-            np.std(per_realisation[d], ddof=1) / np.sqrt(per_realisation.shape[1])
-            if per_realisation.shape[1] > 1 else np.nan)
-        for i, s, header, factor in _term_columns(final, prefix="time "):
-            row[header] = float(checked["terms"][d, s, i] * factor)
-        row["time feasible"] = all(c.satisfied for c in checked["constraints"][d])
+            np.nan if failure or per_realisation.shape[1] < 2 else
+            np.std(per_realisation[d], ddof=1) / np.sqrt(per_realisation.shape[1]))
+        for i, s, header, factor in _term_columns(problem, prefix="time "):
+            row[header] = None if failure else float(checked["terms"][d, s, i] * factor)
+        row["time feasible"] = not failure and all(c.satisfied for c in checked["constraints"][d])
         rows.append(row)
         constraint_rows += _constraint_rows(label, problem.settings.method,
                                             found["constraints"][d])
-        constraint_rows += _constraint_rows(label, "time", checked["constraints"][d])
+        if failure:
+            failures.append(f"the time-domain check of {label} has no result: {failure}")
+        else:
+            constraint_rows += _constraint_rows(label, "time", checked["constraints"][d])
     convergence = [{"algorithm": LABELS[name], **entry}
                    for name in names for entry in results[name].history]
     document = io.provenance("optimise", setup.documents, setup.run.seed)
@@ -250,10 +259,13 @@ def table3(setup, problem, results):
     )
     asked = max(optimise.final_realisations, optimise.objective.realisations
                 if optimise.objective.method == "time" else 1)
+    notes = list(failures)
     if setup.road.method == "file" and asked > 1:
-        document["notes"] = ["road.method file: a measured road is one realisation; the "
-                             "time-domain evaluations drove it once, not up to "
-                             f"{asked} times, so they have no standard errors"]
+        notes.append("road.method file: a measured road is one realisation; the time-domain "
+                     f"evaluations drove it once, not up to {asked} times, so they have no "
+                     "standard errors")
+    if notes:
+        document["notes"] = notes
     return document
 
 

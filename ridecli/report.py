@@ -118,7 +118,7 @@ def _agreement(table3, best_label):
     for key, value in row.items():
         if key.startswith("f") and not key.startswith("feasible"):
             timed = row[f"time {key}"]
-            difference = f"{(value / timed - 1) * 100:+.1f} %"
+            difference = "-" if timed is None else f"{(value / timed - 1) * 100:+.1f} %"
             rows.append((key, _number(value), _number(timed), difference))
     method = table3["objective"]["method"]
     return _table(("quantity", method, "time domain", f"{method} / time - 1"), rows)

@@ -34,3 +34,19 @@ def test_time_optimisation_survives_failing_candidates():
     assert parallel.returncode == 0, parallel.stderr[-2000:]
     assert json.loads(parallel.stdout)["results"]["ga"] == ga | {
         "wall_time [s]": json.loads(parallel.stdout)["results"]["ga"]["wall_time [s]"]}
+
+
+def test_a_time_check_that_cannot_run_is_reported_not_fatal():
+    """The statlin optimisation runs at any step; the final time-domain check at 20 ms cannot
+    (RK4's limit for the truck is ~21 ms with no margin; the check keeps half of it). On main
+    the whole run failed after its work; now Table 3 says which check has no result."""
+    result = ride("optimise", "--algo", "pso", "--budget", "40", "--final-realisations", "2",
+                  "--set", "run.time_step=0.02", "--json")
+    assert result.returncode == 0, result.stderr[-2000:]
+    document = json.loads(result.stdout)
+    for row in document["rows"]:
+        assert row["time objective [-]"] is None and row["time feasible"] is False
+        assert row["objective [-]"] > 0  # the statlin values are there
+    assert any("the time-domain check of Original has no result" in note
+               and "too large for RK4" in note for note in document["notes"])
+    assert not [c for c in document["constraints"] if c["evaluation"] == "time"]
