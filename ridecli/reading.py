@@ -23,7 +23,8 @@ TEXT_LIMIT = 16 * MIB
 
 #: Limit of a measured road profile [bytes]: about ten million rows ``distance,elevation`` of
 #: 25 characters, e.g. 100 km at 1 cm spacing, sixty times the longest run of the paper's
-#: sweep (100 km/h for 60 s is 1.7 km), read row by row in well under 2 GB.
+#: sweep (100 km/h for 60 s is 1.7 km); parsing needs about ten times the file's size, which
+#: ``ridecli.road.read_profile_csv`` checks against the memory budget first.
 PROFILE_LIMIT = 256 * MIB
 
 _KINDS = {stat.S_IFDIR: "a directory", stat.S_IFIFO: "a named pipe",

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import signal
 
+from ridecli.budget import check_memory
 from ridecli.errors import ConfigError
 from ridecli.reading import PROFILE_LIMIT, excerpt, read_text
 
@@ -226,6 +227,11 @@ class MeasuredRoad:
         return np.repeat(profile[None, :], count, axis=0)
 
 
+#: Peak memory of parsing a profile per character of its CSV text [bytes]: the text, the rows
+#: as Python strings and floats; measured 296 MB for a 34 MiB file (8.3 per character).
+PARSE_FACTOR = 10
+
+
 def read_profile_csv(path):
     """Read a CSV profile with columns distance [m], elevation [m].
 
@@ -236,6 +242,9 @@ def read_profile_csv(path):
     MeasuredRoad
     """
     text = read_text(path, "road profile", PROFILE_LIMIT)
+    check_memory(f"{path}: parsing the road profile", PARSE_FACTOR * len(text),
+                 f"{len(text)} characters x {PARSE_FACTOR} bytes each, measured",
+                 "resample the profile to a coarser spacing or a shorter length")
     distance, elevation = [], []
     rows = csv.reader(io.StringIO(text, newline=""))
     for number, row in enumerate(_rows(rows, path), start=1):

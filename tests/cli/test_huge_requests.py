@@ -66,11 +66,27 @@ def test_chunks_adapt_to_the_memory_budget_without_changing_a_value(truck, class
         assert np.array_equal(default.samples[key], tight.samples[key], equal_nan=True), key
 
 
-def test_huge_frequency_requests_are_refused():
-    # 998 speeds (the config allows 1000): on main numpy's MemoryError as a traceback
+def test_huge_frequency_requests_are_refused(monkeypatch):
+    # 998 speeds (the config allows 1000) need 8.7 GB: on main numpy's MemoryError as a
+    # traceback. The budget is set to 1 GB here, so that the test does not hang on the
+    # host's free memory or on the 1 % by which 8.7 GB exceeds the 8 GiB cap.
+    monkeypatch.setattr(budget, "memory_budget", lambda: 1e9)
     line = _refused("simulate", "--method", "frequency", "--speeds", "1:400:0.4")
     assert "the frequency solution would need" in line and "998 systems" in line
     # 1e-6 km/h: the front-rear delay of 1.8e7 s asked for 7e8 interference panels (main:
     # MemoryError traceback while placing them)
     line = _refused("simulate", "--method", "frequency", "--speeds", "1e-6")
     assert "7.34e+08 panels" in line and "higher speed" in line
+
+
+def test_a_measured_profile_is_parsed_only_within_the_memory_budget(tmp_path, monkeypatch):
+    """Parsing a CSV profile takes ~10x its size (measured 8.3x); on main it was never checked."""
+    from ridecli import road
+
+    path = tmp_path / "road.csv"
+    path.write_text("".join(f"{i * 0.01:.2f},0.001\n" for i in range(20000)))  # ~220 kB
+    monkeypatch.setattr(budget, "memory_budget", lambda: 1_000_000)
+    with pytest.raises(budget.SimulationError, match="parsing the road profile would need"):
+        road.read_profile_csv(path)
+    monkeypatch.setattr(budget, "memory_budget", lambda: 10_000_000)
+    assert road.read_profile_csv(path).distance.size == 20000
