@@ -13,6 +13,7 @@ Bounded for CI: 30 derandomized examples of short runs (3 s, 1 s transient), und
 import json
 
 import numpy as np
+from conftest import CONFIGS, ride
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy import linalg
@@ -20,7 +21,6 @@ from scipy import linalg
 from ridecli import config, study
 from ridecli.errors import RideError
 from ridecli.vehicle import assemble
-from tests.conftest import CONFIGS, ride
 
 
 def _least_damping_ratio(vehicle_name, overrides):
@@ -69,6 +69,12 @@ TRUCK = {
 }
 
 #: Responses that are magnitudes (RMS, dose, ratio): finite and positive with any excitation.
+#: What a physically valid but extreme vehicle may be refused for: an RK4 step beyond the
+#: stability limit, an undamped mode, a state that diverged or a result that is not finite,
+#: a statistical linearisation that did not converge.
+REFUSALS = ("too large for RK4", "undamped mode", "diverged", "non-finite",
+            "did not converge")
+
 MAGNITUDES = ("aw_seat", "aw_seat_wk", "seat_rms", "vdv", "sws_front", "dtl_front")
 
 
@@ -119,3 +125,5 @@ def test_extreme_vehicle_gives_finite_responses_or_one_line(run):
         assert result.returncode == 1, result.stderr[-2000:]
         lines = result.stderr.strip().splitlines()
         assert len(lines) == 1 and lines[0].startswith("error: "), result.stderr[-2000:]
+        # one of the refusals a valid but extreme vehicle may meet, and no other
+        assert any(reason in lines[0] for reason in REFUSALS), lines[0]

@@ -7,10 +7,10 @@ estimate; and the time method's chunks adapt to the memory budget without changi
 
 import numpy as np
 import pytest
+from conftest import ride
 
 from ridecli import budget, responses
 from ridecli.responses import RunSettings, evaluate
-from tests.conftest import ride
 
 
 def _refused(*arguments):

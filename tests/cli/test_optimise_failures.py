@@ -9,8 +9,7 @@ ends normally.
 import json
 
 import numpy as np
-
-from tests.conftest import ride
+from conftest import ride
 
 
 def test_time_optimisation_survives_failing_candidates():

@@ -101,19 +101,18 @@ def test_temporaries_of_a_killed_run_are_removed_by_the_next(tmp_path):
 
 
 @pytest.mark.parametrize("where", ["file", "under-a-file", "proc"])
-def test_an_unwritable_out_is_refused_before_the_work(tmp_path, where):
+def test_an_unwritable_out_is_refused_before_the_work(tmp_path, where, monkeypatch):
+    from ridecli import optimisation
+
     (tmp_path / "file").write_text("not a directory")
     out = {"file": tmp_path / "file", "under-a-file": tmp_path / "file" / "results",
            "proc": "/proc/ride-results"}[where]
-    start = time.monotonic()
+    started = []  # before the work: the optimisation must never start
+    monkeypatch.setattr(optimisation, "optimise", lambda *a, **k: started.append(1))
     result = ride("optimise", "--algo", "pso", "--budget", "400", *SHORT, "--out", out)
-    elapsed = time.monotonic() - start
-    assert result.returncode == 1
+    assert result.returncode == 1 and not started
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"error: --out {out}: "), result.stderr
-    # before the work: a 400-evaluation run takes over 10 s on this machine; 5 s bounds the
-    # loading of the configs
-    assert elapsed < 5, elapsed
 
 
 def test_two_runs_cannot_write_the_same_out_at_once(tmp_path):

@@ -83,7 +83,10 @@ def test_quarter_car_raw_objective_is_the_sum_of_its_terms_by_simulate():
     assert original["objective [SI sum]"] == pytest.approx(expected, rel=3e-4)
     assert [key.split()[0] for key in original if key[:1] == "f" and key[1:2].isdigit()] == [
         "f1", "f2", "f4"]
-    assert document["rows"][1]["feasible"] in (True, False)
+    best = document["rows"][1]  # its feasibility is that of its own constraint records
+    assert best["feasible"] == all(
+        c["satisfied"] for c in document["constraints"]
+        if c["design"] == best["design"] and c["evaluation"] != "time")
 
 
 def test_quarter_car_normalised_objective_of_the_original_is_its_number_of_terms():

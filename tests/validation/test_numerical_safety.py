@@ -16,6 +16,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from conftest import ride
 
 from ridecli import optimisation, stability, study
 from ridecli.dampers import PowerLawDamper
@@ -25,7 +26,6 @@ from ridecli.responses import RunSettings, evaluate, road_profiles
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
 from ridecli.vehicle import assemble, natural_frequencies
-from tests.conftest import ride
 
 
 def _linear(vehicle):
