@@ -85,6 +85,10 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
     for label, section, path, value in options:
         if value is not None:
             parsed.append(configuration.Override(label, section, tuple(path), value))
+    for override in parsed:
+        if override.section not in sections:  # it would be silently ignored
+            raise ConfigError(f"{override.label}: this command reads no {override.section} "
+                              f"config (it reads {', '.join(sections)})")
     files = {"vehicle": vehicle, "road": road, "run": run, "optimise": optimise}
     loaded = {section: configuration.load(section, files[section], parsed)
               for section in sections}

@@ -234,3 +234,10 @@ def test_an_impossible_date_and_an_oversized_csv_cell_name_the_file(tmp_path):
 def test_too_many_realisations_are_refused():
     refused(ride("simulate", "--set", "run.realisations=100000"), "--set run.realisations="
             "100000: [realisations] Input should be less than or equal to 1000")
+
+
+@pytest.mark.parametrize("command", ["simulate", "sweep", "compare-damping", "road"])
+def test_an_override_of_a_config_the_command_does_not_read_is_refused(command):
+    # on main: silently ignored, exit 0
+    refused(ride(command, "--set", "optimise.budget=3"),
+            "--set optimise.budget=3: this command reads no optimise config")
