@@ -341,8 +341,7 @@ class RunConfig(Strict):
                                      "at most an hour, sixty times the paper's runs")
     transient: NonNegativeFinite = Field(5.0, description="[s] discarded")
     time_step: PositiveFinite = Field(1e-3, ge=1e-6, description="[s]; at least 1 us, a "
-                                      "thousandth of the step the convergence study needs, "
-                                      "below which a 60 s run takes days")
+                                      "thousandth of the step the convergence study needs")
     seed: StrictInt = Field(0, ge=0)
     realisations: PositiveInt = Field(1, le=REALISATION_LIMIT)
     method: Literal["time", "frequency", "statlin"] = "time"

@@ -69,3 +69,26 @@ def test_a_checkpoint_that_is_not_a_regular_file_is_refused_at_once(tmp_path):
     assert result.returncode == 1 and "Traceback" not in result.stderr
     assert result.stderr.strip().splitlines() == [
         f"error: {checkpoint}: cannot read checkpoint (a named pipe, expected a regular file)"]
+
+
+def test_an_edit_of_an_earlier_batch_that_changes_the_run_is_refused(tmp_path):
+    """An edit with a recomputed digest in the first batch: either the algorithm then asks for
+    other designs than the journal recorded, or the batch is re-evaluated (the last or the
+    best one); both refuse the checkpoint."""
+    run = tmp_path / "run"
+    checkpoint = run / "checkpoints" / "pso.npz"
+    code, stderr = interrupt_when(["optimise", "--algo", "pso", "--budget", "400",
+                                   "--final-realisations", "2", *SHORT, "--out", run], checkpoint)
+    assert code == 130, stderr
+    with np.load(checkpoint, allow_pickle=False) as data:
+        arrays = {key: data[key] for key in data.files}
+    stamp = str(arrays.pop("fingerprint"))
+    arrays.pop("digest")
+    arrays["objectives"] = arrays["objectives"].copy()
+    arrays["objectives"][0] = -100.0  # the first design of the first batch: now the best
+    np.savez(checkpoint, fingerprint=np.array(stamp),
+             digest=np.array(io.checkpoint_digest(arrays, stamp)), **arrays)
+    result = ride("optimise", "--resume", run, "--json")
+    assert result.returncode == 1, result.stdout[:300]
+    assert ("checkpoint values do not match a re-evaluation" in result.stderr
+            or "does not match this run" in result.stderr), result.stderr
