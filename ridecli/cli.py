@@ -510,8 +510,17 @@ def optimise_command(
             ("--objective", objective), ("--method", method), ("--realisations", realisations),
             ("--budget", budget), ("--seed", seed), ("--final-realisations", final_realisations),
             ("--workers", workers), ("--set", set_), ("--out", out)))
+        study.check_record(resume, optimisation.MANIFEST, "optimise",
+                           "; a finished run removes it", (("algorithms", list),))
         documents, names = optimisation.read_manifest(resume)
-        setup = study.load_resolved(documents, str(resume / optimisation.MANIFEST))
+        if (not names or len(set(map(str, names))) != len(names)
+                or any(name not in ALGORITHMS for name in names)):
+            from ridecli.errors import ConfigError
+
+            raise ConfigError(f"{resume / optimisation.MANIFEST}: [algorithms] expected distinct "
+                              f"names among {', '.join(ALGORITHMS)}, got {names!r:.60}")
+        setup = study.load_resolved(documents, str(resume / optimisation.MANIFEST),
+                                    ("vehicle", "road", "run", "optimise"))
         out = resume
     else:
         names = list(PAPER_ALGORITHMS) if algo == "all" else [a.strip() for a in algo.split(",")]
@@ -687,7 +696,8 @@ def reproduce(
             ("--budget", budget), ("--realisations", realisations), ("--seed", seed),
             ("--quick", quick), ("--set", set_)))
         record = pipeline.read_manifest(out)
-        setup = study.load_resolved(record["config"], str(out / pipeline.MANIFEST))
+        setup = study.load_resolved(record["config"], str(out / pipeline.MANIFEST),
+                                    ("vehicle", "road", "run", "optimise"))
     else:
         options = [(f"--budget {budget}", "optimise", ("budget",), budget),
                    (f"--realisations {realisations}", "run", ("realisations",), realisations),

@@ -411,6 +411,10 @@ def parse_speeds(value):
     if any(not 0 < v <= SPEED_LIMIT for v in values):
         raise ValueError(f"speeds must be positive and at most {SPEED_LIMIT:g} km/h, "
                          f"got {excerpt(value)}")
+    labels = [f"{v:g}" for v in values]  # how tables name a speed's column
+    twice = next((label for i, label in enumerate(labels) if label in labels[:i]), None)
+    if twice is not None:
+        raise ValueError(f"expected distinct speeds ({twice} km/h more than once)")
     return [round(v, 9) for v in values]
 
 

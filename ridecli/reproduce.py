@@ -50,7 +50,8 @@ def load(overrides=(), options=(), quick=False):
 
 def read_manifest(out):
     """The record of an unfinished run in ``out``."""
-    record = io.read_record(out, MANIFEST, "reproduce")
+    record = study.check_record(out, MANIFEST, "reproduce",
+                                fields=(("finished", list), ("seconds", dict)))
     if record.get("complete"):
         raise ConfigError(f"{out}: that run finished; start a new one without --resume")
     return record
@@ -143,7 +144,7 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
                 earlier = io.read_json(path)
             except ConfigError:
                 earlier = {}
-            if not earlier.get("complete", True):
+            if isinstance(earlier, dict) and not earlier.get("complete", True):
                 raise ConfigError(f"{out}: holds an unfinished ride reproduce; continue it with "
                                   f"--resume, or choose another --out")
         record = io.provenance("reproduce", setup.documents, setup.run.seed)

@@ -100,8 +100,49 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
     )
 
 
-def load_resolved(documents, source):
+def check_record(directory, name, command, hint="", fields=()):
+    """Refuse the record ``name`` of ``directory`` unless it has the shape a ``ride command``
+    run writes (a mapping with its command, a ``config`` mapping and each of ``fields``, name
+    -> type, of its type) and this ride's version wrote it: resuming another version's run
+    would mix two versions' results (a checkpoint carries the version too).
+
+    Raises
+    ------
+    ConfigError
+        Nothing readable, the wrong shape or another version; one line naming the file.
+    """
+    from pathlib import Path
+
+    from ridecli import __version__
+    from ridecli.io import read_json
+
+    path = Path(directory) / name
+    try:
+        record = read_json(path)
+    except ConfigError:
+        raise ConfigError(f"{directory}: nothing to resume (no readable {name}{hint})") from None
+    if (not isinstance(record, dict) or record.get("command") != command
+            or not isinstance(record.get("config"), dict)):
+        raise ConfigError(f"{path}: not the record of a ride {command} run")
+    for field_name, kind in fields:
+        if not isinstance(record.get(field_name), kind):
+            raise ConfigError(f"{path}: [{field_name}] expected {kind.__name__}, got "
+                              f"{record.get(field_name)!r:.60}")
+    if record.get("ride_version") != __version__:
+        raise ConfigError(f"{path}: [ride_version] expected {__version__} (this ride), got "
+                          f"{record.get('ride_version')!r:.40}; start a new run")
+    return record
+
+
+def load_resolved(documents, source, sections=("vehicle", "road", "run")):
     """A Setup from the resolved documents an earlier run recorded (``run.json``)."""
+    if not isinstance(documents, dict):
+        raise ConfigError(f"{source}: [config] expected a mapping of the configs, got "
+                          f"{type(documents).__name__}")
+    missing = [section for section in sections if section not in documents]
+    if missing:
+        raise ConfigError(f"{source}: [config -> {missing[0]}] expected the resolved "
+                          f"{missing[0]} config, got nothing")
     models = {section: configuration.validate(section, document, f"{source}: {section}")
               for section, document in documents.items()}
     return Setup(vehicle=models["vehicle"], road=models["road"], run=models["run"],

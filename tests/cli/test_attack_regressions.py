@@ -1,0 +1,104 @@
+"""Regressions found by a hostile tester: each case once ended in a traceback or a wrong,
+unloadable or silently mixed result; now it is one line on stderr and exit 1."""
+
+import json
+
+import pytest
+from conftest import ride
+
+from ridecli import __version__, optimisation, study
+from ridecli import reproduce as pipeline
+from ridecli.optimise import PAPER_ALGORITHMS
+
+
+def refused(result, *expected):
+    """One line on stderr, exit 1, no traceback, containing ``expected``."""
+    assert "Traceback" not in result.stderr, result.stderr[-2000:]
+    assert result.returncode == 1, result.stderr[-2000:]
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr[-2000:]
+    for text in expected:
+        assert text in lines[0], lines[0]
+
+
+def _optimise_record(**changes):
+    """A run.json as ``ride optimise --out`` writes it, with ``changes``."""
+    setup = study.load_setup(sections=("vehicle", "road", "run", "optimise"))
+    record = optimisation.manifest(setup, list(PAPER_ALGORITHMS))
+    record.update(changes)
+    return record
+
+
+def _reproduce_record(**changes):
+    setup = pipeline.load(quick=True)
+    record = {"ride_version": __version__, "command": "reproduce", "config": setup.documents,
+              "seed": 0, "finished": [], "seconds": {}, "complete": False}
+    record.update(changes)
+    return record
+
+
+def _write(folder, name, record):
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / name).write_text(json.dumps(record))
+    return folder
+
+
+WRONG_SHAPES = {"a list": [1, 2], "null": None, "config a list": {"config": []},
+                "no road": {"no road": True}, "ride 9.9": {"ride_version": "9.9"}}
+
+
+@pytest.mark.parametrize("case", list(WRONG_SHAPES))
+def test_resuming_a_run_json_of_the_wrong_shape_is_one_line(case, tmp_path):
+    change = WRONG_SHAPES[case]
+    if not isinstance(change, dict):
+        record = change
+    else:
+        record = _optimise_record(**change)
+        if record.pop("no road", False):
+            del record["config"]["road"]
+    folder = _write(tmp_path / "run", optimisation.MANIFEST, record)
+    refused(ride("optimise", "--resume", folder), str(folder / "run.json"))
+
+
+@pytest.mark.parametrize("algorithms", ["pso", ["xx"], [1], [], ["pso", "pso"]])
+def test_resuming_with_recorded_algorithms_of_the_wrong_kind_is_one_line(algorithms,
+                                                                            tmp_path):
+    folder = _write(tmp_path / "run", optimisation.MANIFEST,
+                    _optimise_record(algorithms=algorithms))
+    refused(ride("optimise", "--resume", folder), "[algorithms]")
+
+
+@pytest.mark.parametrize("case", ["a list", "null", "config a list", "no road", "seconds",
+                                  "ride 9.9"])
+def test_resuming_a_reproduce_json_of_the_wrong_shape_is_one_line(case, tmp_path):
+    record = {"a list": [1], "null": None}.get(case, _reproduce_record())
+    if case == "config a list":
+        record["config"] = []
+    elif case == "no road":
+        del record["config"]["road"]
+    elif case == "seconds":
+        record["seconds"] = []
+    elif case == "ride 9.9":
+        record["ride_version"] = "9.9"
+    folder = _write(tmp_path / "paper", pipeline.MANIFEST, record)
+    refused(ride("reproduce", "--out", folder, "--resume"), str(folder / "reproduce.json"))
+
+
+def test_a_damaged_reproduce_json_does_not_stop_a_new_run(tmp_path, monkeypatch):
+    """A fresh run over a reproduce.json that is not a mapping replaces it (stages skipped
+    here: only the check of the earlier record is under test)."""
+    folder = _write(tmp_path / "paper", pipeline.MANIFEST, [1, 2])
+    monkeypatch.setattr(pipeline, "_stage", lambda *arguments: None)
+    record = pipeline.reproduce(pipeline.load(quick=True), folder, False)
+    assert record["complete"]
+    assert json.loads((folder / pipeline.MANIFEST).read_text())["complete"]
+
+
+@pytest.mark.parametrize(("command", "speeds"), [("sweep", "60,60"), ("simulate", "30,30.0000001"),
+                                                  ("compare-damping", "60,90,60"),
+                                                  ("optimise", "60,60")])
+def test_a_speed_given_twice_is_refused(command, speeds, tmp_path):
+    """A sweep over 60,60 wrote a Table 4 with two columns of one name (the JSON rows kept
+    one of them); every command refuses the repeated speed."""
+    refused(ride(command, "--speeds", speeds, "--out", tmp_path / "out"),
+            "expected distinct speeds", "more than once")
