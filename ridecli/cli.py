@@ -513,17 +513,17 @@ def optimise_command(
         study.check_record(resume, optimisation.MANIFEST, "optimise",
                            "; a finished run removes it", (("algorithms", list),))
         documents, names = optimisation.read_manifest(resume)
-        if (not names or len(set(map(str, names))) != len(names)
-                or any(name not in ALGORITHMS for name in names)):
+        if not names or any(name not in ALGORITHMS for name in names):
             from ridecli.errors import ConfigError
 
-            raise ConfigError(f"{resume / optimisation.MANIFEST}: [algorithms] expected distinct "
-                              f"names among {', '.join(ALGORITHMS)}, got {names!r:.60}")
+            raise ConfigError(f"{resume / optimisation.MANIFEST}: [algorithms] expected names "
+                              f"among {', '.join(ALGORITHMS)}, got {names!r:.60}")
         setup = study.load_resolved(documents, str(resume / optimisation.MANIFEST),
                                     ("vehicle", "road", "run", "optimise"))
         out = resume
     else:
-        names = list(PAPER_ALGORITHMS) if algo == "all" else [a.strip() for a in algo.split(",")]
+        names = list(PAPER_ALGORITHMS) if algo == "all" else list(dict.fromkeys(
+            a.strip() for a in algo.split(",")))  # each once: pso,pso runs PSO once
         unknown = [name for name in names if name not in ALGORITHMS]
         if unknown or not names:
             raise typer.BadParameter(f"unknown algorithm {', '.join(unknown) or algo!r}; choose "

@@ -505,6 +505,9 @@ class ObjectiveConfig(Strict):
         if unknown:
             raise ValueError(f"expected weights of the terms ({', '.join(terms)}), got "
                              f"{', '.join(unknown)}")
+        if terms and all(value.get(name, 1.0) == 0 for name in terms):
+            raise ValueError("expected a positive weight of at least one term (with every "
+                             "weight 0 the objective is 0 for every design), got all 0")
         return value
 
 

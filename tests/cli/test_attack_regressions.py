@@ -60,7 +60,7 @@ def test_resuming_a_run_json_of_the_wrong_shape_is_one_line(case, tmp_path):
     refused(ride("optimise", "--resume", folder), str(folder / "run.json"))
 
 
-@pytest.mark.parametrize("algorithms", ["pso", ["xx"], [1], [], ["pso", "pso"]])
+@pytest.mark.parametrize("algorithms", ["pso", ["xx"], [1], []])
 def test_resuming_with_recorded_algorithms_of_the_wrong_kind_is_one_line(algorithms,
                                                                             tmp_path):
     folder = _write(tmp_path / "run", optimisation.MANIFEST,
@@ -102,3 +102,16 @@ def test_a_speed_given_twice_is_refused(command, speeds, tmp_path):
     one of them); every command refuses the repeated speed."""
     refused(ride(command, "--speeds", speeds, "--out", tmp_path / "out"),
             "expected distinct speeds", "more than once")
+
+
+def test_every_weight_zero_is_refused(tmp_path):
+    """With every weight 0 the objective was 0 for every design and the run 'succeeded'."""
+    refused(ride("optimise", "--algo", "pso", "--budget", "5", "--set",
+                 "optimise.objective.weights={f1: 0, f2: 0, f3: 0, f4: 0, f5: 0}"),
+            "[objective -> weights]", "positive weight")
+
+
+def test_a_weight_zero_for_some_terms_still_runs():
+    setup = study.load_setup(overrides=["optimise.objective.weights={f1: 0}"],
+                             sections=("vehicle", "road", "run", "optimise"))
+    assert setup.optimise.objective.weights == {"f1": 0}
