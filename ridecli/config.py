@@ -295,8 +295,18 @@ SpeedSpec = str | float | list[float]
 class StrokeConfig(Strict):
     """The harmonic stroke at which eq. (8) turns a nonlinear damper into a linear one."""
 
-    amplitude: PositiveFinite = Field(description="stroke amplitude X [m]")
-    frequency: PositiveFinite = Field(description="stroke frequency [Hz]")
+    amplitude: PositiveFinite = Field(description="stroke amplitude X [m], 1e-6 to 1")
+    frequency: PositiveFinite = Field(description="stroke frequency [Hz], 1e-3 to 1000")
+
+    @field_validator("amplitude", "frequency")
+    @classmethod
+    def _within_range(cls, value, info):
+        """eq. (8) divides by omega X^2, which underflows to 0 for tiny strokes."""
+        lower, upper, unit = {"amplitude": (1e-6, 1.0, "m"),
+                              "frequency": (1e-3, 1000.0, "Hz")}[info.field_name]
+        if not lower <= value <= upper:
+            raise ValueError(f"expected {lower:g} to {upper:g} {unit}")
+        return value
 
 
 #: The stroke at which ``compare-damping`` derives eq. (8) coefficients unless told otherwise:

@@ -115,3 +115,12 @@ def test_a_weight_zero_for_some_terms_still_runs():
     setup = study.load_setup(overrides=["optimise.objective.weights={f1: 0}"],
                              sections=("vehicle", "road", "run", "optimise"))
     assert setup.optimise.objective.weights == {"f1": 0}
+
+
+@pytest.mark.parametrize("stroke", ["amplitude=1e-300,frequency=1e300",
+                                    "amplitude=1e-200,frequency=1.5"])
+def test_a_stroke_whose_square_underflows_is_refused(stroke):
+    """eq. (8) divides by omega X^2: at X = 1e-200 m that is 0 and the run ended in a
+    ZeroDivisionError traceback."""
+    refused(ride("compare-damping", "--equivalent-at", stroke, "--speeds", "60"),
+            f"--equivalent-at {stroke}: [amplitude] expected 1e-06 to 1 m")
