@@ -226,6 +226,11 @@ class MeasuredRoad:
         return np.repeat(profile[None, :], count, axis=0)
 
 
+#: Most samples of a measured profile resampled at its median spacing (twice the rows a
+#: profile file may have): a profile with one far outlying distance made 1e8 samples.
+PROFILE_SAMPLES = 2e7
+
+
 def read_profile_csv(path):
     """Read a CSV profile with columns distance [m], elevation [m].
 
@@ -260,6 +265,12 @@ def read_profile_csv(path):
         elevation.append(e)
     if len(distance) < 16:
         raise ConfigError(f"{path}: a road profile needs at least 16 rows, found {len(distance)}")
+    spacing = float(np.median(np.diff(distance)))
+    samples = (distance[-1] - distance[0]) / spacing
+    if samples > PROFILE_SAMPLES:  # the PSD resamples the profile at its median spacing
+        raise ConfigError(f"{path}: expected a profile of at most {PROFILE_SAMPLES:.0e} samples "
+                          f"at its median spacing {spacing:g} m, got {samples:.3g} over "
+                          f"{distance[-1] - distance[0]:g} m (a gap in the distances?)")
     return MeasuredRoad(np.asarray(distance), np.asarray(elevation), source=str(path))
 
 

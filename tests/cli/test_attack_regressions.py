@@ -124,3 +124,14 @@ def test_a_stroke_whose_square_underflows_is_refused(stroke):
     ZeroDivisionError traceback."""
     refused(ride("compare-damping", "--equivalent-at", stroke, "--speeds", "60"),
             f"--equivalent-at {stroke}: [amplitude] expected 1e-06 to 1 m")
+
+
+def test_a_profile_with_one_far_distance_is_refused(tmp_path):
+    """1000 rows at 1 cm then one at 1000 km: the PSD of the statlin and frequency methods
+    resampled it to 1e8 samples (MemoryError traceback under a 4 GB limit, or minutes)."""
+    rows = [f"{0.01 * i:.2f},0.0" for i in range(1000)] + ["1000000.0,0.0"]
+    profile = tmp_path / "gap.csv"
+    profile.write_text("distance [m],elevation [m]\n" + "\n".join(rows) + "\n")
+    refused(ride("simulate", "--method", "statlin", "--set", "road.method=file", "--set",
+                 f"road.file={profile}"), f"{profile}: expected a profile of at most",
+            "a gap in the distances?")
