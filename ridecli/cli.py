@@ -547,6 +547,7 @@ def optimise_command(
                                  sections=("vehicle", "road", "run", "optimise"))
     if out is not None:
         _claim(out)
+        study.check_checkpoint_folder(out)
     try:
         with _OptimiseProgress() as progress:
             document = optimisation.optimise(setup, names, out, resume is not None, progress)

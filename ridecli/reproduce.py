@@ -177,6 +177,7 @@ def _stage(setup, out, folder, name, resume, record, optimise_progress):
         outputs.write_compare_damping(setup, study.compare_damping(setup), folder)
     elif name == "optimise":
         continuing = resume and (folder / optimisation.MANIFEST).exists()
+        study.check_checkpoint_folder(folder)
         document = optimisation.optimise(setup, PAPER_ALGORITHMS, folder, continuing,
                                          optimise_progress)
         optimisation.write_outputs(document, folder, plots.convergence(document))

@@ -134,6 +134,19 @@ def check_record(directory, name, command, hint="", fields=()):
     return record
 
 
+def check_checkpoint_folder(directory):
+    """Before an optimisation into ``directory``: its checkpoint folder, if there is one, must
+    be a directory (a file of that name ended the run in a NotADirectoryError traceback)."""
+    from pathlib import Path
+
+    from ridecli.optimisation import CHECKPOINTS
+
+    folder = Path(directory) / CHECKPOINTS
+    if folder.exists() and not folder.is_dir():
+        raise ConfigError(f"--out {directory}: {folder} is not a directory (the run keeps its "
+                          "checkpoints there); move it away or choose another --out")
+
+
 def load_resolved(documents, source, sections=("vehicle", "road", "run")):
     """A Setup from the resolved documents an earlier run recorded (``run.json``)."""
     if not isinstance(documents, dict):

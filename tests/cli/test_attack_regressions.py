@@ -135,3 +135,11 @@ def test_a_profile_with_one_far_distance_is_refused(tmp_path):
     refused(ride("simulate", "--method", "statlin", "--set", "road.method=file", "--set",
                  f"road.file={profile}"), f"{profile}: expected a profile of at most",
             "a gap in the distances?")
+
+
+def test_a_file_named_checkpoints_in_out_is_one_line(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "checkpoints").write_text("not a folder\n")
+    refused(ride("optimise", "--algo", "pso", "--budget", "5", "--out", out),
+            f"--out {out}: {out / 'checkpoints'} is not a directory")
