@@ -433,7 +433,8 @@ def _range(start, stop, step, spec):
     are made when there would be more than :data:`SPEED_COUNT_LIMIT` [km/h]."""
     span = (stop - start) / step + 1e-9
     if not span < SPEED_COUNT_LIMIT:
-        count = f"{math.floor(span) + 1}" if math.isfinite(span) else "more than 1e308"
+        count = (f"{math.floor(span) + 1}" if span < 1e9 else f"{span:.3g}"
+                 if math.isfinite(span) else "more than 1e308")  # not 300 digits
         raise ValueError(f"the range {excerpt(spec)} has {count} speeds; at most "
                          f"{SPEED_COUNT_LIMIT}")
     return [start + i * step for i in range(math.floor(span) + 1)]

@@ -143,3 +143,10 @@ def test_a_file_named_checkpoints_in_out_is_one_line(tmp_path):
     (out / "checkpoints").write_text("not a folder\n")
     refused(ride("optimise", "--algo", "pso", "--budget", "5", "--out", out),
             f"--out {out}: {out / 'checkpoints'} is not a directory")
+
+
+def test_a_range_of_tiny_steps_names_its_count_shortly():
+    """'30:100:1e-300' printed the count with 300 digits."""
+    result = ride("simulate", "--method", "statlin", "--speeds", "30:100:1e-300")
+    refused(result, "has 7e+301 speeds; at most")
+    assert len(result.stderr) < 200
