@@ -510,11 +510,20 @@ def optimise_command(
             ("--objective", objective), ("--method", method), ("--realisations", realisations),
             ("--budget", budget), ("--seed", seed), ("--final-realisations", final_realisations),
             ("--workers", workers), ("--set", set_), ("--out", out)))
+        study.check_record(resume, optimisation.MANIFEST, "optimise",
+                           "; a finished run removes it", (("algorithms", list),))
         documents, names = optimisation.read_manifest(resume)
-        setup = study.load_resolved(documents, str(resume / optimisation.MANIFEST))
+        if not names or any(name not in ALGORITHMS for name in names):
+            from ridecli.errors import ConfigError
+
+            raise ConfigError(f"{resume / optimisation.MANIFEST}: [algorithms] expected names "
+                              f"among {', '.join(ALGORITHMS)}, got {names!r:.60}")
+        setup = study.load_resolved(documents, str(resume / optimisation.MANIFEST),
+                                    ("vehicle", "road", "run", "optimise"))
         out = resume
     else:
-        names = list(PAPER_ALGORITHMS) if algo == "all" else [a.strip() for a in algo.split(",")]
+        names = list(PAPER_ALGORITHMS) if algo == "all" else list(dict.fromkeys(
+            a.strip() for a in algo.split(",")))  # each once: pso,pso runs PSO once
         unknown = [name for name in names if name not in ALGORITHMS]
         if unknown or not names:
             raise typer.BadParameter(f"unknown algorithm {', '.join(unknown) or algo!r}; choose "
@@ -538,6 +547,7 @@ def optimise_command(
                                  sections=("vehicle", "road", "run", "optimise"))
     if out is not None:
         _claim(out)
+        study.check_checkpoint_folder(out)
     try:
         with _OptimiseProgress() as progress:
             document = optimisation.optimise(setup, names, out, resume is not None, progress)
@@ -691,7 +701,8 @@ def reproduce(
             ("--budget", budget), ("--realisations", realisations), ("--seed", seed),
             ("--quick", quick), ("--set", set_)))
         record = pipeline.read_manifest(out)
-        setup = study.load_resolved(record["config"], str(out / pipeline.MANIFEST))
+        setup = study.load_resolved(record["config"], str(out / pipeline.MANIFEST),
+                                    ("vehicle", "road", "run", "optimise"))
     else:
         options = [(f"--budget {budget}", "optimise", ("budget",), budget),
                    (f"--realisations {realisations}", "run", ("realisations",), realisations),

@@ -295,8 +295,18 @@ SpeedSpec = str | float | list[float]
 class StrokeConfig(Strict):
     """The harmonic stroke at which eq. (8) turns a nonlinear damper into a linear one."""
 
-    amplitude: PositiveFinite = Field(description="stroke amplitude X [m]")
-    frequency: PositiveFinite = Field(description="stroke frequency [Hz]")
+    amplitude: PositiveFinite = Field(description="stroke amplitude X [m], 1e-6 to 1")
+    frequency: PositiveFinite = Field(description="stroke frequency [Hz], 1e-3 to 1000")
+
+    @field_validator("amplitude", "frequency")
+    @classmethod
+    def _within_range(cls, value, info):
+        """eq. (8) divides by omega X^2, which underflows to 0 for tiny strokes."""
+        lower, upper, unit = {"amplitude": (1e-6, 1.0, "m"),
+                              "frequency": (1e-3, 1000.0, "Hz")}[info.field_name]
+        if not lower <= value <= upper:
+            raise ValueError(f"expected {lower:g} to {upper:g} {unit}")
+        return value
 
 
 #: The stroke at which ``compare-damping`` derives eq. (8) coefficients unless told otherwise:
@@ -410,6 +420,10 @@ def parse_speeds(value):
     if any(not 0 < v <= SPEED_LIMIT for v in values):
         raise ValueError(f"speeds must be positive and at most {SPEED_LIMIT:g} km/h, "
                          f"got {excerpt(value)}")
+    labels = [f"{v:g}" for v in values]  # how tables name a speed's column
+    twice = next((label for i, label in enumerate(labels) if label in labels[:i]), None)
+    if twice is not None:
+        raise ValueError(f"expected distinct speeds ({twice} km/h more than once)")
     return [round(v, 9) for v in values]
 
 
@@ -418,7 +432,8 @@ def _range(start, stop, step, spec):
     are made when there would be more than :data:`SPEED_COUNT_LIMIT` [km/h]."""
     span = (stop - start) / step + 1e-9
     if not span < SPEED_COUNT_LIMIT:
-        count = f"{math.floor(span) + 1}" if math.isfinite(span) else "more than 1e308"
+        count = (f"{math.floor(span) + 1}" if span < 1e9 else f"{span:.3g}"
+                 if math.isfinite(span) else "more than 1e308")  # not 300 digits
         raise ValueError(f"the range {excerpt(spec)} has {count} speeds; at most "
                          f"{SPEED_COUNT_LIMIT}")
     return [start + i * step for i in range(math.floor(span) + 1)]
@@ -500,6 +515,9 @@ class ObjectiveConfig(Strict):
         if unknown:
             raise ValueError(f"expected weights of the terms ({', '.join(terms)}), got "
                              f"{', '.join(unknown)}")
+        if terms and all(value.get(name, 1.0) == 0 for name in terms):
+            raise ValueError("expected a positive weight of at least one term (with every "
+                             "weight 0 the objective is 0 for every design), got all 0")
         return value
 
 
