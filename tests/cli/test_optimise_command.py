@@ -7,6 +7,8 @@ import json
 import pytest
 from conftest import CONFIGS, SHORT, interrupt_when, ride
 
+import ridecli
+
 SMALL = ["--budget", "120", "--final-realisations", "2", *SHORT]
 
 
@@ -101,7 +103,9 @@ def test_damaged_or_foreign_checkpoints_are_refused(tmp_path):
     assert result.returncode == 1 and "holds checkpoints of an unfinished run" in result.stderr
     result = ride("optimise", "--resume", str(out))
     assert result.returncode == 1 and "nothing to resume" in result.stderr
-    (out / "run.json").write_text(json.dumps({"command": "optimise", "config": json.loads(
+    (out / "run.json").write_text(json.dumps({"command": "optimise",
+                                              "ride_version": ridecli.__version__,
+                                              "config": json.loads(
         ride("optimise", "--algo", "pso", *SMALL, "--json").stdout)["config"],
         "algorithms": ["pso"]}))
     result = ride("optimise", "--resume", str(out))
