@@ -1,6 +1,8 @@
 # Best design of PSO from ride optimise (ride 0.1.0, seed 1): objective 3.75046 by statlin, feasible.
+# Each damped link's 'damping' (the equivalent linear coefficient used by --damping equivalent) is the original's
+# times c_e(optimised law) / c_e(original law), eq. (8) at a 5 mm, 1.5 Hz stroke (docs/model.md).
 # Use it with: ride simulate --vehicle best-pso.yaml
-name: paper truck, 7 DOF (He et al. 2019, Table 1)
+name: paper truck, 7 DOF (He et al. 2019, Table 1), best of PSO, ride optimise seed 1
 gravity: 9.81
 bodies:
   seat: {mass: 100.0, x: 0.2, relative_to: cab}
@@ -31,13 +33,13 @@ suspension:
     upper: {body: frame, x: 2.1}
     lower: {body: front_axle}
     stiffness: 369000.0
-    damping: 12000.0
+    damping: 18081.307955841836
     damper: {law: power, c1: 40.194, c2: 1.636, c3: 0.66, v_bleed: 1.0, velocity_unit: mm/s}
   rear:
     upper: {body: frame, x: -3.0}
     lower: {body: rear_axle}
     stiffness: 1328400.0
-    damping: 15000.0
+    damping: 22601.634944802307
     damper: {law: power, c1: 54.626, c2: 1.636, c3: 0.66, v_bleed: 1.0, velocity_unit: mm/s}
 tyre:
   front:
