@@ -65,3 +65,11 @@ def test_every_csv_cell_and_json_document_of_every_command_parses(tmp_path):
                      "constraints.csv", "convergence.csv", "table4.csv", "road.csv", "psd.csv",
                      "reproduce.json"):
         assert expected in names, expected
+
+
+def test_every_committed_result_parses():
+    """The files in results/ are what users open first: the same checks as for a fresh run
+    (main's constraints.csv held np.float64(...) cells)."""
+    from conftest import ROOT
+
+    assert len(_check_tree(ROOT / "results")) >= 10
