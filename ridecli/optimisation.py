@@ -117,7 +117,7 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
         if folder.exists() and any(folder.iterdir()):
             raise ConfigError(f"{directory}: holds checkpoints of an unfinished run; continue "
                               f"it with --resume {directory}, or choose another --out")
-        io.atomic_write(Path(directory) / MANIFEST, io.json_text(record))
+    manifest_path = [Path(directory) / MANIFEST] if folder is not None and not resume else []
     problem = build_problem(setup)
     workers = setup.optimise.workers
     executor = ProcessExecutor(problem, workers) if workers > 1 else SerialExecutor()
@@ -132,6 +132,8 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
                 replay = Journal.from_arrays(io.read_checkpoint(path, stamp))
 
             def iteration(evaluator, name=name, path=path, stamp=stamp):
+                if manifest_path:  # with the first checkpoint: a run refused before has none
+                    io.atomic_write(manifest_path.pop(), io.json_text(record))
                 if path is not None:
                     io.write_checkpoint(path, evaluator.journal.arrays(), stamp)
                 if progress is not None:

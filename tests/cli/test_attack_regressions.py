@@ -150,3 +150,12 @@ def test_a_range_of_tiny_steps_names_its_count_shortly():
     result = ride("simulate", "--method", "statlin", "--speeds", "30:100:1e-300")
     refused(result, "has 7e+301 speeds; at most")
     assert len(result.stderr) < 200
+
+
+def test_a_run_refused_before_its_first_iteration_leaves_nothing_to_resume(tmp_path):
+    """On main run.json was written before DE refused its budget, so --resume repeated the
+    refusal; the record is now written with the first checkpoint."""
+    out = tmp_path / "run"
+    result = ride("optimise", "--algo", "de", "--budget", "3", "--out", out)
+    assert result.returncode == 1 and "allows no generation" in result.stderr
+    assert not (out / "run.json").exists()
