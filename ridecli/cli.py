@@ -775,6 +775,7 @@ def _check_file_out(out):
     temporaries of an earlier, killed write of that file are removed."""
     import os
 
+    from ridecli import io
     from ridecli.errors import RideError
 
     if out.is_dir():
@@ -787,8 +788,7 @@ def _check_file_out(out):
         out.parent.mkdir(parents=True, exist_ok=True)
         if not os.access(out.parent, os.W_OK) or (out.exists() and not os.access(out, os.W_OK)):
             raise PermissionError(13, "Permission denied")
-        for stale in out.parent.glob(f".{out.name}.*.tmp"):
-            stale.unlink(missing_ok=True)
+        io.remove_temporaries(out.parent, out.name)
     except OSError as error:
         raise RideError(f"--out {out}: cannot write there ({error.strerror or error})") from None
 

@@ -32,10 +32,8 @@ def atomic_write(path, data):
                                              suffix=".tmp")
         try:
             with os.fdopen(handle, mode) as stream:
-                stream.write(data)
-                stream.flush()
-                os.fsync(stream.fileno())
-            os.chmod(temporary, 0o666 & ~_umask())  # mkstemp creates 0600; give the usual mode
+                write_synced(stream, data)
+            os.chmod(temporary, file_mode())  # mkstemp creates 0600; give the usual mode
             os.replace(temporary, path)
         except BaseException:
             Path(temporary).unlink(missing_ok=True)
@@ -44,11 +42,27 @@ def atomic_write(path, data):
         raise RideError(f"{path}: cannot write ({error.strerror})") from None
 
 
-def _umask():
-    """The process's file-creation mask."""
+def write_synced(stream, data):
+    """Write ``data`` to an open file and force it to the disk."""
+    stream.write(data)
+    stream.flush()
+    os.fsync(stream.fileno())
+
+
+def file_mode():
+    """The mode a new file gets under the process's file-creation mask (``0o666 & ~umask``)."""
     mask = os.umask(0)
     os.umask(mask)
-    return mask
+    return 0o666 & ~mask
+
+
+def remove_temporaries(folder, name=None):
+    """Remove the hidden temporaries (``.<name>.<random>.tmp``) that an :func:`atomic_write`
+    killed mid-write left in ``folder``: of the file ``name``, or of any file."""
+    prefix = f".{name}." if name is not None else "."
+    for path in Path(folder).iterdir():
+        if path.name.startswith(prefix) and path.name.endswith(".tmp") and path.is_file():
+            path.unlink(missing_ok=True)
 
 
 def clean(value):

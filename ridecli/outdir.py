@@ -30,7 +30,7 @@ import signal
 import threading
 from pathlib import Path
 
-from ridecli import __version__
+from ridecli import __version__, io
 from ridecli.errors import ConfigError, RideError
 from ridecli.reading import read_text
 
@@ -139,8 +139,7 @@ def _settle(directory):
         for path in folder.iterdir():
             if path.name.startswith(STAGING) and path.is_dir():
                 shutil.rmtree(path, ignore_errors=True)
-            elif path.name.startswith(".") and path.name.endswith(".tmp") and path.is_file():
-                path.unlink(missing_ok=True)
+        io.remove_temporaries(folder)
 
 
 def _record(path):
@@ -181,11 +180,8 @@ def read_manifest(directory):
 
 
 def _write(path, data):
-    mode = "wb" if isinstance(data, bytes) else "w"
-    with open(path, mode) as stream:
-        stream.write(data)
-        stream.flush()
-        os.fsync(stream.fileno())
+    with open(path, "wb" if isinstance(data, bytes) else "w") as stream:
+        io.write_synced(stream, data)
 
 
 def _fsync_directory(directory):
@@ -205,8 +201,6 @@ def _apply(directory, intent):
             os.replace(staging / name, directory / name)
     for name in intent["remove"]:
         (directory / name).unlink(missing_ok=True)
-    from ridecli import io
-
     io.atomic_write(directory / MANIFEST, json.dumps(intent["manifest"], indent=2) + "\n")
     shutil.rmtree(staging, ignore_errors=True)
 
@@ -218,13 +212,12 @@ def commit(directory, command, files, label="--out"):
     with claimed(directory, label):
         staging = directory / f"{STAGING}{os.getpid()}"
         shutil.rmtree(staging, ignore_errors=True)
-        umask = os.umask(0)
-        os.umask(umask)
+        mode = io.file_mode()
         try:
             staging.mkdir()
             for name, data in files.items():
                 _write(staging / name, data)
-                os.chmod(staging / name, 0o666 & ~umask)
+                os.chmod(staging / name, mode)
             _fsync_directory(staging)
         except OSError as error:
             shutil.rmtree(staging, ignore_errors=True)
@@ -240,8 +233,6 @@ def commit(directory, command, files, label="--out"):
         intent = {"staging": staging.name, "files": list(files),
                   "remove": [name for name in previous if name not in files],
                   "manifest": manifest}
-        from ridecli import io
-
         with _signals_deferred():
             try:
                 io.atomic_write(directory / COMMIT, json.dumps(intent) + "\n")

@@ -68,13 +68,13 @@ TRUCK = {
     "suspension.rear.damper.c3": _decades(-1, 0.5),
 }
 
-#: Responses that are magnitudes (RMS, dose, ratio): finite and positive with any excitation.
 #: What a physically valid but extreme vehicle may be refused for: an RK4 step beyond the
 #: stability limit, an undamped mode, a state that diverged or a result that is not finite,
 #: a statistical linearisation that did not converge.
 REFUSALS = ("too large for RK4", "undamped mode", "diverged", "non-finite",
             "did not converge")
 
+#: Responses that are magnitudes (RMS, dose, ratio): finite and positive with any excitation.
 MAGNITUDES = ("aw_seat", "aw_seat_wk", "seat_rms", "vdv", "sws_front", "dtl_front")
 
 
