@@ -1,7 +1,9 @@
 """Optimisation algorithms: pure numerics on arrays, knowing nothing of vehicles.
 
-Each algorithm is one module with a class exposing ``name`` and ``run(evaluator, rng)``;
-:func:`ridecli.optimise.base.minimize` runs one on a problem with a budget.
+Each algorithm is one module with a class carrying its metadata once (``name``, ``label``,
+``seed_index``, ``in_paper``; its parameters' defaults are the dataclass fields) and
+``run(evaluator, rng)``; :func:`ridecli.optimise.base.minimize` runs one on a problem with a
+budget. A new algorithm is one module plus one line in :data:`ALGORITHMS`.
 """
 
 from ridecli.optimise.cuckoo import CuckooSearch
@@ -10,14 +12,9 @@ from ridecli.optimise.direct import Direct
 from ridecli.optimise.genetic import GeneticAlgorithm
 from ridecli.optimise.swarm import ParticleSwarm
 
-#: Algorithm classes by their command-line name; ``all`` runs the paper's four, in this order.
-ALGORITHMS = {
-    "cs": CuckooSearch,
-    "direct": Direct,
-    "ga": GeneticAlgorithm,
-    "pso": ParticleSwarm,
-    "de": DifferentialEvolution,
-}
+#: Algorithm classes by their command-line name, in the order tables list them.
+ALGORITHMS = {algorithm.name: algorithm for algorithm in (
+    CuckooSearch, Direct, GeneticAlgorithm, ParticleSwarm, DifferentialEvolution)}
 
-#: The paper's four algorithms (Table 3).
-PAPER_ALGORITHMS = ("cs", "direct", "ga", "pso")
+#: The paper's four algorithms (Table 3), what ``--algo all`` runs.
+PAPER_ALGORITHMS = tuple(name for name, algorithm in ALGORITHMS.items() if algorithm.in_paper)

@@ -66,7 +66,10 @@ class CuckooSearch:
     step_scale: float = 1.0
     levy_exponent: float = 1.5
 
-    name = "cs"
+    name = "cs"  #: its command-line name
+    label = "CS"  #: how tables name it (the paper's abbreviation)
+    seed_index = 0  #: its seed is the child [seed, seed_index]; never renumber
+    in_paper = True  #: one of the paper's four (Table 3), run by --algo all
 
     def run(self, evaluator, rng):
         """Iterate until the budget is spent; returns the stop message."""

@@ -37,7 +37,10 @@ class DifferentialEvolution:
     recombination: float = 0.7
     penalty: float = 1000.0
 
-    name = "de"
+    name = "de"  #: its command-line name
+    label = "DE"  #: how tables name it (the paper's abbreviation)
+    seed_index = 4  #: its seed is the child [seed, seed_index]; never renumber
+    in_paper = False  #: one of the paper's four (Table 3), run by --algo all
 
     def run(self, evaluator, rng):
         """Run DE for the generations the budget allows; returns the stop message."""

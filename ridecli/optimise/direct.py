@@ -33,7 +33,10 @@ class Direct:
     locally_biased: bool = True
     eps: float = 1e-4
 
-    name = "direct"
+    name = "direct"  #: its command-line name
+    label = "DIRECT"  #: how tables name it (the paper's abbreviation)
+    seed_index = 1  #: its seed is the child [seed, seed_index]; never renumber
+    in_paper = True  #: one of the paper's four (Table 3), run by --algo all
 
     def run(self, evaluator, rng):
         """Run DIRECT until the budget is spent; returns the stop message."""

@@ -61,7 +61,10 @@ class GeneticAlgorithm:
     mutation: float | None = None
     elites: int = 2
 
-    name = "ga"
+    name = "ga"  #: its command-line name
+    label = "GA"  #: how tables name it (the paper's abbreviation)
+    seed_index = 2  #: its seed is the child [seed, seed_index]; never renumber
+    in_paper = True  #: one of the paper's four (Table 3), run by --algo all
 
     def _tournament(self, rng, objective, violation, count):
         """Indices of ``count`` parents, each the winner of a random pair."""

@@ -41,7 +41,10 @@ class ParticleSwarm:
     social: float = 1.49618
     velocity_clamp: float = 0.2
 
-    name = "pso"
+    name = "pso"  #: its command-line name
+    label = "PSO"  #: how tables name it (the paper's abbreviation)
+    seed_index = 3  #: its seed is the child [seed, seed_index]; never renumber
+    in_paper = True  #: one of the paper's four (Table 3), run by --algo all
 
     def run(self, evaluator, rng):
         """Iterate until the budget is spent; returns the stop message."""

@@ -172,3 +172,14 @@ def test_evaluator_refuses_more_than_the_budget():
 
     with pytest.raises(BudgetExhausted):
         evaluator(np.zeros((1, 5)))
+
+
+def test_every_algorithm_carries_distinct_metadata():
+    """Name, label and seed index live on the algorithm; the registry and ``--algo all`` are
+    derived from them, so two algorithms must never share a seed stream or a label."""
+    from ridecli.optimise import ALGORITHMS, PAPER_ALGORITHMS
+
+    assert all(name == algorithm.name for name, algorithm in ALGORITHMS.items())
+    assert len({a.seed_index for a in ALGORITHMS.values()}) == len(ALGORITHMS)
+    assert len({a.label for a in ALGORITHMS.values()}) == len(ALGORITHMS)
+    assert PAPER_ALGORITHMS == ("cs", "direct", "ga", "pso")  # the paper's Table 3
