@@ -1,0 +1,65 @@
+"""YAML configuration of vehicle, road, run and optimisation, validated by pydantic (the unit
+boundary).
+
+Configs use SI units except speeds (km/h) and the power-law dampers' velocity unit (mm/s by
+default, as in the paper); :func:`to_vehicle`, :func:`to_road` and :func:`to_run` convert them
+once into the numeric objects the solvers use.
+
+Every error becomes a :class:`~ridecli.errors.ConfigError` with one line
+``source: [a -> b] message``, naming the file (or the ``--set`` override), the field path, what
+was expected and what was given.
+
+The package by job: :mod:`~ridecli.config.fields` (finite strict numbers, their limits, speed
+specs), the schemas :mod:`~ridecli.config.vehicle`, :mod:`~ridecli.config.road`,
+:mod:`~ridecli.config.run` and :mod:`~ridecli.config.optimise`, :mod:`~ridecli.config.loading`
+(safe YAML, ``--set``, validation), :mod:`~ridecli.config.messages` (the one-line errors),
+:mod:`~ridecli.config.convert` (to the model objects) and :mod:`~ridecli.config.design`
+(design vector -> vehicle). Importing it loads neither the solvers nor numba nor matplotlib.
+"""
+
+from ridecli import reading
+from ridecli.config.convert import to_damper, to_road, to_run, to_vehicle
+from ridecli.config.design import VehicleBuilder
+from ridecli.config.fields import parse_speeds
+from ridecli.config.loading import (
+    Override,
+    load,
+    option_label,
+    parse_override,
+    parse_stroke,
+    validate,
+    yaml_text,
+)
+from ridecli.config.optimise import OptimiseConfig
+from ridecli.config.road import RoadConfig
+from ridecli.config.run import DEFAULT_STROKE, RunConfig, StrokeConfig
+from ridecli.config.vehicle import ConstraintConfig, VehicleConfig
+from ridecli.reading import excerpt
+
+#: The name ``ridecli/optimisation.py`` calls :func:`to_damper` by, until it calls it by that.
+_damper = to_damper
+
+__all__ = [
+    "DEFAULT_STROKE",
+    "ConstraintConfig",
+    "OptimiseConfig",
+    "Override",
+    "RoadConfig",
+    "RunConfig",
+    "StrokeConfig",
+    "VehicleBuilder",
+    "VehicleConfig",
+    "excerpt",
+    "load",
+    "option_label",
+    "parse_override",
+    "parse_speeds",
+    "parse_stroke",
+    "reading",
+    "to_damper",
+    "to_road",
+    "to_run",
+    "to_vehicle",
+    "validate",
+    "yaml_text",
+]

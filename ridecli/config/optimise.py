@@ -1,0 +1,169 @@
+"""The optimise config's schema: design variables, eq. (22)'s objective, the budget and every
+algorithm's parameters (spec section 6)."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field, field_validator, model_validator
+
+from ridecli.config.fields import (
+    REALISATION_LIMIT,
+    FieldsError,
+    Finite,
+    NonNegativeFinite,
+    PositiveFinite,
+    PositiveInt,
+    SpeedSpec,
+    Strict,
+    StrictBool,
+    StrictInt,
+    parse_speeds,
+)
+from ridecli.reading import excerpt
+
+#: Units of design variables inferred from the last part of their config path.
+VARIABLE_UNITS = {"stiffness": "N/m", "damping": "N s/m", "c2": "-", "c3": "-", "eta": "-",
+                  "n": "-", "mass": "kg", "pitch_inertia": "kg m^2", "x": "m", "offset": "m"}
+
+
+class VariableConfig(Strict):
+    """One design variable: a vehicle config field and its bounds (in the config's units)."""
+
+    path: str = Field(description="dotted vehicle config path, e.g. suspension.front.stiffness")
+    lower: Finite
+    upper: Finite
+    unit: str | None = Field(None, description="default: inferred from the path")
+
+    @model_validator(mode="after")
+    def _ordered(self):
+        if not self.lower < self.upper:
+            raise ValueError(f"lower ({self.lower}) must be below upper ({self.upper})")
+        last = self.path.rsplit(".", 1)[-1]
+        if self.unit is None and last != "c1" and last not in VARIABLE_UNITS:
+            raise ValueError(f"give the unit of {excerpt(self.path)} (none is known for "
+                             f"{excerpt(last)})")
+        return self
+
+
+class ObjectiveConfig(Strict):
+    """Eq. (22) and how it is evaluated."""
+
+    mode: Literal["normalised", "raw"] = Field(
+        "normalised", description="normalised: each fi over its value at the original design; "
+        "raw: the plain sum of the SI values (m/s^2, m, m, -, -)")
+    terms: dict[str, str] = Field(
+        default_factory=lambda: {"f1": "aw_seat", "f2": "sws_front", "f3": "sws_rear",
+                                 "f4": "dtl_front", "f5": "dtl_rear"},
+        description="eq. (22)'s terms: name -> response key (SI: mm become m); default the "
+        "paper's f1..f5; checked against the vehicle's responses")
+    weights: dict[str, NonNegativeFinite] = Field(
+        default_factory=dict, description="weight of each term, default 1")
+    speeds: SpeedSpec = Field([60.0], description="[km/h]; the objective is the mean over them")
+    method: Literal["statlin", "time"] = "statlin"
+    realisations: PositiveInt = Field(1, le=REALISATION_LIMIT,
+                                      description="frozen roads of the time method")
+
+    @field_validator("speeds", mode="before")
+    @classmethod
+    def _parse_speeds(cls, value):
+        return parse_speeds(value)
+
+    @field_validator("terms")
+    @classmethod
+    def _some_terms(cls, value):
+        if not value:
+            raise ValueError("expected at least one term (name: response key, e.g. f1: "
+                             "aw_seat), got none")
+        return value
+
+    @field_validator("weights")
+    @classmethod
+    def _weights_of_terms(cls, value, info):
+        terms = info.data.get("terms")
+        unknown = [name for name in value if terms is not None and name not in terms]
+        if unknown:
+            raise ValueError(f"expected weights of the terms ({', '.join(terms)}), got "
+                             f"{', '.join(unknown)}")
+        if terms and all(value.get(name, 1.0) == 0 for name in terms):
+            raise ValueError("expected a positive weight of at least one term (with every "
+                             "weight 0 the objective is 0 for every design), got all 0")
+        return value
+
+
+class SwarmConfig(Strict):
+    """PSO parameters (``ridecli/optimise/swarm.py``)."""
+
+    population: StrictInt = Field(40, ge=2)
+    inertia: Finite = Field(0.7298, ge=0, lt=1)
+    cognitive: NonNegativeFinite = 1.49618
+    social: NonNegativeFinite = 1.49618
+    velocity_clamp: Finite = Field(0.2, gt=0, le=1)
+
+
+class CuckooConfig(Strict):
+    """Cuckoo-search parameters (``ridecli/optimise/cuckoo.py``)."""
+
+    nests: StrictInt = Field(25, ge=3)
+    discovery: Finite = Field(0.25, gt=0, lt=1)
+    step_scale: PositiveFinite = 1.0
+    levy_exponent: Finite = Field(1.5, gt=0, le=2)
+
+
+class GeneticConfig(Strict):
+    """GA parameters (``ridecli/optimise/genetic.py``)."""
+
+    population: StrictInt = Field(40, ge=4)
+    crossover: Finite = Field(0.9, ge=0, le=1)
+    eta_c: PositiveFinite = 15.0
+    eta_m: PositiveFinite = 20.0
+    mutation: Finite | None = Field(None, ge=0, le=1, description="default 1/n_var")
+    elites: StrictInt = Field(2, ge=0)
+
+
+class DirectConfig(Strict):
+    """DIRECT parameters (``ridecli/optimise/direct.py``)."""
+
+    penalty: PositiveFinite = 1000.0
+    locally_biased: StrictBool = True
+    eps: PositiveFinite = 1e-4
+
+
+class DifferentialConfig(Strict):
+    """Differential-evolution parameters (``ridecli/optimise/differential.py``)."""
+
+    population: StrictInt = Field(40, ge=4)
+    mutation: tuple[NonNegativeFinite, NonNegativeFinite] = (0.5, 1.0)
+    recombination: Finite = Field(0.7, ge=0, le=1)
+    penalty: PositiveFinite = 1000.0
+
+
+class AlgorithmsConfig(Strict):
+    """Parameters of every algorithm."""
+
+    pso: SwarmConfig = Field(default_factory=SwarmConfig)
+    cs: CuckooConfig = Field(default_factory=CuckooConfig)
+    ga: GeneticConfig = Field(default_factory=GeneticConfig)
+    direct: DirectConfig = Field(default_factory=DirectConfig)
+    de: DifferentialConfig = Field(default_factory=DifferentialConfig)
+
+
+class OptimiseConfig(Strict):
+    """The optimisation problem and its algorithms (spec section 6)."""
+
+    variables: dict[str, VariableConfig]
+    objective: ObjectiveConfig = Field(default_factory=ObjectiveConfig)
+    budget: PositiveInt = Field(2000, description="model evaluations per algorithm")
+    final_realisations: PositiveInt = Field(
+        8, le=REALISATION_LIMIT, description="time-domain realisations of the final "
+        "re-evaluation")
+    workers: PositiveInt = Field(1, le=256, description="local processes evaluating each "
+                                 "batch; at most 256, more than any host has cores")
+    algorithms: AlgorithmsConfig = Field(default_factory=AlgorithmsConfig)
+
+    @model_validator(mode="after")
+    def _variables(self):
+        if not self.variables:
+            raise FieldsError("give at least one design variable", ("variables",))
+        return self
+
