@@ -30,6 +30,7 @@ from ridecli.config.loading import (
     validate,
     yaml_text,
 )
+from ridecli.config.messages import setter
 from ridecli.config.optimise import OptimiseConfig
 from ridecli.config.road import RoadConfig
 from ridecli.config.run import DEFAULT_STROKE, RunConfig, StrokeConfig
@@ -56,6 +57,7 @@ __all__ = [
     "parse_speeds",
     "parse_stroke",
     "reading",
+    "setter",
     "to_damper",
     "to_road",
     "to_run",

@@ -94,18 +94,37 @@ def _shared(parts, path):
     return count
 
 
-def _owner(parts, overrides, kind):
-    """The last override that set the field at ``parts`` (the field itself, one inside it, or
-    the unknown field it created); failing that, for one field's error, the last override of
-    a sibling or a child of the field, which it may have left incomplete."""
-    exact = nearby = None
+def setter(overrides, parts, inside=False):
+    """The last override that set the field at ``parts``: the field itself or a mapping that
+    holds it, and with ``inside`` also a field inside it; None for none.
+
+    Parameters
+    ----------
+    overrides : sequence of Override
+        The overrides of one section, in the order they were applied.
+    parts : tuple of str
+        The field's path in the section.
+    inside : bool
+        Whether an override of a field inside ``parts`` counts (one that set an unknown
+        field, or a value found wrong only where it sits in the mapping at ``parts``).
+    """
+    found = None
     for override in overrides:
         shared = _shared(parts, override.path)
-        if shared == len(override.path) or (kind == "extra_forbidden" and shared == len(parts)):
-            exact = override
-        elif kind != "fields" and parts and shared >= len(parts) - 1 >= 1:
-            nearby = override
-    return exact or nearby
+        if shared == len(override.path) or (inside and shared == len(parts)):
+            found = override
+    return found
+
+
+def _owner(parts, overrides, kind):
+    """The last override that set the field at ``parts`` (see :func:`setter`; for an unknown
+    field, also the override that created it); failing that, for one field's error, the last
+    override of a sibling or a child of the field, which it may have left incomplete."""
+    exact = setter(overrides, parts, inside=kind == "extra_forbidden")
+    if exact is not None or kind == "fields" or not parts:
+        return exact
+    nearby = [o for o in overrides if _shared(parts, o.path) >= len(parts) - 1 >= 1]
+    return nearby[-1] if nearby else None
 
 
 def _label(override):
