@@ -182,6 +182,12 @@ class Override:
     ----------
     label : str
         How errors name it, e.g. ``--set road.class=B`` or ``--speeds 100:30:10``.
+    section : str
+        The config it overrides: ``vehicle``, ``road``, ``run`` or ``optimise``.
+    path : tuple of str
+        The field's keys inside that config.
+    value : object
+        The value to set, as YAML read it.
     """
 
     label: str
@@ -193,8 +199,14 @@ class Override:
 def parse_override(text):
     """Parse ``dotted.path=value``; the value is read as YAML (numbers, lists, strings).
 
-    Paths starting with ``road.`` or ``run.`` address those configs; any other path (optionally
-    starting with ``vehicle.``) addresses the vehicle.
+    Paths starting with ``road.``, ``run.`` or ``optimise.`` address those configs; any other
+    path (optionally starting with ``vehicle.``) addresses the vehicle.
+
+    Raises
+    ------
+    ConfigError
+        One line naming the ``--set``: no ``=``, an empty key, no field after the section, or
+        a value that YAML refuses (a malformed one is kept as text).
     """
     key, equals, raw = text.partition("=")
     label = f"--set {excerpt(key, quote=False)}{equals}{excerpt(raw, quote=False)}"
@@ -232,7 +244,24 @@ def _apply(document, override):
 
 
 def validate(section, document, source, overrides=()):
-    """Validate a section's document; raise ConfigError naming the source and field path."""
+    """Validate a section's document; raise ConfigError naming the source and field path.
+
+    Parameters
+    ----------
+    section : str
+        ``vehicle``, ``road``, ``run`` or ``optimise``.
+    document : dict
+        The section's fields, overrides applied.
+    source : str
+        How errors name the document (its file), unless an override set the failing field.
+    overrides : sequence of Override
+        The section's overrides applied to ``document``.
+
+    Returns
+    -------
+    pydantic model
+        The validated config of the section (see :data:`MODELS`).
+    """
     model = MODELS[section]
     try:
         return model.model_validate(document)
@@ -246,6 +275,15 @@ def validate(section, document, source, overrides=()):
 
 def load(section, path=None, overrides=()):
     """Load a section from a YAML file (or the built-in default) with overrides applied.
+
+    Parameters
+    ----------
+    section : str
+        ``vehicle``, ``road``, ``run`` or ``optimise``.
+    path : path-like, optional
+        The section's YAML file; None for the built-in default (``ridecli/defaults``).
+    overrides : sequence of Override
+        Overrides of any section; those of ``section`` are applied, in order.
 
     Returns
     -------
