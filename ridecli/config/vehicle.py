@@ -58,8 +58,8 @@ _VELOCITY_SCALE = {"mm/s": 1e3, "m/s": 1.0}
 
 
 class _Law(Strict):
-    """A damper law: one that the damper model refuses is refused here, with the config's path
-    and source."""
+    """A damper law, which each subclass converts to the numeric model with ``to_damper()``:
+    one that the damper model refuses is refused here, with the config's path and source."""
 
     @model_validator(mode="after")
     def _buildable(self):
