@@ -17,7 +17,6 @@ specs), the schemas :mod:`~ridecli.config.vehicle`, :mod:`~ridecli.config.road`,
 (design vector -> vehicle). Importing it loads neither the solvers nor numba nor matplotlib.
 """
 
-from ridecli import reading
 from ridecli.config.convert import to_damper, to_road, to_run, to_vehicle
 from ridecli.config.design import VehicleBuilder
 from ridecli.config.fields import parse_speeds
@@ -35,7 +34,6 @@ from ridecli.config.optimise import OptimiseConfig
 from ridecli.config.road import RoadConfig
 from ridecli.config.run import DEFAULT_STROKE, RunConfig, StrokeConfig
 from ridecli.config.vehicle import ConstraintConfig, VehicleConfig
-from ridecli.reading import excerpt
 
 #: The name ``ridecli/optimisation.py`` calls :func:`to_damper` by, until it calls it by that.
 _damper = to_damper
@@ -50,13 +48,11 @@ __all__ = [
     "StrokeConfig",
     "VehicleBuilder",
     "VehicleConfig",
-    "excerpt",
     "load",
     "option_label",
     "parse_override",
     "parse_speeds",
     "parse_stroke",
-    "reading",
     "setter",
     "to_damper",
     "to_road",

@@ -7,7 +7,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from ridecli import config
+from ridecli import config, reading
 from ridecli.errors import ConfigError, ModelError
 from ridecli.study import load_setup
 from ridecli.vehicle import assemble
@@ -96,8 +96,8 @@ def test_a_long_value_is_an_excerpt_in_time_and_length():
     for _ in range(8):
         shared = [shared] * 9  # 9**9 leaves, as billion laughs would build
     start = time.perf_counter()
-    text = config.excerpt(shared)
-    assert len(text) <= config.reading.EXCERPT_LIMIT + 3
+    text = reading.excerpt(shared)
+    assert len(text) <= reading.EXCERPT_LIMIT + 3
     # a full repr would take minutes; the excerpt milliseconds (10 s: room for a loaded host)
     assert time.perf_counter() - start < 10.0
 
