@@ -1,8 +1,48 @@
-"""ride: ride comfort simulation and optimisation of a commercial vehicle."""
+"""ride: ride comfort simulation and optimisation of a commercial vehicle.
 
+The public API (``docs/api.md``): the commands as functions returning typed results, loaded on
+first use so that ``import ridecli`` stays light (neither numpy-heavy modules nor pydantic).
+"""
+
+from importlib import import_module
 from importlib.metadata import PackageNotFoundError, version
 
 try:
     __version__ = version("ridecli")
 except PackageNotFoundError:  # running from a source tree that was not installed
     __version__ = "0.0.0+unknown"
+
+#: Public name -> the module that defines it.
+_EXPORTS = {
+    "load_vehicle": "ridecli.api",
+    "load_road": "ridecli.api",
+    "simulate": "ridecli.api",
+    "compare_damping": "ridecli.api",
+    "sweep": "ridecli.api",
+    "optimise": "ridecli.api",
+    "suspension_problem": "ridecli.api",
+    "Problem": "ridecli.api",
+    "Result": "ridecli.results",
+    "SimulationResult": "ridecli.results",
+    "ComparisonResult": "ridecli.results",
+    "SweepResult": "ridecli.results",
+    "OptimisationResult": "ridecli.results",
+    "OptimiseResult": "ridecli.results",
+    "ConfigError": "ridecli.errors",
+    "RideError": "ridecli.errors",
+}
+
+__all__ = ["__version__", *_EXPORTS]
+
+
+def __getattr__(name):
+    """Import a public name's module on first use (PEP 562)."""
+    if name not in _EXPORTS:
+        raise AttributeError(f"module 'ridecli' has no attribute {name!r}")
+    value = getattr(import_module(_EXPORTS[name]), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(__all__)

@@ -169,13 +169,13 @@ TERMINAL_KEYS = ("speed_kmh", "aw_seat", "aw_seat_wk", "sws_front", "sws_rear", 
                  "dtl_rear", "comfort")
 
 
-def _table(document, title):
-    """A rich table of a document's rows, columns ``name [unit]``."""
+def _table(result, title):
+    """A rich table of a result's rows, columns ``name [unit]``."""
     from rich.markup import escape
     from rich.table import Table
 
-    units = document["units"]
-    rows = document["rows"]
+    units = result.units
+    rows = result.rows
     table = Table(title=title, show_lines=False)
     keys = [k for k in TERMINAL_KEYS if k in units]
     for key in keys:
@@ -203,22 +203,22 @@ def _table(document, title):
     return table
 
 
-def _constraints_table(document):
+def _constraints_table(result):
     """A rich table of the constraint values (± their standard error when sampled over
     roads), margins and verdicts (yes, NO, uncertain within 2 SE of the limit)."""
     from rich.table import Table
 
-    sampled = any(c.get("standard_error") is not None for c in document["constraints"].values())
+    sampled = any(c.get("standard_error") is not None for c in result.constraints)
     table = Table(title="constraints (eqs. 24-26" + ("; value ± 1 SE over the roads, "
                                                       "uncertain within 2 SE)" if sampled else ")"))
     for header in ("constraint", "eq.", "value", "lower", "upper", "margin", "ok"):
         table.add_column(header)
-    for name, c in document["constraints"].items():
+    for c in result.constraints:
         error = c.get("standard_error")
         value = f"{c['value']:.4g}" + ("" if error is None else f"±{error:.2g}")
         verdict = c.get("verdict", "yes" if c["satisfied"] else "no")
         table.add_row(
-            name, c["equation"], f"{value} {c['unit']}",
+            c["constraint"], c["equation"], f"{value} {c['unit']}",
             "-" if c["lower"] is None else f"{c['lower']:.4g}",
             "-" if c["upper"] is None else f"{c['upper']:.4g}",
             f"{c['margin']:.3g}", "NO" + verdict[2:] if verdict.startswith("no") else verdict,
@@ -263,20 +263,20 @@ def simulate(
     setup = study.load_setup(vehicle, road, config, set_ or (), options)
     if out is not None:
         _claim(out)
-    document = study.simulate(setup)
+    result = study.simulate(setup)
     if out is not None:
-        outputs.write_simulate(document, out)
+        outputs.write_simulate(result, out)
     if json_output:
-        sys.stdout.write(io.json_text(document))
+        sys.stdout.write(io.json_text(result.to_dict()))
         return
-    for note in document.get("notes", []):
+    for note in result.notes:
         typer.echo(f"note: {note}", err=True)
     console = _console()
-    title = (f"ride simulate: {setup.vehicle.name or 'vehicle'}, method {document['method']}, "
-             f"damping {document['damping']}, {document['realisations']} realisation(s)")
-    console.print(_table(document, title))
-    if document["constraints"]:
-        console.print(_constraints_table(document))
+    title = (f"ride simulate: {setup.vehicle.name or 'vehicle'}, method {result.method}, "
+             f"damping {result.damping}, {result.realisations} realisation(s)")
+    console.print(_table(result, title))
+    if result.constraints:
+        console.print(_constraints_table(result))
     if out is not None:
         console.print(f"wrote {out / 'simulate.csv'} and {out / 'simulate.json'}")
 
@@ -293,13 +293,13 @@ def _value_text(row, key, error_key):
     return text
 
 
-def _comparison_table(document, title):
-    """Rich table of a compare-damping document: one section per speed, a row per model."""
+def _comparison_table(result, title):
+    """Rich table of a compare-damping result: one section per speed, a row per model."""
     from rich import box
     from rich.markup import escape
     from rich.table import Table
 
-    units = document["units"]
+    units = result.units
     table = Table(title=title, box=box.SIMPLE_HEAD, collapse_padding=True)
     table.add_column("speed\n[km/h]", justify="right", no_wrap=True)
     table.add_column("model", no_wrap=True)
@@ -308,12 +308,12 @@ def _comparison_table(document, title):
     keys = [key for key in ("sws_front", "sws_rear", "dtl_front", "dtl_rear") if key in units]
     for key in keys:
         table.add_column(escape(f"{key}\n[{units[key]}]"), justify="right", no_wrap=True)
-    dampers = [key for key in units if key.startswith("c_eq ")]
-    for key in dampers:
-        table.add_column(escape(f"c_eq {key.rsplit('.', 1)[-1]}\n[{units[key]}]"),
-                         justify="right", no_wrap=True)
+    dampers = [damper["column"] for damper in result.dampers]
+    for damper in result.dampers:
+        table.add_column(escape(f"c_eq {damper['link'].rsplit('.', 1)[-1]}\n"
+                                f"[{units[damper['column']]}]"), justify="right", no_wrap=True)
     previous = None
-    for row in document["rows"]:
+    for row in result.rows:
         if previous is not None and row["speed_kmh"] != previous:
             table.add_section()
         previous = row["speed_kmh"]
@@ -361,44 +361,41 @@ def compare_damping(
                              run_defaults=study.SWEEP_DEFAULTS)
     if out is not None:
         _claim(out)
-    document = study.compare_damping(setup, stroke, reference)
+    result = study.compare_damping(setup, stroke, reference)
     if out is not None:
-        outputs.write_compare_damping(setup, document, out)
+        outputs.write_compare_damping(setup, result, out)
     if json_output:
-        sys.stdout.write(io.json_text(document))
+        sys.stdout.write(io.json_text(result.to_dict()))
         return
-    for note in document.get("notes", []):
+    for note in result.notes:
         typer.echo(f"note: {note}", err=True)
     console = _console()
-    stroke_used = document["stroke"]
+    stroke_used = result.stroke
     title = (f"ride compare-damping: {setup.vehicle.name or 'vehicle'}, "
-             f"{document['realisations']} realisation(s) shared by the time-domain models "
+             f"{result.realisations} realisation(s) shared by the time-domain models "
              "(±1 SE; ratios paired); "
-             f"eq. (8) at {stroke_used['amplitude [m]'] * 1e3:g} mm, "
-             f"{stroke_used['frequency [Hz]']:g} Hz")
-    console.print(_comparison_table(document, title))
-    if "reference" in document:
-        deviation = document["reference"]["rms_deviation [m/s^2]"]
+             f"eq. (8) at {stroke_used['amplitude'] * 1e3:g} mm, "
+             f"{stroke_used['frequency']:g} Hz")
+    console.print(_comparison_table(result, title))
+    if result.reference_deviation is not None:
         console.print(escape("RMS deviation of aw_seat from the reference [m/s^2]: ") + ", ".join(
-            f"{model} {value:.3g}" for model, value in deviation.items()))
+            f"{d['model']} {d['rms_deviation']:.3g}" for d in result.reference_deviation))
     if out is not None:
         console.print(f"wrote {out}/compare-damping.csv, .json and the plots")
 
 
-def _table3(document):
+def _table3(run):
     """Rich table of Table 3, one column per design: variables, objective, feasibility."""
     from rich import box
     from rich.markup import escape
     from rich.table import Table
 
-    rows = document["rows"]
-    objective = next(key for key in rows[0] if key.startswith("objective ["))
-    checked = next(key for key in rows[0] if key.startswith("time objective ["))
-    error = checked.replace("time objective", "time objective_se")
-    speeds = ", ".join(f"{s:g}" for s in document["objective"]["speeds [km/h]"])
-    table = Table(title=f"ride optimise: Table 3 ({document['objective']['method']} objective "
+    rows = run.rows
+    unit = run.units["objective"]
+    speeds = ", ".join(f"{s:g}" for s in run.objective["speeds_kmh"])
+    table = Table(title=f"ride optimise: Table 3 ({run.objective['method']} objective "
                   f"at {speeds} km/h; time-domain check over "
-                  f"{document['objective']['final_realisations']} roads)",
+                  f"{run.objective['final_realisations']} roads)",
                   box=box.SIMPLE_HEAD)
     table.add_column("", no_wrap=True)
     for row in rows:
@@ -407,17 +404,18 @@ def _table3(document):
     def line(label, cell):
         table.add_row(escape(label), *[cell(row) for row in rows])
 
-    for variable in document["variables"]:
-        header = f"{variable['name']} [{variable['unit']}]"
-        line(header, lambda row, header=header: f"{row[header]:.6g}")
+    for variable in run.variables:
+        name = variable["name"]
+        line(f"{name} [{variable['unit']}]", lambda row, name=name: f"{row[name]:.6g}")
     table.add_section()
-    line(objective, lambda row: f"{row[objective]:.5g}")
+    line(f"objective [{unit}]", lambda row: f"{row['objective']:.5g}")
     line("feasible", lambda row: "yes" if row["feasible"] else "NO")
     line("nfev", lambda row: "-" if row["nfev"] is None else str(row["nfev"]))
-    line("wall time [s]", lambda row: "-" if row["wall time [s]"] is None
-         else f"{row['wall time [s]']:.1f}")
-    line(checked, lambda row: _value_text(row, checked, error))
-    line("time feasible", lambda row: "yes" if row["time feasible"] else "NO")
+    line("wall time [s]", lambda row: "-" if row["wall_time"] is None
+         else f"{row['wall_time']:.1f}")
+    line(f"time objective [{unit}]",
+         lambda row: _value_text(row, "time_objective", "time_objective_se"))
+    line("time feasible", lambda row: "yes" if row["time_feasible"] else "NO")
     return table
 
 
@@ -550,7 +548,7 @@ def optimise_command(
         study.check_checkpoint_folder(out)
     try:
         with _OptimiseProgress() as progress:
-            document = optimisation.optimise(setup, names, out, resume is not None, progress)
+            run_result = optimisation.optimise(setup, names, out, resume is not None, progress)
     except KeyboardInterrupt as error:
         where = (f"the checkpoints in {out} keep every finished iteration; continue with: "
                  f"ride optimise --resume {out}") if out is not None else (
@@ -558,59 +556,59 @@ def optimise_command(
         typer.echo(f"interrupted: {where}", err=True)
         raise typer.Exit(_interrupt_code(error)) from None
     if out is not None:
-        optimisation.write_outputs(document, out, plots.convergence(document))
+        optimisation.write_outputs(run_result, out, plots.convergence(run_result))
     if json_output:
         from ridecli import io
 
-        shown = {key: value for key, value in document.items() if key != "best_designs"}
-        sys.stdout.write(io.json_text(shown))
+        sys.stdout.write(io.json_text(run_result.to_dict()))
         return
-    for note in document.get("notes", []):
+    for note in run_result.notes:
         typer.echo(f"note: {note}", err=True)
     console = _console()
-    console.print(_table3(document))
-    for name, result in document["results"].items():
-        if not result["success"]:
-            console.print(f"{name}: {result['message']}")
-        if result["failed_evaluations"]:
-            console.print(f"{name}: {result['failed_evaluations']} of {result['nfev']} candidates "
-                          "had no result and count as infeasible; the first: "
-                          f"{result['first_failure']['reason']}")
+    console.print(_table3(run_result))
+    for name, result in run_result.results.items():
+        if not result.success:
+            console.print(f"{name}: {result.message}")
+        if result.failed_evaluations:
+            console.print(f"{name}: {result.failed_evaluations} of {result.nfev} candidates "
+                          f"had no result and count as infeasible; the first: "
+                          f"{result.first_failure}")
     if out is not None:
-        best = ", ".join(f"best-{name}.yaml" for name in document["best_designs"])
+        best = ", ".join(f"best-{name}.yaml" for name in run_result.best_designs)
         console.print(f"wrote {out}/table3.csv, table3.json, convergence.csv, convergence.png, "
                       f"constraints.csv and {best}")
 
 
-def _table4(document):
+def _table4(result):
     """Rich table of Table 4: f1..f5 rows by speed, fall ratios with their average."""
     from rich import box
     from rich.markup import escape
     from rich.table import Table
 
-    table = Table(title=f"ride sweep: Table 4 ({document['method']} method, "
-                  f"{document['realisations']} realisation(s); average fall ratio ± its "
+    table = Table(title=f"ride sweep: Table 4 ({result.method} method, "
+                  f"{result.realisations} realisation(s); average fall ratio ± its "
                   "paired SE; every SE in table4.json)",
                   box=box.SIMPLE_HEAD, collapse_padding=True)
     table.add_column("", no_wrap=True)
     table.add_column(escape("speed [km/h]:"), no_wrap=True)
-    for column in document["columns"]:
+    columns, rows, error_rows = result.table4_wide()
+    for column in columns:
         table.add_column(column.replace(" km/h", "").replace("Average (%)", "Average"),
                          justify="right", no_wrap=True)
-    errors = {(row["quantity"], row["row"]): row for row in document["table4_se"]}
+    errors = {(row["quantity"], row["row"]): row for row in error_rows}
     previous, line = None, 0
-    for row in document["table4"]:
+    for row in rows:
         if previous is not None and row["quantity"] != previous:
             table.add_section()
         line = 0 if row["quantity"] != previous else line + 1
         previous = row["quantity"]
         name, unit = row["quantity"].split(" [", 1)
-        if "design" not in document:  # one row per quantity
+        if result.design_file is None:  # one row per quantity
             name, unit = row["quantity"], ""
         first = escape(name if line == 0 else f"[{unit}" if line == 1 else "")
         fall = row["row"] == "Fall ratio (%)"
         cells = []
-        for column in document["columns"]:
+        for column in columns:
             value = row[column]
             error = errors[(row["quantity"], row["row"])].get(column)
             if value is None:
@@ -659,16 +657,16 @@ def sweep(
                              run_defaults=study.SWEEP_DEFAULTS)
     if out is not None:
         _claim(out)
-    document = study.sweep(setup, design, psd_speed)
+    result = study.sweep(setup, design, psd_speed)
     if out is not None:
-        outputs.write_sweep(document, out)
+        outputs.write_sweep(result, out)
     if json_output:
-        sys.stdout.write(io.json_text(document))
+        sys.stdout.write(io.json_text(result.to_dict()))
         return
-    for note in document.get("notes", []):
+    for note in result.notes:
         typer.echo(f"note: {note}", err=True)
     console = _console()
-    console.print(_table4(document))
+    console.print(_table4(result))
     if out is not None:
         console.print(f"wrote {out}/table4.csv, table4.json and f-vs-speed.png")
 
@@ -725,7 +723,7 @@ def reproduce(
     except KeyboardInterrupt as error:
         typer.echo(f"interrupted: continue with: ride reproduce --out {out} --resume", err=True)
         raise typer.Exit(_interrupt_code(error)) from None
-    total = sum(record["seconds"].values())
+    total = sum(row["seconds"] for row in record["rows"])
     typer.echo(f"wrote {out}/report.md and every stage's files in {total:.1f} s")
 
 

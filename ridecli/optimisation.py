@@ -23,6 +23,7 @@ from ridecli.optimise.base import CheckpointError, Journal, minimize
 from ridecli.optimise.executors import ProcessExecutor, SerialExecutor
 from ridecli.problem import SuspensionProblem
 from ridecli.responses import unit_of
+from ridecli.results import OptimisationResult, OptimiseResult, csv_columns, snake
 
 #: How tables name the algorithms (the paper's abbreviations).
 LABELS = {"cs": "CS", "direct": "DIRECT", "ga": "GA", "pso": "PSO", "de": "DE"}
@@ -108,8 +109,8 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
 
     Returns
     -------
-    dict
-        The Table 3 document (see :func:`table3`).
+    OptimiseResult
+        Table 3 and every algorithm's result (see :func:`table3`).
     """
     record = manifest(setup, algorithms)
     folder = Path(directory) / CHECKPOINTS if directory is not None else None
@@ -157,36 +158,58 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
 
 
 def _term_columns(problem, prefix=""):
-    """(term index, speed index, header, factor to the response unit) of each f column."""
+    """(term index, speed index, key, factor to the response unit) of each f column: key the
+    term's name, with the speed (``f1_40kmh``) when the objective has several."""
     columns = []
     several = len(problem.speeds_kmh) > 1
-    for i, (term, (key, factor)) in enumerate(problem.terms.items()):
+    for i, (term, (_, factor)) in enumerate(problem.terms.items()):
         for s, speed in enumerate(problem.speeds_kmh):
-            where = f" @{speed:g}km/h" if several else ""
-            columns.append((i, s, f"{prefix}{term} {key}{where} [{unit_of(key)}]", 1 / factor))
+            where = "_" + snake(f"{speed:g}kmh") if several else ""
+            columns.append((i, s, f"{prefix}{term}{where}", 1 / factor))
     return columns
+
+
+def _term_units(problem):
+    """Unit and description of each term column (by the optimiser's method and by time)."""
+    units, descriptions = {}, {}
+    keys = list(problem.terms)
+    for i, s, key, _ in _term_columns(problem):
+        response = problem.terms[keys[i]][0]
+        at = f" at {problem.speeds_kmh[s]:g} km/h"
+        units[key] = units[f"time_{key}"] = unit_of(response)
+        descriptions[key] = f"{keys[i]}: {response}{at}"
+        descriptions[f"time_{key}"] = f"{keys[i]}: {response}{at}, time-domain check"
+    return units, descriptions
+
+
+def _term_records(problem, units):
+    """The ``terms`` section: a record per term of eq. (22) and objective speed."""
+    names = list(problem.terms)
+    return [{"term": names[i], "response": problem.terms[names[i]][0],
+             "speed_kmh": problem.speeds_kmh[s], "column": column, "unit": units[column],
+             "weight": float(problem.weights[i])}
+            for i, s, column, _ in _term_columns(problem)]
 
 
 def _constraint_rows(design, method, constraints):
     return [{"design": design, "evaluation": method, "constraint": c.name,
-             "equation": c.equation, **c.as_dict()} for c in constraints]
+             **c.as_dict()} for c in constraints]
 
 
 def _failures(problem, failed):
     """How many candidates had no result and why the first had none (evaluated again here:
     with worker processes the reason stayed in the worker)."""
     if not len(failed):
-        return {"failed_evaluations": 0}
+        return 0, None
     design = failed[0]
     problem.evaluate(design[None])
-    reason = problem.failures.get(tuple(float(x) for x in design), "unknown")
-    return {"failed_evaluations": len(failed),
-            "first_failure": {"x": design.tolist(), "reason": reason}}
+    return len(failed), problem.failures.get(tuple(float(x) for x in design), "unknown")
 
 
 def table3(setup, problem, results):
-    """The Table 3 document: original and each algorithm's best design, by the optimiser's
-    method and re-evaluated in the time domain over ``final_realisations`` roads."""
+    """The result of an optimisation run (:class:`ridecli.results.OptimiseResult`): Table 3,
+    the original and each algorithm's best design by the optimiser's method and re-evaluated
+    in the time domain over ``final_realisations`` roads."""
     optimise = setup.optimise
     names = list(results)
     designs = np.vstack([problem.original] + [results[name].x for name in names])
@@ -203,27 +226,34 @@ def table3(setup, problem, results):
         checked, reasons = None, [str(error)] * len(designs)
     units = problem.build.units(optimise.variables)
     objective_unit = "-" if optimise.objective.mode == "normalised" else "SI sum"
+    term_units, term_descriptions = _term_units(problem)
+    table_units = {"design": None, **dict(zip(optimise.variables, units, strict=True)),
+                   "objective": objective_unit, **{k: term_units[k] for _, _, k, _ in
+                                                   _term_columns(problem)},
+                   "feasible": None, "nfev": None, "wall_time": "s",
+                   "time_objective": objective_unit, "time_objective_se": objective_unit,
+                   **{k: term_units[k] for _, _, k, _ in _term_columns(problem, "time_")},
+                   "time_feasible": None}
     rows, constraint_rows, failures = [], [], []
     for d, label in enumerate(labels):
         row = {"design": label}
-        for name, unit, value in zip(optimise.variables, units, designs[d], strict=True):
-            row[f"{name} [{unit}]"] = float(value)
-        row[f"objective [{objective_unit}]"] = float(found["objective"][d])
-        for i, s, header, factor in _term_columns(problem):
-            row[header] = float(found["terms"][d, s, i] * factor)
+        for name, value in zip(optimise.variables, designs[d], strict=True):
+            row[name] = float(value)
+        row["objective"] = float(found["objective"][d])
+        for i, s, key, factor in _term_columns(problem):
+            row[key] = float(found["terms"][d, s, i] * factor)
         row["feasible"] = all(c.satisfied for c in found["constraints"][d])
         result = results[names[d - 1]] if d else None
         row["nfev"] = result.nfev if result else None
-        row["wall time [s]"] = result.wall_time if result else None
+        row["wall_time"] = result.wall_time if result else None
         failure = reasons[d]
-        row[f"time objective [{objective_unit}]"] = (
-            None if failure else float(checked["objective"][d]))
-        row[f"time objective_se [{objective_unit}]"] = float(
+        row["time_objective"] = None if failure else float(checked["objective"][d])
+        row["time_objective_se"] = float(
             np.nan if failure or per_realisation.shape[1] < 2 else
             np.std(per_realisation[d], ddof=1) / np.sqrt(per_realisation.shape[1]))
-        for i, s, header, factor in _term_columns(problem, prefix="time "):
-            row[header] = None if failure else float(checked["terms"][d, s, i] * factor)
-        row["time feasible"] = not failure and all(c.satisfied for c in checked["constraints"][d])
+        for i, s, key, factor in _term_columns(problem, prefix="time_"):
+            row[key] = None if failure else float(checked["terms"][d, s, i] * factor)
+        row["time_feasible"] = not failure and all(c.satisfied for c in checked["constraints"][d])
         rows.append(row)
         constraint_rows += _constraint_rows(label, problem.settings.method,
                                             found["constraints"][d])
@@ -231,34 +261,16 @@ def table3(setup, problem, results):
             failures.append(f"the time-domain check of {label} has no result: {failure}")
         else:
             constraint_rows += _constraint_rows(label, "time", checked["constraints"][d])
-    convergence = [{"algorithm": LABELS[name], **entry}
-                   for name in names for entry in results[name].history]
-    document = io.provenance("optimise", setup.documents, setup.run.seed)
-    document.update(
-        algorithms=names,
-        budget=optimise.budget,
-        objective={"mode": optimise.objective.mode, "method": optimise.objective.method,
-                   "speeds [km/h]": problem.speeds_kmh,
-                   "weights": {term: float(w) for term, w in zip(problem.terms,
-                                                                 problem.weights, strict=True)},
-                   "final_realisations": optimise.final_realisations},
-        variables=[{"name": name, "path": v.path, "unit": unit, "lower": v.lower,
-                    "upper": v.upper, "original": float(original)}
-                   for (name, v), unit, original in zip(optimise.variables.items(), units,
-                                                        problem.original, strict=True)],
-        rows=rows,
-        results={name: {"x": results[name].x.tolist(), "fun": results[name].fun,
-                        "violation": results[name].violation, "nfev": results[name].nfev,
-                        "nit": results[name].nit, "success": results[name].success,
-                        "message": results[name].message,
-                        "wall_time [s]": results[name].wall_time,
-                        **_failures(problem, results[name].failed)} for name in names},
-        convergence=convergence,
-        constraints=constraint_rows,
-        best_designs={name: best_design(problem.build, results[name].x,
-                                        f"best of {LABELS[name]}, ride optimise seed "
-                                        f"{setup.run.seed}") for name in names},
-    )
+    outcomes = {}
+    for name in names:
+        result = results[name]
+        count, reason = _failures(problem, result.failed)
+        outcomes[name] = OptimisationResult(
+            algorithm=name, label=LABELS[name], variables=list(optimise.variables),
+            x=result.x, fun=result.fun, violation=result.violation, nfev=result.nfev,
+            nit=result.nit, success=result.success, message=result.message,
+            wall_time=result.wall_time, history=result.history, failed_evaluations=count,
+            first_failure=reason)
     asked = max(optimise.final_realisations, optimise.objective.realisations
                 if optimise.objective.method == "time" else 1)
     notes = list(failures)
@@ -266,9 +278,28 @@ def table3(setup, problem, results):
         notes.append("road.method file: a measured road is one realisation; the time-domain "
                      f"evaluations drove it once, not up to {asked} times, so they have no "
                      "standard errors")
-    if notes:
-        document["notes"] = notes
-    return document
+    return OptimiseResult(
+        config=setup.documents, seed=setup.run.seed, units=table_units, rows=rows, notes=notes,
+        budget=optimise.budget,
+        objective={"mode": optimise.objective.mode, "method": optimise.objective.method,
+                   "speeds_kmh": problem.speeds_kmh, "unit": objective_unit,
+                   "final_realisations": optimise.final_realisations},
+        terms=_term_records(problem, term_units),
+        variables=[{"name": name, "path": v.path, "unit": unit, "lower": v.lower,
+                    "upper": v.upper, "original": float(original)}
+                   for (name, v), unit, original in zip(optimise.variables.items(), units,
+                                                        problem.original, strict=True)],
+        results=outcomes,
+        descriptions={"objective": "eq. (22) by the optimiser's method",
+                      "time_objective": "eq. (22) in the time domain over final_realisations "
+                                        "roads", **term_descriptions},
+        convergence=[{"algorithm": LABELS[name], **entry}
+                     for name in names for entry in results[name].history],
+        constraints=constraint_rows,
+        best_designs={name: best_design(problem.build, results[name].x,
+                                        f"best of {LABELS[name]}, ride optimise seed "
+                                        f"{setup.run.seed}") for name in names},
+    )
 
 
 def _link_node(document, group, name):
@@ -319,27 +350,26 @@ CONSTRAINT_COLUMNS = [(key, key) for key in ("design", "evaluation", "constraint
                                              "satisfied", "standard_error", "verdict")]
 
 
-def write_outputs(document, directory, convergence_png):
-    """Write Table 3, convergence, constraints and the best designs as one unit
-    (:func:`ridecli.outdir.commit`), then remove the run's checkpoints (only once everything
-    they protect is on disk)."""
+def write_outputs(run, directory, convergence_png):
+    """Write Table 3, convergence, constraints and the best designs of an
+    :class:`~ridecli.results.OptimiseResult` as one unit (:func:`ridecli.outdir.commit`), then
+    remove the run's checkpoints (only once everything they protect is on disk)."""
     from ridecli import outdir
 
     directory = Path(directory)
-    table = [(key, key) for key in document["rows"][0]]
-    shown = {key: value for key, value in document.items() if key != "best_designs"}
-    files = {"table3.csv": io.csv_text(document["rows"], table),
-             "table3.json": io.json_text(shown),
-             "convergence.csv": io.csv_text(document["convergence"], CONVERGENCE_COLUMNS),
+    document = run.to_dict()
+    files = {"table3.csv": io.csv_text(run.rows, csv_columns(run.units)),
+             "table3.json": io.json_text(document),
+             "convergence.csv": io.csv_text(run.convergence, CONVERGENCE_COLUMNS),
              "convergence.png": convergence_png,
-             "constraints.csv": io.csv_text(document["constraints"], CONSTRAINT_COLUMNS)}
+             "constraints.csv": io.csv_text(run.constraints, CONSTRAINT_COLUMNS)}
     stroke = configuration.DEFAULT_STROKE
-    for name, vehicle in document["best_designs"].items():
-        result = document["results"][name]
-        header = (f"Best design of {LABELS[name]} from ride optimise (ride "
-                  f"{document['ride_version']}, seed {document['seed']}): objective "
-                  f"{result['fun']:.6g} by {document['objective']['method']}, "
-                  f"{'feasible' if result['success'] else 'INFEASIBLE'}.\n"
+    for name, vehicle in run.best_designs.items():
+        result = run.results[name]
+        header = (f"Best design of {result.label} from ride optimise (ride "
+                  f"{document['ride_version']}, seed {run.seed}): objective "
+                  f"{result.fun:.6g} by {run.objective['method']}, "
+                  f"{'feasible' if result.success else 'INFEASIBLE'}.\n"
                   "Each damped link's 'damping' (the equivalent linear coefficient used by "
                   "--damping equivalent) is the original's\n"
                   f"times c_e(optimised law) / c_e(original law), eq. (8) at a "

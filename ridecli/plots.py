@@ -25,40 +25,71 @@ _MODEL_STYLE = {
 }
 
 
-def _png(figure):
+def png(figure):
     """PNG bytes of a figure."""
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", dpi=DPI, bbox_inches="tight")
     return buffer.getvalue()
 
 
-def aw_against_speed(document):
+def aw_against_speed_figure(result):
     """Seat aw of each damper model against speed, +-1 SE (the paper's Figure 7).
 
     Parameters
     ----------
-    document : dict
-        A ``compare-damping`` document; its reference rows are overlaid when present.
+    result : ComparisonResult
+        Its reference rows (model ``reference``) are overlaid when present.
     """
     figure = Figure(figsize=(7.0, 4.5))
     axes = figure.add_subplot()
     for model, style in _MODEL_STYLE.items():
-        rows = [row for row in document["rows"] if row["model"] == model]
+        rows = [row for row in result.rows if row["model"] == model]
         speed = [row["speed_kmh"] for row in rows]
         value = [row["aw_seat"] for row in rows]
         error = [row.get("aw_seat_se") or 0.0 for row in rows]
         axes.errorbar(speed, value, yerr=error, capsize=3, label=model, **style)
-    reference = [row for row in document["rows"] if row["model"] == "reference"]
+    reference = [row for row in result.rows if row["model"] == "reference"]
     if reference:
         axes.plot([row["speed_kmh"] for row in reference], [row["aw_seat"] for row in reference],
-                  "kx", markersize=9, label=f"reference ({document['reference']['file']})")
+                  "kx", markersize=9, label=f"reference ({result.reference_file})")
     axes.set_xlabel("speed [km/h]")
     axes.set_ylabel("aw_seat [m/s$^2$] (paper weighting, eqs. 15-17)")
-    axes.set_title(f"seat comfort by damper model, {document['realisations']} realisation(s), "
+    axes.set_title(f"seat comfort by damper model, {result.realisations} realisation(s), "
                    "±1 SE")
     axes.grid(True, alpha=0.3)
     axes.legend(fontsize=8)
-    return _png(figure)
+    return figure
+
+
+def aw_against_speed(result):
+    """PNG bytes of :func:`aw_against_speed_figure`."""
+    return png(aw_against_speed_figure(result))
+
+
+#: Responses :func:`responses_figure` draws, those a vehicle has.
+_RESPONSES = ("aw_seat", "aw_seat_wk", "sws_front", "sws_rear", "dtl_front", "dtl_rear")
+
+
+def responses_figure(result):
+    """Each main response of a ``simulate`` result against speed, +-1 SE.
+
+    Parameters
+    ----------
+    result : SimulationResult
+    """
+    keys = [key for key in _RESPONSES if key in result.units]
+    figure = Figure(figsize=(4.0 * len(keys), 3.5), layout="constrained")
+    speed = [row["speed_kmh"] for row in result.rows]
+    for index, key in enumerate(keys):
+        axes = figure.add_subplot(1, len(keys), index + 1)
+        error = [row.get(f"{key}_se") or 0.0 for row in result.rows]
+        axes.errorbar(speed, [row[key] for row in result.rows], yerr=error, capsize=3,
+                      marker="o")
+        axes.set_xlabel("speed [km/h]")
+        axes.set_ylabel(f"{key} [{result.units[key]}]".replace("^2", "$^2$"))
+        axes.grid(True, alpha=0.3)
+    figure.suptitle(f"ride simulate: {result.method} method, {result.damping} damping")
+    return figure
 
 
 def damper_curves(dampers, velocity_limit):
@@ -98,7 +129,7 @@ def damper_curves(dampers, velocity_limit):
             inset.set_xlabel("v [mm/s]", fontsize=7)
             inset.set_ylabel("F [N]", fontsize=7)
             inset.tick_params(labelsize=6)
-    return _png(figure)
+    return png(figure)
 
 
 def equivalent_coefficient(curves, amplitude, frequency):
@@ -133,23 +164,23 @@ def equivalent_coefficient(curves, amplitude, frequency):
         axis.set_minor_formatter(ScalarFormatter())
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(fontsize=8)
-    return _png(figure)
+    return png(figure)
 
 
-def convergence(document):
+def convergence_figure(run):
     """Best objective against iteration for every algorithm (the paper's Figure 9).
 
     Parameters
     ----------
-    document : dict
-        A ``ride optimise`` document; its ``convergence`` rows are plotted (best feasible
-        objective where one was seen, dashed best-by-Deb's-rules before that).
+    run : OptimiseResult
+        Its ``convergence`` records are plotted (best feasible objective where one was seen,
+        dashed best-by-Deb's-rules before that).
     """
     figure = Figure(figsize=(7.0, 4.5))
     axes = figure.add_subplot()
-    labels = list(dict.fromkeys(row["algorithm"] for row in document["convergence"]))
+    labels = list(dict.fromkeys(row["algorithm"] for row in run.convergence))
     for number, label in enumerate(labels):
-        rows = [row for row in document["convergence"] if row["algorithm"] == label]
+        rows = [row for row in run.convergence if row["algorithm"] == label]
         iteration = np.array([row["iteration"] for row in rows])
         feasible = np.array([np.nan if row["best_feasible"] is None else row["best_feasible"]
                              for row in rows], dtype=float)
@@ -159,63 +190,67 @@ def convergence(document):
         if before.any():
             axes.plot(iteration[before], best[before], color=f"C{number}", linestyle="--",
                       label=f"{label} (infeasible, least violation)")
-    original = document["rows"][0]
-    key = next(k for k in original if k.startswith("objective ["))
-    axes.axhline(original[key], color="0.4", linewidth=0.8, linestyle=":",
+    axes.axhline(run.original["objective"], color="0.4", linewidth=0.8, linestyle=":",
                  label="original design")
     axes.set_xscale("log")
     axes.set_xlabel("iteration")
-    axes.set_ylabel(key.replace("objective", "objective f, eq. (22)"))
-    axes.set_title(f"convergence at a budget of {document['budget']} evaluations "
-                   f"({document['objective']['method']})")
+    axes.set_ylabel(f"objective f, eq. (22) [{run.units['objective']}]")
+    axes.set_title(f"convergence at a budget of {run.budget} evaluations "
+                   f"({run.objective['method']})")
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(fontsize=8)
-    return _png(figure)
+    return figure
 
 
-def f_against_speed(document):
+def convergence(run):
+    """PNG bytes of :func:`convergence_figure`."""
+    return png(convergence_figure(run))
+
+
+def f_against_speed_figure(result):
     """f1..f5 of each design against speed, +-1 SE (the paper's Figure 10), and the seat
     acceleration PSD of each design at one speed.
 
     Parameters
     ----------
-    document : dict
-        A ``ride sweep`` document.
+    result : SweepResult
     """
     figure = Figure(figsize=(13.0, 7.5), layout="constrained")
-    columns = [c for c in document["columns"] if c != "Average (%)"]
-    speeds = [float(c.split()[0]) for c in columns]
-    errors = {(row["quantity"], row["row"]): row for row in document["table4_se"]}
-    quantities = list(dict.fromkeys(row["quantity"] for row in document["table4"]))
-    for index, quantity in enumerate(quantities):
+    terms = list(dict.fromkeys((row["term"], row["response"], row["unit"])
+                               for row in result.table4 if row["row"] != "Fall ratio (%)"))
+    for index, (term, response, unit) in enumerate(terms):
         axes = figure.add_subplot(2, 3, index + 1)
         for number, label in enumerate(("Original", "Optimized")):
-            row = next((r for r in document["table4"]
-                        if r["quantity"] == quantity and r["row"] == label), None)
-            if row is None:
+            rows = [row for row in result.table4 if row["term"] == term and row["row"] == label]
+            if not rows:
                 continue
-            error = [errors[(quantity, label)][c] or 0.0 for c in columns]
-            axes.errorbar(speeds, [row[c] for c in columns], yerr=error, capsize=3,
+            axes.errorbar([row["speed_kmh"] for row in rows], [row["value"] for row in rows],
+                          yerr=[row["standard_error"] or 0.0 for row in rows], capsize=3,
                           marker="os"[number], color=f"C{3 * (1 - number)}", label=label)
         axes.set_xlabel("speed [km/h]")
-        axes.set_ylabel(quantity.replace("^2", "$^2$"))
+        axes.set_ylabel(f"{term} {response} [{unit}]".replace("^2", "$^2$"))
         axes.grid(True, alpha=0.3)
         axes.legend(fontsize=8)
     axes = figure.add_subplot(2, 3, 6)
-    psd = document["psd"]
-    frequency = np.asarray(psd["frequency [Hz]"])
+    frequency = np.array([record["frequency"] for record in result.psd])
     keep = (frequency > 0.3) & (frequency < 30)
-    for number, (label, values) in enumerate(psd["seat [(m/s^2)^2/Hz]"].items()):
-        axes.loglog(frequency[keep], np.asarray(values)[keep], color=f"C{3 * (1 - number)}",
-                    label=label)
+    for number, (label, key) in enumerate(zip(result.designs, result.designs_keys(),
+                                              strict=True)):
+        values = np.array([record[key] for record in result.psd])
+        axes.loglog(frequency[keep], values[keep], color=f"C{3 * (1 - number)}", label=label)
     axes.set_xlabel("frequency [Hz]")
     axes.set_ylabel("seat acceleration PSD [(m/s$^2$)$^2$/Hz]")
-    axes.set_title(f"at {psd['speed [km/h]']:g} km/h", fontsize=9)
+    axes.set_title(f"at {result.psd_speed_kmh:g} km/h", fontsize=9)
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(fontsize=8)
-    figure.suptitle(f"ride sweep: {document['method']} method, {document['realisations']} "
+    figure.suptitle(f"ride sweep: {result.method} method, {result.realisations} "
                     "realisation(s), ±1 SE")
-    return _png(figure)
+    return figure
+
+
+def f_against_speed(result):
+    """PNG bytes of :func:`f_against_speed_figure`."""
+    return png(f_against_speed_figure(result))
 
 
 def road_figure(distance, elevation, wavenumber, measured, line, model, label):
@@ -249,4 +284,4 @@ def road_figure(distance, elevation, wavenumber, measured, line, model, label):
     axes.set_ylabel("displacement PSD Gq(n) [m$^3$]")
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(fontsize=8)
-    return _png(figure)
+    return png(figure)

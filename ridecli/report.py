@@ -7,6 +7,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ridecli import io
+from ridecli.results import ComparisonResult, OptimiseResult, SweepResult
 
 
 def _table(header, rows):
@@ -33,7 +34,7 @@ def _setup(config, compare):
     vehicle, road, run, optimise = (config[k] for k in ("vehicle", "road", "run", "optimise"))
     front = vehicle["suspension"]["front"].get("damper", {})
     seat = vehicle["bodies"].get("seat", {})
-    stroke = compare["stroke"]
+    stroke = compare.stroke
     algorithms = optimise["algorithms"]
     rows = [
         ("eq. (5) velocity unit", front.get("velocity_unit", "-"),
@@ -59,7 +60,7 @@ def _setup(config, compare):
          f"{run['transient']} s transient, {run['realisations']} realisations, seed "
          f"{run['seed']}", "run config"),
         ("eq. (8) stroke",
-         f"{stroke['amplitude [m]'] * 1e3:g} mm at {stroke['frequency [Hz]']:g} Hz",
+         f"{stroke['amplitude'] * 1e3:g} mm at {stroke['frequency']:g} Hz",
          "`--equivalent-at`"),
         ("objective, eq. (22)", f"{optimise['objective']['mode']} by "
          f"{optimise['objective']['method']} at {optimise['objective']['speeds']} km/h",
@@ -82,7 +83,7 @@ def _setup(config, compare):
 def _damper_section(compare):
     rows = []
     by_speed = {}
-    for row in compare["rows"]:
+    for row in compare.rows:
         by_speed.setdefault(row["speed_kmh"], {})[row["model"]] = row
     for speed, models in by_speed.items():
         nonlinear, equivalent = models["nonlinear"], models["equivalent"]
@@ -98,35 +99,37 @@ def _damper_section(compare):
 
 
 def _table3(table3):
-    rows = table3["rows"]
-    variables = [f"{v['name']} [{v['unit']}]" for v in table3["variables"]]
-    objective = next(k for k in rows[0] if k.startswith("objective ["))
-    checked = next(k for k in rows[0] if k.startswith("time objective ["))
-    error = checked.replace("time objective", "time objective_se")
-    header = ["design", *variables, objective, "feasible", checked, "nfev", "wall time [s]"]
-    body = [[row["design"], *[_number(row[v], 6) for v in variables], _number(row[objective], 5),
-             "yes" if row["feasible"] else "no", _with_error(row[checked], row[error]),
+    units = table3.units
+    variables = [variable["name"] for variable in table3.variables]
+    header = ["design", *[f"{name} [{units[name]}]" for name in variables],
+              f"objective [{units['objective']}]", "feasible",
+              f"time objective [{units['time_objective']}]", "nfev", "wall time [s]"]
+    body = [[row["design"], *[_number(row[v], 6) for v in variables],
+             _number(row["objective"], 5), "yes" if row["feasible"] else "no",
+             _with_error(row["time_objective"], row["time_objective_se"]),
              row["nfev"] if row["nfev"] is not None else "-",
-             _number(row["wall time [s]"], 3)] for row in rows]
+             _number(row["wall_time"], 3)] for row in table3.rows]
     return _table(header, body)
 
 
 def _agreement(table3, best_label):
     """The best design's f1..f5 by the optimiser's method against the time-domain check."""
-    row = next(r for r in table3["rows"] if r["design"] == best_label)
+    row = next(r for r in table3.rows if r["design"] == best_label)
+    several = len(table3.objective["speeds_kmh"]) > 1
     rows = []
-    for key, value in row.items():
-        if key.startswith("f") and not key.startswith("feasible"):
-            timed = row[f"time {key}"]
-            difference = "-" if timed is None else f"{(value / timed - 1) * 100:+.1f} %"
-            rows.append((key, _number(value), _number(timed), difference))
-    method = table3["objective"]["method"]
+    for term in table3.terms:
+        value, timed = row[term["column"]], row[f"time_{term['column']}"]
+        where = f" @{term['speed_kmh']:g}km/h" if several else ""
+        difference = "-" if timed is None else f"{(value / timed - 1) * 100:+.1f} %"
+        rows.append((f"{term['term']} {term['response']}{where} [{term['unit']}]",
+                     _number(value), _number(timed), difference))
+    method = table3.objective["method"]
     return _table(("quantity", method, "time domain", f"{method} / time - 1"), rows)
 
 
 def _margins(table3, best_label):
     rows = []
-    for c in table3["constraints"]:
+    for c in table3.constraints:
         if c["evaluation"] == "time" and c["design"] in ("Original", best_label):
             value = _with_error(c["value"], c.get("standard_error"))
             verdict = c.get("verdict", "yes" if c["satisfied"] else "no")
@@ -138,16 +141,16 @@ def _margins(table3, best_label):
 
 
 def _table4(table4):
-    columns = table4["columns"]
-    body = [[row["quantity"], row["row"], *[_number(row[c]) for c in columns]]
-            for row in table4["table4"]]
+    columns, rows, _ = table4.table4_wide()
+    body = [[row["quantity"], row["row"], *[_number(row[c]) for c in columns]] for row in rows]
     return _table(["quantity", "row", *columns], body)
 
 
 def _comfort(table4):
     rows = []
-    original = table4["rows"]["Original"]
-    optimised = table4["rows"].get("Optimized", [{}] * len(original))
+    original = [row for row in table4.rows if row["design"] == "Original"]
+    optimised = [row for row in table4.rows if row["design"] == "Optimized"] or [{}] * len(
+        original)
     for before, after in zip(original, optimised, strict=True):
         rows.append((f"{before['speed_kmh']:g}", _number(before["aw_seat_wk"]),
                      before["comfort"], _number(after.get("aw_seat_wk")),
@@ -159,14 +162,14 @@ def _comfort(table4):
 def markdown(out, record):
     """The report of a reproduce run in ``out`` from its stages' files and its record."""
     out = Path(out)
-    compare = io.read_json(out / "compare-damping" / "compare-damping.json")
-    table3 = io.read_json(out / "optimise" / "table3.json")
-    table4 = io.read_json(out / "sweep" / "table4.json")
-    best = table4["design"]["algorithm"]
+    compare = ComparisonResult.from_dict(
+        io.read_json(out / "compare-damping" / "compare-damping.json"))
+    table3 = OptimiseResult.from_dict(io.read_json(out / "optimise" / "table3.json"))
+    table4 = SweepResult.from_dict(io.read_json(out / "sweep" / "table4.json"))
+    best = table4.design_algorithm
     road = record.get("road", {})
-    fall = next(row for row in table4["table4"]
-                if row["quantity"].startswith("f1 ") and row["row"] == "Fall ratio (%)")
-    seconds = record["seconds"]
+    fall = next(row for row in table4.table4_average if row["term"] == "f1")
+    seconds = {row["stage"]: row["seconds"] for row in record["rows"]}
     config = record["config"]
     sections = [
         f"# Ride comfort study: {config['vehicle'].get('name') or 'vehicle'}",
@@ -178,7 +181,7 @@ def markdown(out, record):
         "values used:\n\n" + _setup(config, compare),
         "## 1. Damper models (Figure 7): `compare-damping/`\n\n"
         "![seat aw against speed](compare-damping/aw-vs-speed.png)\n\n"
-        f"Paired over the same {compare['realisations']} roads (± 1 SE):\n\n"
+        f"Paired over the same {compare.realisations} roads (± 1 SE):\n\n"
         + _damper_section(compare),
         "## 2. Optimisation (Table 3, Figure 9): `optimise/`\n\n" + _table3(table3)
         + "\n\n![convergence](optimise/convergence.png)\n\n"
@@ -186,17 +189,17 @@ def markdown(out, record):
         "check:\n\n" + _agreement(table3, best)
         + "\n\nConstraint margins (time domain):\n\n" + _margins(table3, best),
         f"## 3. Speed sweep (Table 4, Figure 10): `sweep/`\n\nOriginal against the {best} "
-        f"design over the same {table4['realisations']} roads at every speed "
-        f"({table4['method']} method). The f1 fall ratio averages "
-        f"{fall['Average (%)']:.1f} %.\n\n" + _table4(table4)
+        f"design over the same {table4.realisations} roads at every speed "
+        f"({table4.method} method). The f1 fall ratio averages "
+        f"{fall['average']:.1f} %.\n\n" + _table4(table4)
         + "\n\n![f1..f5 against speed](sweep/f-vs-speed.png)\n\n"
         "Comfort band (ISO 2631-1 Annex C, Wk-weighted seat acceleration):\n\n"
         + _comfort(table4),
         "## 4. Road (Figure 4): `road/`\n\n![road profile and PSD](road/road.png)\n\n"
-        f"Realisation 0 of seed {record['seed']}: {road.get('length [m]', 0):.0f} m at "
-        f"{road.get('dx [m]', 0)} m spacing, RMS elevation "
-        f"{road.get('rms [m]', 0) * 1e3:.1f} mm; its PSD over the ISO line, median over "
-        f"0.05-5 cycles/m: {road.get('psd_over_iso_median (0.05-5 cycles/m)', float('nan')):.2f}.",
+        f"Realisation 0 of seed {record['seed']}: {road.get('length', 0):.0f} m at "
+        f"{road.get('dx', 0)} m spacing, RMS elevation "
+        f"{road.get('rms', 0) * 1e3:.1f} mm; its PSD over the ISO line, median over "
+        f"0.05-5 cycles/m: {road.get('psd_over_iso_median', float('nan')):.2f}.",
         "## Run time\n\n" + _table(("stage", "seconds"), [(name, f"{value:.1f}") for name, value
                                                          in seconds.items()])
         + f"\n\nTotal before this report: {sum(seconds.values()):.1f} s.",

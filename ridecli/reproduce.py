@@ -26,6 +26,7 @@ from ridecli import config as configuration
 from ridecli import io, optimisation, outdir, outputs, plots, report, study
 from ridecli.errors import ConfigError
 from ridecli.optimise import PAPER_ALGORITHMS
+from ridecli.results import SCHEMA_VERSION, OptimiseResult
 
 STAGES = ("compare-damping", "optimise", "sweep", "road", "report")
 MANIFEST = "reproduce.json"
@@ -50,21 +51,24 @@ def load(overrides=(), options=(), quick=False):
 
 def read_manifest(out):
     """The record of an unfinished run in ``out``."""
-    record = study.check_record(out, MANIFEST, "reproduce",
-                                fields=(("finished", list), ("seconds", dict)))
+    record = study.check_record(out, MANIFEST, "reproduce", fields=(("rows", list),))
+    if not all(isinstance(row, dict) and row.get("stage") in STAGES
+               and isinstance(row.get("seconds"), float | int) for row in record["rows"]):
+        raise ConfigError(f"{out / MANIFEST}: [rows] expected records of a stage and its "
+                          f"seconds, got {record['rows']!r:.60}")
     if record.get("complete"):
         raise ConfigError(f"{out}: that run finished; start a new one without --resume")
     return record
 
 
-def _best_algorithm(table3):
+def _best_algorithm(run):
     """The algorithm whose best design has the lowest objective among the feasible ones
     (by the optimiser's method), else the least violating."""
-    results = table3["results"]
-    feasible = [name for name, result in results.items() if result["success"]]
+    results = run.results
+    feasible = [name for name, result in results.items() if result.success]
     if feasible:
-        return min(feasible, key=lambda name: results[name]["fun"])
-    return min(results, key=lambda name: results[name]["violation"])
+        return min(feasible, key=lambda name: results[name].fun)
+    return min(results, key=lambda name: results[name].violation)
 
 
 def _bands(wavenumber, power, per_octave=12):
@@ -107,11 +111,16 @@ def _road_stage(setup, folder):
                                    "road.png": plots.road_figure(
         distance[shown], elevation[shown], wavenumber, measured, line, model, label)})
     band = (wavenumber >= 0.05) & (wavenumber <= 5.0)
-    return {"class": setup.road.road_class, "gq_n0 [m^3]": spectrum.gq_n0,
-            "length [m]": float(distance[-1]), "dx [m]": dx,
-            "rms [m]": float(np.std(elevation)),
-            "psd_over_iso_median (0.05-5 cycles/m)": float(np.median(measured[band] /
-                                                                     line[band]))}
+    return {"road_class": setup.road.road_class, "gq_n0": spectrum.gq_n0,
+            "length": float(distance[-1]), "dx": dx, "rms": float(np.std(elevation)),
+            "psd_over_iso_median": float(np.median(measured[band] / line[band]))}
+
+
+#: Units of ``reproduce.json``'s records: the stages' times and the road stage's figures
+#: (``psd_over_iso_median``: of the profile's PSD over the ISO line, 0.05-5 cycles/m).
+UNITS = {"stage": None, "seconds": "s"}
+ROAD_UNITS = {"road_class": None, "gq_n0": "m^3", "length": "m", "dx": "m", "rms": "m",
+              "psd_over_iso_median": "-"}
 
 
 def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=None):
@@ -132,7 +141,8 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
     Returns
     -------
     dict
-        The record written to ``reproduce.json``: settings, stage times, ``complete``.
+        The record written to ``reproduce.json``: settings, ``complete``, ``rows`` (each
+        finished stage with its seconds) and the road stage's figures (``road``).
     """
     out = Path(out)
     path = out / MANIFEST
@@ -147,14 +157,17 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
             if isinstance(earlier, dict) and not earlier.get("complete", True):
                 raise ConfigError(f"{out}: holds an unfinished ride reproduce; continue it with "
                                   f"--resume, or choose another --out")
-        record = io.provenance("reproduce", setup.documents, setup.run.seed)
-        record.update(finished=[], seconds={}, complete=False)
+        record = {"schema_version": SCHEMA_VERSION,
+                  **io.provenance("reproduce", setup.documents, setup.run.seed),
+                  "complete": False, "units": UNITS, "rows": [],
+                  "section_units": {"road": ROAD_UNITS}}
         io.atomic_write(path, io.json_text(record))
         (out / "report.md").unlink(missing_ok=True)  # the previous run's: its stages go now
     for index, name in enumerate(STAGES, start=1):
-        if name in record["finished"]:
+        done = {row["stage"]: row["seconds"] for row in record["rows"]}
+        if name in done:
             if stage_progress:
-                stage_progress(index, name, "skip", record["seconds"].get(name, 0.0))
+                stage_progress(index, name, "skip", done[name])
             continue
         if stage_progress:
             stage_progress(index, name, "start", 0.0)
@@ -162,12 +175,12 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
         folder = out / name
         with outdir.claimed(out if name == "report" else folder):
             _stage(setup, out, folder, name, resume, record, optimise_progress)
-        record["seconds"][name] = time.perf_counter() - start
-        record["finished"].append(name)
-        record["complete"] = len(record["finished"]) == len(STAGES)
+        seconds = time.perf_counter() - start
+        record["rows"].append({"stage": name, "seconds": seconds})
+        record["complete"] = len(record["rows"]) == len(STAGES)
         io.atomic_write(path, io.json_text(record))
         if stage_progress:
-            stage_progress(index, name, "done", record["seconds"][name])
+            stage_progress(index, name, "done", seconds)
     return record
 
 
@@ -178,15 +191,15 @@ def _stage(setup, out, folder, name, resume, record, optimise_progress):
     elif name == "optimise":
         continuing = resume and (folder / optimisation.MANIFEST).exists()
         study.check_checkpoint_folder(folder)
-        document = optimisation.optimise(setup, PAPER_ALGORITHMS, folder, continuing,
-                                         optimise_progress)
-        optimisation.write_outputs(document, folder, plots.convergence(document))
+        run = optimisation.optimise(setup, PAPER_ALGORITHMS, folder, continuing,
+                                    optimise_progress)
+        optimisation.write_outputs(run, folder, plots.convergence(run))
     elif name == "sweep":
-        table3 = io.read_json(out / "optimise" / "table3.json")
-        best = _best_algorithm(table3)
-        document = study.sweep(setup, out / "optimise" / f"best-{best}.yaml")
-        document["design"]["algorithm"] = optimisation.LABELS[best]
-        outputs.write_sweep(document, folder)
+        run = OptimiseResult.from_dict(io.read_json(out / "optimise" / "table3.json"))
+        best = _best_algorithm(run)
+        result = study.sweep(setup, out / "optimise" / f"best-{best}.yaml")
+        result.design_algorithm = optimisation.LABELS[best]
+        outputs.write_sweep(result, folder)
     elif name == "road":
         record["road"] = _road_stage(setup, folder)
     else:

@@ -1,4 +1,5 @@
-"""The commands as library functions: each takes validated configs and returns a document."""
+"""The commands as library functions: each takes validated configs and returns a typed result
+(:mod:`ridecli.results`)."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ from ridecli import constraints as constraint_rules
 from ridecli.budget import check_memory
 from ridecli.comfort import comfort_band
 from ridecli.errors import ConfigError
-from ridecli.io import provenance, read_reference
+from ridecli.io import read_reference
 from ridecli.problem import TERMS
 from ridecli.responses import (
     description_of,
@@ -20,6 +21,13 @@ from ridecli.responses import (
     standard_error,
     time_profiles,
     unit_of,
+)
+from ridecli.results import (
+    FALL_RATIO,
+    ComparisonResult,
+    SimulationResult,
+    SweepResult,
+    snake,
 )
 from ridecli.vehicle import with_equivalent_damping
 
@@ -167,30 +175,51 @@ def load_resolved(documents, source, sections=("vehicle", "road", "run")):
                  sources={section: f"{source}: {section}" for section in documents})
 
 
-def _statistics_rows(evaluation, design=0):
-    """One row per speed: mean of each response and, with realisations, its standard error."""
+def _statistics_rows(evaluation, design=0, label=None):
+    """One row per speed: mean of each response and, with realisations, its standard error
+    (and the design's ``label`` first, when given)."""
     rows = []
+    several = evaluation.info.get("realisations", 1) > 1
     for s, speed in enumerate(evaluation.speeds_kmh):
-        row = {"speed_kmh": speed}
+        row = {} if label is None else {"design": label}
+        row["speed_kmh"] = speed
         for key in evaluation.keys:
             row[key] = float(evaluation.mean(key)[design, s])
+            if several:
+                row[f"{key}_se"] = float(evaluation.standard_error(key)[design, s])
             if key == "aw_seat_wk":
                 row["comfort"] = comfort_band(row[key])
-        if evaluation.info.get("realisations", 1) > 1:
-            for key in evaluation.keys:
-                row[f"{key}_se"] = float(evaluation.standard_error(key)[design, s])
         rows.append(row)
     return rows
 
 
-def _units(keys):
-    """Unit of each response key, with the comfort band after the Wk-weighted value."""
+def _units(keys, suffixes=("",)):
+    """Unit of each response key and of its variants (``_se``, ...), each in that order, with
+    the comfort band (a label) after the Wk-weighted value."""
     units = {}
     for key in keys:
-        units[key] = unit_of(key)
+        for suffix in suffixes:
+            units[f"{key}{suffix}"] = "-" if suffix.startswith("_ratio") else unit_of(key)
         if key == "aw_seat_wk":
-            units["comfort"] = "ISO 2631-1 band"
+            units["comfort"] = None
     return units
+
+
+def _descriptions(keys):
+    """What each response key is, with the comfort band."""
+    found = {key: description_of(key) for key in keys}
+    if "aw_seat_wk" in found:
+        found["comfort"] = "ISO 2631-1 Annex C comfort band of aw_seat_wk"
+    return found
+
+
+def _statlin_records(evaluation, speeds_kmh):
+    """Statistical linearisation's fixed point per speed and nonlinear link."""
+    return [{"speed_kmh": speed, "link": name,
+             "c_eq": float(evaluation.info["c_eq"][0, s, j]),
+             "sigma_v": float(evaluation.info["sigma_v"][0, s, j])}
+            for s, speed in enumerate(speeds_kmh)
+            for j, name in enumerate(evaluation.info["nonlinear_links"])]
 
 
 def _swept(speeds_kmh, speed):
@@ -200,11 +229,11 @@ def _swept(speeds_kmh, speed):
 
 def design_constraints(vehicle_config, vehicle, dtl_by_axle, speeds_kmh, dtl_errors=None,
                        roads=None):
-    """Eqs. (24)-(26) for one design as output: name -> value, standard error, limits, margin,
-    verdict (see :mod:`ridecli.constraints`)."""
+    """Eqs. (24)-(26) for one design as output: records of the name (``constraint``), value,
+    standard error, limits, margin and verdict (see :mod:`ridecli.constraints`)."""
     found = constraint_rules.design_constraints(vehicle, vehicle_config.constraints,
                                                 dtl_by_axle, speeds_kmh, dtl_errors, roads)
-    return {c.name: c.as_dict() for c in found}
+    return [{"constraint": c.name, **c.as_dict()} for c in found]
 
 
 def one_measured_road(setup, settings, notes):
@@ -224,9 +253,9 @@ def simulate(setup):
 
     Returns
     -------
-    dict
-        The output document: provenance, ``units``, ``rows`` (one per speed) and
-        ``constraints``; with method statlin also the converged damper coefficients.
+    SimulationResult
+        ``rows`` one per speed, ``constraints``; with method statlin also the converged damper
+        coefficients.
     """
     vehicle = configuration.to_vehicle(setup.vehicle)
     road = configuration.to_road(setup.road)
@@ -243,7 +272,9 @@ def simulate(setup):
         vehicle, derived = with_equivalent_damping(vehicle, stroke.amplitude, stroke.frequency)
     evaluation = evaluate([vehicle], road, settings, dx=setup.road.dx, length=setup.road.length)
     rows = _statistics_rows(evaluation)
-    units = {"speed_kmh": "km/h", **_units(evaluation.keys)}
+    realisations = evaluation.info.get("realisations", 1)
+    units = {"speed_kmh": "km/h",
+             **_units(evaluation.keys, ("", "_se") if realisations > 1 else ("",))}
     speeds_kmh = [row["speed_kmh"] for row in rows]
     dtl_keys = [key for key in evaluation.keys if key.startswith("dtl_")]
     dtl = {key[4:]: evaluation.mean(key)[0] for key in dtl_keys}
@@ -255,31 +286,19 @@ def simulate(setup):
             notes.append("one road realisation: the time-domain constraints (eq. 26) have no "
                          "standard error, their verdicts say so; use --realisations 8 or more")
     constraints = design_constraints(setup.vehicle, vehicle, dtl, speeds_kmh, errors, roads)
-    if any(c["verdict"] == "uncertain" for c in constraints.values()):
+    if any(c["verdict"] == "uncertain" for c in constraints):
         notes.append(f"uncertain: within {constraint_rules.UNCERTAIN_WITHIN:g} standard errors "
                      "of the limit over these roads; more realisations narrow the error")
-    document = provenance("simulate", setup.documents, setup.run.seed)
-    document.update(
-        method=setup.run.method,
-        damping=setup.run.damping,
-        realisations=evaluation.info.get("realisations", 1),
-        units=units,
-        descriptions={key: description_of(key) for key in evaluation.keys},
-        rows=rows,
-        constraints=constraints,
+    statlin = "c_eq" in evaluation.info
+    return SimulationResult(
+        config=setup.documents, seed=setup.run.seed, units=units, rows=rows, notes=notes,
+        method=setup.run.method, damping=setup.run.damping, realisations=realisations,
+        descriptions=_descriptions(evaluation.keys), constraints=constraints,
+        equivalent_damping=None if derived is None else [
+            {"link": link, "damping": value} for link, value in derived.items()],
+        statlin=_statlin_records(evaluation, speeds_kmh) if statlin else None,
+        statlin_iterations=evaluation.info["iterations"] if statlin else None,
     )
-    if notes:
-        document["notes"] = notes
-    if derived is not None:
-        document["equivalent_damping [N s/m]"] = derived
-    if "c_eq" in evaluation.info:
-        document["statlin"] = {
-            "iterations": evaluation.info["iterations"],
-            "links": evaluation.info["nonlinear_links"],
-            "c_eq [N s/m]": evaluation.info["c_eq"][0].tolist(),
-            "sigma_v [m/s]": evaluation.info["sigma_v"][0].tolist(),
-        }
-    return document
 
 
 def road_profile(setup):
@@ -390,9 +409,9 @@ def compare_damping(setup, stroke=None, reference=None):
 
     Returns
     -------
-    dict
-        Provenance, ``units``, ``rows`` (one per speed x model, key ``model``), the damping
-        ``coefficients`` of every linear model and, with a reference, its rows and each model's
+    ComparisonResult
+        ``rows`` one per speed x model (key ``model``), the damping coefficients of every
+        linear model and, with a reference, its rows (model ``reference``) and each model's
         RMS deviation.
     """
     vehicle = configuration.to_vehicle(setup.vehicle)
@@ -437,6 +456,7 @@ def compare_damping(setup, stroke=None, reference=None):
     speeds_kmh = nonlinear.speeds_kmh
     ratios = {model: {key: paired_ratio(values[key], samples["nonlinear"][key])
                       for key in keys} for model, values in samples.items()}
+    columns = {name: f"c_eq_{snake(name)}" for name in dampers}
     rows = []
     for s, speed in enumerate(speeds_kmh):
         for model, values in samples.items():
@@ -455,26 +475,14 @@ def compare_damping(setup, stroke=None, reference=None):
                     value = statlin_c[name][s]
                 else:
                     value = coefficients.get(model, {}).get(name)
-                row[f"c_eq {name}"] = None if value is None else float(value)
+                row[columns[name]] = None if value is None else float(value)
             rows.append(row)
-    units = {"speed_kmh": "km/h", "model": None, **_units(keys)}
+    units = {"speed_kmh": "km/h", "model": None,
+             **_units(keys, ("", "_se", "_ratio", "_ratio_se"))}
+    descriptions = _descriptions(keys)
     for name in dampers:
-        units[f"c_eq {name}"] = "N s/m"
-    document = provenance("compare-damping", setup.documents, setup.run.seed)
-    document.update(
-        realisations=settings.realisations,
-        models=DAMPER_MODELS,
-        stroke={"amplitude [m]": stroke.amplitude, "frequency [Hz]": stroke.frequency},
-        coefficients={
-            "equivalent [N s/m]": table1,
-            "equivalent-eq8 [N s/m]": eq8_coefficients,
-            "statlin [N s/m]": statlin_c,
-        },
-        statlin_sigma_v={"[m/s]": sigma_v},
-        units=units,
-        descriptions={key: description_of(key) for key in keys},
-        rows=rows,
-    )
+        units[columns[name]] = "N s/m"
+        descriptions[columns[name]] = f"damping coefficient of {name} in the linear model"
     notes = list(road_notes)
     if not dampers:
         notes.append("the vehicle has no nonlinear dampers: every model is the linear one")
@@ -484,26 +492,36 @@ def compare_damping(setup, stroke=None, reference=None):
     if settings.realisations < 2 and not road_notes:
         notes.append("one realisation: no standard errors" + (
             "" if setup.road.method == "file" else "; use --realisations 8 or more"))
-    if notes:
-        document["notes"] = notes
+    deviation = None
     if entries is not None:
-        found, deviation = _reference_rows(reference, entries, speeds_kmh, rows)
-        document["reference"] = {"file": str(reference), "rows": found,
-                                 "rms_deviation [m/s^2]": deviation}
-        document["rows"] = sorted(rows + found, key=lambda row: row["speed_kmh"])  # stable
-    return document
+        found, rms = _reference_rows(reference, entries, speeds_kmh, rows)
+        deviation = [{"model": model, "rms_deviation": value} for model, value in rms.items()]
+        rows = sorted(rows + found, key=lambda row: row["speed_kmh"])  # stable
+    return ComparisonResult(
+        config=setup.documents, seed=setup.run.seed, units=units, rows=rows, notes=notes,
+        realisations=settings.realisations,
+        stroke={"amplitude": stroke.amplitude, "frequency": stroke.frequency},
+        models=[{"model": model, "description": text} for model, text in DAMPER_MODELS.items()],
+        descriptions=descriptions,
+        dampers=[{"link": name, "column": columns[name], "equivalent": table1[name],
+                  "equivalent_eq8": eq8_coefficients[name]} for name in dampers],
+        statlin=[{"speed_kmh": speed, "link": name, "c_eq": statlin_c[name][s],
+                  "sigma_v": sigma_v[name][s] if name in sigma_v else None}
+                 for s, speed in enumerate(speeds_kmh) for name in dampers],
+        reference_file=None if reference is None else str(reference),
+        reference_deviation=deviation,
+    )
 
 
-def compare_damping_figures(setup, document):
-    """The figures of a ``compare-damping`` document: file name -> PNG bytes."""
+def compare_damping_figures(setup, result):
+    """The figures of a :class:`ComparisonResult`: file name -> PNG bytes."""
     from ridecli import plots
     from ridecli.dampers import equivalent_coefficient
 
     vehicle = configuration.to_vehicle(setup.vehicle)
-    stroke = document["stroke"]
-    amplitude, frequency = stroke["amplitude [m]"], stroke["frequency [Hz]"]
-    coefficients = document["coefficients"]
-    sigma = [v for values in document["statlin_sigma_v"]["[m/s]"].values() for v in values]
+    amplitude, frequency = result.stroke["amplitude"], result.stroke["frequency"]
+    by_link = {damper["link"]: damper for damper in result.dampers}
+    sigma = [record["sigma_v"] for record in result.statlin if record["sigma_v"] is not None]
     velocity_limit = max(0.1, 2.5 * max(sigma, default=0.0))
     amplitudes = np.geomspace(min(5e-4, amplitude), max(0.05, amplitude), 48)
     dampers, curves = [], []
@@ -511,15 +529,16 @@ def compare_damping_figures(setup, document):
         if link.damper is None:
             continue
         dampers.append({"name": link.name, "law": link.damper, "lines": {
-            "linear coefficient (Table 1)": coefficients["equivalent [N s/m]"][link.name],
+            "linear coefficient (Table 1)": by_link[link.name]["equivalent"],
             f"eq. (8) at {amplitude * 1e3:g} mm, {frequency:g} Hz":
-                coefficients["equivalent-eq8 [N s/m]"][link.name],
-            "statlin c_eq (each speed)": coefficients["statlin [N s/m]"][link.name],
+                by_link[link.name]["equivalent_eq8"],
+            "statlin c_eq (each speed)": [record["c_eq"] for record in result.statlin
+                                          if record["link"] == link.name],
         }})
         curves.append({"name": link.name, "amplitude": amplitudes, "table": link.damping,
                        "c_e": np.array([equivalent_coefficient(link.damper, x, frequency)
                                         for x in amplitudes])})
-    figures = {"aw-vs-speed.png": plots.aw_against_speed(document)}
+    figures = {"aw-vs-speed.png": plots.aw_against_speed(result)}
     if dampers:
         figures["damper-curves.png"] = plots.damper_curves(dampers, velocity_limit)
         figures["equivalent-coefficient.png"] = plots.equivalent_coefficient(
@@ -587,9 +606,9 @@ def sweep(setup, design=None, psd_speed=None):
 
     Returns
     -------
-    dict
-        Provenance, ``table4`` rows, per-design response ``rows`` (as ``simulate``'s, key
-        ``design``), the PSD of each design at ``psd_speed`` and the comfort bands.
+    SweepResult
+        Per-design response ``rows`` (as ``simulate``'s, key ``design``), Table 4 and the PSD
+        of each design at ``psd_speed``.
     """
     vehicles = [configuration.to_vehicle(setup.vehicle)]
     labels = ["Original"]
@@ -619,51 +638,42 @@ def sweep(setup, design=None, psd_speed=None):
     if left_out:
         notes.append(f"Table 4 leaves out {', '.join(left_out)}: the vehicle has no such "
                      "response")
-    table, errors = [], []
+    table, averages = [], []
     for term, key in shown_terms.items():
-        quantity = f"{term} {key} [{unit_of(key)}]"
         samples = evaluation.samples[key]
+        quantity = {"term": term, "response": key}
         for d, label in enumerate(labels):
-            row = {"quantity": quantity, "row": label}
-            row.update({f"{s:g} km/h": float(v) for s, v in zip(speeds_kmh,
-                                                                 samples[d].mean(axis=1),
-                                                                 strict=True)})
-            row["Average (%)"] = None
-            table.append(row)
-            errors.append({"quantity": quantity, "row": label, **{
-                f"{s:g} km/h": float(e) if realisations > 1 else None
-                for s, e in zip(speeds_kmh, standard_error(samples[d]), strict=True)}})
+            means, errors = samples[d].mean(axis=1), standard_error(samples[d])
+            table += [{**quantity, "row": label, "speed_kmh": speed, "value": float(value),
+                       "standard_error": float(error) if realisations > 1 else None,
+                       "unit": unit_of(key)}
+                      for speed, value, error in zip(speeds_kmh, means, errors, strict=True)]
         if design is not None:
             fall = fall_ratio(samples[0], samples[1])
-            table.append({"quantity": quantity, "row": "Fall ratio (%)",
-                          **{f"{s:g} km/h": float(v) for s, v in zip(speeds_kmh, fall["ratio"],
-                                                                     strict=True)},
-                          "Average (%)": fall["average"]})
-            errors.append({"quantity": quantity, "row": "Fall ratio (%)",
-                           **{f"{s:g} km/h": float(v) for s, v in zip(speeds_kmh,
-                                                                      fall["ratio_se"],
-                                                                      strict=True)},
-                           "Average (%)": fall["average_se"]})
+            table += [{**quantity, "row": FALL_RATIO, "speed_kmh": speed, "value": float(value),
+                       "standard_error": float(error), "unit": "%"}
+                      for speed, value, error in zip(speeds_kmh, fall["ratio"], fall["ratio_se"],
+                                                     strict=True)]
+            averages.append({**quantity, "average": fall["average"],
+                             "standard_error": fall["average_se"]})
     s = speeds_kmh.index(chosen)
     shown = evaluation.info["psd_frequency"] <= PSD_LIMIT
-    document = provenance("sweep", setup.documents, setup.run.seed)
+    frequency = evaluation.info["psd_frequency"][shown]
+    seat = {snake(label): evaluation.info["seat_psd"][d, s][:, shown].mean(axis=0)
+            for d, label in enumerate(labels)}
+    config = dict(setup.documents)
     if design is not None:
-        document["design"] = {"file": str(design), "config": compared_document}
-    units = {"speed_kmh": "km/h", **_units(evaluation.keys)}
-    document.update(
-        method=setup.run.method,
-        damping=setup.run.damping,
-        realisations=realisations,
-        columns=[f"{speed:g} km/h" for speed in speeds_kmh] + ["Average (%)"],
-        table4=table,
-        table4_se=errors,
-        units=units,
-        rows={label: _statistics_rows(evaluation, d) for d, label in enumerate(labels)},
-        psd={"speed [km/h]": chosen,
-             "frequency [Hz]": evaluation.info["psd_frequency"][shown].tolist(),
-             "seat [(m/s^2)^2/Hz]": {label: evaluation.info["seat_psd"][d, s][:, shown]
-                                     .mean(axis=0).tolist() for d, label in enumerate(labels)}},
+        config["design"] = compared_document
+    suffixes = ("", "_se") if realisations > 1 else ("",)
+    return SweepResult(
+        config=config, seed=setup.run.seed, notes=notes,
+        units={"design": None, "speed_kmh": "km/h", **_units(evaluation.keys, suffixes)},
+        rows=[row for d, label in enumerate(labels)
+              for row in _statistics_rows(evaluation, d, label)],
+        method=setup.run.method, damping=setup.run.damping, realisations=realisations,
+        descriptions=_descriptions(evaluation.keys), table4=table, table4_average=averages,
+        psd_speed_kmh=chosen,
+        psd=[{"frequency": float(f), **{key: float(values[i]) for key, values in seat.items()}}
+             for i, f in enumerate(frequency)],
+        design_file=None if design is None else str(design),
     )
-    if notes:
-        document["notes"] = notes
-    return document

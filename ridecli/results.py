@@ -1,0 +1,478 @@
+"""The result types of the commands: the library's currency; JSON and CSV are exports.
+
+Every result has ``rows`` (a list of flat records with snake_case keys) and ``units`` (the unit
+of every key of the rows, ``None`` for labels), further sections of the same kind, and three
+views: :meth:`Result.to_dict` (the JSON document of ``docs/json.md``, schema
+``docs/schema/ride-output.schema.json``), :meth:`Result.to_frame` (pandas, the optional extra
+``ridecli[pandas]``) and :meth:`Result.plot` (a matplotlib figure, imported on use).
+
+This module imports neither numpy-heavy modules nor the config layer at import time.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field, fields
+from typing import ClassVar
+
+#: Version of the JSON layout every document carries (``schema_version``).
+SCHEMA_VERSION = 1
+
+
+def snake(text):
+    """A snake_case key of a name such as a link's ``suspension.front`` (``suspension_front``)."""
+    return re.sub(r"[^0-9a-z]+", "_", str(text).lower()).strip("_")
+
+
+def csv_columns(units, labels=None):
+    """CSV columns (key, header) from a units map: ``name [unit]``, a label column by its name.
+
+    Parameters
+    ----------
+    units : dict
+        Key -> unit (``None`` for a label or a count without unit).
+    labels : dict, optional
+        Key -> the name its header shows (``speed_kmh`` shows as ``speed``).
+    """
+    labels = {"speed_kmh": "speed", **(labels or {})}
+    return [(key, labels.get(key, key) if unit is None else f"{labels.get(key, key)} [{unit}]")
+            for key, unit in units.items()]
+
+
+def _pandas():
+    """The pandas module, or one clear line saying how to get it."""
+    try:
+        import pandas
+    except ImportError:
+        raise ImportError("to_frame() needs pandas: pip install 'ridecli[pandas]'") from None
+    return pandas
+
+
+@dataclass
+class Result:
+    """What every command's result has: provenance, the rows and their units, notes.
+
+    Attributes
+    ----------
+    config : dict
+        The fully resolved configs by section (``vehicle``, ``road``, ``run``, ...).
+    seed : int
+        The seed of every random draw.
+    units : dict
+        Unit of every key of ``rows`` (``None``: a label or a dimensionless count).
+    rows : list of dict
+        Flat records.
+    notes : list of str
+        What the user should know about the values (one line each).
+    """
+
+    command: ClassVar[str] = ""
+
+    config: dict
+    seed: int
+    units: dict
+    rows: list
+    notes: list = field(default_factory=list)
+
+    def header(self):
+        """The command's settings that precede its rows in the document (flat)."""
+        return {}
+
+    def sections(self):
+        """Further sections after the rows: name -> (value, units or None)."""
+        return {}
+
+    def to_dict(self):
+        """The JSON document (see ``docs/json.md``): provenance, settings, ``units``, ``rows``,
+        the sections, ``section_units`` and ``notes``."""
+        from ridecli import __version__
+
+        document = {"schema_version": SCHEMA_VERSION, "ride_version": __version__,
+                    "command": self.command, "config": self.config, "seed": self.seed,
+                    **self.header(), "units": self.units, "rows": self.rows}
+        section_units = {}
+        for name, (value, units) in self.sections().items():
+            if value is None:
+                continue
+            document[name] = value
+            if units:
+                section_units[name] = units
+        document["section_units"] = section_units
+        if self.notes:
+            document["notes"] = list(self.notes)
+        return document
+
+    @classmethod
+    def from_dict(cls, document):
+        """The result of a document :meth:`to_dict` wrote (e.g. read back from a JSON file)."""
+        names = {entry.name for entry in fields(cls)}
+        return cls(**{key: value for key, value in document.items() if key in names})
+
+    def to_frame(self, section="rows"):
+        """A pandas DataFrame of ``rows`` (or of another list section, e.g. ``constraints``)."""
+        pandas = _pandas()
+        records = self.rows if section == "rows" else self.sections()[section][0]
+        return pandas.DataFrame.from_records(records)
+
+    def plot(self):
+        """A matplotlib figure of the result."""
+        raise NotImplementedError(f"{type(self).__name__} has no figure")
+
+
+@dataclass
+class SimulationResult(Result):
+    """``ride simulate``: the responses at each speed and the constraints of eqs. (24)-(26).
+
+    Attributes
+    ----------
+    method, damping : str
+    realisations : int
+    descriptions : dict
+        Response key -> what it is.
+    constraints : list of dict
+        One record per constraint (``constraint``, ``equation``, ``value``,
+        ``standard_error``, ``lower``, ``upper``, ``unit``, ``margin``, ``satisfied``,
+        ``verdict``); ``unit`` is that of value, error and limits.
+    equivalent_damping : list of dict or None
+        ``link``, ``damping`` [N s/m]: eq. (8) coefficients used (``run.equivalent_at``).
+    statlin : list of dict or None
+        ``speed_kmh``, ``link``, ``c_eq`` [N s/m], ``sigma_v`` [m/s]: statlin's fixed point.
+    statlin_iterations : int or None
+    """
+
+    command: ClassVar[str] = "simulate"
+
+    method: str = "time"
+    damping: str = "nonlinear"
+    realisations: int = 1
+    descriptions: dict = field(default_factory=dict)
+    constraints: list = field(default_factory=list)
+    equivalent_damping: list | None = None
+    statlin: list | None = None
+    statlin_iterations: int | None = None
+
+    def header(self):
+        head = {"method": self.method, "damping": self.damping,
+                "realisations": self.realisations, "descriptions": self.descriptions}
+        if self.statlin_iterations is not None:
+            head["statlin_iterations"] = self.statlin_iterations
+        return head
+
+    def sections(self):
+        return {"constraints": (self.constraints, None),
+                "equivalent_damping": (self.equivalent_damping, {"damping": "N s/m"}),
+                "statlin": (self.statlin, STATLIN_UNITS)}
+
+    def plot(self):
+        from ridecli import plots
+
+        return plots.responses_figure(self)
+
+
+#: Units of the records of statistical linearisation's fixed point.
+STATLIN_UNITS = {"speed_kmh": "km/h", "link": None, "c_eq": "N s/m", "sigma_v": "m/s"}
+
+
+@dataclass
+class ComparisonResult(Result):
+    """``ride compare-damping``: one row per speed and damper model (key ``model``).
+
+    Attributes
+    ----------
+    realisations : int
+    stroke : dict
+        ``amplitude`` [m] and ``frequency`` [Hz] of the eq. (8) coefficients.
+    models : list of dict
+        ``model``, ``description``.
+    dampers : list of dict
+        Per damped link: ``link``, ``column`` (its ``c_eq_*`` key in the rows),
+        ``equivalent`` (Table 1) and ``equivalent_eq8`` [N s/m].
+    statlin : list of dict
+        ``speed_kmh``, ``link``, ``c_eq`` [N s/m], ``sigma_v`` [m/s].
+    reference_file : str or None
+        Measured seat aw (its rows are the rows of model ``reference``).
+    reference_deviation : list of dict or None
+        ``model``, ``rms_deviation`` [m/s^2] from the reference.
+    """
+
+    command: ClassVar[str] = "compare-damping"
+
+    realisations: int = 1
+    stroke: dict = field(default_factory=dict)
+    models: list = field(default_factory=list)
+    descriptions: dict = field(default_factory=dict)
+    dampers: list = field(default_factory=list)
+    statlin: list = field(default_factory=list)
+    reference_file: str | None = None
+    reference_deviation: list | None = None
+
+    def header(self):
+        head = {"realisations": self.realisations, "descriptions": self.descriptions}
+        if self.reference_file is not None:
+            head["reference_file"] = self.reference_file
+        return head
+
+    def sections(self):
+        return {"stroke": (self.stroke, {"amplitude": "m", "frequency": "Hz"}),
+                "models": (self.models, None),
+                "dampers": (self.dampers, {"equivalent": "N s/m", "equivalent_eq8": "N s/m"}),
+                "statlin": (self.statlin, STATLIN_UNITS),
+                "reference_deviation": (self.reference_deviation,
+                                        {"rms_deviation": "m/s^2"})}
+
+    def plot(self):
+        from ridecli import plots
+
+        return plots.aw_against_speed_figure(self)
+
+
+@dataclass
+class SweepResult(Result):
+    """``ride sweep``: each design at every speed (rows, key ``design``) and Table 4.
+
+    Attributes
+    ----------
+    method, damping : str
+    realisations : int
+    table4 : list of dict
+        ``term`` (f1..f5), ``response``, ``row`` (``Original``, ``Optimized``,
+        ``Fall ratio (%)``), ``speed_kmh``, ``value``, ``standard_error`` and ``unit`` (the
+        response's, ``%`` for a fall ratio).
+    table4_average : list of dict
+        Per term with a compared design: ``term``, ``response``, ``average`` and
+        ``standard_error`` of the fall ratio over the speeds [%].
+    psd_speed_kmh : float
+        Speed of the seat-acceleration PSD [km/h].
+    psd : list of dict
+        ``frequency`` [Hz] and, per design (key ``original``, ``optimized``), the seat PSD
+        [(m/s^2)^2/Hz].
+    design_file, design_algorithm : str or None
+        The compared design's vehicle file and the algorithm that produced it (reproduce).
+    """
+
+    command: ClassVar[str] = "sweep"
+
+    method: str = "time"
+    damping: str = "nonlinear"
+    realisations: int = 1
+    descriptions: dict = field(default_factory=dict)
+    table4: list = field(default_factory=list)
+    table4_average: list = field(default_factory=list)
+    psd_speed_kmh: float = 60.0
+    psd: list = field(default_factory=list)
+    design_file: str | None = None
+    design_algorithm: str | None = None
+
+    def header(self):
+        head = {"method": self.method, "damping": self.damping,
+                "realisations": self.realisations, "descriptions": self.descriptions}
+        if self.design_file is not None:
+            head["design_file"] = self.design_file
+        if self.design_algorithm is not None:
+            head["design_algorithm"] = self.design_algorithm
+        head["psd_speed_kmh"] = self.psd_speed_kmh
+        return head
+
+    def sections(self):
+        psd_units = {"frequency": "Hz", **{key: "(m/s^2)^2/Hz" for key in self.designs_keys()}}
+        return {"table4": (self.table4, {"speed_kmh": "km/h"}),
+                "table4_average": (self.table4_average, {"average": "%",
+                                                         "standard_error": "%"}),
+                "psd": (self.psd, psd_units)}
+
+    @property
+    def designs(self):
+        """The design labels, ``Original`` first."""
+        return list(dict.fromkeys(row["design"] for row in self.rows))
+
+    def designs_keys(self):
+        """The PSD record key of each design (``original``, ``optimized``)."""
+        return [snake(label) for label in self.designs]
+
+    @property
+    def speeds_kmh(self):
+        """The swept speeds [km/h]."""
+        return list(dict.fromkeys(row["speed_kmh"] for row in self.rows))
+
+    def table4_wide(self):
+        """The paper's layout of Table 4: (columns, rows, errors), a row per term and row label
+        with a column ``<speed> km/h`` per speed and ``Average (%)``; rows and errors are
+        records ``quantity`` (``f1 aw_seat [m/s^2]``), ``row`` and the columns."""
+        columns = [f"{speed:g} km/h" for speed in self.speeds_kmh] + ["Average (%)"]
+        averages = {row["term"]: row for row in self.table4_average}
+        rows, errors = {}, {}
+        for record in self.table4:
+            unit = record["unit"] if record["row"] != FALL_RATIO else self._unit(record)
+            key = (f"{record['term']} {record['response']} [{unit}]", record["row"])
+            for table, name in ((rows, "value"), (errors, "standard_error")):
+                entry = table.setdefault(key, {"quantity": key[0], "row": key[1],
+                                               "Average (%)": None})
+                entry[f"{record['speed_kmh']:g} km/h"] = record[name]
+                if record["row"] == FALL_RATIO:
+                    entry["Average (%)"] = averages[record["term"]][
+                        "average" if name == "value" else "standard_error"]
+        keys = ["quantity", "row", *columns]
+        return columns, *([{key: entry[key] for key in keys} for entry in table.values()]
+                          for table in (rows, errors))
+
+    def _unit(self, record):
+        """The response unit of a fall-ratio record's term (from its Original record)."""
+        return next(r["unit"] for r in self.table4
+                    if r["term"] == record["term"] and r["row"] == "Original")
+
+    def plot(self):
+        from ridecli import plots
+
+        return plots.f_against_speed_figure(self)
+
+
+#: Table 4's label of the fall-ratio rows.
+FALL_RATIO = "Fall ratio (%)"
+
+
+@dataclass
+class OptimisationResult:
+    """One algorithm's run of ``ride optimise``.
+
+    Attributes
+    ----------
+    algorithm, label : str
+        E.g. ``pso``, ``PSO``.
+    variables : list of str
+        The design variables' names, in the order of ``x``.
+    x : ndarray (n_var,)
+        The best design by Deb's rules over every evaluation.
+    fun : float
+        Its objective (eq. 22).
+    violation : float
+        Its total constraint violation (0: feasible).
+    nfev, nit : int
+    success : bool
+        Whether a feasible design was found.
+    message : str
+    wall_time : float
+        [s]
+    history : list of dict
+        Per iteration: ``iteration``, ``nfev``, ``best``, ``best_feasible``, ``violation``.
+    failed_evaluations : int
+        Candidates without a result (counted infeasible).
+    first_failure : str or None
+        Why the first of them had none.
+    """
+
+    algorithm: str
+    label: str
+    variables: list
+    x: object
+    fun: float
+    violation: float
+    nfev: int
+    nit: int
+    success: bool
+    message: str
+    wall_time: float
+    history: list
+    failed_evaluations: int = 0
+    first_failure: str | None = None
+
+    @property
+    def feasible(self):
+        """Whether the best design satisfies every constraint."""
+        return self.violation <= 0
+
+    @property
+    def design(self):
+        """Variable name -> value of the best design."""
+        return {name: float(value) for name, value in zip(self.variables, self.x, strict=True)}
+
+    def to_dict(self):
+        """A flat record: the algorithm, its outcome and the best design by variable name."""
+        return {"algorithm": self.algorithm, "label": self.label, "fun": self.fun,
+                "violation": self.violation, "feasible": self.feasible, "nfev": self.nfev,
+                "nit": self.nit, "success": self.success, "message": self.message,
+                "wall_time": self.wall_time, "failed_evaluations": self.failed_evaluations,
+                "first_failure": self.first_failure, **self.design}
+
+
+@dataclass
+class OptimiseResult(Result):
+    """``ride optimise``: Table 3 (rows: ``Original`` then each algorithm's best design), the
+    algorithms' results, convergence and constraints.
+
+    Attributes
+    ----------
+    budget : int
+        Model evaluations per algorithm.
+    objective : dict
+        ``mode``, ``method``, ``speeds_kmh``, ``final_realisations``, ``unit``.
+    terms : list of dict
+        Per term of eq. (22) and objective speed: ``term``, ``response``, ``speed_kmh``,
+        ``column`` (its key in the rows; ``time_<column>`` by the time-domain check),
+        ``unit`` and ``weight``.
+    variables : list of dict
+        ``name``, ``path``, ``unit``, ``lower``, ``upper``, ``original``.
+    results : dict
+        Algorithm name -> :class:`OptimisationResult`.
+    descriptions : dict
+        Row key -> what it is.
+    convergence : list of dict
+        ``algorithm`` (label), ``iteration``, ``nfev``, ``best``, ``best_feasible``,
+        ``violation``.
+    constraints : list of dict
+        Per design, evaluation method and constraint (``unit`` that of value and limits).
+    best_designs : dict
+        Algorithm name -> vehicle document of its best design (written as YAML, not JSON).
+    """
+
+    command: ClassVar[str] = "optimise"
+
+    budget: int = 0
+    objective: dict = field(default_factory=dict)
+    terms: list = field(default_factory=list)
+    variables: list = field(default_factory=list)
+    results: dict = field(default_factory=dict)
+    descriptions: dict = field(default_factory=dict)
+    convergence: list = field(default_factory=list)
+    constraints: list = field(default_factory=list)
+    best_designs: dict = field(default_factory=dict)
+
+    def header(self):
+        return {"algorithms": list(self.results), "budget": self.budget,
+                "descriptions": self.descriptions}
+
+    def sections(self):
+        unit = self.objective.get("unit")
+        result_units = {"fun": unit, "wall_time": "s",
+                        **{v["name"]: v["unit"] for v in self.variables}}
+        return {"objective": (self.objective, {"speeds_kmh": "km/h"}),
+                "terms": (self.terms, None), "variables": (self.variables, None),
+                "results": ([result.to_dict() for result in self.results.values()],
+                            result_units),
+                "convergence": (self.convergence, {"best": unit, "best_feasible": unit}),
+                "constraints": (self.constraints, None)}
+
+    @classmethod
+    def from_dict(cls, document):
+        """The result of a document :meth:`to_dict` wrote; the best designs are not in it."""
+        names = [variable["name"] for variable in document["variables"]]
+        results = {}
+        for record in document["results"]:
+            values = {key: record[key] for key in (
+                "algorithm", "label", "fun", "violation", "nfev", "nit", "success", "message",
+                "wall_time", "failed_evaluations", "first_failure")}
+            history = [{key: value for key, value in entry.items() if key != "algorithm"}
+                       for entry in document["convergence"]
+                       if entry["algorithm"] == record["label"]]
+            results[record["algorithm"]] = OptimisationResult(
+                variables=names, x=[record[name] for name in names], history=history, **values)
+        return super().from_dict({**document, "results": results})
+
+    @property
+    def original(self):
+        """The Table 3 row of the original design."""
+        return self.rows[0]
+
+    def plot(self):
+        from ridecli import plots
+
+        return plots.convergence_figure(self)
