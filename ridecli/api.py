@@ -13,6 +13,8 @@ import os
 
 import numpy as np
 
+import ridecli
+import ridecli.optimise  # noqa: F401  (the algorithms; see the end of this module)
 from ridecli import config as configuration
 from ridecli import study
 from ridecli.errors import ConfigError
@@ -262,7 +264,7 @@ def optimise(algo="pso", budget=None, seed=None, config=None, vehicle=None, road
         name.strip() for name in names))
     unknown = [name for name in names if name not in ALGORITHMS]
     if unknown or not names:
-        raise ConfigError(f"algo {algo!r}: unknown algorithm {', '.join(unknown) or algo!r}; "
+        raise ConfigError(f"algo {algo!r}: unknown algorithm {', '.join(unknown) or repr(algo)}; "
                           f"choose from {', '.join(ALGORITHMS)} or all")
     setup = _optimise_setup(config, vehicle, road, run, speeds, method, objective,
                             realisations, budget, final_realisations, workers, seed, overrides)
@@ -335,3 +337,10 @@ def suspension_problem(config=None, vehicle=None, road=None, run=None, method=No
     problem = optimisation.build_problem(setup)
     return Problem(problem, setup.optimise.variables,
                    problem.build.units(setup.optimise.variables))
+
+
+# Importing the algorithms' package ``ridecli/optimise/`` (above) set ``ridecli.optimise`` to
+# that package; the public name is this function. Until the package is renamed
+# (``ridecli/algorithms/`` in the target layout) an import of it that precedes this module's
+# leaves ``ridecli.optimise`` the package for code that never touches the API.
+ridecli.optimise = optimise

@@ -94,3 +94,8 @@ def quarter_car():
 @pytest.fixture(scope="session")
 def class_c_road():
     return OrnsteinUhlenbeckRoad(RoadSpectrum(256e-6))
+
+
+def by_name(records, key="constraint"):
+    """A JSON section's records (a list) by their name field: name -> record."""
+    return {record[key]: record for record in records}

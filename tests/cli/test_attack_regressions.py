@@ -32,7 +32,8 @@ def _optimise_record(**changes):
 def _reproduce_record(**changes):
     setup = pipeline.load(quick=True)
     record = {"ride_version": __version__, "command": "reproduce", "config": setup.documents,
-              "seed": 0, "finished": [], "seconds": {}, "complete": False}
+              "seed": 0, "complete": False, "units": {"stage": None, "seconds": "s"},
+              "rows": []}
     record.update(changes)
     return record
 
@@ -68,16 +69,18 @@ def test_resuming_with_recorded_algorithms_of_the_wrong_kind_is_one_line(algorit
     refused(ride("optimise", "--resume", folder), "[algorithms]")
 
 
-@pytest.mark.parametrize("case", ["a list", "null", "config a list", "no road", "seconds",
-                                  "ride 9.9"])
+@pytest.mark.parametrize("case", ["a list", "null", "config a list", "no road", "rows",
+                                  "stage", "ride 9.9"])
 def test_resuming_a_reproduce_json_of_the_wrong_shape_is_one_line(case, tmp_path):
     record = {"a list": [1], "null": None}.get(case, _reproduce_record())
     if case == "config a list":
         record["config"] = []
     elif case == "no road":
         del record["config"]["road"]
-    elif case == "seconds":
-        record["seconds"] = []
+    elif case == "rows":
+        record["rows"] = {}
+    elif case == "stage":
+        record["rows"] = [{"stage": "optimise", "seconds": "soon"}]
     elif case == "ride 9.9":
         record["ride_version"] = "9.9"
     folder = _write(tmp_path / "paper", pipeline.MANIFEST, record)

@@ -44,7 +44,7 @@ def test_an_edited_checkpoint_is_refused(tmp_path):
         assert expected in lines[0] and str(copy / "checkpoints" / "pso.npz") in lines[0], lines
     resumed = ride("optimise", "--resume", run, "--json")  # the untouched checkpoint resumes
     assert resumed.returncode == 0, resumed.stderr
-    assert json.loads(resumed.stdout)["results"]["pso"]["fun"] > 0
+    assert json.loads(resumed.stdout)["results"][0]["fun"] > 0
 
 
 def test_a_checkpoint_that_is_not_a_regular_file_is_refused_at_once(tmp_path):

@@ -72,7 +72,7 @@ def test_json_document_shape():
     result = ride("simulate", "--speeds", "40,80", "--realisations", "2", "--json", *SHORT)
     assert result.returncode == 0, result.stderr
     document = json.loads(result.stdout)  # stdout is the JSON document and nothing else
-    assert {"ride_version", "command", "config", "seed", "units", "rows",
+    assert {"schema_version", "ride_version", "command", "config", "seed", "units", "rows",
             "constraints"} <= set(document)
     assert set(document["config"]) == {"vehicle", "road", "run"}
     assert [row["speed_kmh"] for row in document["rows"]] == [40.0, 80.0]
@@ -80,7 +80,7 @@ def test_json_document_shape():
                 "dtl_rear", "aw_seat_se", "lift_off", "vdv", "crest_factor"):
         assert key in document["rows"][0]
     assert document["units"]["sws_front"] == "mm"
-    constraints = document["constraints"]
+    constraints = {c["constraint"]: c for c in document["constraints"]}
     assert {"static_deflection_front", "frequency_rear", "dtl_rear@80km/h"} <= set(constraints)
     rear = constraints["dtl_rear@80km/h"]
     assert rear["value"] == pytest.approx(document["rows"][1]["dtl_rear"])

@@ -36,7 +36,8 @@ def test_default_speeds_and_realisations_and_one_row_per_speed_and_model():
     assert len(document["rows"]) == 8 * 5
     nonlinear = [row for row in document["rows"] if row["model"] == "nonlinear"]
     assert all(row["aw_seat_ratio"] == 1.0 for row in nonlinear)
-    assert document["stroke"] == {"amplitude [m]": 0.005, "frequency [Hz]": 1.5}
+    assert document["stroke"] == {"amplitude": 0.005, "frequency": 1.5}
+    assert document["section_units"]["stroke"] == {"amplitude": "m", "frequency": "Hz"}
 
 
 def test_nonlinear_rows_are_simulate_over_the_same_roads():
@@ -68,7 +69,7 @@ def test_out_writes_tables_and_valid_plots_with_the_reference(tmp_path):
     assert [row["aw_seat [m/s^2]"] for row in table if row["model"] == "reference"] == \
         ["0.45", "0.62"]
     document = json.loads((out / "compare-damping.json").read_text())
-    deviation = document["reference"]["rms_deviation [m/s^2]"]
+    deviation = {d["model"]: d["rms_deviation"] for d in document["reference_deviation"]}
     nonlinear = {row["speed_kmh"]: row["aw_seat"] for row in document["rows"]
                  if row["model"] == "nonlinear"}
     expected = (((nonlinear[30.0] - 0.45) ** 2 + (nonlinear[60.0] - 0.62) ** 2) / 2) ** 0.5

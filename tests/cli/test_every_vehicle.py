@@ -54,8 +54,8 @@ def test_simulate_every_method_has_the_constraints_of_its_axles(optimised, metho
     dtl = [key[4:] for key in document["rows"][0] if key.startswith("dtl_")
            and not key.endswith("_se")]
     expected += [f"dtl_{axle}@{speed}km/h" for axle in dtl for speed in (40, 60)]
-    assert list(document["constraints"]) == expected
-    for record in document["constraints"].values():
+    assert [c["constraint"] for c in document["constraints"]] == expected
+    for record in document["constraints"]:
         assert (record["standard_error"] is not None) == (method == "time"
                                                           and record["equation"] == "26")
 
@@ -87,12 +87,13 @@ def test_sweep_with_and_without_the_best_design(optimised):
                                  "--json")).stdout)
     original = [row for row in paired["table4"] if row["row"] == "Original"]
     assert original == alone["table4"]
-    optimized = next(row for row in paired["table4"] if row["row"] == "Optimized")
+    optimized = [row for row in paired["table4"] if row["row"] == "Optimized"
+                 and row["term"] == "f1"]
     simulated = json.loads(_ok(ride("simulate", "--vehicle", design, *FEW, "--json")).stdout)
-    assert optimized["quantity"].startswith("f1 aw_seat")
-    for row in simulated["rows"]:
-        assert optimized[f"{row['speed_kmh']:g} km/h"] == pytest.approx(row["aw_seat"],
-                                                                       rel=1e-12)
+    assert {row["response"] for row in optimized} == {"aw_seat"}
+    for mine, row in zip(optimized, simulated["rows"], strict=True):
+        assert mine["speed_kmh"] == row["speed_kmh"]
+        assert mine["value"] == pytest.approx(row["aw_seat"], rel=1e-12)
 
 
 def test_road_exports_the_profile():

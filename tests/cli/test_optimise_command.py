@@ -15,9 +15,9 @@ SMALL = ["--budget", "120", "--final-realisations", "2", *SHORT]
 def _comparable(document):
     """A Table 3 document without what legitimately differs between sessions."""
     for row in document["rows"]:
-        row.pop("wall time [s]")
-    for result in document["results"].values():
-        result.pop("wall_time [s]")
+        row.pop("wall_time")
+    for result in document["results"]:
+        result.pop("wall_time")
     return {key: document[key] for key in ("rows", "results", "convergence", "constraints")}
 
 
@@ -33,7 +33,8 @@ def test_issue_examples_run(arguments):
     assert result.returncode == 0, result.stderr
     document = json.loads(result.stdout)
     assert [row["design"] for row in document["rows"]][0] == "Original"
-    for name, outcome in document["results"].items():
+    for outcome in document["results"]:
+        name = outcome["algorithm"]
         assert outcome["nfev"] <= int(arguments[arguments.index("--budget") + 1]) \
             if "--budget" in arguments else outcome["nfev"] <= 120, name
 
@@ -70,7 +71,7 @@ def test_all_writes_every_output_and_best_designs_simulate(tmp_path):
     row = json.loads(simulated.stdout)["rows"][0]
     # the same design through `simulate`: its own quadrature panels, within 3e-4 (see
     # tests/validation/test_problem.py)
-    assert row["aw_seat"] == pytest.approx(float(pso["f1 aw_seat [m/s^2]"]), rel=3e-4)
+    assert row["aw_seat"] == pytest.approx(float(pso["f1 [m/s^2]"]), rel=3e-4)
 
 
 def test_same_seed_same_result():

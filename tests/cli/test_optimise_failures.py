@@ -18,21 +18,21 @@ def test_time_optimisation_survives_failing_candidates():
                   "--set", "run.duration=3", "--set", "run.transient=1", "--json")
     assert result.returncode == 0, result.stderr[-2000:]
     assert "NaN" not in result.stdout and "Infinity" not in result.stdout
-    ga = json.loads(result.stdout)["results"]["ga"]
+    (ga,) = json.loads(result.stdout)["results"]
     assert ga["nfev"] == 40
     # the reported design has a result: finite objective and violation
     assert np.isfinite(ga["fun"]) and np.isfinite(ga["violation"])
     # the failures are counted and the first one's reason recorded, also when a worker
     # process evaluated it (the reason is found again in the main process)
     assert ga["failed_evaluations"] > 0
-    assert "too large for RK4" in ga["first_failure"]["reason"]
+    assert "too large for RK4" in ga["first_failure"]
     parallel = ride("optimise", "--algo", "ga", "--method", "time", "--budget", "40",
                     "--final-realisations", "1", "--set", "optimise.variables.cf3.upper=4",
                     "--set", "run.duration=3", "--set", "run.transient=1", "--workers", "2",
                     "--json")
     assert parallel.returncode == 0, parallel.stderr[-2000:]
-    assert json.loads(parallel.stdout)["results"]["ga"] == ga | {
-        "wall_time [s]": json.loads(parallel.stdout)["results"]["ga"]["wall_time [s]"]}
+    (other,) = json.loads(parallel.stdout)["results"]
+    assert other == ga | {"wall_time": other["wall_time"]}
 
 
 def test_a_time_check_that_cannot_run_is_reported_not_fatal():
@@ -44,8 +44,8 @@ def test_a_time_check_that_cannot_run_is_reported_not_fatal():
     assert result.returncode == 0, result.stderr[-2000:]
     document = json.loads(result.stdout)
     for row in document["rows"]:
-        assert row["time objective [-]"] is None and row["time feasible"] is False
-        assert row["objective [-]"] > 0  # the statlin values are there
+        assert row["time_objective"] is None and row["time_feasible"] is False
+        assert row["objective"] > 0  # the statlin values are there
     assert any("the time-domain check of Original has no result" in note
                and "too large for RK4" in note for note in document["notes"])
     assert not [c for c in document["constraints"] if c["evaluation"] == "time"]

@@ -37,7 +37,7 @@ def _header(path):
 
 
 def _comparable(rows):
-    return [{k: v for k, v in row.items() if k != "wall time [s]"} for row in rows]
+    return [{k: v for k, v in row.items() if k != "wall_time"} for row in rows]
 
 
 def test_every_file_is_written_with_its_header(paper):
@@ -60,6 +60,8 @@ def test_every_file_is_written_with_its_header(paper):
         assert f"]({figure})" in report and (paper / figure).exists()
     record = json.loads((paper / "reproduce.json").read_text())
     assert record["complete"] and record["seed"] == 0
+    assert [row["stage"] for row in record["rows"]] == [
+        "compare-damping", "optimise", "sweep", "road", "report"]
 
 
 def test_numbers_equal_the_individual_commands(paper):
@@ -72,10 +74,11 @@ def test_numbers_equal_the_individual_commands(paper):
     table3 = json.loads((paper / "optimise" / "table3.json").read_text())
     assert _comparable(table3["rows"]) == _comparable(optimised["rows"])
     table4 = json.loads((paper / "sweep" / "table4.json").read_text())
-    best = table4["design"]["algorithm"].lower()
+    best = table4["design_algorithm"].lower()
     swept = json.loads(ride("sweep", *QUICK_RUN, "--design",
                             str(paper / "optimise" / f"best-{best}.yaml"), "--json").stdout)
-    assert table4["table4"] == swept["table4"] and table4["table4_se"] == swept["table4_se"]
+    assert table4["table4"] == swept["table4"]
+    assert table4["table4_average"] == swept["table4_average"]
 
 
 def test_resume_continues_from_the_last_finished_stage(paper, tmp_path):
@@ -84,7 +87,7 @@ def test_resume_continues_from_the_last_finished_stage(paper, tmp_path):
     out = tmp_path / "again"
     shutil.copytree(paper, out)
     record = json.loads((out / "reproduce.json").read_text())
-    record["finished"], record["complete"] = ["compare-damping", "optimise"], False
+    record["rows"], record["complete"] = record["rows"][:2], False
     (out / "reproduce.json").write_text(json.dumps(record))  # as if stopped after stage 2
     for folder in ("sweep", "road"):
         shutil.rmtree(out / folder)

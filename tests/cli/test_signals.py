@@ -86,7 +86,7 @@ def test_sigterm_checkpoints_exits_143_leaves_no_process_and_resumes(tmp_path):
     assert "Traceback" not in stderr
     resumed = ride("optimise", "--resume", out, "--json")
     assert resumed.returncode == 0, resumed.stderr
-    assert json.loads(resumed.stdout)["results"]["pso"]["nfev"] == 400
+    assert json.loads(resumed.stdout)["results"][0]["nfev"] == 400
 
 
 def test_workers_end_when_the_main_process_is_killed(tmp_path):

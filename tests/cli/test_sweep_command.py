@@ -20,7 +20,8 @@ def test_examples_run(arguments):
     result = ride("sweep", *FEW, *arguments, "--json")
     assert result.returncode == 0, result.stderr
     document = json.loads(result.stdout)
-    assert document["columns"][-1] == "Average (%)"
+    assert all(row["term"] in ("f1", "f2", "f3", "f4", "f5") for row in document["table4"])
+    assert bool(document["table4_average"]) == ("--design" in arguments)
     labels = {row["row"] for row in document["table4"]}
     expected = {"Original", "Optimized", "Fall ratio (%)"} if "--design" in arguments else \
         {"Original"}
@@ -39,9 +40,10 @@ def test_out_writes_table4_and_the_figure(tmp_path):
     assert table[1][0] == "f1 aw_seat [m/s^2]" and table[13][0] == "f5 dtl_rear [-]"
     assert table[1][-1] == "" and float(table[3][-1]) > 0  # the optimum lowers aw on average
     document = json.loads((tmp_path / "table4.json").read_text())
-    assert document["design"]["file"] == str(DESIGN)
-    errors = {(row["quantity"], row["row"]): row for row in document["table4_se"]}
-    assert errors[("f1 aw_seat [m/s^2]", "Fall ratio (%)")]["Average (%)"] > 0
+    assert document["design_file"] == str(DESIGN)
+    assert document["config"]["design"]["bodies"] == document["config"]["vehicle"]["bodies"]
+    f1 = next(row for row in document["table4_average"] if row["term"] == "f1")
+    assert f1["standard_error"] > 0 and f1["average"] == float(table[3][-1])
     assert (tmp_path / "f-vs-speed.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 

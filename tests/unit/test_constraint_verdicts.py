@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import SHORT, ride
+from conftest import SHORT, by_name, ride
 
 from ridecli.responses import RunSettings, evaluate
 from ridecli.road import OrnsteinUhlenbeckRoad, RoadSpectrum
@@ -61,7 +61,7 @@ def test_the_reported_dtl_error_is_the_spread_of_the_per_road_values(truck):
     result = ride("simulate", "--seed", seed, "--realisations", roads, "--set", "road.length=300",
                   "--json", *SHORT)
     assert result.returncode == 0, result.stderr
-    constraints = json.loads(result.stdout)["constraints"]
+    constraints = by_name(json.loads(result.stdout)["constraints"])
     road = OrnsteinUhlenbeckRoad(RoadSpectrum(256e-6))  # class C, method ou (the defaults)
     settings = RunSettings(np.array([60 / 3.6]), 8.0, 2.0, 0.001, seed, 1, "time", "nonlinear")
     values = {"front": [], "rear": []}
@@ -87,7 +87,7 @@ def test_one_road_says_no_error_can_be_given():
     result = ride("simulate", "--json", *SHORT)
     assert result.returncode == 0, result.stderr
     document = json.loads(result.stdout)
-    rear = document["constraints"]["dtl_rear@60km/h"]
+    rear = by_name(document["constraints"])["dtl_rear@60km/h"]
     assert rear["standard_error"] is None
     assert rear["verdict"] == ("yes" if rear["value"] <= LIMIT else "no") + " (1 road, no SE)"
     assert any("no standard error" in note for note in document["notes"])
@@ -98,7 +98,7 @@ def test_one_road_says_no_error_can_be_given():
 def test_statlin_constraints_are_deterministic_yes_or_no():
     result = ride("simulate", "--method", "statlin", "--json")
     assert result.returncode == 0, result.stderr
-    for name, record in json.loads(result.stdout)["constraints"].items():
+    for name, record in by_name(json.loads(result.stdout)["constraints"]).items():
         assert record["standard_error"] is None, name
         assert record["verdict"] == ("yes" if record["satisfied"] else "no"), name
 
@@ -118,9 +118,10 @@ def test_a_measured_road_repeated_is_one_realisation(measured):
     document = json.loads(result.stdout)
     assert document["realisations"] == 1
     assert not [key for key in document["rows"][0] if key.endswith("_se")]
+    constraints = by_name(document["constraints"])
     for name in ("dtl_front@60km/h", "dtl_rear@60km/h"):
-        assert document["constraints"][name]["standard_error"] is None
-        assert document["constraints"][name]["verdict"].endswith("(1 road, no SE)")
+        assert constraints[name]["standard_error"] is None
+        assert constraints[name]["verdict"].endswith("(1 road, no SE)")
     assert any("measured road is one realisation" in note for note in document["notes"])
     printed = ride("simulate", *measured, "--realisations", "4", *SHORT)
     assert printed.returncode == 0 and "±" not in printed.stdout
@@ -131,8 +132,7 @@ def test_a_measured_road_sweep_has_no_standard_errors(measured):
     assert result.returncode == 0, result.stderr
     document = json.loads(result.stdout)
     assert document["realisations"] == 1
-    assert all(row[column] is None for row in document["table4_se"]
-               for column in ("40 km/h", "60 km/h"))
+    assert all(row["standard_error"] is None for row in document["table4"])
     assert any("measured road" in note for note in document["notes"])
 
 
@@ -157,6 +157,7 @@ def test_optimise_constraints_csv_carries_errors_and_verdicts(tmp_path):
             if row["verdict"] == "uncertain":
                 assert row["satisfied"] == ""
     simulated = json.loads(ride("simulate", "--realisations", "3", "--json", *SHORT).stdout)
+    simulated["constraints"] = by_name(simulated["constraints"])
     original = {row["constraint"]: row for row in rows
                 if row["design"] == "Original" and row["evaluation"] == "time"}
     for name in ("dtl_front@60km/h", "dtl_rear@60km/h"):

@@ -6,7 +6,7 @@ import json
 
 import numpy as np
 import pytest
-from conftest import CONFIGS, SHORT, ride
+from conftest import CONFIGS, SHORT, by_name, ride
 
 from ridecli import config
 
@@ -80,9 +80,9 @@ def test_quarter_car_raw_objective_is_the_sum_of_its_terms_by_simulate():
     assert simulated.returncode == 0, simulated.stderr
     row = json.loads(simulated.stdout)["rows"][0]
     expected = row["aw_seat"] + row["sws_front"] / 1000 + row["dtl_front"]
-    assert original["objective [SI sum]"] == pytest.approx(expected, rel=3e-4)
-    assert [key.split()[0] for key in original if key[:1] == "f" and key[1:2].isdigit()] == [
-        "f1", "f2", "f4"]
+    assert document["units"]["objective"] == "SI sum"
+    assert original["objective"] == pytest.approx(expected, rel=3e-4)
+    assert [term["column"] for term in document["terms"]] == ["f1", "f2", "f4"]
     best = document["rows"][1]  # its feasibility is that of its own constraint records
     assert best["feasible"] == all(
         c["satisfied"] for c in document["constraints"]
@@ -92,8 +92,7 @@ def test_quarter_car_raw_objective_is_the_sum_of_its_terms_by_simulate():
 def test_quarter_car_normalised_objective_of_the_original_is_its_number_of_terms():
     result = ride("optimise", *QUARTER_OPTIMISE, *TINY, "--json")
     assert result.returncode == 0, result.stderr
-    assert json.loads(result.stdout)["rows"][0]["objective [-]"] == pytest.approx(3.0,
-                                                                                 rel=1e-12)
+    assert json.loads(result.stdout)["rows"][0]["objective"] == pytest.approx(3.0, rel=1e-12)
 
 
 def test_the_quarter_car_has_eqs_24_25_of_its_front_axle_by_hand():
@@ -101,7 +100,7 @@ def test_the_quarter_car_has_eqs_24_25_of_its_front_axle_by_hand():
     m g / k), no stiffness ratio (which needs both axles)."""
     result = ride("simulate", *QUARTER, "--method", "statlin", "--json")
     assert result.returncode == 0, result.stderr
-    constraints = json.loads(result.stdout)["constraints"]
+    constraints = by_name(json.loads(result.stdout)["constraints"])
     assert list(constraints) == ["static_deflection_front", "frequency_front",
                                  "dtl_front@60km/h"]
     assert constraints["static_deflection_front"]["value"] == pytest.approx(
@@ -117,11 +116,14 @@ def test_a_quarter_car_sweep_shows_the_terms_it_has_and_says_which_it_left_out()
     result = ride("sweep", *QUARTER, *few, "--json")
     assert result.returncode == 0, result.stderr
     document = json.loads(result.stdout)
-    quantities = [row["quantity"] for row in document["table4"]]
-    assert quantities == ["f1 aw_seat [m/s^2]", "f2 sws_front [mm]", "f4 dtl_front [-]"]
+    quantities = list(dict.fromkeys((row["term"], row["response"], row["unit"])
+                                    for row in document["table4"]))
+    assert quantities == [("f1", "aw_seat", "m/s^2"), ("f2", "sws_front", "mm"),
+                          ("f4", "dtl_front", "-")]
     assert any("f3 sws_rear, f5 dtl_rear" in note for note in document["notes"])
     simulated = json.loads(ride("simulate", *QUARTER, *few, "--json").stdout)
-    assert document["table4"][0]["60 km/h"] == pytest.approx(
+    assert document["table4"][0]["speed_kmh"] == 60
+    assert document["table4"][0]["value"] == pytest.approx(
         simulated["rows"][0]["aw_seat"], rel=1e-12)
     printed = ride("sweep", *QUARTER, *few)
     assert printed.returncode == 0 and "note: Table 4 leaves out f3" in printed.stderr

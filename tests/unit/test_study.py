@@ -14,7 +14,7 @@ def test_equivalent_at_uses_the_eq8_coefficients():
     by hand."""
     stroke = ["run.equivalent_at.amplitude=0.003", "run.equivalent_at.frequency=1.7"]
     derived = simulate(load_setup(overrides=stroke, run_options={"method": "frequency"}))
-    coefficients = derived["equivalent_damping [N s/m]"]
+    coefficients = {record["link"]: record["damping"] for record in derived.equivalent_damping}
     setup = load_setup()
     vehicle = config.to_vehicle(setup.vehicle)
     front = next(link for link in vehicle.links if link.name == "suspension.front")
@@ -25,14 +25,14 @@ def test_equivalent_at_uses_the_eq8_coefficients():
                    for side in ("front", "rear")],
         run_options={"method": "frequency"}))
     for key in ("aw_seat", "sws_front", "dtl_rear"):
-        assert derived["rows"][0][key] == pytest.approx(by_hand["rows"][0][key], rel=1e-12)
+        assert derived.rows[0][key] == pytest.approx(by_hand.rows[0][key], rel=1e-12)
 
 
 def test_constraints_of_the_original_design_by_hand():
     """Eqs. (24)-(25) with m_f = 4000 kg, m_r = 11188 kg, K = k/2 (docs/model.md)."""
     setup = load_setup()
-    constraints = design_constraints(setup.vehicle, to_vehicle(setup.vehicle),
-                                     {"rear": np.array([0.4])}, [60.0])
+    constraints = {c["constraint"]: c for c in design_constraints(
+        setup.vehicle, to_vehicle(setup.vehicle), {"rear": np.array([0.4])}, [60.0])}
     g = 9.81
     expected = {
         "static_deflection_front": 4000 * g / (2 * 410000 / 2),
@@ -64,8 +64,8 @@ def test_a_linear_law_as_the_damper_is_the_linear_model():
     equivalent = simulate(load_setup(overrides=linear,
                                      run_options={**short, "damping": "equivalent"}))
     for key in ("aw_seat", "sws_front", "dtl_rear"):
-        assert statlin["rows"][0][key] == exact["rows"][0][key]
-        assert nonlinear["rows"][0][key] == equivalent["rows"][0][key]
+        assert statlin.rows[0][key] == exact.rows[0][key]
+        assert nonlinear.rows[0][key] == equivalent.rows[0][key]
 
 
 def test_time_results_do_not_depend_on_the_chunking(monkeypatch):
@@ -78,4 +78,4 @@ def test_time_results_do_not_depend_on_the_chunking(monkeypatch):
     whole = simulate(setup)
     monkeypatch.setattr(responses, "TIME_CHUNK", 4)
     chunked = simulate(setup)
-    assert whole["rows"] == chunked["rows"]
+    assert whole.rows == chunked.rows

@@ -13,7 +13,6 @@ below 1e-12 relative. A change of the model, a solver or a default moves these r
 """
 
 import json
-import re
 
 import pytest
 from conftest import ROOT, ride
@@ -44,8 +43,10 @@ def test_simulate_60_time_domain_is_unchanged():
     assert len(numbers) > 20  # every response and its standard error
     for key, value in numbers.items():
         assert _close(row[key], value), key
-    for name, constraint in committed["constraints"].items():
-        assert _close(document["constraints"][name]["value"], constraint["value"]), name
+    constraints = {c["constraint"]: c for c in document["constraints"]}
+    for constraint in committed["constraints"]:
+        name = constraint["constraint"]
+        assert _close(constraints[name]["value"], constraint["value"]), name
 
 
 @pytest.mark.parametrize(("model", "method"), [("statlin", "statlin"),
@@ -70,13 +71,13 @@ def test_table3_designs_are_unchanged():
     table = _committed("optimise/table3.json")
     setup = study.load_resolved(table["config"], "results/optimise/table3.json")
     problem = optimisation.build_problem(setup)
-    names = [f"{v['name']} [{v['unit']}]" for v in table["variables"]]
+    names = [variable["name"] for variable in table["variables"]]
     designs = np.array([[row[name] for name in names] for row in table["rows"]])
     found = problem.details(designs)
-    terms = [key for key in table["rows"][0] if re.match(r"f[1-5] ", key)]
-    assert len(terms) == 5
+    terms = [term["column"] for term in table["terms"]]
+    assert terms == ["f1", "f2", "f3", "f4", "f5"]
     for d, row in enumerate(table["rows"]):
-        assert _close(float(found["objective"][d]), row["objective [-]"]), row["design"]
+        assert _close(float(found["objective"][d]), row["objective"]), row["design"]
         for i, key in enumerate(terms):
-            factor = 1e3 if "[mm]" in key else 1.0  # the problem's terms are SI
+            factor = 1e3 if table["units"][key] == "mm" else 1.0  # the problem's terms are SI
             assert _close(float(found["terms"][d, 0, i]) * factor, row[key]), (row["design"], key)

@@ -19,8 +19,8 @@ from ridecli.dampers import PowerLawDamper, power_law_equivalent_closed_form
 KEYS = ("aw_seat", "aw_seat_wk", "sws_front", "sws_rear", "dtl_front", "dtl_rear")
 
 
-def _rows(document, model):
-    return [row for row in document["rows"] if row["model"] == model]
+def _rows(result, model):
+    return [row for row in result.rows if row["model"] == model]
 
 
 @pytest.fixture(scope="module")
@@ -50,7 +50,7 @@ def test_linear_law_statlin_equals_the_exact_solution(linear_law_document):
     for reference, row in zip(exact, _rows(linear_law_document, "statlin"), strict=True):
         for key in KEYS:
             assert row[key] == reference[key], key  # the same linear solve: bit-identical
-        assert row["c_eq suspension.front"] == 12000.0
+        assert row["c_eq_suspension_front"] == 12000.0
 
 
 def test_linear_law_time_agrees_with_the_exact_solution(linear_law_document):
@@ -74,13 +74,13 @@ def test_eq8_coefficients_match_the_closed_form():
     amplitude, frequency = 0.008, 1.7
     stroke = study.configuration.StrokeConfig(amplitude=amplitude, frequency=frequency)
     document = study.compare_damping(setup, stroke)
-    found = document["coefficients"]["equivalent-eq8 [N s/m]"]
+    found = {damper["link"]: damper["equivalent_eq8"] for damper in document.dampers}
     for name, c1 in (("suspension.front", 36.54), ("suspension.rear", 49.66)):
         law = PowerLawDamper.from_paper(c1, 1.487, 0.5996, 0.0)
         expected = power_law_equivalent_closed_form(law.c1, law.c2, law.c3, amplitude, frequency)
         assert found[name] == pytest.approx(expected, rel=1e-8)  # adaptive quadrature, 1e-11
         row = _rows(document, "equivalent-eq8")[0]
-        assert row[f"c_eq {name}"] == found[name]
+        assert row[f"c_eq_{name.replace('.', '_')}"] == found[name]
 
 
 def test_statlin_coefficient_is_the_mean_slope_for_its_velocity():
@@ -91,8 +91,9 @@ def test_statlin_coefficient_is_the_mean_slope_for_its_velocity():
     laws = {"suspension.front": PowerLawDamper.from_paper(36.54, 1.487, 0.5996, 1.0),
             "suspension.rear": PowerLawDamper.from_paper(49.66, 1.487, 0.5996, 1.0)}
     for name, law in laws.items():
-        for c_eq, sigma in zip(document["coefficients"]["statlin [N s/m]"][name],
-                               document["statlin_sigma_v"]["[m/s]"][name], strict=True):
+        records = [record for record in document.statlin if record["link"] == name]
+        assert len(records) == 2  # one per speed
+        for c_eq, sigma in ((record["c_eq"], record["sigma_v"]) for record in records):
             velocity = rng.normal(0.0, sigma, 2_000_000)
             slope = velocity * law.force(velocity) / sigma**2  # Stein: E[F'(v)] = E[v F]/s^2
             estimate = slope.mean()

@@ -188,10 +188,11 @@ def test_flat_road_gives_zero_responses_without_warnings(tmp_path):
                     "lift_off"):
             assert row[key] == 0.0, (method, key)  # no excitation, no response: exactly
         if method == "statlin":
-            coefficients = json.loads(result.stdout)["statlin"]["c_eq [N s/m]"]
+            records = json.loads(result.stdout)["statlin"]
             law = PowerLawDamper.from_paper(36.54, 1.487, 0.5996, 1.0)
             bleed = law.c1 * law.c2 * law.v_bleed ** (law.c3 - 1.0)
-            assert coefficients[0][0] == pytest.approx(bleed, rel=1e-12)  # front, 60 km/h
+            front = next(r for r in records if r["link"] == "suspension.front")  # 60 km/h
+            assert front["c_eq"] == pytest.approx(bleed, rel=1e-12)
 
 
 def test_non_finite_response_is_refused(truck, class_c_road):

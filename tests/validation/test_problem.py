@@ -42,13 +42,14 @@ def test_raw_objective_and_constraints_of_the_original_match_simulate():
     details = raw.details(raw.original[None])
     document = _simulated("40,80", "statlin")
     expected = np.mean([sum(row[key] * factor for key, factor in TERMS.values())
-                        for row in document["rows"]])
+                        for row in document.rows])
     # simulate places its quadrature panels by the statlin start's damping, the problem by the
     # equivalent model's: both grids are within 1.5e-4 of a 20-times finer one (measured; the
     # benchmark reports 1.4e-4), so they agree within 3e-4
     assert details["objective"][0] == pytest.approx(expected, rel=3e-4)
     by_name = {c.name: c for c in details["constraints"][0]}
-    for name, reference in document["constraints"].items():
+    for reference in document.constraints:
+        name = reference["constraint"]
         assert by_name[name].value == pytest.approx(reference["value"], rel=3e-4)
     rear = by_name["dtl_rear@80km/h"]
     assert rear.normalised == pytest.approx((rear.value - 1 / 3) / (1 / 3), rel=1e-12)
@@ -89,7 +90,7 @@ def test_time_problem_drives_the_roads_of_simulate():
     timed = optimisation.build_problem(setup)
     details = timed.details(timed.original[None])
     document = _simulated("50", "time", realisations=2, duration=8.0, transient=2.0, seed=4)
-    row = document["rows"][0]
+    row = document.rows[0]
     for index, (key, factor) in enumerate(TERMS.values()):
         assert details["terms"][0, 0, index] == row[key] * factor  # same roads: exact
 

@@ -21,17 +21,18 @@ def document():
 
 
 def test_fall_ratios_follow_from_the_original_and_optimized_rows(document):
-    columns = [c for c in document["columns"] if c != "Average (%)"]
-    rows = {(row["quantity"], row["row"]): row for row in document["table4"]}
+    cells = {(row["term"], row["row"], row["speed_kmh"]): row["value"]
+             for row in document.table4}
+    averages = {row["term"]: row["average"] for row in document.table4_average}
     for term in study.TABLE4_TERMS:
-        quantity = next(q for q, _ in rows if q.startswith(term + " "))
-        original, optimised = rows[(quantity, "Original")], rows[(quantity, "Optimized")]
-        fall = rows[(quantity, "Fall ratio (%)")]
-        for column in columns:
-            expected = (original[column] - optimised[column]) / original[column] * 100
-            assert fall[column] == pytest.approx(expected, rel=1e-12, abs=1e-12)
-        assert fall["Average (%)"] == pytest.approx(np.mean([fall[c] for c in columns]),
-                                                    rel=1e-12)
+        falls = []
+        for speed in document.speeds_kmh:
+            original, optimised = cells[(term, "Original", speed)], cells[(term, "Optimized",
+                                                                           speed)]
+            expected = (original - optimised) / original * 100
+            falls.append(cells[(term, "Fall ratio (%)", speed)])
+            assert falls[-1] == pytest.approx(expected, rel=1e-12, abs=1e-12)
+        assert averages[term] == pytest.approx(np.mean(falls), rel=1e-12)
 
 
 def test_paired_errors_match_a_bootstrap_over_realisations():
@@ -58,11 +59,11 @@ def test_paired_errors_match_a_bootstrap_over_realisations():
 def test_one_speed_sweep_equals_simulate():
     options = {"speeds": "60", "realisations": 2, "duration": 8.0, "transient": 2.0, "seed": 3}
     swept = study.sweep(study.load_setup(run_options=options), DESIGN)
-    simulated = study.simulate(study.load_setup(run_options=options))["rows"][0]
-    rows = {(row["quantity"].split()[1], row["row"]): row for row in swept["table4"]}
+    simulated = study.simulate(study.load_setup(run_options=options)).rows[0]
+    rows = {(row["response"], row["row"]): row for row in swept.table4}
     for key in study.TABLE4_TERMS.values():
-        assert rows[(key, "Original")]["60 km/h"] == simulated[key]  # the same roads: exact
-    assert swept["rows"]["Original"][0] == simulated
+        assert rows[(key, "Original")]["value"] == simulated[key]  # the same roads: exact
+    assert swept.rows[0] == {"design": "Original", **simulated}
 
 
 def test_time_domain_seat_psd_matches_the_exact_spectrum_of_the_linear_model():
