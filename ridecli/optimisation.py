@@ -350,6 +350,18 @@ CONSTRAINT_COLUMNS = [(key, key) for key in ("design", "evaluation", "constraint
                                              "satisfied", "standard_error", "verdict")]
 
 
+def table3_csv(run):
+    """``table3.csv``: a column ``name [unit]`` per key of Table 3, the terms named with their
+    response (``f1 aw_seat [m/s^2]``, ``time_f1 aw_seat [m/s^2]``)."""
+    several = len(run.objective["speeds_kmh"]) > 1
+    labels = {}
+    for term in run.terms:
+        where = f" @{term['speed_kmh']:g}km/h" if several else ""
+        label = f"{term['term']} {term['response']}{where}"
+        labels[term["column"]], labels[f"time_{term['column']}"] = label, f"time_{label}"
+    return io.csv_text(run.rows, csv_columns(run.units, labels))
+
+
 def write_outputs(run, directory, convergence_png):
     """Write Table 3, convergence, constraints and the best designs of an
     :class:`~ridecli.results.OptimiseResult` as one unit (:func:`ridecli.outdir.commit`), then
@@ -358,7 +370,7 @@ def write_outputs(run, directory, convergence_png):
 
     directory = Path(directory)
     document = run.to_dict()
-    files = {"table3.csv": io.csv_text(run.rows, csv_columns(run.units)),
+    files = {"table3.csv": table3_csv(run),
              "table3.json": io.json_text(document),
              "convergence.csv": io.csv_text(run.convergence, CONVERGENCE_COLUMNS),
              "convergence.png": convergence_png,

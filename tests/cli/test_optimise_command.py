@@ -71,7 +71,7 @@ def test_all_writes_every_output_and_best_designs_simulate(tmp_path):
     row = json.loads(simulated.stdout)["rows"][0]
     # the same design through `simulate`: its own quadrature panels, within 3e-4 (see
     # tests/validation/test_problem.py)
-    assert row["aw_seat"] == pytest.approx(float(pso["f1 [m/s^2]"]), rel=3e-4)
+    assert row["aw_seat"] == pytest.approx(float(pso["f1 aw_seat [m/s^2]"]), rel=3e-4)
 
 
 def test_same_seed_same_result():
