@@ -5,12 +5,6 @@ first use so that ``import ridecli`` stays light (neither numpy-heavy modules no
 """
 
 from importlib import import_module
-from importlib.metadata import PackageNotFoundError, version
-
-try:
-    __version__ = version("ridecli")
-except PackageNotFoundError:  # running from a source tree that was not installed
-    __version__ = "0.0.0+unknown"
 
 #: Public name -> the module that defines it.
 _EXPORTS = {
@@ -35,8 +29,21 @@ _EXPORTS = {
 __all__ = ["__version__", *_EXPORTS]
 
 
+def _version():
+    """The installed distribution's version (importlib.metadata costs 50 ms: on first use)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("ridecli")
+    except PackageNotFoundError:  # running from a source tree that was not installed
+        return "0.0.0+unknown"
+
+
 def __getattr__(name):
     """Import a public name's module on first use (PEP 562)."""
+    if name == "__version__":
+        globals()[name] = value = _version()
+        return value
     if name not in _EXPORTS:
         raise AttributeError(f"module 'ridecli' has no attribute {name!r}")
     value = getattr(import_module(_EXPORTS[name]), name)

@@ -190,10 +190,10 @@ def optimisation_figures(baseline, repeats):
           f"evaluations/s ({baseline * rates['statlin']:.0f}x solve_ivp), time "
           f"{rates['time']:.1f} evaluations/s ({baseline * rates['time']:.0f}x)")
     start = time.perf_counter()
-    document = optimisation.optimise(setup, PAPER_ALGORITHMS)
+    run = optimisation.optimise(setup, PAPER_ALGORITHMS)
     wall = time.perf_counter() - start
     flag = "ok" if wall < 60 else "ABOVE"
-    print(f"ride optimise --algo all (CS, DIRECT, GA, PSO at {document['budget']} evaluations "
+    print(f"ride optimise --algo all (CS, DIRECT, GA, PSO at {run.budget} evaluations "
           f"each, statlin, time-domain check included): {wall:.1f} s (target 60 s) {flag}")
     return {"statlin_rate": rates["statlin"], "time_rate": rates["time"],
             "optimise_all": wall}

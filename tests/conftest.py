@@ -1,6 +1,7 @@
 """Shared fixtures: the shipped configs as numeric vehicles and the paper's road."""
 
 import contextlib
+import json
 import signal
 import subprocess
 import sys
@@ -9,6 +10,7 @@ import traceback
 from dataclasses import dataclass
 from pathlib import Path
 
+import jsonschema
 import pytest
 
 from ridecli import config
@@ -99,3 +101,23 @@ def class_c_road():
 def by_name(records, key="constraint"):
     """A JSON section's records (a list) by their name field: name -> record."""
     return {record[key]: record for record in records}
+
+
+#: The JSON Schema of every output document (docs/json.md).
+VALIDATOR = jsonschema.Draft202012Validator(json.loads(
+    (ROOT / "docs" / "schema" / "ride-output.schema.json").read_text()))
+
+
+def check_document(document):
+    """Assert that an output document follows the schema, and the rules it cannot state: every
+    key of ``rows`` has a unit, and so has every key of a section's units map."""
+    errors = sorted(VALIDATOR.iter_errors(document), key=lambda error: list(error.path))
+    assert not errors, "; ".join(f"{list(e.path)}: {e.message[:200]}" for e in errors[:5])
+    for row in document["rows"]:
+        assert set(row) <= set(document["units"]), set(row) - set(document["units"])
+    for name, units in document["section_units"].items():
+        section = document[name]
+        if not section:  # e.g. table4_average of a sweep without a compared design
+            continue
+        keys = set(section) if isinstance(section, dict) else set().union(*map(set, section))
+        assert set(units) <= keys, (name, set(units) - keys)

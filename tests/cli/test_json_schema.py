@@ -3,7 +3,8 @@ JSON of ``results/``, against the one documented schema (docs/schema/ride-output
 docs/json.md), and the rules a JSON Schema cannot state: every key of ``rows`` (and of each
 section with units) has its unit, and the CSV headers are ``name [unit]`` of the units map.
 
-The runs are small (frequency or statlin methods, short time runs, tiny budgets): the layout is
+reproduce.json is checked by tests/cli/test_reproduce_command.py on its quick run. The runs
+are small (frequency or statlin methods, short time runs, tiny budgets): the layout is
 under test here, not the numbers.
 """
 
@@ -13,15 +14,13 @@ import csv
 import json
 from pathlib import Path
 
-import jsonschema
 import pytest
+from conftest import VALIDATOR, check_document
 from typer.testing import CliRunner
 
 from ridecli.cli import app
 
 ROOT = Path(__file__).resolve().parents[2]
-SCHEMA = json.loads((ROOT / "docs" / "schema" / "ride-output.schema.json").read_text())
-VALIDATOR = jsonschema.Draft202012Validator(SCHEMA)
 
 #: Short time-domain runs: two roads of 4 s after a 1 s transient.
 SHORT = ["--duration", "4", "--transient", "1", "--realisations", "2"]
@@ -38,19 +37,7 @@ COMMANDS = {
 }
 
 
-def check(document):
-    """Schema errors and the units rule of one document."""
-    errors = sorted(VALIDATOR.iter_errors(document), key=lambda error: list(error.path))
-    assert not errors, "; ".join(f"{list(e.path)}: {e.message[:200]}" for e in errors[:5])
-    for row in document["rows"]:
-        assert set(row) <= set(document["units"]), set(row) - set(document["units"])
-    for name, units in document["section_units"].items():
-        section = document[name]
-        keys = set(section) if isinstance(section, dict) else set().union(*map(set, section))
-        assert set(units) <= keys, (name, set(units) - keys)
-
-
-def run(arguments, tmp_path=None):
+def run(arguments):
     result = CliRunner().invoke(app, arguments)
     assert result.exit_code == 0, result.output
     return result
@@ -61,7 +48,7 @@ def test_json_output_follows_the_schema(name):
     document = json.loads(run([*COMMANDS[name], "--json"]).stdout)
     assert document["schema_version"] == 1
     assert document["command"] == COMMANDS[name][0]
-    check(document)
+    check_document(document)
 
 
 def test_written_files_follow_the_schema_and_csv_headers_come_from_the_units(tmp_path):
@@ -69,8 +56,8 @@ def test_written_files_follow_the_schema_and_csv_headers_come_from_the_units(tmp
     for name in ("simulate", "compare-damping", "optimise"):
         out = tmp_path / name
         run([*COMMANDS[name], "--out", str(out)])
-        for path in out.glob("*.json"):
-            check(json.loads(path.read_text()))
+        for path in _documents(out):
+            check_document(json.loads(path.read_text()))
         if name == "optimise":
             sweep_design = out / "best-pso.yaml"
     simulate = json.loads((tmp_path / "simulate" / "simulate.json").read_text())
@@ -82,22 +69,21 @@ def test_written_files_follow_the_schema_and_csv_headers_come_from_the_units(tmp
     run(["sweep", "--method", "statlin", "--speeds", "40,80", "--design", str(sweep_design),
          "--out", str(tmp_path / "sweep")])
     document = json.loads((tmp_path / "sweep" / "table4.json").read_text())
-    check(document)
+    check_document(document)
     assert {row["row"] for row in document["table4"]} == {"Original", "Optimized",
                                                          "Fall ratio (%)"}
 
 
-def test_reproduce_record_follows_the_schema(tmp_path):
-    """reproduce.json after a quick run; its stages' files are checked above."""
-    run(["reproduce", "--quick", "--out", str(tmp_path), "--budget", "40"])
-    for path in [tmp_path / "reproduce.json", *tmp_path.glob("*/*.json")]:
-        check(json.loads(path.read_text()))
+def _documents(folder):
+    """The JSON documents under a folder, without ride's hidden bookkeeping (.ride-files.json,
+    which is not an output)."""
+    return sorted(path for path in folder.rglob("*.json") if not path.name.startswith("."))
 
 
-@pytest.mark.parametrize("path", sorted((ROOT / "results").rglob("*.json")),
+@pytest.mark.parametrize("path", _documents(ROOT / "results"),
                          ids=lambda path: str(path.relative_to(ROOT)))
 def test_committed_results_follow_the_schema(path):
-    check(json.loads(path.read_text()))
+    check_document(json.loads(path.read_text()))
 
 
 def test_a_document_with_units_inside_keys_is_refused():

@@ -5,7 +5,7 @@ import csv
 import json
 
 import pytest
-from conftest import interrupt_when, ride
+from conftest import check_document, interrupt_when, ride
 
 # The settings --quick applies (ridecli/reproduce.py QUICK), as the individual commands take them
 QUICK_RUN = ["--duration", "10", "--transient", "2", "--realisations", "2",
@@ -60,6 +60,8 @@ def test_every_file_is_written_with_its_header(paper):
         assert f"]({figure})" in report and (paper / figure).exists()
     record = json.loads((paper / "reproduce.json").read_text())
     assert record["complete"] and record["seed"] == 0
+    for path in [paper / "reproduce.json", *paper.glob("*/[!.]*.json")]:
+        check_document(json.loads(path.read_text()))  # the layout of docs/json.md
     assert [row["stage"] for row in record["rows"]] == [
         "compare-damping", "optimise", "sweep", "road", "report"]
 
