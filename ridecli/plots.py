@@ -202,6 +202,28 @@ def convergence_figure(run):
     return figure
 
 
+def history_figure(result):
+    """Best objective against iteration of one algorithm's run.
+
+    Parameters
+    ----------
+    result : OptimisationResult
+    """
+    figure = Figure(figsize=(7.0, 4.5))
+    axes = figure.add_subplot()
+    iteration = [entry["iteration"] for entry in result.history]
+    for key, style in (("best", "--"), ("best_feasible", "-")):
+        values = [np.nan if entry[key] is None else entry[key] for entry in result.history]
+        axes.plot(iteration, values, linestyle=style, label=key.replace("_", " "))
+    axes.set_xscale("log")
+    axes.set_xlabel("iteration")
+    axes.set_ylabel("objective f, eq. (22)")
+    axes.set_title(f"{result.label}: {result.nfev} evaluations, {result.message}", fontsize=9)
+    axes.grid(True, which="both", alpha=0.3)
+    axes.legend(fontsize=8)
+    return figure
+
+
 def convergence(run):
     """PNG bytes of :func:`convergence_figure`."""
     return png(convergence_figure(run))

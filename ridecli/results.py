@@ -385,6 +385,16 @@ class OptimisationResult:
         """Variable name -> value of the best design."""
         return {name: float(value) for name, value in zip(self.variables, self.x, strict=True)}
 
+    def to_frame(self):
+        """A pandas DataFrame of the convergence history, one row per iteration."""
+        return _pandas().DataFrame.from_records(self.history)
+
+    def plot(self):
+        """A matplotlib figure of the convergence history."""
+        from ridecli import plots
+
+        return plots.history_figure(self)
+
     def to_dict(self):
         """A flat record: the algorithm, its outcome and the best design by variable name."""
         return {"algorithm": self.algorithm, "label": self.label, "fun": self.fun,

@@ -81,3 +81,23 @@ def test_to_frame_without_pandas_says_how_to_get_it(monkeypatch):
     monkeypatch.setitem(sys.modules, "pandas", None)  # an import of it now fails
     with pytest.raises(ImportError, match=r"pip install 'ridecli\[pandas\]'"):
         result.to_frame()
+
+
+def test_every_result_has_a_frame_and_a_figure():
+    """to_frame has a column per key of the rows (or of the history) and a row per record;
+    plot gives a matplotlib figure."""
+    from matplotlib.figure import Figure
+
+    short = {"duration": 4, "transient": 1}
+    run = ridecli.optimise(budget=40, final_realisations=2,
+                           overrides=["run.duration=4", "run.transient=1"])
+    results = [ridecli.simulate(method="statlin", speeds=[40, 80]),
+               ridecli.compare_damping(speeds=60, realisations=2, **short),
+               ridecli.sweep(method="statlin", speeds=[40, 80]), run]
+    for result in results:
+        frame = result.to_frame()
+        assert len(frame) == len(result.rows), type(result).__name__
+        assert set(frame.columns) == set().union(*map(set, result.rows))
+        assert isinstance(result.plot(), Figure)
+    pso = run.results["pso"]
+    assert len(pso.to_frame()) == pso.nit and isinstance(pso.plot(), Figure)
