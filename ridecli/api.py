@@ -13,8 +13,6 @@ import os
 
 import numpy as np
 
-import ridecli
-import ridecli.optimise  # noqa: F401  (the algorithms; see the end of this module)
 from ridecli import config as configuration
 from ridecli import study
 from ridecli.errors import ConfigError
@@ -40,7 +38,7 @@ def _load(section, value, overrides):
     document, source = _document(section, value)
     mine = [override for override in overrides if override.section == section]
     for override in mine:
-        configuration._apply(document, override)
+        configuration.apply_override(document, override)
     config = configuration.validate(section, document, source, mine)
     return config, config.model_dump(mode="json", by_alias=True, exclude_none=True)
 
@@ -257,7 +255,7 @@ def optimise(algo="pso", budget=None, seed=None, config=None, vehicle=None, road
     OptimiseResult
     """
     from ridecli import optimisation
-    from ridecli.optimise import ALGORITHMS, PAPER_ALGORITHMS
+    from ridecli.algorithms import ALGORITHMS, PAPER_ALGORITHMS
 
     names = algo.split(",") if isinstance(algo, str) else list(algo)
     names = list(PAPER_ALGORITHMS) if names == ["all"] else list(dict.fromkeys(
@@ -337,10 +335,3 @@ def suspension_problem(config=None, vehicle=None, road=None, run=None, method=No
     problem = optimisation.build_problem(setup)
     return Problem(problem, setup.optimise.variables,
                    problem.build.units(setup.optimise.variables))
-
-
-# Importing the algorithms' package ``ridecli/optimise/`` (above) set ``ridecli.optimise`` to
-# that package; the public name is this function. Until the package is renamed
-# (``ridecli/algorithms/`` in the target layout) an import of it that precedes this module's
-# leaves ``ridecli.optimise`` the package for code that never touches the API.
-ridecli.optimise = optimise

@@ -176,7 +176,7 @@ def optimisation_figures(baseline, repeats):
     time objective, 60 km/h), and the wall time of the four paper algorithms at the default
     budget (statlin), printed; returns the figures."""
     from ridecli import optimisation, study
-    from ridecli.optimise import PAPER_ALGORITHMS
+    from ridecli.algorithms import PAPER_ALGORITHMS
 
     setup = study.load_setup(sections=("vehicle", "road", "run", "optimise"))
     rates = {}

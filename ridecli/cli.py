@@ -499,7 +499,7 @@ def optimise_command(
     """Optimise suspension stiffness and damper parameters (eqs. 22-26) with PSO, CS, DIRECT,
     GA (and DE) at equal budgets."""
     from ridecli import optimisation, plots, study
-    from ridecli.optimise import ALGORITHMS, PAPER_ALGORITHMS
+    from ridecli.algorithms import ALGORITHMS, PAPER_ALGORITHMS
 
     if resume is not None:
         _refuse_with_resume(resume / "run.json", (

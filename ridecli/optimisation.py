@@ -17,20 +17,13 @@ import numpy as np
 
 from ridecli import config as configuration
 from ridecli import io
+from ridecli.algorithms import ALGORITHMS
+from ridecli.algorithms.base import CheckpointError, Journal, minimize
+from ridecli.algorithms.executors import ProcessExecutor, SerialExecutor
 from ridecli.errors import ConfigError, SimulationError
-from ridecli.optimise import ALGORITHMS
-from ridecli.optimise.base import CheckpointError, Journal, minimize
-from ridecli.optimise.executors import ProcessExecutor, SerialExecutor
 from ridecli.problem import SuspensionProblem
 from ridecli.responses import unit_of
 from ridecli.results import OptimisationResult, OptimiseResult, csv_columns, snake
-
-#: How tables name the algorithms (the paper's abbreviations).
-LABELS = {"cs": "CS", "direct": "DIRECT", "ga": "GA", "pso": "PSO", "de": "DE"}
-
-#: Algorithm seeds: child ``[seed, index]``, so an algorithm's run does not depend on which
-#: others run with it.
-SEED_INDEX = {name: index for index, name in enumerate(ALGORITHMS)}
 
 MANIFEST = "run.json"
 CHECKPOINTS = "checkpoints"
@@ -99,7 +92,7 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
     setup : Setup
         With an optimise config.
     algorithms : sequence of str
-        Names in :data:`ridecli.optimise.ALGORITHMS`.
+        Names in :data:`ridecli.algorithms.ALGORITHMS`.
     directory : Path, optional
         Where ``run.json`` and the checkpoints go; without it nothing can be resumed.
     resume : bool
@@ -141,7 +134,7 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
                     progress(name, evaluator.nfev, evaluator.budget, evaluator.best[1],
                              evaluator.best_feasible)
 
-            seed = np.random.SeedSequence([setup.run.seed, SEED_INDEX[name]])
+            seed = np.random.SeedSequence([setup.run.seed, ALGORITHMS[name].seed_index])
             try:
                 results[name] = minimize(problem, make_algorithm(name,
                                                                  setup.optimise.algorithms),
@@ -213,7 +206,7 @@ def table3(setup, problem, results):
     optimise = setup.optimise
     names = list(results)
     designs = np.vstack([problem.original] + [results[name].x for name in names])
-    labels = ["Original"] + [LABELS[name] for name in names]
+    labels = ["Original"] + [ALGORITHMS[name].label for name in names]
     found = problem.details(designs)
     try:  # the original's check normalises every other: without it, none has a result
         final = build_problem(setup, method="time", realisations=optimise.final_realisations)
@@ -266,7 +259,7 @@ def table3(setup, problem, results):
         result = results[name]
         count, reason = _failures(problem, result.failed)
         outcomes[name] = OptimisationResult(
-            algorithm=name, label=LABELS[name], variables=list(optimise.variables),
+            algorithm=name, label=ALGORITHMS[name].label, variables=list(optimise.variables),
             x=result.x, fun=result.fun, violation=result.violation, nfev=result.nfev,
             nit=result.nit, success=result.success, message=result.message,
             wall_time=result.wall_time, history=result.history, failed_evaluations=count,
@@ -293,11 +286,11 @@ def table3(setup, problem, results):
         descriptions={"objective": "eq. (22) by the optimiser's method",
                       "time_objective": "eq. (22) in the time domain over final_realisations "
                                         "roads", **term_descriptions},
-        convergence=[{"algorithm": LABELS[name], **entry}
+        convergence=[{"algorithm": ALGORITHMS[name].label, **entry}
                      for name in names for entry in results[name].history],
         constraints=constraint_rows,
         best_designs={name: best_design(problem.build, results[name].x,
-                                        f"best of {LABELS[name]}, ride optimise seed "
+                                        f"best of {ALGORITHMS[name].label}, ride optimise seed "
                                         f"{setup.run.seed}") for name in names},
     )
 
@@ -330,9 +323,9 @@ def best_design(builder, values, produced_by):
         path = (group,) if group == "seat" else (group, name)
         if after.damper is None or (*path, "damping") in optimised or after == before:
             continue
-        ratio = (dampers.equivalent_coefficient(configuration._damper(after.damper),
+        ratio = (dampers.equivalent_coefficient(configuration.to_damper(after.damper),
                                                 stroke["amplitude"], stroke["frequency"])
-                 / dampers.equivalent_coefficient(configuration._damper(before.damper),
+                 / dampers.equivalent_coefficient(configuration.to_damper(before.damper),
                                                   stroke["amplitude"], stroke["frequency"]))
         node = _link_node(document, group, name)
         node["damping"] = float(before.damping * ratio)

@@ -24,8 +24,8 @@ from scipy import signal
 
 from ridecli import config as configuration
 from ridecli import io, optimisation, outdir, outputs, plots, report, study
+from ridecli.algorithms import ALGORITHMS, PAPER_ALGORITHMS
 from ridecli.errors import ConfigError
-from ridecli.optimise import PAPER_ALGORITHMS
 from ridecli.results import SCHEMA_VERSION, OptimiseResult
 
 STAGES = ("compare-damping", "optimise", "sweep", "road", "report")
@@ -198,7 +198,7 @@ def _stage(setup, out, folder, name, resume, record, optimise_progress):
         run = OptimiseResult.from_dict(io.read_json(out / "optimise" / "table3.json"))
         best = _best_algorithm(run)
         result = study.sweep(setup, out / "optimise" / f"best-{best}.yaml")
-        result.design_algorithm = optimisation.LABELS[best]
+        result.design_algorithm = ALGORITHMS[best].label
         outputs.write_sweep(result, folder)
     elif name == "road":
         record["road"] = _road_stage(setup, folder)

@@ -53,12 +53,9 @@ class Setup:
     def source_of(self, section, *path):
         """The label of the last override that set ``path`` of ``section`` (or a field inside
         it, or a mapping that holds it), else the section's file."""
-        path = tuple(path)
-        for override in reversed(self.overrides):
-            common = min(len(path), len(override.path))
-            if override.section == section and override.path[:common] == path[:common]:
-                return override.label
-        return self.sources.get(section, f"{section} config")
+        mine = [override for override in self.overrides if override.section == section]
+        owner = configuration.setter(mine, tuple(path), inside=True)
+        return owner.label if owner is not None else self.sources.get(section, f"{section} config")
 
 
 def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None,

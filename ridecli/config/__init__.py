@@ -21,11 +21,15 @@ from ridecli.config.convert import to_damper, to_road, to_run, to_vehicle
 from ridecli.config.design import VehicleBuilder
 from ridecli.config.fields import parse_speeds
 from ridecli.config.loading import (
+    MODELS,
     Override,
+    apply_override,
+    default_document,
     load,
     option_label,
     parse_override,
     parse_stroke,
+    read_yaml,
     validate,
     yaml_text,
 )
@@ -35,10 +39,11 @@ from ridecli.config.road import RoadConfig
 from ridecli.config.run import DEFAULT_STROKE, RunConfig, StrokeConfig
 from ridecli.config.vehicle import ConstraintConfig, VehicleConfig
 
-#: The name ``ridecli/optimisation.py`` calls :func:`to_damper` by, until it calls it by that.
-_damper = to_damper
-
 __all__ = [
+    "MODELS",
+    "default_document",
+    "read_yaml",
+    "apply_override",
     "DEFAULT_STROKE",
     "ConstraintConfig",
     "OptimiseConfig",

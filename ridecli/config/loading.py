@@ -228,7 +228,7 @@ def parse_override(text):
     return Override(label=label, section=section, path=path, value=value)
 
 
-def _apply(document, override):
+def apply_override(document, override):
     """Set one override in a document (a nested dict)."""
     node = document
     for depth, key in enumerate(override.path[:-1]):
@@ -297,7 +297,7 @@ def load(section, path=None, overrides=()):
     document = copy.deepcopy(document)
     mine = [o for o in overrides if o.section == section]
     for override in mine:
-        _apply(document, override)
+        apply_override(document, override)
     config = validate(section, document, source, mine)
     return config, config.model_dump(mode="json", by_alias=True, exclude_none=True)
 

@@ -7,6 +7,13 @@ from typing import Literal
 
 from pydantic import Field, field_validator, model_validator
 
+from ridecli.algorithms import (
+    CuckooSearch,
+    DifferentialEvolution,
+    Direct,
+    GeneticAlgorithm,
+    ParticleSwarm,
+)
 from ridecli.config.fields import (
     REALISATION_LIMIT,
     FieldsError,
@@ -92,54 +99,56 @@ class ObjectiveConfig(Strict):
 
 
 class SwarmConfig(Strict):
-    """PSO parameters (``ridecli/optimise/swarm.py``)."""
+    """PSO parameters (``ridecli/algorithms/swarm.py``)."""
 
-    population: StrictInt = Field(40, ge=2)
-    inertia: Finite = Field(0.7298, ge=0, lt=1)
-    cognitive: NonNegativeFinite = 1.49618
-    social: NonNegativeFinite = 1.49618
-    velocity_clamp: Finite = Field(0.2, gt=0, le=1)
+    population: StrictInt = Field(ParticleSwarm.population, ge=2)
+    inertia: Finite = Field(ParticleSwarm.inertia, ge=0, lt=1)
+    cognitive: NonNegativeFinite = ParticleSwarm.cognitive
+    social: NonNegativeFinite = ParticleSwarm.social
+    velocity_clamp: Finite = Field(ParticleSwarm.velocity_clamp, gt=0, le=1)
 
 
 class CuckooConfig(Strict):
-    """Cuckoo-search parameters (``ridecli/optimise/cuckoo.py``)."""
+    """Cuckoo-search parameters (``ridecli/algorithms/cuckoo.py``)."""
 
-    nests: StrictInt = Field(25, ge=3)
-    discovery: Finite = Field(0.25, gt=0, lt=1)
-    step_scale: PositiveFinite = 1.0
-    levy_exponent: Finite = Field(1.5, gt=0, le=2)
+    nests: StrictInt = Field(CuckooSearch.nests, ge=3)
+    discovery: Finite = Field(CuckooSearch.discovery, gt=0, lt=1)
+    step_scale: PositiveFinite = CuckooSearch.step_scale
+    levy_exponent: Finite = Field(CuckooSearch.levy_exponent, gt=0, le=2)
 
 
 class GeneticConfig(Strict):
-    """GA parameters (``ridecli/optimise/genetic.py``)."""
+    """GA parameters (``ridecli/algorithms/genetic.py``)."""
 
-    population: StrictInt = Field(40, ge=4)
-    crossover: Finite = Field(0.9, ge=0, le=1)
-    eta_c: PositiveFinite = 15.0
-    eta_m: PositiveFinite = 20.0
-    mutation: Finite | None = Field(None, ge=0, le=1, description="default 1/n_var")
-    elites: StrictInt = Field(2, ge=0)
+    population: StrictInt = Field(GeneticAlgorithm.population, ge=4)
+    crossover: Finite = Field(GeneticAlgorithm.crossover, ge=0, le=1)
+    eta_c: PositiveFinite = GeneticAlgorithm.eta_c
+    eta_m: PositiveFinite = GeneticAlgorithm.eta_m
+    mutation: Finite | None = Field(GeneticAlgorithm.mutation, ge=0, le=1,
+                                    description="default 1/n_var")
+    elites: StrictInt = Field(GeneticAlgorithm.elites, ge=0)
 
 
 class DirectConfig(Strict):
-    """DIRECT parameters (``ridecli/optimise/direct.py``)."""
+    """DIRECT parameters (``ridecli/algorithms/direct.py``)."""
 
-    penalty: PositiveFinite = 1000.0
-    locally_biased: StrictBool = True
-    eps: PositiveFinite = 1e-4
+    penalty: PositiveFinite = Direct.penalty
+    locally_biased: StrictBool = Direct.locally_biased
+    eps: PositiveFinite = Direct.eps
 
 
 class DifferentialConfig(Strict):
-    """Differential-evolution parameters (``ridecli/optimise/differential.py``)."""
+    """Differential-evolution parameters (``ridecli/algorithms/differential.py``)."""
 
-    population: StrictInt = Field(40, ge=4)
-    mutation: tuple[NonNegativeFinite, NonNegativeFinite] = (0.5, 1.0)
-    recombination: Finite = Field(0.7, ge=0, le=1)
-    penalty: PositiveFinite = 1000.0
+    population: StrictInt = Field(DifferentialEvolution.population, ge=4)
+    mutation: tuple[NonNegativeFinite, NonNegativeFinite] = DifferentialEvolution.mutation
+    recombination: Finite = Field(DifferentialEvolution.recombination, ge=0, le=1)
+    penalty: PositiveFinite = DifferentialEvolution.penalty
 
 
 class AlgorithmsConfig(Strict):
-    """Parameters of every algorithm."""
+    """Parameters of every algorithm; each default is the algorithm's own (its dataclass
+    field), the validity ranges are the config's."""
 
     pso: SwarmConfig = Field(default_factory=SwarmConfig)
     cs: CuckooConfig = Field(default_factory=CuckooConfig)

@@ -8,7 +8,7 @@ from conftest import ride
 
 from ridecli import __version__, optimisation, study
 from ridecli import reproduce as pipeline
-from ridecli.optimise import PAPER_ALGORITHMS
+from ridecli.algorithms import PAPER_ALGORITHMS
 
 
 def refused(result, *expected):

@@ -8,8 +8,8 @@ quadratic whose optimum lies on its constraint.
 import numpy as np
 import pytest
 
-from ridecli.optimise import ALGORITHMS
-from ridecli.optimise.base import (
+from ridecli.algorithms import ALGORITHMS
+from ridecli.algorithms.base import (
     CheckpointError,
     Evaluator,
     Journal,
@@ -168,7 +168,7 @@ def test_a_checkpoint_of_another_run_is_refused():
 def test_evaluator_refuses_more_than_the_budget():
     evaluator = Evaluator(sphere(), 3)
     evaluator(np.zeros((3, 5)))
-    from ridecli.optimise.base import BudgetExhausted
+    from ridecli.algorithms.base import BudgetExhausted
 
     with pytest.raises(BudgetExhausted):
         evaluator(np.zeros((1, 5)))
@@ -177,9 +177,32 @@ def test_evaluator_refuses_more_than_the_budget():
 def test_every_algorithm_carries_distinct_metadata():
     """Name, label and seed index live on the algorithm; the registry and ``--algo all`` are
     derived from them, so two algorithms must never share a seed stream or a label."""
-    from ridecli.optimise import ALGORITHMS, PAPER_ALGORITHMS
+    from ridecli.algorithms import ALGORITHMS, PAPER_ALGORITHMS
 
     assert all(name == algorithm.name for name, algorithm in ALGORITHMS.items())
     assert len({a.seed_index for a in ALGORITHMS.values()}) == len(ALGORITHMS)
     assert len({a.label for a in ALGORITHMS.values()}) == len(ALGORITHMS)
     assert PAPER_ALGORITHMS == ("cs", "direct", "ga", "pso")  # the paper's Table 3
+
+
+def test_the_built_in_optimise_config_lists_each_algorithms_own_defaults():
+    """The defaults live on the algorithm (its dataclass fields); the config schema and the
+    built-in optimise YAML a user reads must state the same values, not a drifting copy."""
+    import dataclasses
+
+    import yaml
+
+    from ridecli.algorithms import ALGORITHMS
+    from ridecli.config import OptimiseConfig
+    from ridecli.config.loading import default_document
+
+    def plain(values):  # tuples as lists, 15 as 15.0: compare as YAML would read them
+        return {key: float(value) if isinstance(value, int) and not isinstance(value, bool)
+                else value for key, value in yaml.safe_load(yaml.safe_dump(values)).items()}
+
+    listed = default_document("optimise")["algorithms"]
+    schema = OptimiseConfig.model_fields["algorithms"].default_factory().model_dump()
+    for name, algorithm in ALGORITHMS.items():
+        own = plain({field.name: field.default for field in dataclasses.fields(algorithm)})
+        assert plain(schema[name]) == own, name
+        assert plain(listed[name]) == {key: own[key] for key in listed[name]}, name

@@ -19,9 +19,9 @@ import pytest
 from conftest import ride
 
 from ridecli import optimisation, stability, study
+from ridecli.algorithms.base import deb_better, deb_order, violation
 from ridecli.dampers import PowerLawDamper
 from ridecli.errors import SimulationError
-from ridecli.optimise.base import deb_better, deb_order, violation
 from ridecli.responses import RunSettings, evaluate, road_profiles
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch

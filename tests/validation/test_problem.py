@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 
 from ridecli import optimisation, study
-from ridecli.optimise import ALGORITHMS
-from ridecli.optimise.base import minimize
-from ridecli.optimise.executors import ProcessExecutor
+from ridecli.algorithms import ALGORITHMS
+from ridecli.algorithms.base import minimize
+from ridecli.algorithms.executors import ProcessExecutor
 from ridecli.problem import TERMS
 
 

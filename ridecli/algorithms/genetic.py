@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ridecli.optimise.base import deb_better, deb_order, uniform
+from ridecli.algorithms.base import deb_better, deb_order, uniform
 
 
 def sbx(rng, first, second, eta):

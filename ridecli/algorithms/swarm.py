@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ridecli.optimise.base import deb_order, keep_better, uniform
+from ridecli.algorithms.base import deb_order, keep_better, uniform
 
 
 @dataclass(frozen=True)

@@ -30,8 +30,8 @@ from typing import Protocol
 
 import numpy as np
 
+from ridecli.algorithms.executors import SerialExecutor
 from ridecli.errors import RideError
-from ridecli.optimise.executors import SerialExecutor
 
 
 class Problem(Protocol):
@@ -176,7 +176,7 @@ class Evaluator:
         Model evaluations allowed.
     executor : object, optional
         With ``evaluate(problem, designs)``; default
-        :class:`ridecli.optimise.executors.SerialExecutor`.
+        :class:`ridecli.algorithms.executors.SerialExecutor`.
     replay : Journal, optional
         A checkpoint to serve before evaluating anything new.
     on_iteration : callable, optional

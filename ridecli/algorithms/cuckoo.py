@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import gamma
 
-from ridecli.optimise.base import deb_order, keep_better, uniform
+from ridecli.algorithms.base import deb_order, keep_better, uniform
 
 
 def mantegna_sigma(exponent):

@@ -2,15 +2,15 @@
 
 Each algorithm is one module with a class carrying its metadata once (``name``, ``label``,
 ``seed_index``, ``in_paper``; its parameters' defaults are the dataclass fields) and
-``run(evaluator, rng)``; :func:`ridecli.optimise.base.minimize` runs one on a problem with a
+``run(evaluator, rng)``; :func:`ridecli.algorithms.base.minimize` runs one on a problem with a
 budget. A new algorithm is one module plus one line in :data:`ALGORITHMS`.
 """
 
-from ridecli.optimise.cuckoo import CuckooSearch
-from ridecli.optimise.differential import DifferentialEvolution
-from ridecli.optimise.direct import Direct
-from ridecli.optimise.genetic import GeneticAlgorithm
-from ridecli.optimise.swarm import ParticleSwarm
+from ridecli.algorithms.cuckoo import CuckooSearch
+from ridecli.algorithms.differential import DifferentialEvolution
+from ridecli.algorithms.direct import Direct
+from ridecli.algorithms.genetic import GeneticAlgorithm
+from ridecli.algorithms.swarm import ParticleSwarm
 
 #: Algorithm classes by their command-line name, in the order tables list them.
 ALGORITHMS = {algorithm.name: algorithm for algorithm in (
