@@ -41,9 +41,11 @@ PROFILE_SHOWN = 200.0
 PSD_SEGMENT = 163.84
 
 
-def load(overrides=(), options=(), quick=False):
-    """The setup of a fresh run: built-in configs, ``--set`` overrides, options."""
-    return study.load_setup(overrides=overrides, options=(*(QUICK if quick else ()), *options),
+def load(vehicle=None, road=None, optimise=None, overrides=(), options=(), quick=False):
+    """The setup of a fresh run: the vehicle, road and optimise configs (files, or the
+    built-in ones when None), ``--set`` overrides, options."""
+    return study.load_setup(vehicle, road, overrides=overrides, optimise=optimise,
+                            options=(*(QUICK if quick else ()), *options),
                             run_defaults=study.SWEEP_DEFAULTS,
                             sections=("vehicle", "road", "run", "optimise"))
 

@@ -50,9 +50,10 @@ class Completed:
     stderr: str
 
 
-def ride(*arguments):
+def ride(*arguments, env=None):
     """Run the ``ride`` command line in this process (the whole CLI: parsing, error handling,
-    exit codes; without a new interpreter per call, which kept the suite slow).
+    exit codes; without a new interpreter per call, which kept the suite slow), with ``env``
+    added to the environment (e.g. ``{"COLUMNS": "80"}``).
 
     An exception that escaped the CLI is turned into its traceback on stderr, as the real
     process would print it, so tests that forbid tracebacks still catch it.
@@ -62,7 +63,7 @@ def ride(*arguments):
     from ridecli.cli import app
 
     with contextlib.chdir(ROOT):  # relative paths as in README, whatever pytest's directory
-        result = CliRunner().invoke(app, [str(argument) for argument in arguments])
+        result = CliRunner().invoke(app, [str(argument) for argument in arguments], env=env)
     stderr = result.stderr
     if result.exception is not None and not isinstance(result.exception, SystemExit):
         stderr += "Traceback (most recent call last):\n" + "".join(

@@ -32,12 +32,13 @@ def test_readme_starts_with_the_two_commands_and_ci_runs_the_second():
 @pytest.mark.parametrize("command", readme_commands())
 def test_readme_command_runs(command, tmp_path):
     arguments = shlex.split(command)[1:]
-    if arguments[0] in ("simulate", "compare-damping", "sweep"):
+    name = next(a for a in arguments if not a.startswith("-"))  # after ride's own -q, -v
+    if name in ("simulate", "compare-damping", "sweep"):
         arguments += SHORT
-    if arguments[0] == "reproduce":  # never into the committed results; small budgets
+    if name == "reproduce":  # never into the committed results; small budgets
         arguments += ["--quick", "--budget", "100", "--realisations", "2", "--out",
                       str(tmp_path / "paper")]
-    if arguments[0] == "optimise":  # a small budget; the last option given wins
+    if name == "optimise":  # a small budget; the last option given wins
         arguments += ["--budget", "60", "--final-realisations", "2", *SHORT]
     arguments = [str(tmp_path / a) if previous == "--out" else a  # outputs into tmp_path
                  for previous, a in zip(["", *arguments], arguments, strict=False)]
@@ -110,11 +111,11 @@ def test_same_seed_same_result():
 
 
 def test_road_export_is_the_profile_the_simulator_uses(tmp_path):
-    out = tmp_path / "road.csv"
     result = ride("road", "--class", "C", "--length", "200", "--dx", "0.05", "--seed", "1",
-                  "--out", str(out))
+                  "--out", str(tmp_path))
     assert result.returncode == 0, result.stderr
-    lines = out.read_text().splitlines()
+    assert result.stdout == ""  # the profile is in the file; "wrote ..." is on stderr
+    lines = (tmp_path / "road.csv").read_text().splitlines()
     assert lines[0] == "distance [m],elevation [m]"
     assert len(lines) == 1 + 4001
     from ridecli.responses import road_profiles
@@ -127,7 +128,7 @@ def test_road_export_is_the_profile_the_simulator_uses(tmp_path):
 
 def test_measured_road_file_round_trip(tmp_path):
     out = tmp_path / "road.csv"
-    assert ride("road", "--length", "600", "--out", str(out)).returncode == 0
+    assert ride("road", "--length", "600", "--out", str(tmp_path)).returncode == 0
     result = ride("simulate", "--set", "road.method=file", "--set", f"road.file={out}",
                   "--speeds", "40", *SHORT)
     assert result.returncode == 0, result.stderr

@@ -136,10 +136,11 @@ def test_two_runs_cannot_write_the_same_out_at_once(tmp_path):
         process.wait()
 
 
-@pytest.mark.parametrize("where", ["directory", "under-a-file"])
-def test_road_out_must_be_a_file_in_a_directory(tmp_path, where):
+@pytest.mark.parametrize("where", ["file", "under-a-file"])
+def test_road_out_must_be_a_directory(tmp_path, where):
+    """ride road --out takes a directory like every other command (DIR/road.csv)."""
     (tmp_path / "file").write_text("not a directory")
-    out = {"directory": tmp_path, "under-a-file": tmp_path / "file" / "road.csv"}[where]
+    out = {"file": tmp_path / "file", "under-a-file": tmp_path / "file" / "road"}[where]
     result = ride("road", "--length", "50", "--out", out)
     assert result.returncode == 1
     lines = result.stderr.strip().splitlines()

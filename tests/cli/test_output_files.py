@@ -54,7 +54,7 @@ def test_every_csv_cell_and_json_document_of_every_command_parses(tmp_path):
     result = ride("sweep", *SHORT, "--speeds", "40,80", "--realisations", "2",
                   "--design", tmp_path / "optimise" / "best-pso.yaml", "--out", tmp_path / "sweep")
     assert result.returncode == 0, result.stderr
-    result = ride("road", "--length", "50", "--out", tmp_path / "road" / "road.csv")
+    result = ride("road", "--length", "50", "--out", tmp_path / "road")
     assert result.returncode == 0, result.stderr
     result = ride("reproduce", "--quick", "--budget", "20", "--out", tmp_path / "paper")
     assert result.returncode == 0, result.stderr

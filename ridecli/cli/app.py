@@ -1,0 +1,421 @@
+"""The ``ride`` commands: parse the options, call one study function, render its result.
+
+Heavy modules (numpy, scipy, numba, pydantic) are imported inside the commands so that
+``ride --help`` answers at once. Results go to stdout; notes, progress and "wrote" lines to
+stderr (:mod:`ridecli.cli.progress`).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from ridecli.cli import options
+from ridecli.cli.running import claim, interrupt_code, reports_errors
+
+app = typer.Typer(
+    name="ride",
+    help=options.help_text(
+        "Ride comfort simulation and suspension optimisation of a commercial vehicle "
+        "(He et al., Shock and Vibration 2019). Configs are YAML; speeds are km/h, all other "
+        "quantities SI. Results go to stdout, notes and progress to stderr. Exit codes: 0 "
+        "success, 1 bad input or failed run, 2 bad usage, 130 Ctrl-C, 143 SIGTERM."),
+    no_args_is_help=True,
+    add_completion=True,
+    pretty_exceptions_enable=False,
+    rich_markup_mode="rich",
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+
+#: ``--quiet`` and ``--verbose`` of this invocation (options of ``ride`` itself, before the
+#: command, so that every command has them alike).
+_OUTPUT = {"quiet": False, "verbose": False}
+
+
+def _version(value):
+    if value:
+        from ridecli import __version__
+
+        typer.echo(f"ride {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _ride(
+    version: Annotated[bool, typer.Option(
+        "--version", callback=_version, is_eager=True, help="Print ride's version and exit.",
+        metavar="")] = False,
+    quiet: options.QuietOption = False,
+    verbose: options.VerboseOption = False,
+):
+    """Options of every command, given before it."""
+    _OUTPUT.update(quiet=quiet, verbose=verbose and not quiet)
+
+
+def _reporter(stages=0):
+    """The stderr side of this command (notes, progress, timings)."""
+    from ridecli.cli.progress import Reporter
+
+    return Reporter(_OUTPUT["quiet"], _OUTPUT["verbose"], stages)
+
+
+def _console():
+    """The console of the results: stdout at its real width (``COLUMNS``, the terminal's, or
+    80 when there is none)."""
+    from rich.console import Console
+
+    return Console()
+
+
+def _refuse_with_resume(command, record, arguments):
+    """With ``--resume`` every setting comes from the run's record: refuse any other given."""
+    given = options.given_settings(command, arguments)
+    if given:
+        raise typer.BadParameter(f"--resume takes every setting from {record}; drop "
+                                 f"{', '.join(given)}")
+
+
+def _json(document):
+    from ridecli import io
+
+    sys.stdout.write(io.json_text(document))
+
+
+@app.command()
+@reports_errors
+def simulate(
+    vehicle: options.VehicleOption = None,
+    road: options.RoadOption = None,
+    config: options.ConfigOption = None,
+    speeds: options.SpeedsOption = None,
+    duration: options.DurationOption = None,
+    transient: options.TransientOption = None,
+    time_step: options.StepOption = None,
+    seed: options.SeedOption = None,
+    realisations: options.SimulateRealisationsOption = None,
+    method: options.MethodOption = None,
+    damping: options.DampingOption = None,
+    set_: options.SetOption = None,
+    json_output: options.JsonOption = False,
+    out: options.SimulateOutOption = None,
+):
+    """Simulate the vehicle on a random road: seat comfort, working space, tyre load per speed."""
+    arguments = dict(locals())
+    from ridecli import outputs, study
+    from ridecli.cli import render
+
+    with _reporter() as report:
+        setup = study.load_setup(vehicle, road, config, set_ or (),
+                                 options=options.overrides("simulate", arguments))
+        if out is not None:
+            claim(out)
+        with report.timed("simulate"):
+            document = study.simulate(setup)
+        if out is not None:
+            outputs.write_simulate(document, out)
+            report.say(f"wrote {out / 'simulate.csv'} and {out / 'simulate.json'}")
+        for note in document.get("notes", []):
+            report.note(note)
+        if json_output:
+            return _json(document)
+        console = _console()
+        render.show(console, f"ride simulate: {setup.vehicle.name or 'vehicle'}, method "
+                    f"{document['method']}, damping {document['damping']}, "
+                    f"{document['realisations']} realisation(s)",
+                    render.simulate_columns(document), document["rows"])
+        if document["constraints"]:
+            sampled = any(c.get("standard_error") is not None
+                          for c in document["constraints"].values())
+            console.print()
+            render.show(console, "constraints (eqs. 24-26" + (
+                "; value ± 1 SE over the roads, uncertain within 2 SE)" if sampled else ")"),
+                render.constraint_columns(), render.constraint_rows(document))
+
+
+@app.command("compare-damping")
+@reports_errors
+def compare_damping(
+    vehicle: options.VehicleOption = None,
+    road: options.RoadOption = None,
+    config: options.ConfigOption = None,
+    speeds: options.SweepSpeedsOption = None,
+    duration: options.DurationOption = None,
+    transient: options.TransientOption = None,
+    time_step: options.StepOption = None,
+    seed: options.SeedOption = None,
+    realisations: options.CompareRealisationsOption = None,
+    equivalent_at: options.CompareEquivalentAtOption = None,
+    reference: options.CompareReferenceOption = None,
+    set_: options.SetOption = None,
+    json_output: options.JsonOption = False,
+    out: options.CompareOutOption = None,
+):
+    """Nonlinear dampers against their linear equivalents per speed (the paper's Figure 7)."""
+    arguments = dict(locals())
+    from ridecli import config as configuration
+    from ridecli import outputs, study
+    from ridecli.cli import render
+
+    with _reporter() as report:
+        stroke = (configuration.parse_stroke(equivalent_at) if equivalent_at is not None
+                  else None)
+        setup = study.load_setup(vehicle, road, config, set_ or (),
+                                 run_defaults=study.SWEEP_DEFAULTS,
+                                 options=options.overrides("compare-damping", arguments))
+        if out is not None:
+            claim(out)
+        with report.timed("compare-damping"):
+            document = study.compare_damping(setup, stroke, reference)
+        if out is not None:
+            outputs.write_compare_damping(setup, document, out)
+            report.say(f"wrote {out}/compare-damping.csv, .json and the plots")
+        for note in document.get("notes", []):
+            report.note(note)
+        if json_output:
+            return _json(document)
+        console = _console()
+        stroke_used = document["stroke"]
+        render.show(console, f"ride compare-damping: {setup.vehicle.name or 'vehicle'}, "
+                    f"{document['realisations']} realisation(s) shared by the time-domain "
+                    f"models (±1 SE; ratios paired); eq. (8) at "
+                    f"{stroke_used['amplitude [m]'] * 1e3:g} mm, "
+                    f"{stroke_used['frequency [Hz]']:g} Hz",
+                    render.comparison_columns(document), document["rows"], index=2,
+                    section=lambda row: row["speed_kmh"])
+        if "reference" in document:
+            deviation = document["reference"]["rms_deviation [m/s^2]"]
+            console.print("RMS deviation of aw_seat from the reference [m/s^2]: " + ", ".join(
+                f"{model} {value:.3g}" for model, value in deviation.items()),
+                markup=False, highlight=False)
+
+
+@app.command("optimise")
+@reports_errors
+def optimise_command(
+    vehicle: options.VehicleOption = None,
+    road: options.RoadOption = None,
+    config: options.OptimiseConfigOption = None,
+    run: options.OptimiseRunOption = None,
+    algo: options.AlgoOption = None,
+    speeds: options.OptimiseSpeedsOption = None,
+    objective: options.ObjectiveOption = None,
+    method: options.OptimiseMethodOption = None,
+    realisations: options.OptimiseRealisationsOption = None,
+    budget: options.BudgetOption = None,
+    final_realisations: options.OptimiseFinalRealisationsOption = None,
+    workers: options.WorkersOption = None,
+    seed: options.SeedOption = None,
+    set_: options.SetOption = None,
+    json_output: options.JsonOption = False,
+    out: options.OptimiseOutOption = None,
+    resume: options.OptimiseResumeOption = None,
+):
+    """Optimise springs and dampers (eqs. 22-26) by PSO, CS, DIRECT, GA, DE at equal budgets."""
+    arguments = dict(locals())
+    from ridecli import optimisation, plots, study
+    from ridecli.cli import render
+    from ridecli.optimise import ALGORITHMS, PAPER_ALGORITHMS
+
+    if resume is not None:
+        _refuse_with_resume("optimise", resume / "run.json", arguments)
+        study.check_record(resume, optimisation.MANIFEST, "optimise",
+                           "; a finished run removes it", (("algorithms", list),))
+        documents, names = optimisation.read_manifest(resume)
+        if not names or any(name not in ALGORITHMS for name in names):
+            from ridecli.errors import ConfigError
+
+            raise ConfigError(f"{resume / optimisation.MANIFEST}: [algorithms] expected names "
+                              f"among {', '.join(ALGORITHMS)}, got {names!r:.60}")
+        setup = study.load_resolved(documents, str(resume / optimisation.MANIFEST),
+                                    ("vehicle", "road", "run", "optimise"))
+        out = resume
+    else:
+        algo = algo or "all"
+        names = list(PAPER_ALGORITHMS) if algo == "all" else list(dict.fromkeys(
+            a.strip() for a in algo.split(",")))  # each once: pso,pso runs PSO once
+        unknown = [name for name in names if name not in ALGORITHMS]
+        if unknown or not names:
+            raise typer.BadParameter(f"unknown algorithm {', '.join(unknown) or algo!r}; choose "
+                                     f"from {', '.join(ALGORITHMS)} or all", param_hint="--algo")
+        setup = study.load_setup(vehicle, road, run, set_ or (), optimise=config,
+                                 options=options.overrides("optimise", arguments),
+                                 sections=("vehicle", "road", "run", "optimise"))
+    if out is not None:
+        claim(out)
+        study.check_checkpoint_folder(out)
+    with _reporter() as report:
+        try:
+            with report.timed("optimise"):
+                document = optimisation.optimise(setup, names, out, resume is not None,
+                                                 report.optimiser)
+        except KeyboardInterrupt as error:
+            report.close()
+            where = (f"the checkpoints in {out} keep every finished iteration; continue with: "
+                     f"ride optimise --resume {out}") if out is not None else (
+                     "nothing was saved (no --out)")
+            typer.echo(f"interrupted: {where}", err=True)
+            raise typer.Exit(interrupt_code(error)) from None
+        report.close()
+        if out is not None:
+            optimisation.write_outputs(document, out, plots.convergence(document))
+            best = ", ".join(f"best-{name}.yaml" for name in document["best_designs"])
+            report.say(f"wrote {out}/table3.csv, table3.json, convergence.csv, "
+                       f"convergence.png, constraints.csv and {best}")
+        for note in document.get("notes", []):
+            report.note(note)
+        for name, result in document["results"].items():
+            if not result["success"]:
+                report.note(f"{name}: {result['message']}")
+            if result["failed_evaluations"]:
+                report.note(f"{name}: {result['failed_evaluations']} of {result['nfev']} "
+                            "candidates had no result and count as infeasible; the first: "
+                            f"{result['first_failure']['reason']}")
+        if json_output:
+            return _json({key: value for key, value in document.items()
+                          if key != "best_designs"})
+        render.show(_console(), render.table3_title(document), render.table3_columns(document),
+                    render.table3_lines(document))
+
+
+@app.command()
+@reports_errors
+def sweep(
+    vehicle: options.VehicleOption = None,
+    road: options.RoadOption = None,
+    config: options.ConfigOption = None,
+    design: options.SweepDesignOption = None,
+    speeds: options.SweepSpeedsOption = None,
+    duration: options.DurationOption = None,
+    transient: options.TransientOption = None,
+    time_step: options.StepOption = None,
+    seed: options.SeedOption = None,
+    realisations: options.SweepRealisationsOption = None,
+    method: options.MethodOption = None,
+    damping: options.DampingOption = None,
+    psd_speed: options.SweepPsdSpeedOption = None,
+    set_: options.SetOption = None,
+    json_output: options.JsonOption = False,
+    out: options.SweepOutOption = None,
+):
+    """The original (and a compared design) at every speed: the paper's Table 4 and Figure 10."""
+    arguments = dict(locals())
+    from ridecli import outputs, study
+    from ridecli.cli import render
+
+    with _reporter() as report:
+        setup = study.load_setup(vehicle, road, config, set_ or (),
+                                 run_defaults=study.SWEEP_DEFAULTS,
+                                 options=options.overrides("sweep", arguments))
+        if out is not None:
+            claim(out)
+        with report.timed("sweep"):
+            document = study.sweep(setup, design, psd_speed)
+        if out is not None:
+            outputs.write_sweep(document, out)
+            report.say(f"wrote {out}/table4.csv, table4.json and f-vs-speed.png")
+        for note in document.get("notes", []):
+            report.note(note)
+        if json_output:
+            return _json(document)
+        render.show(_console(), render.table4_title(document), render.table4_columns(document),
+                    render.table4_rows(document), index=2,
+                    section=lambda row: row["quantity"])
+
+
+@app.command()
+@reports_errors
+def reproduce(
+    vehicle: options.VehicleOption = None,
+    road: options.RoadOption = None,
+    config: options.ReproduceConfigOption = None,
+    budget: options.BudgetOption = None,
+    realisations: options.ReproduceRealisationsOption = None,
+    seed: options.SeedOption = None,
+    workers: options.WorkersOption = None,
+    quick: options.QuickOption = False,
+    resume: options.ReproduceResumeOption = False,
+    set_: options.SetOption = None,
+    out: Annotated[Path, typer.Option(
+        "--out", help="Directory of the whole study: compare-damping/, optimise/, sweep/, "
+        "road/, report.md.", rich_help_panel="Output", metavar="DIR")] = Path("results/paper"),
+):
+    """The paper end to end: damper models, optimisation, speed sweep, road, report.md."""
+    arguments = dict(locals())
+    from ridecli import reproduce as pipeline
+    from ridecli import study
+
+    if resume:
+        _refuse_with_resume("reproduce", out / pipeline.MANIFEST, arguments)
+        record = pipeline.read_manifest(out)
+        setup = study.load_resolved(record["config"], str(out / pipeline.MANIFEST),
+                                    ("vehicle", "road", "run", "optimise"))
+    else:
+        setup = pipeline.load(vehicle, road, config, set_ or (),
+                              options.overrides("reproduce", arguments), quick)
+    claim(out)
+    with _reporter(len(pipeline.STAGES)) as report:
+        try:
+            record = pipeline.reproduce(setup, out, resume, report.stage, report.optimiser)
+        except KeyboardInterrupt as error:
+            report.close()
+            typer.echo(f"interrupted: continue with: ride reproduce --out {out} --resume",
+                       err=True)
+            raise typer.Exit(interrupt_code(error)) from None
+        total = sum(record["seconds"].values())
+        report.say(f"wrote {out}/report.md and every stage's files in {total:.1f} s")
+
+
+@app.command()
+@reports_errors
+def road(
+    road_file: options.RoadOption = None,
+    set_: options.SetOption = None,
+    road_class: options.RoadClassOption = None,
+    length: options.RoadLengthOption = None,
+    dx: options.RoadDxOption = None,
+    method: options.RoadMethodOption = None,
+    seed: options.SeedOption = None,
+    out: options.RoadOutOption = None,
+):
+    """Export the road profile the simulator drives over (CSV distance, elevation)."""
+    arguments = dict(locals())
+    from ridecli import io, outdir, study
+
+    with _reporter() as report:
+        setup = study.load_setup(None, road_file, None, set_ or (),
+                                 options=options.overrides("road", arguments))
+        if out is not None:
+            claim(out)
+        distance, elevation = study.road_profile(setup)
+        rows = [{"d": float(d), "e": float(e)} for d, e in zip(distance, elevation, strict=True)]
+        text = io.csv_text(rows, [("d", "distance [m]"), ("e", "elevation [m]")])
+        if out is None:
+            sys.stdout.write(text)
+            return
+        outdir.commit(out, "road", {"road.csv": text})
+        report.say(f"wrote {out / 'road.csv'} ({distance.size} points, "
+                   f"dx = {setup.road.dx} m)")
+
+
+@app.command()
+@reports_errors
+def init(
+    directory: Annotated[Path, typer.Argument(
+        help="Directory for the templates (created if missing).", metavar="DIR",
+        show_default=False)],
+    force: options.ForceOption = False,
+):
+    """Write the shipped configs (vehicles, roads, run settings, optimise) as templates to edit."""
+    from ridecli.cli import templates
+
+    with _reporter() as report:
+        for path, use in templates.write(directory, force):
+            report.say(f"wrote {path}  ({use})")
+
+
+def main():
+    """Console-script entry point."""
+    app()

@@ -1,0 +1,260 @@
+"""Every command-line option: its typer declaration (help, unit, panel, what to type) and the
+one table of those that decide a run, option -> (config section, field).
+
+From :data:`SETTINGS` come both the config overrides a command passes to
+:func:`ridecli.study.load_setup` and, with ``--resume``, the refusal of every such option (the
+run's record holds them all). Options that are not listed there (``--json``, ``--out`` of
+``ride reproduce``, ``--resume``) choose what is shown or where, not what is computed.
+"""
+
+from __future__ import annotations
+
+import re
+from enum import StrEnum
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.markup import escape
+
+
+def help_text(text):
+    """Help as typer's rich help prints it literally: brackets escaped, and an empty style
+    after each colon so that ``30:100:10`` is not read as the emoji code ``:100:``."""
+    return re.sub(r":(?=\S)", ":[default][/default]", escape(text))
+
+
+def option(kind, flag, text, panel, metavar=None):
+    """An optional option whose help states its unit and default, in a help panel
+    (``Inputs``, ``Run settings``, ``Output``), with a metavar saying what to type."""
+    return Annotated[kind | None, typer.Option(flag, help=help_text(text), show_default=False,
+                                               rich_help_panel=panel, metavar=metavar)]
+
+
+def switch(flags, text, panel=None):
+    """A flag (no value) in a help panel."""
+    return Annotated[bool, typer.Option(*flags, help=help_text(text), rich_help_panel=panel,
+                                        metavar="")]
+
+
+class Method(StrEnum):
+    """Solution methods."""
+
+    time = "time"
+    frequency = "frequency"
+    statlin = "statlin"
+
+
+class Damping(StrEnum):
+    """Damper models."""
+
+    nonlinear = "nonlinear"
+    equivalent = "equivalent"
+
+
+class RoadMethod(StrEnum):
+    """Road profile generators."""
+
+    ou = "ou"
+    spectral = "spectral"
+    file = "file"
+
+
+class Objective(StrEnum):
+    """Eq. (22) forms."""
+
+    normalised = "normalised"
+    raw = "raw"
+
+
+class ObjectiveMethod(StrEnum):
+    """Objective evaluation methods."""
+
+    statlin = "statlin"
+    time = "time"
+
+
+_SPEEDS = "Speeds [km/h]: 60, 30,60,90 or 30:100:10 (inclusive). Default: "
+VehicleOption = option(Path, "--vehicle", "Vehicle YAML (bodies, links, dampers). Default: the "
+                       "paper's 7-DOF truck.", "Inputs", "PATH")
+RoadOption = option(Path, "--road", "Road YAML (ISO 8608 class, method, dx). Default: class C, "
+                    "method ou.", "Inputs", "PATH")
+ConfigOption = option(Path, "--config", "Run-settings YAML (speeds, duration, method, ...). "
+                      "Default: built-in.", "Inputs", "PATH")
+SetOption = option(list[str], "--set", "Override any config field: dotted.path=value, e.g. "
+                   "suspension.front.stiffness=380000, road.class=B, run.duration=20. "
+                   "Repeatable.", "Inputs", "FIELD=VALUE")
+SpeedsOption = option(str, "--speeds", _SPEEDS + "60.", "Run settings", "SPEEDS")
+SweepSpeedsOption = option(str, "--speeds", _SPEEDS + "30:100:10.", "Run settings", "SPEEDS")
+DurationOption = option(float, "--duration", "Simulated time per run, transient included [s]. "
+                        "Default: 60.", "Run settings", "SECONDS")
+TransientOption = option(float, "--transient", "Start-up time discarded before statistics "
+                         "[s]. Default: 5.", "Run settings", "SECONDS")
+StepOption = option(float, "--time-step", "RK4 step of the time method [s]. Default: 0.001 "
+                    "(convergence study in tests/validation).", "Run settings", "SECONDS")
+SeedOption = option(int, "--seed", "Seed of every random draw. Default: 0.", "Run settings", "N")
+MethodOption = option(Method, "--method", "time: compiled RK4 of the nonlinear model; "
+                      "frequency: exact linear solution; statlin: statistical linearisation. "
+                      "Default: time.", "Run settings")
+DampingOption = option(Damping, "--damping", "nonlinear (eq. 5 power law) or equivalent "
+                       "(Table 1 linear). Default: nonlinear; equivalent for --method "
+                       "frequency.", "Run settings")
+AlgoOption = option(str, "--algo", "pso, cs, direct, ga, de, a comma list, or all (the paper's "
+                    "CS, DIRECT, GA and PSO). Default: all.", "Run settings", "NAMES")
+ObjectiveOption = option(Objective, "--objective", "normalised (each fi over its original "
+                         "value) or raw (SI sum). Default: normalised.", "Run settings")
+BudgetOption = option(int, "--budget", "Model evaluations per algorithm. Default: 2000.",
+                      "Run settings", "N")
+WorkersOption = option(int, "--workers", "Local processes evaluating each batch of the "
+                       "optimiser. Default: 1.", "Run settings", "N")
+QuietOption = switch(["--quiet", "-q"], "Print only the result (stdout) and errors (stderr); "
+                     "before the command: ride -q optimise ...")
+VerboseOption = switch(["--verbose", "-v"], "Add timings to the notes and progress on stderr; "
+                       "before the command: ride -v reproduce ...")
+QuickOption = switch(["--quick"], "The same pipeline with small budgets and short runs (for "
+                     "tests).", "Run settings")
+ReproduceResumeOption = switch(["--resume"], "Continue the unfinished run in --out from its "
+                               "last finished stage and the optimiser's checkpoint.", "Inputs")
+ForceOption = switch(["--force"], "Replace files of the same names in DIR.")
+JsonOption = switch(["--json"], "Print one JSON document on stdout and nothing else.", "Output")
+
+
+#: A setting the run's record holds that is no single config field: an input file, ``--set``,
+#: ``--algo``, ``--quick``; refused with ``--resume`` but not turned into an override.
+RECORDED = None
+
+#: The run-settings fields every simulating command takes as options of the same name.
+_RUN = {name: f"run.{name}" for name in ("speeds", "duration", "transient", "time_step",
+                                         "seed", "realisations", "method", "damping")}
+_INPUTS = {"vehicle": RECORDED, "road": RECORDED, "config": RECORDED, "set_": RECORDED}
+
+#: Command -> {parameter name: "section.dotted.path" or RECORDED}, in the order errors list them.
+SETTINGS = {
+    "simulate": {**_INPUTS, **_RUN},
+    "compare-damping": {**_INPUTS, **{name: _RUN[name] for name in (
+        "speeds", "duration", "transient", "time_step", "seed", "realisations")}},
+    "sweep": {**_INPUTS, **_RUN},
+    "optimise": {
+        "algo": RECORDED, **_INPUTS, "run": RECORDED,
+        "speeds": "optimise.objective.speeds", "objective": "optimise.objective.mode",
+        "method": "optimise.objective.method",
+        "realisations": "optimise.objective.realisations", "budget": "optimise.budget",
+        "final_realisations": "optimise.final_realisations", "workers": "optimise.workers",
+        "seed": "run.seed", "out": RECORDED},
+    "reproduce": {
+        **_INPUTS, "budget": "optimise.budget", "realisations": "run.realisations",
+        "seed": "run.seed", "workers": "optimise.workers", "quick": RECORDED},
+    "road": {"road_file": RECORDED, "set_": RECORDED, "seed": "run.seed",
+             "road_class": "road.class", "dx": "road.dx", "length": "road.length",
+             "method": "road.method"},
+}
+
+#: Parameters whose flag is not ``--`` + the name with dashes.
+_FLAGS = {"set_": "--set", "road_file": "--road", "road_class": "--class"}
+
+
+def flag(name):
+    """The command-line flag of a parameter, e.g. ``time_step`` -> ``--time-step``."""
+    return _FLAGS.get(name, "--" + name.replace("_", "-"))
+
+
+def _given(value):
+    """Whether an option was given (a value of 0 counts; an unset option is None, False or
+    empty)."""
+    return value is not None and value is not False and value != [] and value != ()
+
+
+def _plain(value):
+    """An option's value as the config takes it (an enum choice by its value)."""
+    return getattr(value, "value", value)
+
+
+def label(name, value):
+    """How errors name a given option: ``--time-step 0.002``, ``--duration 2`` (an integral
+    float without ``.0``, as it was most likely typed)."""
+    value = _plain(value)
+    text = repr(value) if isinstance(value, float) else str(value)
+    return f"{flag(name)} {text.removesuffix('.0')}"
+
+
+def overrides(command, values):
+    """The config overrides of the options given to ``command``.
+
+    Parameters
+    ----------
+    command : str
+    values : mapping
+        Parameter name -> value, the command's arguments.
+
+    Returns
+    -------
+    list of (str, str, tuple of str, object)
+        ``(label, section, path, value)`` for :func:`ridecli.study.load_setup`.
+    """
+    found = []
+    for name, target in SETTINGS[command].items():
+        if target is not RECORDED and _given(values.get(name)):
+            section, *path = target.split(".")
+            found.append((label(name, values[name]), section, tuple(path), _plain(values[name])))
+    return found
+
+
+def given_settings(command, values):
+    """The flags of the options given to ``command`` that a ``--resume`` takes from the run's
+    record instead (every one in :data:`SETTINGS`)."""
+    return [flag(name) for name in SETTINGS[command] if _given(values.get(name))]
+
+
+# Options of one command (the shared ones above)
+SimulateRealisationsOption = option(int, "--realisations", "Independent road realisations (time "
+    "method); values are means with standard errors (*_se). Default: 1.", "Run settings", "N")
+SimulateOutOption = option(Path, "--out", "Directory for simulate.csv and simulate.json (written as"
+    " one unit).", "Output", "DIR")
+CompareRealisationsOption = option(int, "--realisations", "Road realisations shared by every "
+    "time-domain model (paired errors). Default: 8.", "Run settings", "N")
+CompareEquivalentAtOption = option(str, "--equivalent-at", "Stroke of the eq. (8) coefficients: "
+    "amplitude=<m>,frequency=<Hz>. Default: "
+    "amplitude=0.005,frequency=1.5 (or the run config's equivalent_at).", "Run settings", "STROKE")
+CompareReferenceOption = option(Path, "--reference", "CSV of measured seat aw with columns "
+    "'speed [km/h]' and 'aw_seat [m/s^2]', overlaid and compared.", "Inputs", "PATH")
+CompareOutOption = option(Path, "--out", "Directory for compare-damping.csv/.json and the plots "
+    "aw-vs-speed.png, damper-curves.png, equivalent-coefficient.png.", "Output", "DIR")
+OptimiseConfigOption = option(Path, "--config", "Optimise YAML (variables and bounds, objective, "
+    "budget, algorithm parameters). Default: eq. 23 with Table 2's bounds.", "Inputs", "PATH")
+OptimiseRunOption = option(Path, "--run", "Run-settings YAML (duration, time step, seed) of the "
+    "time evaluations.", "Inputs", "PATH")
+OptimiseSpeedsOption = option(str, "--speeds", "Objective speeds [km/h]: 60, 40,60,80 or "
+    "30:100:10; the objective is their mean. Default: 60.", "Run settings", "SPEEDS")
+OptimiseMethodOption = option(ObjectiveMethod, "--method", "statlin (deterministic, fast) or time "
+    "(nonlinear RK4 on frozen roads). Default: statlin.", "Run settings")
+OptimiseRealisationsOption = option(int, "--realisations", "Frozen roads of the time objective. "
+    "Default: 1.", "Run settings", "N")
+OptimiseFinalRealisationsOption = option(int, "--final-realisations", "Roads of the final "
+    "time-domain re-evaluation. Default: 8.", "Run settings", "N")
+OptimiseOutOption = option(Path, "--out", "Directory for table3.csv/.json, convergence.csv/.png, "
+    "constraints.csv, best-<algo>.yaml and the checkpoints.", "Output", "DIR")
+OptimiseResumeOption = option(Path, "--resume", "Continue the interrupted run in this directory "
+    "(its settings come from DIR/run.json).", "Inputs", "DIR")
+SweepDesignOption = option(Path, "--design", "Vehicle YAML of the compared (Optimized) design, "
+    "e.g. results/optimise/best-pso.yaml. Default: the original only.", "Inputs", "PATH")
+SweepRealisationsOption = option(int, "--realisations", "Road realisations shared by both designs "
+    "(paired fall ratios). Default: 8.", "Run settings", "N")
+SweepPsdSpeedOption = option(float, "--psd-speed", "Speed of the seat-acceleration PSD panel "
+    "[km/h]. Default: 60, or the middle speed.", "Output", "KMH")
+SweepOutOption = option(Path, "--out", "Directory for table4.csv, table4.json and "
+    "f-vs-speed.png.", "Output", "DIR")
+ReproduceConfigOption = option(Path, "--config", "Optimise YAML of the optimisation stage "
+    "(variables and bounds, objective, budget). Default: eq. 23 with Table 2's "
+    "bounds.", "Inputs", "PATH")
+ReproduceRealisationsOption = option(int, "--realisations", "Road realisations of compare-damping "
+    "and sweep. Default: 8.", "Run settings", "N")
+RoadClassOption = option(str, "--class", "ISO 8608 class A-H. Default: C (or the road "
+    "YAML's).", "Run settings", "CLASS")
+RoadLengthOption = option(float, "--length", "Profile length [m]. Default: what a 60 s run at the "
+    "fastest speed needs.", "Run settings", "METRES")
+RoadDxOption = option(float, "--dx", "Sample spacing [m]. Default: 0.01.", "Run settings",
+    "METRES")
+RoadMethodOption = option(RoadMethod, "--method", "ou (eq. 3, exact discretisation) or spectral "
+    "(random-phase harmonics). Default: ou.", "Run settings")
+RoadOutOption = option(Path, "--out", "Directory for road.csv ('distance [m],elevation [m]'). "
+    "Default: the CSV on standard output.", "Output", "DIR")
