@@ -117,10 +117,10 @@ def simulate(
         if out is not None:
             outputs.write_simulate(document, out)
             report.say(f"wrote {out / 'simulate.csv'} and {out / 'simulate.json'}")
+        if json_output:  # its notes are in it
+            return _json(document)
         for note in document.get("notes", []):
             report.note(note)
-        if json_output:
-            return _json(document)
         console = _console()
         render.show(console, f"ride simulate: {setup.vehicle.name or 'vehicle'}, method "
                     f"{document['method']}, damping {document['damping']}, "
@@ -172,10 +172,10 @@ def compare_damping(
         if out is not None:
             outputs.write_compare_damping(setup, document, out)
             report.say(f"wrote {out}/compare-damping.csv, .json and the plots")
+        if json_output:  # its notes are in it
+            return _json(document)
         for note in document.get("notes", []):
             report.note(note)
-        if json_output:
-            return _json(document)
         console = _console()
         stroke_used = document["stroke"]
         render.show(console, f"ride compare-damping: {setup.vehicle.name or 'vehicle'}, "
@@ -264,6 +264,9 @@ def optimise_command(
             best = ", ".join(f"best-{name}.yaml" for name in document["best_designs"])
             report.say(f"wrote {out}/table3.csv, table3.json, convergence.csv, "
                        f"convergence.png, constraints.csv and {best}")
+        if json_output:  # its notes and each algorithm's message are in it
+            return _json({key: value for key, value in document.items()
+                          if key != "best_designs"})
         for note in document.get("notes", []):
             report.note(note)
         for name, result in document["results"].items():
@@ -273,9 +276,6 @@ def optimise_command(
                 report.note(f"{name}: {result['failed_evaluations']} of {result['nfev']} "
                             "candidates had no result and count as infeasible; the first: "
                             f"{result['first_failure']['reason']}")
-        if json_output:
-            return _json({key: value for key, value in document.items()
-                          if key != "best_designs"})
         render.show(_console(), render.table3_title(document), render.table3_columns(document),
                     render.table3_lines(document))
 
@@ -316,10 +316,10 @@ def sweep(
         if out is not None:
             outputs.write_sweep(document, out)
             report.say(f"wrote {out}/table4.csv, table4.json and f-vs-speed.png")
+        if json_output:  # its notes are in it
+            return _json(document)
         for note in document.get("notes", []):
             report.note(note)
-        if json_output:
-            return _json(document)
         render.show(_console(), render.table4_title(document), render.table4_columns(document),
                     render.table4_rows(document), index=2,
                     section=lambda row: row["quantity"])
