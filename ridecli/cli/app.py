@@ -36,6 +36,7 @@ _OUTPUT = {"quiet": False, "verbose": False}
 
 
 def _version(value):
+    """``--version``: print it and stop."""
     if value:
         from ridecli import __version__
 
@@ -365,7 +366,8 @@ def reproduce(
                        err=True)
             raise typer.Exit(interrupt_code(error)) from None
         total = sum(record["seconds"].values())
-        report.say(f"wrote {out}/report.md and every stage's files in {total:.1f} s")
+        report.say(f"wrote {out}/report.md and every stage's files"
+                   + (f" in {total:.1f} s" if report.verbose else ""))
 
 
 @app.command()
