@@ -211,3 +211,27 @@ def test_init_refuses_to_overwrite_unless_forced(tmp_path):
     assert (tmp_path / "tandem.yaml").read_text() == "mine\n"
     assert ride("init", tmp_path, "--force").returncode == 0
     assert (tmp_path / "tandem.yaml").read_text() != "mine\n"
+
+
+def test_on_a_terminal_the_bars_close_when_their_stage_ends():
+    """ride reproduce left the optimisers' bars live through the later stages, which then
+    overwrote the stage lines: the display now ends with its stage, before the next line."""
+    import io
+
+    from rich.console import Console
+
+    from ridecli.cli.progress import Reporter
+
+    report = Reporter(stages=5)
+    screen = io.StringIO()
+    report.console = Console(file=screen, force_terminal=True, width=80)
+    report.stage(2, "optimise", "start", 0.0)
+    report.optimiser("pso", 40, 100, 4.5, 4.5)
+    report.optimiser("pso", 100, 100, 4.2, 4.2)
+    assert report._display is not None and report._display.live.is_started
+    display = report._display
+    report.stage(2, "optimise", "done", 1.0)
+    assert report._display is None and not display.live.is_started
+    report.stage(3, "sweep", "start", 0.0)
+    text = screen.getvalue()
+    assert text.index("100/100") < text.rindex("[2/5] optimise done") < text.rindex("[3/5] sweep")

@@ -42,7 +42,7 @@ def test_best_files_are_named_and_reported_and_simulate_their_own_dampers(tmp_pa
     result = ride("optimise", "--algo", "pso,cs", "--budget", "30", "--final-realisations", "2",
                   "--seed", "1", *SHORT, "--out", out)
     assert result.returncode == 0, result.stderr
-    message = " ".join(result.stdout.split())
+    message = " ".join(result.stderr.split())  # "wrote ..." is on stderr, the table on stdout
     assert "best-pso.yaml" in message and "best-cs.yaml" in message
     assert "<algo>" not in message
     best = yaml.safe_load((out / "best-pso.yaml").read_text())

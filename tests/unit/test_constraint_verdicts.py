@@ -105,9 +105,10 @@ def test_statlin_constraints_are_deterministic_yes_or_no():
 
 @pytest.fixture(scope="module")
 def measured(tmp_path_factory):
-    path = tmp_path_factory.mktemp("road") / "profile.csv"
-    result = ride("road", "--length", "400", "--out", path)
+    folder = tmp_path_factory.mktemp("road")
+    result = ride("road", "--length", "400", "--out", folder)
     assert result.returncode == 0, result.stderr
+    path = folder / "road.csv"
     return ["--set", "road.method=file", "--set", f"road.file={path}"]
 
 
