@@ -406,8 +406,7 @@ def road(
 @reports_errors
 def init(
     directory: Annotated[Path, typer.Argument(
-        help="Directory for the templates (created if missing).", metavar="DIR",
-        show_default=False)],
+        help="Directory for the templates (created if missing).", show_default=False)],
     force: options.ForceOption = False,
 ):
     """Write the shipped configs (vehicles, roads, run settings, optimise) as templates to edit."""

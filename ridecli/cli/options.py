@@ -115,7 +115,7 @@ QuickOption = switch(["--quick"], "The same pipeline with small budgets and shor
                      "tests).", "Run settings")
 ReproduceResumeOption = switch(["--resume"], "Continue the unfinished run in --out from its "
                                "last finished stage and the optimiser's checkpoint.", "Inputs")
-ForceOption = switch(["--force"], "Replace files of the same names in DIR.")
+ForceOption = switch(["--force"], "Replace files of the same names in DIRECTORY.")
 JsonOption = switch(["--json"], "Print one JSON document on stdout and nothing else.", "Output")
 
 
@@ -129,6 +129,7 @@ _RUN = {name: f"run.{name}" for name in ("speeds", "duration", "transient", "tim
 _INPUTS = {"vehicle": RECORDED, "road": RECORDED, "config": RECORDED, "set_": RECORDED}
 
 #: Command -> {parameter name: "section.dotted.path" or RECORDED}, in the order errors list them.
+#: A command without ``--resume`` lists only its options that are config fields.
 SETTINGS = {
     "simulate": {**_INPUTS, **_RUN},
     "compare-damping": {**_INPUTS, **{name: _RUN[name] for name in (
