@@ -56,12 +56,11 @@ def file_mode():
     return 0o666 & ~mask
 
 
-def remove_temporaries(folder, name=None):
+def remove_temporaries(folder):
     """Remove the hidden temporaries (``.<name>.<random>.tmp``) that an :func:`atomic_write`
-    killed mid-write left in ``folder``: of the file ``name``, or of any file."""
-    prefix = f".{name}." if name is not None else "."
+    killed mid-write left in ``folder``."""
     for path in Path(folder).iterdir():
-        if path.name.startswith(prefix) and path.name.endswith(".tmp") and path.is_file():
+        if path.name.startswith(".") and path.name.endswith(".tmp") and path.is_file():
             path.unlink(missing_ok=True)
 
 

@@ -113,6 +113,7 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
                               f"it with --resume {directory}, or choose another --out")
     manifest_path = [Path(directory) / MANIFEST] if folder is not None and not resume else []
     problem = build_problem(setup)
+    final = final_problem(setup)  # before the optimisers: a term it cannot form is refused now
     workers = setup.optimise.workers
     executor = ProcessExecutor(problem, workers) if workers > 1 else SerialExecutor()
     budget = setup.optimise.budget
@@ -147,7 +148,18 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
             executor.close(abort=True)  # Ctrl-C, SIGTERM or an error: no worker outlives it
         raise
     executor.close()
-    return table3(setup, problem, results)
+    return table3(setup, problem, results, final)
+
+
+def final_problem(setup):
+    """The problem of the time-domain re-evaluation over ``final_realisations`` roads, or the
+    :class:`SimulationError` that stops it (the original cannot be simulated: Table 3 then
+    notes it); a :class:`ConfigError` (an objective term it cannot form) is raised."""
+    try:
+        return build_problem(setup, method="time",
+                             realisations=setup.optimise.final_realisations)
+    except SimulationError as error:
+        return error
 
 
 def _term_columns(problem, prefix=""):
@@ -199,17 +211,18 @@ def _failures(problem, failed):
     return len(failed), problem.failures.get(tuple(float(x) for x in design), "unknown")
 
 
-def table3(setup, problem, results):
+def table3(setup, problem, results, final):
     """The result of an optimisation run (:class:`ridecli.results.OptimiseResult`): Table 3,
     the original and each algorithm's best design by the optimiser's method and re-evaluated
-    in the time domain over ``final_realisations`` roads."""
+    in the time domain over ``final_realisations`` roads by ``final`` (:func:`final_problem`)."""
     optimise = setup.optimise
     names = list(results)
     designs = np.vstack([problem.original] + [results[name].x for name in names])
     labels = ["Original"] + [ALGORITHMS[name].label for name in names]
     found = problem.details(designs)
     try:  # the original's check normalises every other: without it, none has a result
-        final = build_problem(setup, method="time", realisations=optimise.final_realisations)
+        if isinstance(final, SimulationError):
+            raise final
         checked = final.details(designs, failures="report")  # a design RK4 cannot run: a note
         reasons = checked["reasons"]
         per_realisation = final.objective(np.stack(  # the objective on each road, (n, R)

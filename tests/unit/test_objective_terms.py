@@ -18,10 +18,9 @@ TINY = ["--budget", "40", "--final-realisations", "2", "--algo", "pso", *SHORT]
 def _one_line_error(result):
     assert result.returncode == 1, result.stdout + result.stderr
     assert "Traceback" not in result.stderr
-    # without a terminal the optimiser's progress is plain lines on stderr; an error found
-    # after the optimiser ran (a normalised term that is zero at the original) follows them
-    lines = [line for line in result.stderr.strip().splitlines()
-             if not line.startswith("optimise ")]
+    # every refusal comes before the optimisers run (the time-domain check's terms too), so
+    # stderr holds the error alone, no progress line before it
+    lines = result.stderr.strip().splitlines()
     assert len(lines) == 1, result.stderr
     return lines[0]
 
