@@ -19,7 +19,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import integrate, special
 
 from ridecli.errors import ModelError
 
@@ -32,6 +31,8 @@ _SQRT_PI = np.sqrt(np.pi)
 
 def _upper_gamma(a, x):
     """Non-regularised upper incomplete gamma function Gamma(a, x) for a > 0."""
+    from scipy import special
+
     return special.gamma(a) * special.gammaincc(a, x)
 
 
@@ -154,6 +155,8 @@ class PowerLawDamper:
         ``E[p(|v|)] = (2 sigma^2)^(c3/2) Gamma((c3+1)/2, t_b)/sqrt(pi)
         + v_bleed^(c3-1) sqrt(2/pi) sigma (1 - exp(-t_b))``.
         """
+        from scipy import special
+
         sigma = np.asarray(sigma, dtype=float)
         c3, vb = self.c3, self.v_bleed
         # no motion (sigma -> 0, e.g. a flat road): inside the bleed band, E[p'] = v_bleed^(c3-1)
@@ -243,6 +246,8 @@ class TableDamper:
         ``E[F] = sum_k (a_k P_k + b_k sigma (phi(lo_k) - phi(hi_k)))`` over the segments
         ``F = a_k + b_k v`` on ``[lo_k, hi_k)``, with ``P_k`` the segment's probability.
         """
+        from scipy import special
+
         sigma = np.maximum(np.asarray(sigma, dtype=float), 1e-300)[..., None]
         edges, slope, intercept = self._segments()
         standard = edges / sigma
@@ -277,6 +282,8 @@ def dissipated_energy(law, amplitude, angular_frequency):
     float
         W_d = integral over one period of F(v) v dt [J].
     """
+    from scipy import integrate
+
     peak = amplitude * angular_frequency
 
     def integrand(phase):
@@ -338,6 +345,8 @@ def power_law_equivalent_closed_form(c1, c2, c3, amplitude, frequency):
     float
         c_e [N s/m].
     """
+    from scipy import special
+
     omega = 2 * np.pi * frequency
     ratio = special.gamma(c3 / 2 + 1) / special.gamma(c3 / 2 + 1.5)
     return 2 * c1 * c2 * (amplitude * omega) ** (c3 - 1) * ratio / _SQRT_PI

@@ -2,6 +2,7 @@
 
 Built on :class:`matplotlib.figure.Figure` with the Agg canvas: no pyplot state, no display
 needed, safe in batch scripts. The caller writes the bytes (atomically, ``io.atomic_write``).
+matplotlib is imported by the first figure drawn, so that importing this module costs nothing.
 """
 
 from __future__ import annotations
@@ -9,8 +10,6 @@ from __future__ import annotations
 import io
 
 import numpy as np
-from matplotlib.figure import Figure
-from matplotlib.ticker import ScalarFormatter
 
 #: Resolution of every figure [dots per inch].
 DPI = 120
@@ -23,6 +22,13 @@ _MODEL_STYLE = {
     "equivalent-eq8": {"color": "C2", "marker": "^"},
     "statlin": {"color": "C1", "marker": "d", "linestyle": ":"},
 }
+
+
+def _figure(**options):
+    """A new :class:`matplotlib.figure.Figure` (no pyplot); ``options`` as its constructor's."""
+    from matplotlib.figure import Figure
+
+    return Figure(**options)
 
 
 def _png(figure):
@@ -40,7 +46,7 @@ def aw_against_speed(document):
     document : dict
         A ``compare-damping`` document; its reference rows are overlaid when present.
     """
-    figure = Figure(figsize=(7.0, 4.5))
+    figure = _figure(figsize=(7.0, 4.5))
     axes = figure.add_subplot()
     for model, style in _MODEL_STYLE.items():
         rows = [row for row in document["rows"] if row["model"] == model]
@@ -72,7 +78,7 @@ def damper_curves(dampers, velocity_limit):
     velocity_limit : float
         Half-width of the velocity axis [m/s].
     """
-    figure = Figure(figsize=(6.0 * len(dampers), 4.5))
+    figure = _figure(figsize=(6.0 * len(dampers), 4.5))
     velocity = np.linspace(-velocity_limit, velocity_limit, 801)
     for index, damper in enumerate(dampers):
         axes = figure.add_subplot(1, len(dampers), index + 1)
@@ -114,7 +120,7 @@ def equivalent_coefficient(curves, amplitude, frequency):
     frequency : float
         The stroke frequency [Hz].
     """
-    figure = Figure(figsize=(7.0, 4.5))
+    figure = _figure(figsize=(7.0, 4.5))
     axes = figure.add_subplot()
     for number, curve in enumerate(curves):
         color = f"C{number}"
@@ -128,6 +134,8 @@ def equivalent_coefficient(curves, amplitude, frequency):
     axes.set_xlabel("stroke amplitude X [mm]")
     axes.set_ylabel("equivalent coefficient c_e [kN s/m]")
     axes.set_title(f"eq. (8) at {frequency:g} Hz; marked: the stated stroke {amplitude * 1e3:g} mm")
+    from matplotlib.ticker import ScalarFormatter
+
     for axis in (axes.xaxis, axes.yaxis):
         axis.set_major_formatter(ScalarFormatter())
         axis.set_minor_formatter(ScalarFormatter())
@@ -145,7 +153,7 @@ def convergence(document):
         A ``ride optimise`` document; its ``convergence`` rows are plotted (best feasible
         objective where one was seen, dashed best-by-Deb's-rules before that).
     """
-    figure = Figure(figsize=(7.0, 4.5))
+    figure = _figure(figsize=(7.0, 4.5))
     axes = figure.add_subplot()
     labels = list(dict.fromkeys(row["algorithm"] for row in document["convergence"]))
     for number, label in enumerate(labels):
@@ -182,7 +190,7 @@ def f_against_speed(document):
     document : dict
         A ``ride sweep`` document.
     """
-    figure = Figure(figsize=(13.0, 7.5), layout="constrained")
+    figure = _figure(figsize=(13.0, 7.5), layout="constrained")
     columns = [c for c in document["columns"] if c != "Average (%)"]
     speeds = [float(c.split()[0]) for c in columns]
     errors = {(row["quantity"], row["row"]): row for row in document["table4_se"]}
@@ -233,7 +241,7 @@ def road_figure(distance, elevation, wavenumber, measured, line, model, label):
     label : str
         E.g. ``ISO 8608 class C``.
     """
-    figure = Figure(figsize=(12.0, 4.2), layout="constrained")
+    figure = _figure(figsize=(12.0, 4.2), layout="constrained")
     axes = figure.add_subplot(1, 2, 1)
     axes.plot(distance, elevation * 1e3, color="C0", linewidth=0.8)
     axes.set_xlabel("distance [m]")

@@ -20,7 +20,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-from scipy import signal
 
 from ridecli import config as configuration
 from ridecli import io, optimisation, outdir, outputs, plots, report, study
@@ -85,6 +84,8 @@ def _bands(wavenumber, power, per_octave=12):
 
 def _road_stage(setup, folder):
     """Profile and spatial PSD of realisation 0 against the ISO 8608 line (Figure 4)."""
+    from scipy import signal
+
     distance, elevation = study.road_profile(setup)
     dx = setup.road.dx
     wavenumber, measured = signal.welch(elevation, fs=1.0 / dx,

@@ -14,7 +14,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import signal
 
 from ridecli import budget, stability
 from ridecli.errors import SimulationError
@@ -258,6 +257,8 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
             failed.append(result["failed"])
             reasons.extend(result["reasons"])
             if spectra:
+                from scipy import signal
+
                 rate = result["sample_rate"]
                 frequency_axis, power = signal.welch(
                     result["acceleration"], fs=rate,

@@ -12,7 +12,6 @@ import io
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
 
 from ridecli.budget import check_memory
 from ridecli.errors import ConfigError
@@ -112,7 +111,41 @@ class OrnsteinUhlenbeckRoad:
         innovations = rng.standard_normal((count, samples))
         innovations[:, 1:] *= np.sqrt(self.variance * (1.0 - rho**2))
         innovations[:, 0] *= np.sqrt(self.variance)
-        return signal.lfilter([1.0], [1.0, -rho], innovations, axis=1)
+        return first_order_recursion(innovations, float(rho))
+
+
+#: Samples up to which :func:`first_order_recursion` runs in Python rather than importing
+#: scipy.signal: at about 0.2 s per million samples, 2 million cost what the import does
+#: (0.4-0.6 s on this project's host, 2026-12-16).
+PYTHON_RECURSION_LIMIT = 2_000_000
+
+
+def first_order_recursion(x, rho):
+    """``y_0 = x_0``, ``y_k = x_k + rho y_(k-1)`` along the last axis, bit for bit as
+    ``scipy.signal.lfilter([1], [1, -rho], x, axis=-1)``.
+
+    The same floating-point operations in the same order as lfilter's, run as a ufunc's
+    accumulation in Python for up to :data:`PYTHON_RECURSION_LIMIT` samples, so that a short
+    time-domain run does not import scipy.signal; lfilter itself above that.
+
+    Parameters
+    ----------
+    x : ndarray
+        Innovations, any unit [u].
+    rho : float
+        Recursion coefficient [-].
+
+    Returns
+    -------
+    ndarray
+        The filtered sequence, shape and unit of ``x`` [u].
+    """
+    if x.size > PYTHON_RECURSION_LIMIT:
+        from scipy import signal
+
+        return signal.lfilter([1.0], [1.0, -rho], x, axis=-1)
+    step = np.frompyfunc(lambda previous, value: value + rho * previous, 2, 1)
+    return step.accumulate(x.astype(object), axis=-1).astype(float)
 
 
 @dataclass(frozen=True)
@@ -195,6 +228,8 @@ class MeasuredRoad:
     @functools.cached_property
     def _log_spectrum(self):
         """Band-averaged Welch spectrum as (log n, log G)."""
+        from scipy import signal
+
         spacing = float(np.median(np.diff(self.distance)))
         uniform = np.arange(self.distance[0], self.distance[-1], spacing)
         values = np.interp(uniform, self.distance, self.elevation)

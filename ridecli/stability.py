@@ -54,10 +54,18 @@ def _rk4_growth(z):
     return 1.0 + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z / 24.0)))
 
 
-def _boundary(angle):
-    """``rk4_stability_radius`` computed directly (first crossing on a grid, then bisection)."""
+#: Index of the boundary grid's 2.5 (of 0 to 3.5 in steps of 1e-3): RK4's stability radius is
+#: at least 2.62 in every direction of the left half plane, so the first crossing always lies
+#: beyond it and the table searches from there (a third of the work: 0.1 s less per process;
+#: the same table bit for bit, ``tests/unit/test_imports.py``).
+_SEARCH_FROM = 2500
+
+
+def _boundary(angle, search_from=0):
+    """``rk4_stability_radius`` computed directly (first crossing on a grid, then bisection);
+    the grid searched from its point ``search_from``, known to be inside the region."""
     direction = np.exp(1j * np.asarray(angle, dtype=float))[..., None]
-    grid = np.linspace(0.0, 3.5, 3501)
+    grid = np.linspace(0.0, 3.5, 3501)[search_from:]
     outside = np.abs(_rk4_growth(grid * direction)) > 1.0 + 1e-12
     outside[..., 0] = False
     first = np.argmax(outside, axis=-1)
@@ -74,7 +82,7 @@ def _boundary(angle):
 def _boundary_table():
     """RK4's stability radius at 2049 directions from pi/2 to pi."""
     angles = np.linspace(0.5 * np.pi, np.pi, 2049)
-    return angles, _boundary(angles)
+    return angles, _boundary(angles, _SEARCH_FROM)
 
 
 def rk4_stability_radius(angle):

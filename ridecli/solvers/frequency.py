@@ -17,7 +17,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import special
 
 from ridecli import budget
 from ridecli.comfort import PAPER_WEIGHTING_EDGES, WK_EDGES, paper_weighting, wk_weighting
@@ -83,6 +82,8 @@ def modal_edges(mass, stiffness, damping):
 
 def quadrature(grid, extra_edges=(), max_delay=0.0):
     """Nodes [Hz] and weights [Hz] of the panel Gauss-Legendre rule on ``[0, f_high]``."""
+    from scipy import special
+
     decades = np.log10(grid.f_high / grid.f_low)
     count = int(np.ceil(decades * grid.panels_per_decade)) + 1
     edges = [np.array([0.0]), np.geomspace(grid.f_low, grid.f_high, count)]
@@ -255,6 +256,8 @@ def responses(batch, solution, duration, mean_deflection=None):
     dict
         Keys and units as in :data:`ridecli.responses.UNITS`.
     """
+    from scipy import special
+
     f = solution.frequency
     acceleration = solution.occupant_acceleration
     out = {

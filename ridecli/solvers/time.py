@@ -1,7 +1,8 @@
 """Batched fixed-step RK4 integration of the (nonlinear) model: a compiled kernel.
 
 Every system of a batch advances in one compiled loop (numba, parallel over systems, cached on
-disk so that it compiles once per installation). The road elevation under each contact is the
+disk so that it compiles once per installation: :mod:`ridecli.solvers.kernel`, imported at the
+first simulation, or by :func:`warmup`). The road elevation under each contact is the
 linear interpolation of a profile sampled over distance; contact ``i`` is at
 ``s_i(t) = (x_i - x_trailing) + u t`` on it, so the contacts behind the leading one meet the same
 road later (spec section 4).
@@ -12,9 +13,10 @@ is discarded before any statistic is accumulated.
 
 from __future__ import annotations
 
+import sys
+import time
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 
 from ridecli import budget, stability
@@ -26,11 +28,7 @@ from ridecli.comfort import (
     weighted_history,
     wk_weighting,
 )
-from ridecli.dampers import KERNEL_POWER
 from ridecli.errors import SimulationError
-
-#: A state component beyond this magnitude counts as divergence [m] or [rad] or [m/s].
-DIVERGENCE_LIMIT = 1e3
 
 #: Bytes one recorded sample of one system costs from the kernel to its responses: the float64
 #: record (8) and the spectra and weighted histories the responses compute from it (complex
@@ -38,164 +36,47 @@ DIVERGENCE_LIMIT = 1e3
 #: with tracemalloc (truck, 55 s at 1 kHz); 96 leaves room for the Welch spectra.
 BYTES_PER_SAMPLE = 96
 
-
-@numba.njit(cache=True, inline="always")
-def _damper_force(code, parameters, count, v):
-    """Force of a nonlinear damper law at relative velocity v [m/s] (see ``dampers.py``)."""
-    if code == KERNEL_POWER:
-        c1, c2, c3, bleed = parameters[0], parameters[1], parameters[2], parameters[3]
-        sign = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
-        speed = abs(v)
-        if speed >= bleed:
-            return c1 * (1.0 + c2 * sign) * speed**c3
-        return c1 * (1.0 + c2 * sign) * bleed ** (c3 - 1.0) * speed
-    # tabulated: parameters[:count] velocities, parameters[count:2 count] forces; evaluated
-    # from the segment end nearer to v = 0 so that F v >= 0 holds in floating point
-    k = 0
-    while k < count - 2 and v > parameters[k + 1]:
-        k += 1
-    rise = parameters[count + k + 1] - parameters[count + k]
-    slope = rise / (parameters[k + 1] - parameters[k])
-    anchor = k if parameters[k] >= 0.0 else k + 1
-    return parameters[count + anchor] + slope * (v - parameters[anchor])
+#: Seconds the kernel takes to compile on a cache miss, for the announcement: 12.6 s measured
+#: on this project's 2-core host (2026-12-16, first ``ride simulate`` after clearing the
+#: cache, against the second); slower hosts take up to several times this [s].
+COMPILE_SECONDS = 13
 
 
-@numba.njit(cache=True, inline="always")
-def _road(profile, dx, position, speed, out_q, out_qd):
-    """Elevation [m] and its rate [m/s] under each contact, linear interpolation."""
-    last = profile.size - 2
-    for i in range(position.size):
-        scaled = position[i] / dx
-        index = int(scaled)
-        if index > last:
-            index = last
-        if index < 0:
-            index = 0
-        fraction = scaled - index
-        rise = profile[index + 1] - profile[index]
-        out_q[i] = profile[index] + fraction * rise
-        out_qd[i] = speed * rise / dx
+def _print_to_stderr(message):
+    """Write ``message`` as one line on stderr, the default :data:`on_compile`."""
+    print(message, file=sys.stderr, flush=True)
 
 
-@numba.njit(cache=True, inline="always")
-def _derivative(z, v, q, qd, linear, nonlinear, work, out_acc):
-    """Acceleration of every coordinate: M^-1 (-K z - C v + K_r q + C_r q' - G_nl^T F_nl).
+#: Called with a one-line message just before the kernel compiles, only when its disk cache
+#: missed (once per installation, or every process without a writable cache directory);
+#: the CLI may replace it to route the message through its own output.
+on_compile = _print_to_stderr
 
-    ``linear``: the matrix over ``[z, v, q, q']`` as (row, column, value) triplets, since the
-    truck's 2 x 7 x 7 + 2 x 7 x 2 dense entries hold only 54 nonzeros; ``nonlinear``: rows of
-    G and E, M^-1 G^T and the law of each nonlinear damper.
+
+def _kernel():
+    """The kernel module, its compiled function loaded from the cache or compiled now."""
+    from ridecli.solvers import kernel
+
+    def announce():
+        once = "once per install" if kernel.CACHED else "in every run: no writable cache directory"
+        on_compile(f"compiling the simulation kernel, {once}: ~{COMPILE_SECONDS} s")
+
+    kernel.load(announce)
+    return kernel
+
+
+def warmup():
+    """Load the compiled kernel from the disk cache, or compile it (announced by
+    :data:`on_compile`), so that no later simulation of this process waits for it.
+
+    Returns
+    -------
+    float
+        Seconds it took, numba's import included [s].
     """
-    rows, columns, values = linear
-    nl_rows, nl_road, nl_push, nl_code, nl_par, nl_count = nonlinear
-    n = z.size
-    r = q.size
-    for c in range(n):
-        work[c] = z[c]
-        work[n + c] = v[c]
-        out_acc[c] = 0.0
-    for i in range(r):
-        work[2 * n + i] = q[i]
-        work[2 * n + r + i] = qd[i]
-    for t in range(values.size):
-        out_acc[rows[t]] += values[t] * work[columns[t]]
-    for j in range(nl_code.size):
-        rate = 0.0
-        for c in range(n):
-            rate += nl_rows[j, c] * v[c]
-        for i in range(q.size):
-            rate -= nl_road[j, i] * qd[i]
-        force = _damper_force(nl_code[j], nl_par[j], nl_count[j], rate)
-        for a in range(n):
-            out_acc[a] -= nl_push[j, a] * force
-
-
-@numba.njit(cache=True, parallel=True)
-def _integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par, nl_count,
-               profiles, dx, road_of, speed, start, z_start, dt, n_steps, n_skip,
-               acc_row, mon_rows, mon_road, mon_scale, lift_flag,
-               acc_out, mon_sum, mon_sumsq, lift_count, status):
-    """RK4 over all systems; see :func:`simulate` for the arguments."""
-    batch, n = z_start.shape
-    contacts = start.shape[1]
-    monitors = mon_scale.shape[1]
-    for b in numba.prange(batch):
-        if status[b] != 0:  # refused before the run (step beyond RK4's stability limit)
-            continue
-        profile = profiles[road_of[b]]
-        u = speed[b]
-        z = z_start[b].copy()
-        v = np.zeros(n)
-        zt = np.empty(n)
-        vt = np.empty(n)
-        k1z = np.empty(n)
-        k2z = np.empty(n)
-        k3z = np.empty(n)
-        k1v = np.empty(n)
-        k2v = np.empty(n)
-        k3v = np.empty(n)
-        k4v = np.empty(n)
-        q = np.empty(contacts)
-        qd = np.empty(contacts)
-        position = np.empty(contacts)
-        linear = (rows, columns, values[b])
-        work = np.empty(2 * n + 2 * contacts)
-        nonlinear = (nl_rows[b], nl_road[b], nl_push[b], nl_code[b], nl_par[b], nl_count[b])
-        for step in range(n_steps):
-            t = step * dt
-            for i in range(contacts):
-                position[i] = start[b, i] + u * t
-            _road(profile, dx, position, u, q, qd)
-            _derivative(z, v, q, qd, linear, nonlinear, work, k1v)
-            if step >= n_skip:
-                record = step - n_skip
-                acc = 0.0
-                for c in range(n):
-                    acc += acc_row[b, c] * k1v[c]
-                acc_out[b, record] = acc
-                lifted = False
-                for m in range(monitors):
-                    value = 0.0
-                    for c in range(n):
-                        value += mon_rows[b, m, c] * z[c]
-                    for i in range(contacts):
-                        value -= mon_road[b, m, i] * q[i]
-                    value *= mon_scale[b, m]
-                    mon_sum[b, m] += value
-                    mon_sumsq[b, m] += value * value
-                    if lift_flag[b, m] and value > 1.0:
-                        lifted = True
-                if lifted:
-                    lift_count[b] += 1
-            for c in range(n):
-                k1z[c] = v[c]
-                zt[c] = z[c] + 0.5 * dt * v[c]
-                vt[c] = v[c] + 0.5 * dt * k1v[c]
-            for i in range(contacts):
-                position[i] = start[b, i] + u * (t + 0.5 * dt)
-            _road(profile, dx, position, u, q, qd)
-            _derivative(zt, vt, q, qd, linear, nonlinear, work, k2v)
-            for c in range(n):
-                k2z[c] = vt[c]
-                zt[c] = z[c] + 0.5 * dt * vt[c]
-                vt[c] = v[c] + 0.5 * dt * k2v[c]
-            _derivative(zt, vt, q, qd, linear, nonlinear, work, k3v)
-            for c in range(n):
-                k3z[c] = vt[c]
-                zt[c] = z[c] + dt * vt[c]
-                vt[c] = v[c] + dt * k3v[c]
-            for i in range(contacts):
-                position[i] = start[b, i] + u * (t + dt)
-            _road(profile, dx, position, u, q, qd)
-            _derivative(zt, vt, q, qd, linear, nonlinear, work, k4v)
-            finite = True
-            for c in range(n):
-                z[c] += dt / 6.0 * (k1z[c] + 2.0 * k2z[c] + 2.0 * k3z[c] + vt[c])
-                v[c] += dt / 6.0 * (k1v[c] + 2.0 * k2v[c] + 2.0 * k3v[c] + k4v[c])
-                if not (abs(z[c]) < DIVERGENCE_LIMIT and abs(v[c]) < DIVERGENCE_LIMIT):
-                    finite = False
-            if not finite:
-                status[b] = step + 1  # the step after which the state left the bounds
-                break
+    start = time.perf_counter()
+    _kernel()
+    return time.perf_counter() - start
 
 
 @dataclass(frozen=True)
@@ -334,11 +215,12 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise"):
     mon_sumsq = np.zeros(mon_scale.shape)
     lift_count = np.zeros(batch.size, dtype=np.int64)
     status = np.array([0 if reason is None else -1 for reason in reasons], dtype=np.int64)
-    _integrate(rows, columns, values, nl_rows, nl_road, nl_push, code, parameters, count,
-               np.ascontiguousarray(profiles), float(dx), np.asarray(road_of, dtype=np.int64),
-               batch.speed, np.ascontiguousarray(start), z_start, float(settings.time_step),
-               settings.steps, settings.skipped, batch.occupant_row, mon_rows, mon_road,
-               mon_scale, lift_flag, acceleration, mon_sum, mon_sumsq, lift_count, status)
+    kernel = _kernel()
+    inputs = kernel.arguments((
+        rows, columns, values, nl_rows, nl_road, nl_push, code, parameters, count, profiles,
+        dx, road_of, batch.speed, start, z_start, settings.time_step, settings.steps,
+        settings.skipped, batch.occupant_row, mon_rows, mon_road, mon_scale, lift_flag))
+    kernel.integrate(*inputs, acceleration, mon_sum, mon_sumsq, lift_count, status)
     finite = np.all(np.isfinite(acceleration), axis=1)
     for b in np.flatnonzero((status != 0) | ~finite):
         if reasons[b] is None:
@@ -365,11 +247,13 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise"):
 
 def _divergence(batch, b, status, settings):
     """Why system b stopped: the kernel's divergence, after ``status`` steps."""
+    from ridecli.solvers import kernel  # loaded: it has just run
+
     where = f"design {int(batch.design[b])} at {batch.speed[b] * 3.6:g} km/h"
     when = f" after {status * settings.time_step:.4g} s" if status > 0 else ""
     return (
         f"the time simulation diverged for {where}{when} (a coordinate or velocity beyond "
-        f"{DIVERGENCE_LIMIT:g} m, rad or m/s, or not finite): lower run.time_step (now "
+        f"{kernel.DIVERGENCE_LIMIT:g} m, rad or m/s, or not finite): lower run.time_step (now "
         f"{settings.time_step:g} s), or check the vehicle for extreme stiffness, mass or "
         f"damper values (c3 > 1 stiffens a damper with speed) and the road for extreme "
         f"roughness"
