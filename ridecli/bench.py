@@ -1,17 +1,27 @@
-"""``python -m ridecli.bench``: speed of the solvers against the plain alternative.
+"""``python -m ridecli.bench``: speed of the solvers against the plain alternative, and of the
+commands' start-up against the libraries they stand on.
 
 The baseline is what a user would write: the same assembled model and road, integrated by
 ``scipy.integrate.solve_ivp`` (RK45, rtol 1e-6). Every ratio is measured in this run; times are
 medians over repetitions. The baseline integrates the first ``--baseline-seconds`` of the drive
 (default 20 s, three repetitions) and is scaled to 60 s: its cost is proportional to the
 simulated time, since the random road keeps the step size statistically the same throughout.
+
+The start-up section (``--only startup``) runs each command in a new interpreter, once to warm
+the disk caches (and the compiled kernel's), then five times; the median is held against its
+target (issue 10), in seconds and, since hosts differ up to 5x in speed, against a floor: the
+bare import of the libraries the command cannot do without, measured in the same run.
 """
 
 from __future__ import annotations
 
 import argparse
 import dataclasses
+import os
+import subprocess
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 from scipy import integrate
@@ -22,6 +32,25 @@ from ridecli.solvers import frequency, statlin
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
 from ridecli.vehicle import assemble
+
+#: Floors of the start-up section: the imports a command cannot avoid.
+FLOORS = {
+    "cli": "import typer, rich",
+    "numeric": "import numpy, scipy.linalg, yaml, pydantic, typer, rich",
+    "config": "import numpy, yaml, pydantic",
+}
+
+#: Start-up cases: label, arguments after the interpreter, target [s], floor and its factor
+#: (issue 10; ``import ridecli.config`` has no target there: its floor's 1.5x is ours).
+STARTUP_CASES = (
+    ("ride --help", ["-m", "ridecli", "--help"], 0.3, "cli", 1.5),
+    ("ride simulate --method frequency --damping equivalent --speeds 60",
+     ["-m", "ridecli", "simulate", "--method", "frequency", "--damping", "equivalent",
+      "--speeds", "60"], 0.8, "numeric", 1.5),
+    ("ride simulate (time, one 60 s road)", ["-m", "ridecli", "simulate"], 1.5, None, None),
+    ("import ridecli", ["-c", "import ridecli"], 0.3, None, None),
+    ("import ridecli.config", ["-c", "import ridecli.config"], None, "config", 1.5),
+)
 
 
 def reference_derivative(vehicle, profile, dx, speed):
@@ -199,6 +228,47 @@ def optimisation_figures(baseline, repeats):
             "optimise_all": wall}
 
 
+def _wall(arguments, repeats, environment):
+    """Median wall time of ``repeats`` runs of the interpreter with ``arguments``, after one
+    unmeasured run [s]; a failed run stops the benchmark with its stderr."""
+    times = []
+    for index in range(repeats + 1):
+        start = time.perf_counter()
+        run = subprocess.run([sys.executable, *arguments], env=environment,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, check=False)
+        if run.returncode != 0:
+            raise SystemExit(f"{' '.join(arguments)} failed: {run.stderr.decode()[-400:]}")
+        if index:
+            times.append(time.perf_counter() - start)
+    return float(np.median(times))
+
+
+def startup(repeats=5):
+    """Measure and print the start-up section; returns ``{label: seconds}`` (floors as
+    ``floor: <imports>``)."""
+    environment = dict(os.environ)  # the children import this very copy of ridecli
+    root = str(Path(__file__).resolve().parents[1])
+    environment["PYTHONPATH"] = os.pathsep.join(
+        [root] + [p for p in environment.get("PYTHONPATH", "").split(os.pathsep) if p])
+    floors = {key: _wall(["-c", code], repeats, environment) for key, code in FLOORS.items()}
+    figures = {f"floor: {FLOORS[key]}": seconds for key, seconds in floors.items()}
+    print(f"start-up, warm, medians of {repeats} (new interpreter each):")
+    for key, seconds in floors.items():
+        print(f"  floor python -c \"{FLOORS[key]}\": {seconds:.3f} s")
+    print(f"  {'case':66s} {'wall [s]':>8s}  target")
+    for label, arguments, target, floor, factor in STARTUP_CASES:
+        seconds = _wall(arguments, repeats, environment)
+        figures[label] = seconds
+        limits = [] if target is None else [f"<= {target:g} s"]
+        passed = target is not None and seconds <= target
+        if floor is not None:
+            limits.append(f"<= {factor:g}x floor ({factor * floors[floor]:.3f} s)")
+            passed = passed or seconds <= factor * floors[floor]
+        verdict = "ok" if passed else "ABOVE"
+        print(f"  {label:66s} {seconds:8.3f}  {' or '.join(limits)} {verdict}")
+    return figures
+
+
 def main():
     """Command-line entry point."""
     parser = argparse.ArgumentParser(prog="python -m ridecli.bench", description=__doc__)
@@ -207,8 +277,14 @@ def main():
     parser.add_argument("--repeats", type=int, default=7, help="repetitions of our cases")
     parser.add_argument("--no-optimise", action="store_true",
                         help="skip the optimisation figures (about 40 s)")
+    parser.add_argument("--only", choices=("solvers", "startup"),
+                        help="one section: the solvers against solve_ivp, or the commands' "
+                             "start-up (about 1 min); default both")
     arguments = parser.parse_args()
-    run(arguments.baseline_seconds, arguments.repeats, optimise=not arguments.no_optimise)
+    if arguments.only != "startup":
+        run(arguments.baseline_seconds, arguments.repeats, optimise=not arguments.no_optimise)
+    if arguments.only != "solvers":
+        startup()
 
 
 if __name__ == "__main__":

@@ -36,10 +36,11 @@ from ridecli.errors import SimulationError
 #: with tracemalloc (truck, 55 s at 1 kHz); 96 leaves room for the Welch spectra.
 BYTES_PER_SAMPLE = 96
 
-#: Seconds the kernel takes to compile on a cache miss, for the announcement: 12.6 s measured
-#: on this project's 2-core host (2026-12-16, first ``ride simulate`` after clearing the
-#: cache, against the second); slower hosts take up to several times this [s].
-COMPILE_SECONDS = 13
+#: Seconds the kernel takes to compile on a cache miss, for the announcement: the first
+#: ``ride simulate`` after clearing the cache took 10.1 s of CPU (13.6 s of wall time on a
+#: loaded 2-core host, 2026-12-16) more than the second; slower hosts take several times
+#: this [s].
+COMPILE_SECONDS = 12
 
 
 def _print_to_stderr(message):
@@ -58,7 +59,7 @@ def _kernel():
     from ridecli.solvers import kernel
 
     def announce():
-        once = "once per install" if kernel.CACHED else "in every run: no writable cache directory"
+        once = "once per install" if kernel.CACHED else "in every run (no writable cache directory)"
         on_compile(f"compiling the simulation kernel, {once}: ~{COMPILE_SECONDS} s")
 
     kernel.load(announce)
