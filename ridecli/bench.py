@@ -37,7 +37,8 @@ from ridecli.vehicle import assemble
 FLOORS = {
     "cli": "import typer, rich",
     "numeric": "import numpy, scipy.linalg, yaml, pydantic, typer, rich",
-    "config": "import numpy, yaml, pydantic",
+    "config": "import numpy, yaml; from pydantic import BaseModel, ConfigDict, Field, "
+              "ValidationError, field_validator, model_validator",
 }
 
 #: Start-up cases: label, arguments after the interpreter, target [s], floor and its factor

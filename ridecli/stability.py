@@ -54,18 +54,19 @@ def _rk4_growth(z):
     return 1.0 + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z / 24.0)))
 
 
-#: Index of the boundary grid's 2.5 (of 0 to 3.5 in steps of 1e-3): RK4's stability radius is
-#: at least 2.62 in every direction of the left half plane, so the first crossing always lies
-#: beyond it and the table searches from there (a third of the work: 0.1 s less per process;
-#: the same table bit for bit, ``tests/unit/test_imports.py``).
-_SEARCH_FROM = 2500
+#: Points of the boundary grid (0 to 3.5 in steps of 1e-3) that the table searches: 2.5 to 3.1.
+#: RK4's stability radius lies between 2.616 (about 120 degrees) and 2.961 (about 98 degrees)
+#: in the left half plane, so the first crossing is always in there (a sixth of the work: 0.1 s
+#: less per process; the same table bit for bit, ``tests/unit/test_imports.py``).
+_SEARCHED = slice(2500, 3101)
 
 
-def _boundary(angle, search_from=0):
+def _boundary(angle, searched=slice(None)):
     """``rk4_stability_radius`` computed directly (first crossing on a grid, then bisection);
-    the grid searched from its point ``search_from``, known to be inside the region."""
+    only the ``searched`` points of the grid, whose first is inside the region and whose
+    crossing lies among them."""
     direction = np.exp(1j * np.asarray(angle, dtype=float))[..., None]
-    grid = np.linspace(0.0, 3.5, 3501)[search_from:]
+    grid = np.linspace(0.0, 3.5, 3501)[searched]
     outside = np.abs(_rk4_growth(grid * direction)) > 1.0 + 1e-12
     outside[..., 0] = False
     first = np.argmax(outside, axis=-1)
@@ -82,7 +83,7 @@ def _boundary(angle, search_from=0):
 def _boundary_table():
     """RK4's stability radius at 2049 directions from pi/2 to pi."""
     angles = np.linspace(0.5 * np.pi, np.pi, 2049)
-    return angles, _boundary(angles, _SEARCH_FROM)
+    return angles, _boundary(angles, _SEARCHED)
 
 
 def rk4_stability_radius(angle):

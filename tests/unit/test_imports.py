@@ -95,9 +95,9 @@ def test_first_order_recursion_is_lfilter_bit_for_bit(monkeypatch):
 
 def test_stability_table_searched_from_inside_is_the_full_search():
     angles, radii = stability._boundary_table()
-    assert np.array_equal(radii, stability._boundary(angles))  # searched from 0
-    grid = np.linspace(0.0, 3.5, 3501)
-    assert radii.min() > grid[stability._SEARCH_FROM]
+    assert np.array_equal(radii, stability._boundary(angles))  # the whole grid searched
+    searched = np.linspace(0.0, 3.5, 3501)[stability._SEARCHED]
+    assert searched[0] < radii.min() and radii.max() < searched[-1]
 
 
 def test_warmup_loads_the_kernel_for_its_one_signature():
