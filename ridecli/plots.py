@@ -2,6 +2,7 @@
 
 Built on :class:`matplotlib.figure.Figure` with the Agg canvas: no pyplot state, no display
 needed, safe in batch scripts. The caller writes the bytes (atomically, ``io.atomic_write``).
+matplotlib is imported by the first figure drawn, so that importing this module costs nothing.
 """
 
 from __future__ import annotations
@@ -9,8 +10,6 @@ from __future__ import annotations
 import io
 
 import numpy as np
-from matplotlib.figure import Figure
-from matplotlib.ticker import ScalarFormatter
 
 #: Resolution of every figure [dots per inch].
 DPI = 120
@@ -23,6 +22,13 @@ _MODEL_STYLE = {
     "equivalent-eq8": {"color": "C2", "marker": "^"},
     "statlin": {"color": "C1", "marker": "d", "linestyle": ":"},
 }
+
+
+def _figure(**options):
+    """A new :class:`matplotlib.figure.Figure` (no pyplot); ``options`` as its constructor's."""
+    from matplotlib.figure import Figure
+
+    return Figure(**options)
 
 
 def png(figure):
@@ -40,7 +46,7 @@ def aw_against_speed_figure(result):
     result : ComparisonResult
         Its reference rows (model ``reference``) are overlaid when present.
     """
-    figure = Figure(figsize=(7.0, 4.5))
+    figure = _figure(figsize=(7.0, 4.5))
     axes = figure.add_subplot()
     for model, style in _MODEL_STYLE.items():
         rows = [row for row in result.rows if row["model"] == model]
@@ -78,7 +84,7 @@ def responses_figure(result):
     result : SimulationResult
     """
     keys = [key for key in _RESPONSES if key in result.units]
-    figure = Figure(figsize=(4.0 * len(keys), 3.5), layout="constrained")
+    figure = _figure(figsize=(4.0 * len(keys), 3.5), layout="constrained")
     speed = [row["speed_kmh"] for row in result.rows]
     for index, key in enumerate(keys):
         axes = figure.add_subplot(1, len(keys), index + 1)
@@ -103,7 +109,7 @@ def damper_curves(dampers, velocity_limit):
     velocity_limit : float
         Half-width of the velocity axis [m/s].
     """
-    figure = Figure(figsize=(6.0 * len(dampers), 4.5))
+    figure = _figure(figsize=(6.0 * len(dampers), 4.5))
     velocity = np.linspace(-velocity_limit, velocity_limit, 801)
     for index, damper in enumerate(dampers):
         axes = figure.add_subplot(1, len(dampers), index + 1)
@@ -145,7 +151,7 @@ def equivalent_coefficient(curves, amplitude, frequency):
     frequency : float
         The stroke frequency [Hz].
     """
-    figure = Figure(figsize=(7.0, 4.5))
+    figure = _figure(figsize=(7.0, 4.5))
     axes = figure.add_subplot()
     for number, curve in enumerate(curves):
         color = f"C{number}"
@@ -159,6 +165,8 @@ def equivalent_coefficient(curves, amplitude, frequency):
     axes.set_xlabel("stroke amplitude X [mm]")
     axes.set_ylabel("equivalent coefficient c_e [kN s/m]")
     axes.set_title(f"eq. (8) at {frequency:g} Hz; marked: the stated stroke {amplitude * 1e3:g} mm")
+    from matplotlib.ticker import ScalarFormatter
+
     for axis in (axes.xaxis, axes.yaxis):
         axis.set_major_formatter(ScalarFormatter())
         axis.set_minor_formatter(ScalarFormatter())
@@ -176,7 +184,7 @@ def convergence_figure(run):
         Its ``convergence`` records are plotted (best feasible objective where one was seen,
         dashed best-by-Deb's-rules before that).
     """
-    figure = Figure(figsize=(7.0, 4.5))
+    figure = _figure(figsize=(7.0, 4.5))
     axes = figure.add_subplot()
     labels = list(dict.fromkeys(row["algorithm"] for row in run.convergence))
     for number, label in enumerate(labels):
@@ -209,7 +217,7 @@ def history_figure(result):
     ----------
     result : OptimisationResult
     """
-    figure = Figure(figsize=(7.0, 4.5))
+    figure = _figure(figsize=(7.0, 4.5))
     axes = figure.add_subplot()
     iteration = [entry["iteration"] for entry in result.history]
     for key, style in (("best", "--"), ("best_feasible", "-")):
@@ -237,7 +245,7 @@ def f_against_speed_figure(result):
     ----------
     result : SweepResult
     """
-    figure = Figure(figsize=(13.0, 7.5), layout="constrained")
+    figure = _figure(figsize=(13.0, 7.5), layout="constrained")
     terms = list(dict.fromkeys((row["term"], row["response"], row["unit"])
                                for row in result.table4 if row["row"] != "Fall ratio (%)"))
     for index, (term, response, unit) in enumerate(terms):
@@ -290,7 +298,7 @@ def road_figure(distance, elevation, wavenumber, measured, line, model, label):
     label : str
         E.g. ``ISO 8608 class C``.
     """
-    figure = Figure(figsize=(12.0, 4.2), layout="constrained")
+    figure = _figure(figsize=(12.0, 4.2), layout="constrained")
     axes = figure.add_subplot(1, 2, 1)
     axes.plot(distance, elevation * 1e3, color="C0", linewidth=0.8)
     axes.set_xlabel("distance [m]")
