@@ -27,13 +27,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.special import gamma
 
 from ridecli.algorithms.base import deb_order, keep_better, uniform
 
 
 def mantegna_sigma(exponent):
     """sigma_u of Mantegna's algorithm for Levy exponent lambda, eq. (12)."""
+    from scipy.special import gamma  # here: the config imports this module for its defaults
+
     numerator = gamma(1 + exponent) * np.sin(np.pi * exponent / 2)
     denominator = gamma((1 + exponent) / 2) * exponent * 2 ** ((exponent - 1) / 2)
     return (numerator / denominator) ** (1 / exponent)

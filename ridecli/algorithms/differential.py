@@ -12,7 +12,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import optimize
 
 from ridecli.errors import RideError
 
@@ -55,6 +54,8 @@ class DifferentialEvolution:
         def penalised(x):
             objective, violation = evaluator(x.T)
             return objective + self.penalty * violation
+
+        from scipy import optimize  # here: the config imports this module for its defaults
 
         outcome = optimize.differential_evolution(
             penalised, list(zip(evaluator.lower, evaluator.upper, strict=True)),

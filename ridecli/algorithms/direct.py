@@ -12,8 +12,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from scipy import optimize
-
 
 @dataclass(frozen=True)
 class Direct:
@@ -44,6 +42,8 @@ class Direct:
         def penalised(x):
             objective, violation = evaluator(x[None, :])
             return float(objective[0] + self.penalty * violation[0])
+
+        from scipy import optimize  # here: the config imports this module for its defaults
 
         outcome = optimize.direct(
             penalised, list(zip(evaluator.lower, evaluator.upper, strict=True)),
