@@ -369,6 +369,17 @@ def reproduce(
 
 @app.command()
 @reports_errors
+def warmup():
+    """Compile the simulation kernel now (once per install; later runs load it from the cache)."""
+    from ridecli.solvers import time as time_solver
+
+    with _reporter() as report:
+        seconds = time_solver.warmup()
+        report.say(f"simulation kernel ready in {seconds:.1f} s")
+
+
+@app.command()
+@reports_errors
 def road(
     road_file: options.RoadOption = None,
     set_: options.SetOption = None,

@@ -104,9 +104,16 @@ class Reporter:
         self.say(f"{total} done{timing}" if state == "done" else f"{total} already done")
 
     def __enter__(self):
+        from ridecli.solvers import time as time_solver
+
+        # the kernel's one-time compilation is announced here, silenced by --quiet
+        self._announce, time_solver.on_compile = time_solver.on_compile, self.say
         return self
 
     def __exit__(self, *exception):
+        from ridecli.solvers import time as time_solver
+
+        time_solver.on_compile = self._announce
         self.close()
         if self.verbose and exception[0] is None:
             self.say(f"time: total {time.perf_counter() - self.started:.2f} s")

@@ -228,3 +228,15 @@ def test_on_a_terminal_the_bars_close_when_their_stage_ends():
     report.stage(3, "sweep", "start", 0.0)
     text = screen.getvalue()
     assert text.index("100/100") < text.rindex("[2/5] optimise done") < text.rindex("[3/5] sweep")
+
+
+def test_warmup_loads_the_kernel_and_says_so_unless_quiet():
+    """``ride warmup`` compiles (or loads) the kernel and reports it on stderr; with -q
+    nothing at all is written. (The compile announcement on a cache miss is tested with a
+    read-only install in tests/unit/test_imports.py.)"""
+    loud = ride("warmup")
+    assert loud.returncode == 0 and loud.stdout == ""
+    assert re.fullmatch(r"(compiling the simulation kernel.*\n)?simulation kernel ready in "
+                        r"\d+\.\d s\n", loud.stderr), loud.stderr
+    quiet = ride("-q", "warmup")
+    assert quiet.returncode == 0 and quiet.stdout == "" and quiet.stderr == ""
