@@ -14,7 +14,7 @@ import os
 import numpy as np
 
 from ridecli import config as configuration
-from ridecli import study
+from ridecli import studies
 from ridecli.errors import ConfigError
 
 
@@ -44,7 +44,7 @@ def _load(section, value, overrides):
 
 
 def _setup(configs, run_options=(), options=(), overrides=(), run_defaults=None):
-    """A :class:`ridecli.study.Setup` as the commands build it.
+    """A :class:`ridecli.studies.Setup` as the commands build it.
 
     Parameters
     ----------
@@ -80,7 +80,7 @@ def _setup(configs, run_options=(), options=(), overrides=(), run_defaults=None)
     sources = {section: str(value) if isinstance(value, str | os.PathLike)
                else f"built-in {section} config" if value is None else f"{section} argument"
                for section, value in configs.items()}
-    return study.Setup(vehicle=loaded["vehicle"][0], road=loaded["road"][0],
+    return studies.Setup(vehicle=loaded["vehicle"][0], road=loaded["road"][0],
                        run=loaded["run"][0],
                        documents={section: document for section, (_, document) in
                                   loaded.items()},
@@ -153,7 +153,7 @@ def simulate(vehicle=None, road=None, speeds=None, method=None, damping=None,
                    dict(speeds=_speeds(speeds), duration=duration, transient=transient,
                         time_step=time_step, seed=seed, realisations=realisations,
                         method=method, damping=damping), overrides=overrides)
-    return study.simulate(setup)
+    return studies.simulate(setup)
 
 
 def compare_damping(vehicle=None, road=None, speeds=None, realisations=None, seed=None,
@@ -178,13 +178,13 @@ def compare_damping(vehicle=None, road=None, speeds=None, realisations=None, see
     setup = _setup({"vehicle": vehicle, "road": road, "run": run},
                    dict(speeds=_speeds(speeds), duration=duration, transient=transient,
                         time_step=time_step, seed=seed, realisations=realisations),
-                   overrides=overrides, run_defaults=study.SWEEP_DEFAULTS)
+                   overrides=overrides, run_defaults=studies.SWEEP_DEFAULTS)
     stroke = equivalent_at
     if isinstance(stroke, dict):
         stroke = ",".join(f"{key}={value}" for key, value in stroke.items())
     if stroke is not None:
         stroke = configuration.parse_stroke(stroke, "equivalent_at")
-    return study.compare_damping(setup, stroke, reference)
+    return studies.compare_damping(setup, stroke, reference)
 
 
 def sweep(vehicle=None, road=None, design=None, speeds=None, method=None, damping=None,
@@ -208,8 +208,8 @@ def sweep(vehicle=None, road=None, design=None, speeds=None, method=None, dampin
                    dict(speeds=_speeds(speeds), duration=duration, transient=transient,
                         time_step=time_step, seed=seed, realisations=realisations,
                         method=method, damping=damping),
-                   overrides=overrides, run_defaults=study.SWEEP_DEFAULTS)
-    return study.sweep(setup, design, psd_speed)
+                   overrides=overrides, run_defaults=studies.SWEEP_DEFAULTS)
+    return studies.sweep(setup, design, psd_speed)
 
 
 def _optimise_setup(config, vehicle, road, run, speeds=None, method=None, objective=None,
@@ -254,8 +254,8 @@ def optimise(algo="pso", budget=None, seed=None, config=None, vehicle=None, road
     -------
     OptimiseResult
     """
-    from ridecli import optimisation
     from ridecli.algorithms import ALGORITHMS, PAPER_ALGORITHMS
+    from ridecli.studies import optimisation
 
     names = algo.split(",") if isinstance(algo, str) else list(algo)
     names = list(PAPER_ALGORITHMS) if names == ["all"] else list(dict.fromkeys(
@@ -328,7 +328,7 @@ def suspension_problem(config=None, vehicle=None, road=None, run=None, method=No
     Problem
         ``n_var``, ``n_obj``, ``n_constr``, ``xl``, ``xu``, ``evaluate(X) -> (F, G)``.
     """
-    from ridecli import optimisation
+    from ridecli.studies import optimisation
 
     setup = _optimise_setup(config, vehicle, road, run, speeds, method, objective,
                             realisations, seed=seed, overrides=overrides)

@@ -205,10 +205,11 @@ def optimisation_figures(baseline, repeats):
     """Evaluations per second of a 20-design batch of the optimisation problem (statlin and
     time objective, 60 km/h), and the wall time of the four paper algorithms at the default
     budget (statlin), printed; returns the figures."""
-    from ridecli import optimisation, study
+    from ridecli import studies
     from ridecli.algorithms import PAPER_ALGORITHMS
+    from ridecli.studies import optimisation
 
-    setup = study.load_setup(sections=("vehicle", "road", "run", "optimise"))
+    setup = studies.load_setup(sections=("vehicle", "road", "run", "optimise"))
     rates = {}
     for method in ("statlin", "time"):
         problem = optimisation.build_problem(setup, method=method)

@@ -17,7 +17,8 @@ serves the journal's results instead of evaluating again; since every algorithm 
 deterministic given its seed and the values it sees, this reproduces the uninterrupted run
 exactly, for our algorithms and for scipy's (DIRECT, differential evolution), whose internal
 state cannot be saved. A journal is trusted only if it is intact and true: its file carries a
-SHA-256 digest of every array bound to the run's fingerprint (``ridecli.io``), and resuming
+SHA-256 digest of every array bound to the run's fingerprint (``ridecli.output.storage``), and
+resuming
 first re-evaluates its last batch and the batch of its best design, which must give the
 recorded values to the bit (:meth:`Evaluator.verify_replay`).
 """

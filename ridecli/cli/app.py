@@ -80,9 +80,9 @@ def _refuse_with_resume(command, record, arguments):
 
 
 def _json(document):
-    from ridecli import io
+    from ridecli.output import storage
 
-    sys.stdout.write(io.json_text(document))
+    sys.stdout.write(storage.json_text(document))
 
 
 @app.command()
@@ -105,18 +105,19 @@ def simulate(
 ):
     """Simulate the vehicle on a random road: seat comfort, working space, tyre load per speed."""
     arguments = dict(locals())
-    from ridecli import outputs, study
+    from ridecli import studies
     from ridecli.cli import render
+    from ridecli.studies import writers
 
     with _reporter() as report:
-        setup = study.load_setup(vehicle, road, config, set_ or (),
+        setup = studies.load_setup(vehicle, road, config, set_ or (),
                                  options=options.overrides("simulate", arguments))
         if out is not None:
             claim(out)
         with report.timed("simulate"):
-            result = study.simulate(setup)
+            result = studies.simulate(setup)
         if out is not None:
-            outputs.write_simulate(result, out)
+            writers.write_simulate(result, out)
             report.say(f"wrote {out / 'simulate.csv'} and {out / 'simulate.json'}")
         if json_output:  # its notes are in it
             return _json(result.to_dict())
@@ -156,21 +157,22 @@ def compare_damping(
     """Nonlinear dampers against their linear equivalents per speed (the paper's Figure 7)."""
     arguments = dict(locals())
     from ridecli import config as configuration
-    from ridecli import outputs, study
+    from ridecli import studies
     from ridecli.cli import render
+    from ridecli.studies import writers
 
     with _reporter() as report:
         stroke = (configuration.parse_stroke(equivalent_at) if equivalent_at is not None
                   else None)
-        setup = study.load_setup(vehicle, road, config, set_ or (),
-                                 run_defaults=study.SWEEP_DEFAULTS,
+        setup = studies.load_setup(vehicle, road, config, set_ or (),
+                                 run_defaults=studies.SWEEP_DEFAULTS,
                                  options=options.overrides("compare-damping", arguments))
         if out is not None:
             claim(out)
         with report.timed("compare-damping"):
-            result = study.compare_damping(setup, stroke, reference)
+            result = studies.compare_damping(setup, stroke, reference)
         if out is not None:
-            outputs.write_compare_damping(setup, result, out)
+            writers.write_compare_damping(setup, result, out)
             report.say(f"wrote {out}/compare-damping.csv, .json and the plots")
         if json_output:  # its notes are in it
             return _json(result.to_dict())
@@ -214,13 +216,15 @@ def optimise_command(
 ):
     """Optimise springs and dampers (eqs. 22-26) by PSO, CS, DIRECT, GA, DE at equal budgets."""
     arguments = dict(locals())
-    from ridecli import optimisation, plots, study
+    from ridecli import studies
     from ridecli.algorithms import ALGORITHMS, PAPER_ALGORITHMS
     from ridecli.cli import render
+    from ridecli.output import plots
+    from ridecli.studies import optimisation
 
     if resume is not None:
         _refuse_with_resume("optimise", resume / "run.json", arguments)
-        study.check_record(resume, optimisation.MANIFEST, "optimise",
+        studies.check_record(resume, optimisation.MANIFEST, "optimise",
                            "; a finished run removes it", (("algorithms", list),))
         documents, names = optimisation.read_manifest(resume)
         if not names or any(name not in ALGORITHMS for name in names):
@@ -228,7 +232,7 @@ def optimise_command(
 
             raise ConfigError(f"{resume / optimisation.MANIFEST}: [algorithms] expected names "
                               f"among {', '.join(ALGORITHMS)}, got {names!r:.60}")
-        setup = study.load_resolved(documents, str(resume / optimisation.MANIFEST),
+        setup = studies.load_resolved(documents, str(resume / optimisation.MANIFEST),
                                     ("vehicle", "road", "run", "optimise"))
         out = resume
     else:
@@ -239,12 +243,12 @@ def optimise_command(
         if unknown or not names:
             raise typer.BadParameter(f"unknown algorithm {', '.join(unknown) or algo!r}; choose "
                                      f"from {', '.join(ALGORITHMS)} or all", param_hint="--algo")
-        setup = study.load_setup(vehicle, road, run, set_ or (), optimise=config,
+        setup = studies.load_setup(vehicle, road, run, set_ or (), optimise=config,
                                  options=options.overrides("optimise", arguments),
                                  sections=("vehicle", "road", "run", "optimise"))
     if out is not None:
         claim(out)
-        study.check_checkpoint_folder(out)
+        studies.check_checkpoint_folder(out)
     with _reporter() as report:
         try:
             with report.timed("optimise"):
@@ -300,19 +304,20 @@ def sweep(
 ):
     """The original (and a compared design) at every speed: the paper's Table 4 and Figure 10."""
     arguments = dict(locals())
-    from ridecli import outputs, study
+    from ridecli import studies
     from ridecli.cli import render
+    from ridecli.studies import writers
 
     with _reporter() as report:
-        setup = study.load_setup(vehicle, road, config, set_ or (),
-                                 run_defaults=study.SWEEP_DEFAULTS,
+        setup = studies.load_setup(vehicle, road, config, set_ or (),
+                                 run_defaults=studies.SWEEP_DEFAULTS,
                                  options=options.overrides("sweep", arguments))
         if out is not None:
             claim(out)
         with report.timed("sweep"):
-            result = study.sweep(setup, design, psd_speed)
+            result = studies.sweep(setup, design, psd_speed)
         if out is not None:
-            outputs.write_sweep(result, out)
+            writers.write_sweep(result, out)
             report.say(f"wrote {out}/table4.csv, table4.json and f-vs-speed.png")
         if json_output:  # its notes are in it
             return _json(result.to_dict())
@@ -342,13 +347,13 @@ def reproduce(
 ):
     """The paper end to end: damper models, optimisation, speed sweep, road, report.md."""
     arguments = dict(locals())
-    from ridecli import reproduce as pipeline
-    from ridecli import study
+    from ridecli import studies
+    from ridecli.studies import reproduction as pipeline
 
     if resume:
         _refuse_with_resume("reproduce", out / pipeline.MANIFEST, arguments)
         record = pipeline.read_manifest(out)
-        setup = study.load_resolved(record["config"], str(out / pipeline.MANIFEST),
+        setup = studies.load_resolved(record["config"], str(out / pipeline.MANIFEST),
                                     ("vehicle", "road", "run", "optimise"))
     else:
         setup = pipeline.load(vehicle, road, config, set_ or (),
@@ -392,20 +397,21 @@ def road(
 ):
     """Export the road profile the simulator drives over (CSV distance, elevation)."""
     arguments = dict(locals())
-    from ridecli import io, outdir, study
+    from ridecli import studies
+    from ridecli.output import directories, storage
 
     with _reporter() as report:
-        setup = study.load_setup(None, road_file, None, set_ or (),
+        setup = studies.load_setup(None, road_file, None, set_ or (),
                                  options=options.overrides("road", arguments))
         if out is not None:
             claim(out)
-        distance, elevation = study.road_profile(setup)
+        distance, elevation = studies.road_profile(setup)
         rows = [{"d": float(d), "e": float(e)} for d, e in zip(distance, elevation, strict=True)]
-        text = io.csv_text(rows, [("d", "distance [m]"), ("e", "elevation [m]")])
+        text = storage.csv_text(rows, [("d", "distance [m]"), ("e", "elevation [m]")])
         if out is None:
             sys.stdout.write(text)
             return
-        outdir.commit(out, "road", {"road.csv": text})
+        directories.commit(out, "road", {"road.csv": text})
         report.say(f"wrote {out / 'road.csv'} ({distance.size} points, "
                    f"dx = {setup.road.dx} m)")
 

@@ -2,7 +2,7 @@
 one table of those that decide a run, option -> (config section, field).
 
 From :data:`SETTINGS` come both the config overrides a command passes to
-:func:`ridecli.study.load_setup` and, with ``--resume``, the refusal of every such option (the
+:func:`ridecli.studies.load_setup` and, with ``--resume``, the refusal of every such option (the
 run's record holds them all). Options that are not listed there (``--json``, ``--out`` of
 ``ride reproduce``, ``--resume``) choose what is shown or where, not what is computed.
 """
@@ -190,7 +190,7 @@ def overrides(command, values):
     Returns
     -------
     list of (str, str, tuple of str, object)
-        ``(label, section, path, value)`` for :func:`ridecli.study.load_setup`.
+        ``(label, section, path, value)`` for :func:`ridecli.studies.load_setup`.
     """
     found = []
     for name, target in SETTINGS[command].items():

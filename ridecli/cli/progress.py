@@ -58,7 +58,7 @@ class Reporter:
             self.say(f"time: {what} {time.perf_counter() - start:.2f} s")
 
     def optimiser(self, name, nfev, budget, best, best_feasible):
-        """The optimiser's progress callback (:func:`ridecli.optimisation.optimise`)."""
+        """The optimiser's progress callback (:func:`ridecli.studies.optimisation.optimise`)."""
         if self.quiet:
             return
         text = (f"best {best_feasible:.5g}" if best_feasible == best_feasible

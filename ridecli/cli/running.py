@@ -23,15 +23,16 @@ def interrupt_code(error):
     return 143 if isinstance(error, Terminated) else 130
 
 
-#: Output directories this command holds (``ridecli.outdir.claim``), released at its end.
+#: Output directories this command holds (``ridecli.output.directories.claim``), released at
+#: its end.
 _CLAIMS = []
 
 
 def claim(out):
     """Create, check and lock an output directory before the work starts."""
-    from ridecli import outdir
+    from ridecli.output import directories
 
-    outdir.claim(out)
+    directories.claim(out)
     _CLAIMS.append(out)
 
 
@@ -55,10 +56,10 @@ def reports_errors(command):
             typer.echo("interrupted", err=True)
             raise typer.Exit(interrupt_code(error)) from None
         finally:
-            from ridecli import outdir
+            from ridecli.output import directories
 
             while _CLAIMS:
-                outdir.release(_CLAIMS.pop())
+                directories.release(_CLAIMS.pop())
             signal.signal(signal.SIGTERM, previous)
 
     return wrapper

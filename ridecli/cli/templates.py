@@ -48,7 +48,8 @@ def write(directory, force=False):
     RideError
         ``directory`` holds one of the files (without ``force``) or cannot be written.
     """
-    from ridecli import __version__, io
+    from ridecli import __version__
+    from ridecli.output import storage
 
     directory = Path(directory)
     files = shipped()
@@ -64,6 +65,6 @@ def write(directory, force=False):
     for name, text in files.items():
         header = (f"# Written by ride init (ride {__version__}) from its shipped {name}; "
                   f"read with {use(name)}.\n")
-        io.atomic_write(directory / name, header + text)
+        storage.atomic_write(directory / name, header + text)
         written.append((directory / name, use(name)))
     return written

@@ -6,9 +6,10 @@ import json
 import pytest
 from conftest import ride
 
-from ridecli import __version__, optimisation, study
-from ridecli import reproduce as pipeline
+from ridecli import __version__, studies
 from ridecli.algorithms import PAPER_ALGORITHMS
+from ridecli.studies import optimisation
+from ridecli.studies import reproduction as pipeline
 
 
 def refused(result, *expected):
@@ -23,7 +24,7 @@ def refused(result, *expected):
 
 def _optimise_record(**changes):
     """A run.json as ``ride optimise --out`` writes it, with ``changes``."""
-    setup = study.load_setup(sections=("vehicle", "road", "run", "optimise"))
+    setup = studies.load_setup(sections=("vehicle", "road", "run", "optimise"))
     record = optimisation.manifest(setup, list(PAPER_ALGORITHMS))
     record.update(changes)
     return record
@@ -115,7 +116,7 @@ def test_every_weight_zero_is_refused(tmp_path):
 
 
 def test_a_weight_zero_for_some_terms_still_runs():
-    setup = study.load_setup(overrides=["optimise.objective.weights={f1: 0}"],
+    setup = studies.load_setup(overrides=["optimise.objective.weights={f1: 0}"],
                              sections=("vehicle", "road", "run", "optimise"))
     assert setup.optimise.objective.weights == {"f1": 0}
 

@@ -7,7 +7,7 @@ import shutil
 import numpy as np
 from conftest import SHORT, interrupt_when, ride
 
-from ridecli import io
+from ridecli.output import storage
 
 
 def _edit(path, recompute_digest):
@@ -18,8 +18,8 @@ def _edit(path, recompute_digest):
     arrays["objectives"][-1] = -100.0
     stamp = str(arrays.pop("fingerprint"))
     digest = arrays.pop("digest", None)
-    if recompute_digest:  # knows the scheme: ridecli.io.checkpoint_digest
-        digest = np.array(io.checkpoint_digest(arrays, stamp))
+    if recompute_digest:  # knows the scheme: ridecli.output.storage.checkpoint_digest
+        digest = np.array(storage.checkpoint_digest(arrays, stamp))
     extra = {} if digest is None else {"digest": digest}
     np.savez(path, fingerprint=np.array(stamp), **extra, **arrays)
 
@@ -87,7 +87,7 @@ def test_an_edit_of_an_earlier_batch_that_changes_the_run_is_refused(tmp_path):
     arrays["objectives"] = arrays["objectives"].copy()
     arrays["objectives"][0] = -100.0  # the first design of the first batch: now the best
     np.savez(checkpoint, fingerprint=np.array(stamp),
-             digest=np.array(io.checkpoint_digest(arrays, stamp)), **arrays)
+             digest=np.array(storage.checkpoint_digest(arrays, stamp)), **arrays)
     result = ride("optimise", "--resume", run, "--json")
     assert result.returncode == 1, result.stdout[:300]
     assert ("checkpoint values do not match a re-evaluation" in result.stderr

@@ -18,7 +18,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy import linalg
 
-from ridecli import config, study
+from ridecli import config, studies
 from ridecli.errors import RideError
 from ridecli.vehicle import assemble
 
@@ -27,7 +27,7 @@ def _least_damping_ratio(vehicle_name, overrides):
     """Smallest damping ratio of the complex modes of the equivalent linear model, from the
     generalised eigenproblem [[0, I], [-K, -C]] x = s [[I, 0], [0, M]] x (scipy; the code under
     test scales by M^-1 and uses numpy)."""
-    setup = study.load_setup(CONFIGS / f"{vehicle_name}.yaml", overrides=overrides)
+    setup = studies.load_setup(CONFIGS / f"{vehicle_name}.yaml", overrides=overrides)
     assembly = assemble(config.to_vehicle(setup.vehicle), "equivalent")
     n = assembly.mass.size
     left = np.block([[np.zeros((n, n)), np.eye(n)],

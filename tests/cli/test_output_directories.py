@@ -58,7 +58,7 @@ def test_a_run_killed_while_moving_its_files_is_completed_by_the_next(tmp_path, 
     """A SIGKILL at any point of the commit (simulated: the process stops after
     ``crash_after`` of its renames: the commit record, the two files, the manifest): the next
     run on the directory finds a complete set, the previous one or the new one."""
-    from ridecli import outdir  # new in issue 9
+    from ridecli.output import directories  # new in issue 9
 
     out = tmp_path / "simulate"
     assert ride("simulate", *SHORT, "--seed", "1", "--out", out).returncode == 0
@@ -76,12 +76,12 @@ def test_a_run_killed_while_moving_its_files_is_completed_by_the_next(tmp_path, 
 
     monkeypatch.setattr(os, "replace", replace)
     with pytest.raises(Killed):
-        outdir.commit(out, "simulate", {"simulate.csv": "new csv\n",
-                                        "simulate.json": "{\"new\": 1}\n"})
+        directories.commit(out, "simulate", {"simulate.csv": "new csv\n",
+                                             "simulate.json": "{\"new\": 1}\n"})
     monkeypatch.setattr(os, "replace", real)
-    outdir.release(out)  # the killed process's lock went with it
-    outdir._HELD.clear()
-    with outdir.claimed(out):  # what the next ride run on the directory does first
+    directories.release(out)  # the killed process's lock went with it
+    directories._HELD.clear()
+    with directories.claimed(out):  # what the next ride run on the directory does first
         pass
     after = _files(out)
     assert after in (first, {"simulate.csv": b"new csv\n", "simulate.json": b"{\"new\": 1}\n"})
@@ -102,7 +102,7 @@ def test_temporaries_of_a_killed_run_are_removed_by_the_next(tmp_path):
 
 @pytest.mark.parametrize("where", ["file", "under-a-file", "proc"])
 def test_an_unwritable_out_is_refused_before_the_work(tmp_path, where, monkeypatch):
-    from ridecli import optimisation
+    from ridecli.studies import optimisation
 
     (tmp_path / "file").write_text("not a directory")
     out = {"file": tmp_path / "file", "under-a-file": tmp_path / "file" / "results",
@@ -188,7 +188,7 @@ def test_a_signal_to_another_thread_waits_until_the_files_are_moved():
     import signal
     import threading
 
-    from ridecli import outdir
+    from ridecli.output import directories
 
     seen = []
     previous = signal.signal(signal.SIGTERM, lambda number, frame: seen.append("handled"))
@@ -196,7 +196,7 @@ def test_a_signal_to_another_thread_waits_until_the_files_are_moved():
     worker = threading.Thread(target=release.wait)  # started before: it does not block SIGTERM
     worker.start()
     try:
-        with outdir._signals_deferred():
+        with directories._signals_deferred():
             signal.pthread_kill(worker.ident, signal.SIGTERM)
             time.sleep(0.2)  # the handler would run here, between two moves
             seen.append("moved")

@@ -7,7 +7,8 @@ import json
 import pytest
 from conftest import check_document, interrupt_when, ride
 
-# The settings --quick applies (ridecli/reproduce.py QUICK), as the individual commands take them
+# The settings --quick applies (ridecli/studies/reproduction.py QUICK), as the individual
+# commands take them
 QUICK_RUN = ["--duration", "10", "--transient", "2", "--realisations", "2",
              "--speeds", "30:100:35"]
 

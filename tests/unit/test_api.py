@@ -26,7 +26,7 @@ def test_simulate_equals_the_command_line_document():
     printed = ride("simulate", "--method", "statlin", "--speeds", "40,80", "--seed", "3",
                    "--json")
     assert printed.returncode == 0, printed.stderr
-    from ridecli.io import json_text
+    from ridecli.output.storage import json_text
 
     document = ridecli.simulate(method="statlin", speeds=[40, 80], seed=3).to_dict()
     assert json_text(document) == printed.stdout
@@ -38,7 +38,7 @@ def test_a_config_as_a_mapping_equals_the_same_file():
     document = config.read_yaml(ROOT / "configs" / "quarter-car.yaml")
     by_file = ridecli.simulate(ROOT / "configs" / "quarter-car.yaml", method="frequency")
     by_mapping = ridecli.simulate(document, method="frequency")
-    from ridecli.io import json_text
+    from ridecli.output.storage import json_text
 
     assert json_text(by_mapping.rows) == json_text(by_file.rows)  # NaN as null: comparable
 

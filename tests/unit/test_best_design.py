@@ -7,12 +7,13 @@ import pytest
 import yaml
 from conftest import SHORT, ride
 
-from ridecli import optimisation, study
+from ridecli import studies
+from ridecli.studies import optimisation
 
 
 @pytest.fixture(scope="module")
 def builder():
-    setup = study.load_setup(sections=("vehicle", "road", "run", "optimise"))
+    setup = studies.load_setup(sections=("vehicle", "road", "run", "optimise"))
     return optimisation.build_problem(setup).build
 
 

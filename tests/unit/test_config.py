@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 
 from ridecli import config
 from ridecli.errors import ConfigError
-from ridecli.study import load_setup
+from ridecli.studies import load_setup
 
 
 @pytest.mark.parametrize(("spec", "speeds"), [

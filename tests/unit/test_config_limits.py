@@ -9,7 +9,7 @@ import pytest
 
 from ridecli import config, reading
 from ridecli.errors import ConfigError, ModelError
-from ridecli.study import load_setup
+from ridecli.studies import load_setup
 from ridecli.vehicle import assemble
 
 

@@ -28,7 +28,7 @@ def _one_line_error(result):
 def test_the_default_terms_are_the_papers_with_their_si_factors():
     """The built-in optimise config's terms give exactly the paper's (key, factor) pairs:
     the working spaces in mm count in metres (README: the raw objective sums m/s^2, m, m, -, -)."""
-    from ridecli.problem import TERMS, objective_terms
+    from ridecli.studies.problem import TERMS, objective_terms
 
     optimise, _ = config.load("optimise")
     assert objective_terms(optimise.objective.terms) == TERMS

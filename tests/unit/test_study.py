@@ -6,7 +6,8 @@ import pytest
 from ridecli import config
 from ridecli.config import to_vehicle
 from ridecli.dampers import equivalent_coefficient
-from ridecli.study import design_constraints, load_setup, simulate
+from ridecli.studies import load_setup, simulate
+from ridecli.studies.records import design_constraints
 
 
 def test_equivalent_at_uses_the_eq8_coefficients():

@@ -66,10 +66,11 @@ def test_table3_designs_are_unchanged():
     by the optimisation problem of the committed run's resolved configs."""
     import numpy as np
 
-    from ridecli import optimisation, study
+    from ridecli import studies
+    from ridecli.studies import optimisation
 
     table = _committed("optimise/table3.json")
-    setup = study.load_resolved(table["config"], "results/optimise/table3.json")
+    setup = studies.load_resolved(table["config"], "results/optimise/table3.json")
     problem = optimisation.build_problem(setup)
     names = [variable["name"] for variable in table["variables"]]
     designs = np.array([[row[name] for name in names] for row in table["rows"]])

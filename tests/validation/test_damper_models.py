@@ -13,7 +13,8 @@
 import numpy as np
 import pytest
 
-from ridecli import study
+from ridecli import studies
+from ridecli.config import StrokeConfig
 from ridecli.dampers import PowerLawDamper, power_law_equivalent_closed_form
 
 KEYS = ("aw_seat", "aw_seat_wk", "sws_front", "sws_rear", "dtl_front", "dtl_rear")
@@ -28,9 +29,9 @@ def linear_law_document():
     """The paper truck with linear laws equal to Table 1 in place of eq. (5)."""
     overrides = ["suspension.front.damper={law: linear, c: 12000}",
                  "suspension.rear.damper={law: linear, c: 15000}"]
-    setup = study.load_setup(overrides=overrides, run_options={
+    setup = studies.load_setup(overrides=overrides, run_options={
         "speeds": "30,60,100", "realisations": 16, "duration": 30.0, "seed": 5})
-    return study.compare_damping(setup)
+    return studies.compare_damping(setup)
 
 
 def test_linear_law_models_that_share_roads_are_identical(linear_law_document):
@@ -69,11 +70,11 @@ def test_linear_law_time_agrees_with_the_exact_solution(linear_law_document):
 def test_eq8_coefficients_match_the_closed_form():
     """Without the bleed band eq. (8) of eq. (5) has a closed form (dampers.py docstring)."""
     overrides = ["suspension.front.damper.v_bleed=0", "suspension.rear.damper.v_bleed=0"]
-    setup = study.load_setup(overrides=overrides, run_options={
+    setup = studies.load_setup(overrides=overrides, run_options={
         "speeds": "60", "realisations": 2, "duration": 6.0, "transient": 1.0})
     amplitude, frequency = 0.008, 1.7
-    stroke = study.configuration.StrokeConfig(amplitude=amplitude, frequency=frequency)
-    document = study.compare_damping(setup, stroke)
+    stroke = StrokeConfig(amplitude=amplitude, frequency=frequency)
+    document = studies.compare_damping(setup, stroke)
     found = {damper["link"]: damper["equivalent_eq8"] for damper in document.dampers}
     for name, c1 in (("suspension.front", 36.54), ("suspension.rear", 49.66)):
         law = PowerLawDamper.from_paper(c1, 1.487, 0.5996, 0.0)
@@ -84,9 +85,9 @@ def test_eq8_coefficients_match_the_closed_form():
 
 
 def test_statlin_coefficient_is_the_mean_slope_for_its_velocity():
-    setup = study.load_setup(run_options={"speeds": "30,100", "realisations": 2,
+    setup = studies.load_setup(run_options={"speeds": "30,100", "realisations": 2,
                                           "duration": 6.0, "transient": 1.0})
-    document = study.compare_damping(setup)
+    document = studies.compare_damping(setup)
     rng = np.random.default_rng(11)
     laws = {"suspension.front": PowerLawDamper.from_paper(36.54, 1.487, 0.5996, 1.0),
             "suspension.rear": PowerLawDamper.from_paper(49.66, 1.487, 0.5996, 1.0)}
@@ -111,10 +112,10 @@ def test_paired_ratio_error_matches_the_spread_over_repeated_experiments():
     shared = rng.normal(1.0, 0.2, (trials, realisations))
     baseline = shared + rng.normal(0.0, 0.03, (trials, realisations))
     model = 0.75 * shared + rng.normal(0.0, 0.03, (trials, realisations))
-    ratio, error = study.paired_ratio(model, baseline)
+    ratio, error = studies.paired_ratio(model, baseline)
     # the spread of 4000 ratios is known to about 1.1 %, the mean error estimate to better;
     # the delta method itself is accurate to O(1/R) here: 10 % covers both
     assert np.median(error) == pytest.approx(np.std(ratio), rel=0.10)
     assert np.mean(ratio) == pytest.approx(0.75, abs=0.002)
-    exact, none = study.paired_ratio(2.0 * baseline, baseline)
+    exact, none = studies.paired_ratio(2.0 * baseline, baseline)
     assert np.allclose(exact, 2.0) and np.allclose(none, 0.0, atol=1e-12)

@@ -18,13 +18,14 @@ import numpy as np
 import pytest
 from conftest import ride
 
-from ridecli import optimisation, stability, study
+from ridecli import stability, studies
 from ridecli.algorithms.base import deb_better, deb_order, violation
 from ridecli.dampers import PowerLawDamper
 from ridecli.errors import SimulationError
 from ridecli.responses import RunSettings, evaluate, road_profiles
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
+from ridecli.studies import optimisation
 from ridecli.vehicle import assemble, natural_frequencies
 
 
@@ -206,7 +207,7 @@ def test_non_finite_response_is_refused(truck, class_c_road):
 
 
 def test_a_diverging_candidate_is_infeasible_and_the_run_goes_on():
-    setup = study.load_setup(overrides=("optimise.objective.method=time", "run.duration=3",
+    setup = studies.load_setup(overrides=("optimise.objective.method=time", "run.duration=3",
                                         "run.transient=1"),
                              sections=("vehicle", "road", "run", "optimise"))
     problem = optimisation.build_problem(setup)
@@ -234,7 +235,7 @@ def test_statlin_failure_names_design_speed_and_what_to_change():
 
 
 def test_a_failing_statlin_candidate_is_infeasible_and_the_others_keep_their_values():
-    setup = study.load_setup(sections=("vehicle", "road", "run", "optimise"))
+    setup = studies.load_setup(sections=("vehicle", "road", "run", "optimise"))
     problem = optimisation.build_problem(setup)
     names = list(setup.optimise.variables)
     failing = problem.original.copy()

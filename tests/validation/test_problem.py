@@ -2,7 +2,7 @@
 designs, and the optimisers on the paper's truck.
 
 - The raw eq. (22) objective and eqs. (24)-(26) of the original design against
-  `study.simulate` of that design (its own quadrature and path through the code) and
+  `studies.simulate` of that design (its own quadrature and path through the code) and
   against the constraints by hand.
 - A design's value does not depend on the rest of its batch, nor on the executor.
 - The time-method problem drives the roads `ride simulate` drives with the same seed.
@@ -14,15 +14,16 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from ridecli import optimisation, study
+from ridecli import studies
 from ridecli.algorithms import ALGORITHMS
 from ridecli.algorithms.base import minimize
 from ridecli.algorithms.executors import ProcessExecutor
-from ridecli.problem import TERMS
+from ridecli.studies import optimisation
+from ridecli.studies.problem import TERMS
 
 
 def optimise_setup(*overrides, **run_options):
-    return study.load_setup(overrides=overrides, run_options=run_options,
+    return studies.load_setup(overrides=overrides, run_options=run_options,
                             sections=("vehicle", "road", "run", "optimise"))
 
 
@@ -32,8 +33,8 @@ def problem():
 
 
 def _simulated(speeds, method, **options):
-    setup = study.load_setup(run_options={"speeds": speeds, "method": method, **options})
-    return study.simulate(setup)
+    setup = studies.load_setup(run_options={"speeds": speeds, "method": method, **options})
+    return studies.simulate(setup)
 
 
 def test_raw_objective_and_constraints_of_the_original_match_simulate():

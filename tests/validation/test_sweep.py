@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from conftest import ROOT
 
-from ridecli import config, study
+from ridecli import config, studies
 from ridecli.responses import evaluate
 
 DESIGN = ROOT / "results" / "optimise" / "best-pso.yaml"  # a committed optimum
@@ -15,16 +15,16 @@ DESIGN = ROOT / "results" / "optimise" / "best-pso.yaml"  # a committed optimum
 
 @pytest.fixture(scope="module")
 def document():
-    setup = study.load_setup(run_options={"speeds": "40,70,100", "realisations": 4,
+    setup = studies.load_setup(run_options={"speeds": "40,70,100", "realisations": 4,
                                           "duration": 10.0, "transient": 2.0, "seed": 2})
-    return study.sweep(setup, DESIGN)
+    return studies.sweep(setup, DESIGN)
 
 
 def test_fall_ratios_follow_from_the_original_and_optimized_rows(document):
     cells = {(row["term"], row["row"], row["speed_kmh"]): row["value"]
              for row in document.table4}
     averages = {row["term"]: row["average"] for row in document.table4_average}
-    for term in study.TABLE4_TERMS:
+    for term in studies.TABLE4_TERMS:
         falls = []
         for speed in document.speeds_kmh:
             original, optimised = cells[(term, "Original", speed)], cells[(term, "Optimized",
@@ -36,7 +36,7 @@ def test_fall_ratios_follow_from_the_original_and_optimized_rows(document):
 
 
 def test_paired_errors_match_a_bootstrap_over_realisations():
-    setup = study.load_setup(run_options={"speeds": "40,80", "realisations": 24,
+    setup = studies.load_setup(run_options={"speeds": "40,80", "realisations": 24,
                                           "duration": 8.0, "transient": 2.0, "seed": 9})
     vehicles = [config.to_vehicle(setup.vehicle),
                 config.to_vehicle(config.load("vehicle", DESIGN)[0])]
@@ -44,9 +44,9 @@ def test_paired_errors_match_a_bootstrap_over_realisations():
     rng = np.random.default_rng(0)
     for key in ("aw_seat", "dtl_rear"):
         samples = evaluation.samples[key]
-        found = study.fall_ratio(samples[0], samples[1])
+        found = studies.fall_ratio(samples[0], samples[1])
         draws = rng.integers(0, 24, (4000, 24))  # resample realisations, pairs kept together
-        boot = [study.fall_ratio(samples[0][:, d], samples[1][:, d]) for d in draws]
+        boot = [studies.fall_ratio(samples[0][:, d], samples[1][:, d]) for d in draws]
         ratio_spread = np.std([b["ratio"] for b in boot], axis=0)
         average_spread = np.std([b["average"] for b in boot])
         # the bootstrap's spread of a mean over R samples is sqrt((R-1)/R) = 0.98 of the
@@ -58,10 +58,10 @@ def test_paired_errors_match_a_bootstrap_over_realisations():
 
 def test_one_speed_sweep_equals_simulate():
     options = {"speeds": "60", "realisations": 2, "duration": 8.0, "transient": 2.0, "seed": 3}
-    swept = study.sweep(study.load_setup(run_options=options), DESIGN)
-    simulated = study.simulate(study.load_setup(run_options=options)).rows[0]
+    swept = studies.sweep(studies.load_setup(run_options=options), DESIGN)
+    simulated = studies.simulate(studies.load_setup(run_options=options)).rows[0]
     rows = {(row["response"], row["row"]): row for row in swept.table4}
-    for key in study.TABLE4_TERMS.values():
+    for key in studies.TABLE4_TERMS.values():
         assert rows[(key, "Original")]["value"] == simulated[key]  # the same roads: exact
     assert swept.rows[0] == {"design": "Original", **simulated}
 
@@ -69,7 +69,7 @@ def test_one_speed_sweep_equals_simulate():
 def test_time_domain_seat_psd_matches_the_exact_spectrum_of_the_linear_model():
     """The PSD panel of Figure 10: Welch of the simulated seat acceleration (linear dampers,
     24 roads) against |H(f)|^2 G_q(f) of the same model, in bands around the body modes."""
-    setup = study.load_setup(run_options={"speeds": "60", "realisations": 24, "seed": 5,
+    setup = studies.load_setup(run_options={"speeds": "60", "realisations": 24, "seed": 5,
                                           "duration": 30.0, "transient": 3.0,
                                           "damping": "equivalent"})
     vehicle = config.to_vehicle(setup.vehicle)

@@ -6,8 +6,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ridecli import io
-from ridecli.results import ComparisonResult, OptimiseResult, SweepResult
+from ridecli.output import storage
+from ridecli.studies.results import ComparisonResult, OptimiseResult, SweepResult
 
 
 def _table(header, rows):
@@ -163,9 +163,9 @@ def markdown(out, record):
     """The report of a reproduce run in ``out`` from its stages' files and its record."""
     out = Path(out)
     compare = ComparisonResult.from_dict(
-        io.read_json(out / "compare-damping" / "compare-damping.json"))
-    table3 = OptimiseResult.from_dict(io.read_json(out / "optimise" / "table3.json"))
-    table4 = SweepResult.from_dict(io.read_json(out / "sweep" / "table4.json"))
+        storage.read_json(out / "compare-damping" / "compare-damping.json"))
+    table3 = OptimiseResult.from_dict(storage.read_json(out / "optimise" / "table3.json"))
+    table4 = SweepResult.from_dict(storage.read_json(out / "sweep" / "table4.json"))
     best = table4.design_algorithm
     road = record.get("road", {})
     fall = next(row for row in table4.table4_average if row["term"] == "f1")

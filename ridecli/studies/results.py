@@ -164,7 +164,7 @@ class SimulationResult(Result):
                 "statlin": (self.statlin, STATLIN_UNITS)}
 
     def plot(self):
-        from ridecli import plots
+        from ridecli.output import plots
 
         return plots.responses_figure(self)
 
@@ -221,7 +221,7 @@ class ComparisonResult(Result):
                                         {"rms_deviation": "m/s^2"})}
 
     def plot(self):
-        from ridecli import plots
+        from ridecli.output import plots
 
         return plots.aw_against_speed_figure(self)
 
@@ -321,7 +321,7 @@ class SweepResult(Result):
                     if r["term"] == record["term"] and r["row"] == "Original")
 
     def plot(self):
-        from ridecli import plots
+        from ridecli.output import plots
 
         return plots.f_against_speed_figure(self)
 
@@ -391,7 +391,7 @@ class OptimisationResult:
 
     def plot(self):
         """A matplotlib figure of the convergence history."""
-        from ridecli import plots
+        from ridecli.output import plots
 
         return plots.history_figure(self)
 
@@ -483,6 +483,6 @@ class OptimiseResult(Result):
         return self.rows[0]
 
     def plot(self):
-        from ridecli import plots
+        from ridecli.output import plots
 
         return plots.convergence_figure(self)

@@ -6,7 +6,7 @@ Stages, each writing into its own folder of ``out``:
 2. ``optimise/``: CS, DIRECT, GA and PSO at equal budgets (Table 3, Figure 9);
 3. ``sweep/``: the original against the best design found (Table 4, Figure 10);
 4. ``road/``: the road profile and its PSD against the ISO 8608 line (Figure 4);
-5. ``report.md``: one page for a vehicle engineer (``ridecli/report.py``).
+5. ``report.md``: one page for a vehicle engineer (``ridecli/studies/report.py``).
 
 ``reproduce.json`` records the resolved settings and the finished stages; ``--resume`` skips
 those and continues the optimiser from its checkpoint. Every stage calls the same library
@@ -22,10 +22,12 @@ from pathlib import Path
 import numpy as np
 
 from ridecli import config as configuration
-from ridecli import io, optimisation, outdir, outputs, plots, report, study
+from ridecli import studies
 from ridecli.algorithms import ALGORITHMS, PAPER_ALGORITHMS
 from ridecli.errors import ConfigError
-from ridecli.results import SCHEMA_VERSION, OptimiseResult
+from ridecli.output import directories, plots, storage
+from ridecli.studies import optimisation, report, writers
+from ridecli.studies.results import SCHEMA_VERSION, OptimiseResult
 
 STAGES = ("compare-damping", "optimise", "sweep", "road", "report")
 MANIFEST = "reproduce.json"
@@ -44,15 +46,15 @@ PSD_SEGMENT = 163.84
 def load(vehicle=None, road=None, optimise=None, overrides=(), options=(), quick=False):
     """The setup of a fresh run: the vehicle, road and optimise configs (files, or the
     built-in ones when None), ``--set`` overrides, options."""
-    return study.load_setup(vehicle, road, overrides=overrides, optimise=optimise,
+    return studies.load_setup(vehicle, road, overrides=overrides, optimise=optimise,
                             options=(*(QUICK if quick else ()), *options),
-                            run_defaults=study.SWEEP_DEFAULTS,
+                            run_defaults=studies.SWEEP_DEFAULTS,
                             sections=("vehicle", "road", "run", "optimise"))
 
 
 def read_manifest(out):
     """The record of an unfinished run in ``out``."""
-    record = study.check_record(out, MANIFEST, "reproduce", fields=(("rows", list),))
+    record = studies.check_record(out, MANIFEST, "reproduce", fields=(("rows", list),))
     if not all(isinstance(row, dict) and row.get("stage") in STAGES
                and isinstance(row.get("seconds"), float | int) for row in record["rows"]):
         raise ConfigError(f"{out / MANIFEST}: [rows] expected records of a stage and its "
@@ -92,7 +94,7 @@ def _road_stage(setup, folder):
     """Profile and spatial PSD of realisation 0 against the ISO 8608 line (Figure 4)."""
     from scipy import signal
 
-    distance, elevation = study.road_profile(setup)
+    distance, elevation = studies.road_profile(setup)
     dx = setup.road.dx
     wavenumber, measured = signal.welch(elevation, fs=1.0 / dx,
                                         nperseg=min(elevation.size, int(PSD_SEGMENT / dx)))
@@ -110,7 +112,7 @@ def _road_stage(setup, folder):
     shown = distance <= PROFILE_SHOWN
     label = (f"ISO 8608 class {setup.road.road_class}" if setup.road.road_class
              else "ISO 8608 line")
-    outdir.commit(folder, "road", {"psd.csv": io.csv_text(rows, columns),
+    directories.commit(folder, "road", {"psd.csv": storage.csv_text(rows, columns),
                                    "road.png": plots.road_figure(
         distance[shown], elevation[shown], wavenumber, measured, line, model, label)})
     band = (wavenumber >= 0.05) & (wavenumber <= 5.0)
@@ -139,7 +141,7 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
     stage_progress : callable, optional
         ``stage_progress(index, name, state, seconds)``, state ``start``, ``done``, ``skip``.
     optimise_progress : callable, optional
-        Passed to the optimiser (see :func:`ridecli.optimisation.optimise`).
+        Passed to the optimiser (see :func:`ridecli.studies.optimisation.optimise`).
 
     Returns
     -------
@@ -154,17 +156,17 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
     else:
         if path.exists():
             try:
-                earlier = io.read_json(path)
+                earlier = storage.read_json(path)
             except ConfigError:
                 earlier = {}
             if isinstance(earlier, dict) and not earlier.get("complete", True):
                 raise ConfigError(f"{out}: holds an unfinished ride reproduce; continue it with "
                                   f"--resume, or choose another --out")
         record = {"schema_version": SCHEMA_VERSION,
-                  **io.provenance("reproduce", setup.documents, setup.run.seed),
+                  **storage.provenance("reproduce", setup.documents, setup.run.seed),
                   "complete": False, "units": UNITS, "rows": [],
                   "section_units": {"road": ROAD_UNITS}}
-        io.atomic_write(path, io.json_text(record))
+        storage.atomic_write(path, storage.json_text(record))
         (out / "report.md").unlink(missing_ok=True)  # the previous run's: its stages go now
     for index, name in enumerate(STAGES, start=1):
         done = {row["stage"]: row["seconds"] for row in record["rows"]}
@@ -176,12 +178,12 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
             stage_progress(index, name, "start", 0.0)
         start = time.perf_counter()
         folder = out / name
-        with outdir.claimed(out if name == "report" else folder):
+        with directories.claimed(out if name == "report" else folder):
             _stage(setup, out, folder, name, resume, record, optimise_progress)
         seconds = time.perf_counter() - start
         record["rows"].append({"stage": name, "seconds": seconds})
         record["complete"] = len(record["rows"]) == len(STAGES)
-        io.atomic_write(path, io.json_text(record))
+        storage.atomic_write(path, storage.json_text(record))
         if stage_progress:
             stage_progress(index, name, "done", seconds)
     return record
@@ -190,20 +192,20 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
 def _stage(setup, out, folder, name, resume, record, optimise_progress):
     """Run one stage, writing its files into ``folder`` (``report.md`` into ``out``)."""
     if name == "compare-damping":
-        outputs.write_compare_damping(setup, study.compare_damping(setup), folder)
+        writers.write_compare_damping(setup, studies.compare_damping(setup), folder)
     elif name == "optimise":
         continuing = resume and (folder / optimisation.MANIFEST).exists()
-        study.check_checkpoint_folder(folder)
+        studies.check_checkpoint_folder(folder)
         run = optimisation.optimise(setup, PAPER_ALGORITHMS, folder, continuing,
                                     optimise_progress)
         optimisation.write_outputs(run, folder, plots.convergence(run))
     elif name == "sweep":
-        run = OptimiseResult.from_dict(io.read_json(out / "optimise" / "table3.json"))
+        run = OptimiseResult.from_dict(storage.read_json(out / "optimise" / "table3.json"))
         best = _best_algorithm(run)
-        result = study.sweep(setup, out / "optimise" / f"best-{best}.yaml")
+        result = studies.sweep(setup, out / "optimise" / f"best-{best}.yaml")
         result.design_algorithm = ALGORITHMS[best].label
-        outputs.write_sweep(result, folder)
+        writers.write_sweep(result, folder)
     elif name == "road":
         record["road"] = _road_stage(setup, folder)
     else:
-        outdir.commit(out, "reproduce", {"report.md": report.markdown(out, record)})
+        directories.commit(out, "reproduce", {"report.md": report.markdown(out, record)})

@@ -30,8 +30,9 @@ import signal
 import threading
 from pathlib import Path
 
-from ridecli import __version__, io
+from ridecli import __version__
 from ridecli.errors import ConfigError, RideError
+from ridecli.output import storage
 from ridecli.reading import read_text
 
 LOCK = ".ride-lock"
@@ -139,7 +140,7 @@ def _settle(directory):
         for path in folder.iterdir():
             if path.name.startswith(STAGING) and path.is_dir():
                 shutil.rmtree(path, ignore_errors=True)
-        io.remove_temporaries(folder)
+        storage.remove_temporaries(folder)
 
 
 def _record(path):
@@ -181,7 +182,7 @@ def read_manifest(directory):
 
 def _write(path, data):
     with open(path, "wb" if isinstance(data, bytes) else "w") as stream:
-        io.write_synced(stream, data)
+        storage.write_synced(stream, data)
 
 
 def _fsync_directory(directory):
@@ -201,7 +202,7 @@ def _apply(directory, intent):
             os.replace(staging / name, directory / name)
     for name in intent["remove"]:
         (directory / name).unlink(missing_ok=True)
-    io.atomic_write(directory / MANIFEST, json.dumps(intent["manifest"], indent=2) + "\n")
+    storage.atomic_write(directory / MANIFEST, json.dumps(intent["manifest"], indent=2) + "\n")
     shutil.rmtree(staging, ignore_errors=True)
 
 
@@ -212,7 +213,7 @@ def commit(directory, command, files, label="--out"):
     with claimed(directory, label):
         staging = directory / f"{STAGING}{os.getpid()}"
         shutil.rmtree(staging, ignore_errors=True)
-        mode = io.file_mode()
+        mode = storage.file_mode()
         try:
             staging.mkdir()
             for name, data in files.items():
@@ -235,7 +236,7 @@ def commit(directory, command, files, label="--out"):
                   "manifest": manifest}
         with _signals_deferred():
             try:
-                io.atomic_write(directory / COMMIT, json.dumps(intent) + "\n")
+                storage.atomic_write(directory / COMMIT, json.dumps(intent) + "\n")
             except RideError:
                 shutil.rmtree(staging, ignore_errors=True)
                 raise

@@ -2,7 +2,7 @@
 equal budget with checkpoints, the time-domain re-evaluation of the results, Table 3.
 
 Output files (``write_outputs``): ``table3.csv``/``.json``, ``convergence.csv``/``.png``,
-``constraints.csv`` and ``best-<algo>.yaml``, written as one unit (``ridecli.outdir``);
+``constraints.csv`` and ``best-<algo>.yaml``, written as one unit (``ridecli.output.directories``);
 ``run.json`` (the resolved settings) and ``checkpoints/<algo>.npz`` (evaluation journals)
 while a run is unfinished.
 """
@@ -16,14 +16,14 @@ from pathlib import Path
 import numpy as np
 
 from ridecli import config as configuration
-from ridecli import io
 from ridecli.algorithms import ALGORITHMS
 from ridecli.algorithms.base import CheckpointError, Journal, minimize
 from ridecli.algorithms.executors import ProcessExecutor, SerialExecutor
 from ridecli.errors import ConfigError, SimulationError
-from ridecli.problem import SuspensionProblem
+from ridecli.output import storage
 from ridecli.responses import unit_of
-from ridecli.results import OptimisationResult, OptimiseResult, csv_columns, snake
+from ridecli.studies.problem import SuspensionProblem
+from ridecli.studies.results import OptimisationResult, OptimiseResult, csv_columns, snake
 
 MANIFEST = "run.json"
 CHECKPOINTS = "checkpoints"
@@ -75,13 +75,13 @@ def make_algorithm(name, parameters):
 
 def manifest(setup, algorithms):
     """What ``run.json`` records: enough to resume the run exactly."""
-    document = io.provenance("optimise", setup.documents, setup.run.seed)
+    document = storage.provenance("optimise", setup.documents, setup.run.seed)
     document["algorithms"] = list(algorithms)
     return document
 
 
 def _checkpoint_stamp(record, name):
-    return io.fingerprint({**record, "algorithm": name})
+    return storage.fingerprint({**record, "algorithm": name})
 
 
 def optimise(setup, algorithms, directory=None, resume=False, progress=None):
@@ -124,13 +124,13 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
             path = folder / f"{name}.npz" if folder is not None else None
             replay = None
             if resume and path is not None and path.exists():
-                replay = Journal.from_arrays(io.read_checkpoint(path, stamp))
+                replay = Journal.from_arrays(storage.read_checkpoint(path, stamp))
 
             def iteration(evaluator, name=name, path=path, stamp=stamp):
                 if manifest_path:  # with the first checkpoint: a run refused before has none
-                    io.atomic_write(manifest_path.pop(), io.json_text(record))
+                    storage.atomic_write(manifest_path.pop(), storage.json_text(record))
                 if path is not None:
-                    io.write_checkpoint(path, evaluator.journal.arrays(), stamp)
+                    storage.write_checkpoint(path, evaluator.journal.arrays(), stamp)
                 if progress is not None:
                     progress(name, evaluator.nfev, evaluator.budget, evaluator.best[1],
                              evaluator.best_feasible)
@@ -212,7 +212,7 @@ def _failures(problem, failed):
 
 
 def table3(setup, problem, results, final):
-    """The result of an optimisation run (:class:`ridecli.results.OptimiseResult`): Table 3,
+    """The result of an optimisation run (:class:`ridecli.studies.results.OptimiseResult`): Table 3,
     the original and each algorithm's best design by the optimiser's method and re-evaluated
     in the time domain over ``final_realisations`` roads by ``final`` (:func:`final_problem`)."""
     optimise = setup.optimise
@@ -365,22 +365,23 @@ def table3_csv(run):
         where = f" @{term['speed_kmh']:g}km/h" if several else ""
         label = f"{term['term']} {term['response']}{where}"
         labels[term["column"]], labels[f"time_{term['column']}"] = label, f"time_{label}"
-    return io.csv_text(run.rows, csv_columns(run.units, labels))
+    return storage.csv_text(run.rows, csv_columns(run.units, labels))
 
 
 def write_outputs(run, directory, convergence_png):
     """Write Table 3, convergence, constraints and the best designs of an
-    :class:`~ridecli.results.OptimiseResult` as one unit (:func:`ridecli.outdir.commit`), then
+    :class:`~ridecli.studies.results.OptimiseResult` as one unit
+    (:func:`ridecli.output.directories.commit`), then
     remove the run's checkpoints (only once everything they protect is on disk)."""
-    from ridecli import outdir
+    from ridecli.output import directories
 
     directory = Path(directory)
     document = run.to_dict()
     files = {"table3.csv": table3_csv(run),
-             "table3.json": io.json_text(document),
-             "convergence.csv": io.csv_text(run.convergence, CONVERGENCE_COLUMNS),
+             "table3.json": storage.json_text(document),
+             "convergence.csv": storage.csv_text(run.convergence, CONVERGENCE_COLUMNS),
              "convergence.png": convergence_png,
-             "constraints.csv": io.csv_text(run.constraints, CONSTRAINT_COLUMNS)}
+             "constraints.csv": storage.csv_text(run.constraints, CONSTRAINT_COLUMNS)}
     stroke = configuration.DEFAULT_STROKE
     for name, vehicle in run.best_designs.items():
         result = run.results[name]
@@ -395,12 +396,12 @@ def write_outputs(run, directory, convergence_png):
                   "(docs/model.md).\n"
                   f"Use it with: ride simulate --vehicle best-{name}.yaml")
         files[f"best-{name}.yaml"] = configuration.yaml_text(vehicle, header)
-    outdir.commit(directory, "optimise", files)
+    directories.commit(directory, "optimise", files)
     shutil.rmtree(directory / CHECKPOINTS, ignore_errors=True)
     (directory / MANIFEST).unlink(missing_ok=True)
 
 
 def read_manifest(directory):
     """The settings of an unfinished run in ``directory``: (documents, algorithms)."""
-    record = io.read_record(directory, MANIFEST, "optimise", "; a finished run removes it")
+    record = storage.read_record(directory, MANIFEST, "optimise", "; a finished run removes it")
     return record["config"], record.get("algorithms", [])
