@@ -8,91 +8,75 @@ raises :class:`ridecli.errors.ConfigError` with the command line's one-line mess
 
 from __future__ import annotations
 
-import copy
-import os
-
 import numpy as np
 
 from ridecli import config as configuration
 from ridecli import studies
 from ridecli.errors import ConfigError
+from ridecli.studies import settings
 
 
-def _document(section, value):
-    """(document, source) of a config given as None, a path, a mapping or a loaded config."""
-    if value is None:
-        return configuration.default_document(section), f"built-in {section} config"
-    if isinstance(value, str | os.PathLike):
-        return configuration.read_yaml(value), str(value)
-    if isinstance(value, dict):
-        return copy.deepcopy(value), f"{section} argument"
-    if isinstance(value, configuration.MODELS[section]):
-        return (value.model_dump(mode="json", by_alias=True, exclude_none=True),
-                f"{section} argument")
-    raise ConfigError(f"{section} argument: expected a path, a mapping or a loaded {section} "
-                      f"config, got {type(value).__name__}")
+def _integer(value):
+    """A numpy integer (``np.int64(3)``) as the int the configs take; anything else as given."""
+    return int(value) if isinstance(value, np.integer) else value
 
 
-def _load(section, value, overrides):
-    """(validated config, resolved document) of a section with its overrides applied."""
-    document, source = _document(section, value)
-    mine = [override for override in overrides if override.section == section]
-    for override in mine:
-        configuration.apply_override(document, override)
-    config = configuration.validate(section, document, source, mine)
-    return config, config.model_dump(mode="json", by_alias=True, exclude_none=True)
+def _overrides(overrides):
+    """``--set`` texts: one text or a sequence of them."""
+    overrides = [overrides] if isinstance(overrides, str) else list(overrides)
+    for text in overrides:
+        if not isinstance(text, str):
+            raise ConfigError(f"overrides: expected texts 'dotted.path=value', got "
+                              f"{type(text).__name__} {text!r:.40}")
+    return overrides
 
 
-def _setup(configs, run_options=(), options=(), overrides=(), run_defaults=None):
-    """A :class:`ridecli.studies.Setup` as the commands build it.
+def _setup(command, configs, values, overrides=(), run_defaults=None):
+    """A :class:`ridecli.studies.Setup` as ``ride <command>`` builds it.
 
     Parameters
     ----------
+    command : str
+        Whose options ``values`` are (:data:`ridecli.studies.settings.SETTINGS`).
     configs : dict
         Section -> config (None, path, mapping or loaded config); its keys are the sections
         read.
-    run_options : dict or sequence
-        Run fields from keyword arguments, labelled as the command-line options.
-    options : sequence of (label, section, path, value)
-        Further fields of any section.
-    overrides : sequence of str
+    values : dict
+        The command's options by parameter name, None when not given.
+    overrides : str or sequence of str
         ``dotted.path=value``.
     run_defaults : dict, optional
         The command's defaults of the built-in run config.
     """
-    parsed = []
-    if configs.get("run") is None:
-        parsed += [configuration.Override(f"default {key}", "run", (key,), value)
-                   for key, value in (run_defaults or {}).items()]
-    if isinstance(overrides, str):
-        overrides = [overrides]
-    parsed += [configuration.parse_override(text) for text in overrides]
-    parsed += [configuration.Override(configuration.option_label(key, value), "run", (key,),
-                                      value)
-               for key, value in dict(run_options).items() if value is not None]
-    parsed += [configuration.Override(label, section, tuple(path), value)
-               for label, section, path, value in options if value is not None]
-    for override in parsed:
-        if override.section not in configs:
-            raise ConfigError(f"{override.label}: this command reads no {override.section} "
-                              f"config (it reads {', '.join(configs)})")
-    loaded = {section: _load(section, value, parsed) for section, value in configs.items()}
-    sources = {section: str(value) if isinstance(value, str | os.PathLike)
-               else f"built-in {section} config" if value is None else f"{section} argument"
-               for section, value in configs.items()}
-    return studies.Setup(vehicle=loaded["vehicle"][0], road=loaded["road"][0],
-                       run=loaded["run"][0],
-                       documents={section: document for section, (_, document) in
-                                  loaded.items()},
-                       optimise=loaded["optimise"][0] if "optimise" in loaded else None,
-                       sources=sources, overrides=tuple(parsed))
+    values = {name: _integer(value) for name, value in values.items()}
+    if "speeds" in values:
+        values["speeds"] = _speeds(values["speeds"])
+    return studies.load_setup(
+        configs.get("vehicle"), configs.get("road"), configs.get("run"), _overrides(overrides),
+        run_defaults=run_defaults, optimise=configs.get("optimise"),
+        options=settings.overrides(command, values), sections=tuple(configs))
+
+
+def _number_text(value):
+    """A speed as exact text, ``40`` not ``40.0``: the run config's speeds are text."""
+    text = repr(float(value))
+    return text.removesuffix(".0")
 
 
 def _speeds(speeds):
-    """Speeds as the run config takes them: ``60``, ``"30:100:10"``, ``[40, 80]`` [km/h]."""
-    if isinstance(speeds, list | tuple | np.ndarray):
-        return ",".join(f"{float(speed):g}" for speed in speeds)
-    return speeds
+    """Speeds as the run config takes them: ``60``, ``"30:100:10"``, ``[40, 80]``, a numpy
+    array or scalar [km/h]."""
+    if speeds is None or isinstance(speeds, str):
+        return speeds
+    try:
+        values = np.asarray(speeds, dtype=float)
+    except (TypeError, ValueError):
+        raise ConfigError(f"speeds={speeds!r:.60}: expected a number, a text such as "
+                          "'30:100:10' or a sequence of numbers [km/h]") from None
+    if values.ndim > 1:
+        raise ConfigError(f"speeds: expected a number or a flat sequence of numbers [km/h], "
+                          f"got an array of shape {values.shape}")
+    return ",".join(_number_text(value) for value in values.ravel())
 
 
 def load_vehicle(source=None, overrides=()):
@@ -109,8 +93,8 @@ def load_vehicle(source=None, overrides=()):
     -------
     VehicleConfig
     """
-    return _setup({"vehicle": source, "road": None, "run": None},
-                  overrides=overrides).vehicle
+    return _setup("simulate", {"vehicle": source, "road": None, "run": None}, {},
+                  overrides).vehicle
 
 
 def load_road(source=None, overrides=()):
@@ -120,10 +104,9 @@ def load_road(source=None, overrides=()):
     -------
     RoadConfig
     """
-    return _setup({"vehicle": None, "road": source, "run": None},
-                  overrides=[f"road.{text}" if not text.startswith("road.") else text
-                             for text in ([overrides] if isinstance(overrides, str)
-                                          else overrides)]).road
+    return _setup("simulate", {"vehicle": None, "road": source, "run": None}, {},
+                  [f"road.{text}" if not text.startswith("road.") else text
+                   for text in _overrides(overrides)]).road
 
 
 def simulate(vehicle=None, road=None, speeds=None, method=None, damping=None,
@@ -149,10 +132,10 @@ def simulate(vehicle=None, road=None, speeds=None, method=None, damping=None,
     -------
     SimulationResult
     """
-    setup = _setup({"vehicle": vehicle, "road": road, "run": run},
-                   dict(speeds=_speeds(speeds), duration=duration, transient=transient,
+    setup = _setup("simulate", {"vehicle": vehicle, "road": road, "run": run},
+                   dict(speeds=speeds, duration=duration, transient=transient,
                         time_step=time_step, seed=seed, realisations=realisations,
-                        method=method, damping=damping), overrides=overrides)
+                        method=method, damping=damping), overrides)
     return studies.simulate(setup)
 
 
@@ -175,10 +158,10 @@ def compare_damping(vehicle=None, road=None, speeds=None, realisations=None, see
     -------
     ComparisonResult
     """
-    setup = _setup({"vehicle": vehicle, "road": road, "run": run},
-                   dict(speeds=_speeds(speeds), duration=duration, transient=transient,
+    setup = _setup("compare-damping", {"vehicle": vehicle, "road": road, "run": run},
+                   dict(speeds=speeds, duration=duration, transient=transient,
                         time_step=time_step, seed=seed, realisations=realisations),
-                   overrides=overrides, run_defaults=studies.SWEEP_DEFAULTS)
+                   overrides, run_defaults=studies.SWEEP_DEFAULTS)
     stroke = equivalent_at
     if isinstance(stroke, dict):
         stroke = ",".join(f"{key}={value}" for key, value in stroke.items())
@@ -204,11 +187,11 @@ def sweep(vehicle=None, road=None, design=None, speeds=None, method=None, dampin
     -------
     SweepResult
     """
-    setup = _setup({"vehicle": vehicle, "road": road, "run": run},
-                   dict(speeds=_speeds(speeds), duration=duration, transient=transient,
+    setup = _setup("sweep", {"vehicle": vehicle, "road": road, "run": run},
+                   dict(speeds=speeds, duration=duration, transient=transient,
                         time_step=time_step, seed=seed, realisations=realisations,
                         method=method, damping=damping),
-                   overrides=overrides, run_defaults=studies.SWEEP_DEFAULTS)
+                   overrides, run_defaults=studies.SWEEP_DEFAULTS)
     return studies.sweep(setup, design, psd_speed)
 
 
@@ -216,23 +199,14 @@ def _optimise_setup(config, vehicle, road, run, speeds=None, method=None, object
                     realisations=None, budget=None, final_realisations=None, workers=None,
                     seed=None, overrides=()):
     """The setup of ``ride optimise`` with its options as the command line labels them."""
-    options = [
-        (f"--speeds {speeds}", "optimise", ("objective", "speeds"), _speeds(speeds)),
-        (f"--objective {objective}", "optimise", ("objective", "mode"), objective),
-        (f"--method {method}", "optimise", ("objective", "method"), method),
-        (f"--realisations {realisations}", "optimise", ("objective", "realisations"),
-         realisations),
-        (f"--budget {budget}", "optimise", ("budget",), budget),
-        (f"--final-realisations {final_realisations}", "optimise", ("final_realisations",),
-         final_realisations),
-        (f"--workers {workers}", "optimise", ("workers",), workers),
-        (f"--seed {seed}", "run", ("seed",), seed),
-    ]
-    return _setup({"vehicle": vehicle, "road": road, "run": run, "optimise": config},
-                  options=options, overrides=overrides)
+    return _setup("optimise", {"vehicle": vehicle, "road": road, "run": run, "optimise": config},
+                  dict(speeds=speeds, objective=objective, method=method,
+                       realisations=realisations, budget=budget,
+                       final_realisations=final_realisations, workers=workers, seed=seed),
+                  overrides)
 
 
-def optimise(algo="pso", budget=None, seed=None, config=None, vehicle=None, road=None,
+def optimise(algo="all", budget=None, seed=None, config=None, vehicle=None, road=None,
              run=None, speeds=None, method=None, objective=None, realisations=None,
              final_realisations=None, workers=None, overrides=()):
     """``ride optimise``: eq. (22) over the optimise config's variables, each algorithm at the
@@ -241,7 +215,8 @@ def optimise(algo="pso", budget=None, seed=None, config=None, vehicle=None, road
     Parameters
     ----------
     algo : str or sequence of str
-        ``pso``, ``cs``, ``direct``, ``ga``, ``de``, a comma list or ``all`` (the paper's four).
+        ``pso``, ``cs``, ``direct``, ``ga``, ``de``, a comma list or ``all`` (the paper's four,
+        the default, as ``ride optimise``).
     budget : int, optional
         Model evaluations per algorithm; default 2000.
     config : path, mapping or None
@@ -254,16 +229,13 @@ def optimise(algo="pso", budget=None, seed=None, config=None, vehicle=None, road
     -------
     OptimiseResult
     """
-    from ridecli.algorithms import ALGORITHMS, PAPER_ALGORITHMS
+    from ridecli.algorithms import algorithm_names
     from ridecli.studies import optimisation
 
-    names = algo.split(",") if isinstance(algo, str) else list(algo)
-    names = list(PAPER_ALGORITHMS) if names == ["all"] else list(dict.fromkeys(
-        name.strip() for name in names))
-    unknown = [name for name in names if name not in ALGORITHMS]
-    if unknown or not names:
-        raise ConfigError(f"algo {algo!r}: unknown algorithm {', '.join(unknown) or repr(algo)}; "
-                          f"choose from {', '.join(ALGORITHMS)} or all")
+    try:
+        names = algorithm_names(algo)
+    except ValueError as error:
+        raise ConfigError(f"algo {algo!r:.40}: {error}") from None
     setup = _optimise_setup(config, vehicle, road, run, speeds, method, objective,
                             realisations, budget, final_realisations, workers, seed, overrides)
     return optimisation.optimise(setup, names)
@@ -309,7 +281,19 @@ class Problem:
         G : ndarray (n, n_constr)
             Constraints normalised by their limits, ``G <= 0`` feasible.
         """
-        objective, constraints = self.problem.evaluate(np.atleast_2d(np.asarray(X, float)))
+        try:
+            designs = np.asarray(X, dtype=float)
+        except (TypeError, ValueError):
+            raise ConfigError(f"X: expected numbers, an array of shape (n, {self.n_var}) "
+                              f"({', '.join(self.names)})") from None
+        if designs.ndim == 1 and designs.size == self.n_var:
+            designs = designs[None]
+        if designs.ndim != 2 or designs.shape[1] != self.n_var:
+            raise ConfigError(f"X: expected an array of shape (n, {self.n_var}) "
+                              f"({', '.join(self.names)}), got shape {designs.shape}")
+        if designs.shape[0] == 0:  # an empty batch: nothing to evaluate
+            return np.empty((0, self.n_obj)), np.empty((0, self.n_constr))
+        objective, constraints = self.problem.evaluate(designs)
         return objective[:, None], constraints
 
 

@@ -18,3 +18,26 @@ ALGORITHMS = {algorithm.name: algorithm for algorithm in (
 
 #: The paper's four algorithms (Table 3), what ``--algo all`` runs.
 PAPER_ALGORITHMS = tuple(name for name, algorithm in ALGORITHMS.items() if algorithm.in_paper)
+
+
+def algorithm_names(algo):
+    """The algorithms ``algo`` asks for: ``all`` (the paper's four), a name, a comma list or a
+    sequence of names, each once in the order given (``pso,pso`` runs PSO once).
+
+    Raises
+    ------
+    ValueError
+        An unknown name, or none; the message lists the choices.
+    """
+    if isinstance(algo, str):
+        algo = algo.split(",")
+    if not isinstance(algo, list | tuple) or not all(isinstance(a, str) for a in algo):
+        raise ValueError(f"expected 'all', a name or a comma list of names, got {algo!r:.40}")
+    names = list(dict.fromkeys(name.strip() for name in algo))
+    if names == ["all"]:
+        return list(PAPER_ALGORITHMS)
+    unknown = [name for name in names if name not in ALGORITHMS]
+    if unknown or not names or names == [""]:
+        raise ValueError(f"unknown algorithm {', '.join(map(repr, unknown)) or repr(algo)}; "
+                         f"choose from {', '.join(ALGORITHMS)} or all")
+    return names

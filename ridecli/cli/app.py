@@ -15,6 +15,7 @@ import typer
 
 from ridecli.cli import options
 from ridecli.cli.running import claim, interrupt_code, reports_errors
+from ridecli.studies import settings
 
 app = typer.Typer(
     name="ride",
@@ -73,7 +74,7 @@ def _console():
 
 def _refuse_with_resume(command, record, arguments):
     """With ``--resume`` every setting comes from the run's record: refuse any other given."""
-    given = options.given_settings(command, arguments)
+    given = settings.given_settings(command, arguments)
     if given:
         raise typer.BadParameter(f"--resume takes every setting from {record}; drop "
                                  f"{', '.join(given)}")
@@ -111,7 +112,7 @@ def simulate(
 
     with _reporter() as report:
         setup = studies.load_setup(vehicle, road, config, set_ or (),
-                                 options=options.overrides("simulate", arguments))
+                                 options=settings.overrides("simulate", arguments))
         if out is not None:
             claim(out)
         with report.timed("simulate"):
@@ -166,7 +167,7 @@ def compare_damping(
                   else None)
         setup = studies.load_setup(vehicle, road, config, set_ or (),
                                  run_defaults=studies.SWEEP_DEFAULTS,
-                                 options=options.overrides("compare-damping", arguments))
+                                 options=settings.overrides("compare-damping", arguments))
         if out is not None:
             claim(out)
         with report.timed("compare-damping"):
@@ -217,7 +218,7 @@ def optimise_command(
     """Optimise springs and dampers (eqs. 22-26) by PSO, CS, DIRECT, GA, DE at equal budgets."""
     arguments = dict(locals())
     from ridecli import studies
-    from ridecli.algorithms import ALGORITHMS, PAPER_ALGORITHMS
+    from ridecli.algorithms import ALGORITHMS, algorithm_names
     from ridecli.cli import render
     from ridecli.output import plots
     from ridecli.studies import optimisation
@@ -236,15 +237,12 @@ def optimise_command(
                                     ("vehicle", "road", "run", "optimise"))
         out = resume
     else:
-        algo = algo or "all"
-        names = list(PAPER_ALGORITHMS) if algo == "all" else list(dict.fromkeys(
-            a.strip() for a in algo.split(",")))  # each once: pso,pso runs PSO once
-        unknown = [name for name in names if name not in ALGORITHMS]
-        if unknown or not names:
-            raise typer.BadParameter(f"unknown algorithm {', '.join(unknown) or algo!r}; choose "
-                                     f"from {', '.join(ALGORITHMS)} or all", param_hint="--algo")
+        try:
+            names = algorithm_names(algo or "all")
+        except ValueError as error:
+            raise typer.BadParameter(str(error), param_hint="--algo") from None
         setup = studies.load_setup(vehicle, road, run, set_ or (), optimise=config,
-                                 options=options.overrides("optimise", arguments),
+                                 options=settings.overrides("optimise", arguments),
                                  sections=("vehicle", "road", "run", "optimise"))
     if out is not None:
         claim(out)
@@ -311,7 +309,7 @@ def sweep(
     with _reporter() as report:
         setup = studies.load_setup(vehicle, road, config, set_ or (),
                                  run_defaults=studies.SWEEP_DEFAULTS,
-                                 options=options.overrides("sweep", arguments))
+                                 options=settings.overrides("sweep", arguments))
         if out is not None:
             claim(out)
         with report.timed("sweep"):
@@ -357,7 +355,7 @@ def reproduce(
                                     ("vehicle", "road", "run", "optimise"))
     else:
         setup = pipeline.load(vehicle, road, config, set_ or (),
-                              options.overrides("reproduce", arguments), quick)
+                              settings.overrides("reproduce", arguments), quick)
     claim(out)
     with _reporter(len(pipeline.STAGES)) as report:
         try:
@@ -402,7 +400,7 @@ def road(
 
     with _reporter() as report:
         setup = studies.load_setup(None, road_file, None, set_ or (),
-                                 options=options.overrides("road", arguments))
+                                 options=settings.overrides("road", arguments))
         if out is not None:
             claim(out)
         distance, elevation = studies.road_profile(setup)
@@ -419,8 +417,9 @@ def road(
 @app.command()
 @reports_errors
 def init(
-    directory: Annotated[Path, typer.Argument(
-        help="Directory for the templates (created if missing).", show_default=False)],
+    directory: Annotated[str, typer.Argument(
+        help="Directory for the templates (created if missing).", show_default=False,
+        metavar="DIR")],
     force: options.ForceOption = False,
 ):
     """Write the shipped configs (vehicles, roads, run settings, optimise) as templates to edit."""
@@ -431,6 +430,41 @@ def init(
             report.say(f"wrote {path}  ({use})")
 
 
+#: The options of ``ride`` itself, also accepted after the command (``ride simulate -q``).
+_GLOBAL_FLAGS = ("-q", "--quiet", "-v", "--verbose")
+
+#: Narrowest table width: below it a number cell could not be printed whole.
+MIN_COLUMNS = 20
+
+
+def _arguments(argv):
+    """The command line with the global flags moved before the command (what they are, in any
+    place; an argument after ``--`` is left alone)."""
+    end = argv.index("--") if "--" in argv else len(argv)
+    flags = [a for a in argv[:end] if a in _GLOBAL_FLAGS]
+    return flags + [a for a in argv[:end] if a not in _GLOBAL_FLAGS] + argv[end:]
+
+
+def _columns():
+    """A ``COLUMNS`` that is not a width of at least :data:`MIN_COLUMNS` (``0``, ``abc``) is
+    dropped (the terminal's width, or 80, is used); a narrower one is widened to it, so that
+    tables and help never come out empty or with a number cut."""
+    import os
+
+    text = os.environ.get("COLUMNS")
+    if text is None:
+        return
+    try:
+        width = int(text)
+    except ValueError:
+        width = 0
+    if width <= 0:
+        del os.environ["COLUMNS"]
+    elif width < MIN_COLUMNS:
+        os.environ["COLUMNS"] = str(MIN_COLUMNS)
+
+
 def main():
     """Console-script entry point."""
-    app()
+    _columns()
+    app(args=_arguments(sys.argv[1:]))

@@ -1,7 +1,7 @@
-"""Every command-line option: its typer declaration (help, unit, panel, what to type) and the
-one table of those that decide a run, option -> (config section, field).
+"""Every command-line option: its typer declaration (help, unit, panel, what to type).
 
-From :data:`SETTINGS` come both the config overrides a command passes to
+Which config field each option sets is one table, :data:`ridecli.studies.settings.SETTINGS`,
+shared with the Python API: from it come the config overrides a command passes to
 :func:`ridecli.studies.load_setup` and, with ``--resume``, the refusal of every such option (the
 run's record holds them all). Options that are not listed there (``--json``, ``--out`` of
 ``ride reproduce``, ``--resume``) choose what is shown or where, not what is computed.
@@ -108,102 +108,15 @@ BudgetOption = option(int, "--budget", "Model evaluations per algorithm. Default
 WorkersOption = option(int, "--workers", "Local processes evaluating each batch of the "
                        "optimiser. Default: 1.", "Run settings", "N")
 QuietOption = switch(["--quiet", "-q"], "Print only the result (stdout) and errors (stderr); "
-                     "before the command: ride -q optimise ...")
+                     "before or after the command: ride -q optimise ...")
 VerboseOption = switch(["--verbose", "-v"], "Add timings to the notes and progress on stderr; "
-                       "before the command: ride -v reproduce ...")
+                       "before or after the command: ride -v reproduce ...")
 QuickOption = switch(["--quick"], "The same pipeline with small budgets and short runs (for "
                      "tests).", "Run settings")
 ReproduceResumeOption = switch(["--resume"], "Continue the unfinished run in --out from its "
                                "last finished stage and the optimiser's checkpoint.", "Inputs")
 ForceOption = switch(["--force"], "Replace files of the same names in DIRECTORY.")
 JsonOption = switch(["--json"], "Print one JSON document on stdout and nothing else.", "Output")
-
-
-#: A setting the run's record holds that is no single config field: an input file, ``--set``,
-#: ``--algo``, ``--quick``; refused with ``--resume`` but not turned into an override.
-RECORDED = None
-
-#: The run-settings fields every simulating command takes as options of the same name.
-_RUN = {name: f"run.{name}" for name in ("speeds", "duration", "transient", "time_step",
-                                         "seed", "realisations", "method", "damping")}
-_INPUTS = {"vehicle": RECORDED, "road": RECORDED, "config": RECORDED, "set_": RECORDED}
-
-#: Command -> {parameter name: "section.dotted.path" or RECORDED}, in the order errors list them.
-#: A command without ``--resume`` lists only its options that are config fields.
-SETTINGS = {
-    "simulate": {**_INPUTS, **_RUN},
-    "compare-damping": {**_INPUTS, **{name: _RUN[name] for name in (
-        "speeds", "duration", "transient", "time_step", "seed", "realisations")}},
-    "sweep": {**_INPUTS, **_RUN},
-    "optimise": {
-        "algo": RECORDED, **_INPUTS, "run": RECORDED,
-        "speeds": "optimise.objective.speeds", "objective": "optimise.objective.mode",
-        "method": "optimise.objective.method",
-        "realisations": "optimise.objective.realisations", "budget": "optimise.budget",
-        "final_realisations": "optimise.final_realisations", "workers": "optimise.workers",
-        "seed": "run.seed", "out": RECORDED},
-    "reproduce": {
-        **_INPUTS, "budget": "optimise.budget", "realisations": "run.realisations",
-        "seed": "run.seed", "workers": "optimise.workers", "quick": RECORDED},
-    "road": {"road_file": RECORDED, "set_": RECORDED, "seed": "run.seed",
-             "road_class": "road.class", "dx": "road.dx", "length": "road.length",
-             "method": "road.method"},
-}
-
-#: Parameters whose flag is not ``--`` + the name with dashes.
-_FLAGS = {"set_": "--set", "road_file": "--road", "road_class": "--class"}
-
-
-def flag(name):
-    """The command-line flag of a parameter, e.g. ``time_step`` -> ``--time-step``."""
-    return _FLAGS.get(name, "--" + name.replace("_", "-"))
-
-
-def _given(value):
-    """Whether an option was given (a value of 0 counts; an unset option is None, False or
-    empty)."""
-    return value is not None and value is not False and value != [] and value != ()
-
-
-def _plain(value):
-    """An option's value as the config takes it (an enum choice by its value)."""
-    return getattr(value, "value", value)
-
-
-def label(name, value):
-    """How errors name a given option: ``--time-step 0.002``, ``--duration 2`` (an integral
-    float without ``.0``, as it was most likely typed)."""
-    value = _plain(value)
-    text = repr(value) if isinstance(value, float) else str(value)
-    return f"{flag(name)} {text.removesuffix('.0')}"
-
-
-def overrides(command, values):
-    """The config overrides of the options given to ``command``.
-
-    Parameters
-    ----------
-    command : str
-    values : mapping
-        Parameter name -> value, the command's arguments.
-
-    Returns
-    -------
-    list of (str, str, tuple of str, object)
-        ``(label, section, path, value)`` for :func:`ridecli.studies.load_setup`.
-    """
-    found = []
-    for name, target in SETTINGS[command].items():
-        if target is not RECORDED and _given(values.get(name)):
-            section, *path = target.split(".")
-            found.append((label(name, values[name]), section, tuple(path), _plain(values[name])))
-    return found
-
-
-def given_settings(command, values):
-    """The flags of the options given to ``command`` that a ``--resume`` takes from the run's
-    record instead (every one in :data:`SETTINGS`)."""
-    return [flag(name) for name in SETTINGS[command] if _given(values.get(name))]
 
 
 # Options of one command (the shared ones above)

@@ -51,7 +51,12 @@ def write(directory, force=False):
     from ridecli import __version__
     from ridecli.output import storage
 
+    if not str(directory).strip():
+        raise RideError("ride init: give a directory name, e.g. ride init my-configs")
     directory = Path(directory)
+    if directory.is_symlink() and not directory.exists() or (
+            directory.exists() and not directory.is_dir()):
+        raise RideError(f"{directory}: not a directory")
     files = shipped()
     taken = [name for name in files if (directory / name).exists()]
     if taken and not force:

@@ -30,6 +30,7 @@ from ridecli.config.loading import (
     parse_override,
     parse_stroke,
     read_yaml,
+    source_name,
     validate,
     yaml_text,
 )
@@ -40,6 +41,7 @@ from ridecli.config.run import DEFAULT_STROKE, RunConfig, StrokeConfig
 from ridecli.config.vehicle import ConstraintConfig, VehicleConfig
 
 __all__ = [
+    "source_name",
     "MODELS",
     "default_document",
     "read_yaml",

@@ -5,6 +5,7 @@ validation of a section's document into its schema."""
 from __future__ import annotations
 
 import copy
+import os
 import re
 from dataclasses import dataclass
 from importlib import resources
@@ -273,15 +274,41 @@ def validate(section, document, source, overrides=()):
         raise ConfigError(f"{message}{suffix}") from None
 
 
-def load(section, path=None, overrides=()):
-    """Load a section from a YAML file (or the built-in default) with overrides applied.
+def source_name(section, source):
+    """How errors name where a section came from: its file, ``built-in <section> config`` or
+    ``<section> argument`` (a mapping or a loaded config given to the Python API)."""
+    if source is None:
+        return f"built-in {section} config"
+    if isinstance(source, str | os.PathLike):
+        return str(source)
+    return f"{section} argument"
+
+
+def _document(section, source):
+    """The document of a section given as None (the built-in default), a path to YAML, a
+    mapping (a config document) or a loaded config (a validated model)."""
+    if source is None:
+        return default_document(section)
+    if isinstance(source, str | os.PathLike):
+        return read_yaml(source)
+    if isinstance(source, dict):
+        return source
+    if isinstance(source, MODELS[section]):
+        return source.model_dump(mode="json", by_alias=True, exclude_none=True)
+    raise ConfigError(f"{section} argument: expected a path, a mapping or a loaded {section} "
+                      f"config, got {type(source).__name__}")
+
+
+def load(section, source=None, overrides=()):
+    """Load a section with overrides applied.
 
     Parameters
     ----------
     section : str
         ``vehicle``, ``road``, ``run`` or ``optimise``.
-    path : path-like, optional
-        The section's YAML file; None for the built-in default (``ridecli/defaults``).
+    source : path-like, mapping, config model or None
+        The section's YAML file, a config document, a validated config, or None for the
+        built-in default (``ridecli/defaults``).
     overrides : sequence of Override
         Overrides of any section; those of ``section`` are applied, in order.
 
@@ -290,15 +317,11 @@ def load(section, path=None, overrides=()):
     (pydantic model, dict)
         The validated config and its fully resolved document.
     """
-    if path is None:
-        document, source = default_document(section), f"built-in {section} config"
-    else:
-        document, source = read_yaml(path), str(path)
-    document = copy.deepcopy(document)
+    document = copy.deepcopy(_document(section, source))
     mine = [o for o in overrides if o.section == section]
     for override in mine:
         apply_override(document, override)
-    config = validate(section, document, source, mine)
+    config = validate(section, document, source_name(section, source), mine)
     return config, config.model_dump(mode="json", by_alias=True, exclude_none=True)
 
 

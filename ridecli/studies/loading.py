@@ -39,7 +39,8 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
 
     Parameters
     ----------
-    vehicle, road, run, optimise : path or None
+    vehicle, road, run, optimise : path, mapping, config model or None
+        Each section's YAML file, document or validated config; None: the built-in one.
     overrides : sequence of str
         ``dotted.path=value``.
     run_options : dict, optional
@@ -78,8 +79,8 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
         run=loaded["run"][0],
         documents={section: document for section, (_, document) in loaded.items()},
         optimise=loaded["optimise"][0] if "optimise" in loaded else None,
-        sources={section: str(files[section]) if files[section] is not None
-                 else f"built-in {section} config" for section in sections},
+        sources={section: configuration.source_name(section, files[section])
+                 for section in sections},
         overrides=tuple(parsed),
     )
 

@@ -45,11 +45,14 @@ PSD_SEGMENT = 163.84
 
 def load(vehicle=None, road=None, optimise=None, overrides=(), options=(), quick=False):
     """The setup of a fresh run: the vehicle, road and optimise configs (files, or the
-    built-in ones when None), ``--set`` overrides, options."""
-    return studies.load_setup(vehicle, road, overrides=overrides, optimise=optimise,
-                            options=(*(QUICK if quick else ()), *options),
-                            run_defaults=studies.SWEEP_DEFAULTS,
-                            sections=("vehicle", "road", "run", "optimise"))
+    built-in ones when None), ``--set`` overrides, options; the optimise config is checked
+    against the vehicle (its variables' paths, its terms) before any stage runs."""
+    setup = studies.load_setup(vehicle, road, overrides=overrides, optimise=optimise,
+                               options=(*(QUICK if quick else ()), *options),
+                               run_defaults=studies.SWEEP_DEFAULTS,
+                               sections=("vehicle", "road", "run", "optimise"))
+    optimisation.build_problem(setup)  # refused now, not after the first stage's work
+    return setup
 
 
 def read_manifest(out):

@@ -100,7 +100,9 @@ class Result:
         document["section_units"] = section_units
         if self.notes:
             document["notes"] = list(self.notes)
-        return document
+        from ridecli.output.storage import clean
+
+        return clean(document)  # strict JSON: an undefined value (NaN) is null, as in the files
 
     @classmethod
     def from_dict(cls, document):

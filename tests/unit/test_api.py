@@ -58,7 +58,7 @@ def test_bad_arguments_raise_the_command_line_message(call, arguments):
 
 
 def test_unknown_algorithm_is_one_config_error():
-    with pytest.raises(ridecli.ConfigError, match="unknown algorithm xx"):
+    with pytest.raises(ridecli.ConfigError, match="unknown algorithm 'xx'"):
         ridecli.optimise(algo="xx")
 
 
