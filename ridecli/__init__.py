@@ -20,8 +20,8 @@ _EXPORTS = {
     "SimulationResult": "ridecli.studies.results",
     "ComparisonResult": "ridecli.studies.results",
     "SweepResult": "ridecli.studies.results",
-    "OptimisationResult": "ridecli.studies.results",
-    "OptimiseResult": "ridecli.studies.results",
+    "OptimisationResult": "ridecli.studies.optimisation_results",
+    "OptimiseResult": "ridecli.studies.optimisation_results",
     "ConfigError": "ridecli.errors",
     "RideError": "ridecli.errors",
 }

@@ -116,4 +116,6 @@ class Reporter:
         time_solver.on_compile = self._announce
         self.close()
         if self.verbose and exception[0] is None:
-            self.say(f"time: total {time.perf_counter() - self.started:.2f} s")
+            from ridecli.cli import STARTED
+
+            self.say(f"time: total {time.perf_counter() - STARTED:.2f} s (imports included)")

@@ -270,6 +270,9 @@ def validate(section, document, source, overrides=()):
         errors = failure.errors()
         more = len(errors) - 1
         suffix = f" (and {more} more error{'s' if more > 1 else ''})" if more else ""
+        # an unknown field first: a misspelt name (stifness) also makes its field missing,
+        # and the misspelling is what the user must see
+        errors.sort(key=lambda error: error["type"] != "extra_forbidden")
         message = describe(errors[0], model, section, source, overrides)
         raise ConfigError(f"{message}{suffix}") from None
 

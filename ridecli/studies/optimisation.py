@@ -22,8 +22,9 @@ from ridecli.algorithms.executors import ProcessExecutor, SerialExecutor
 from ridecli.errors import ConfigError, SimulationError
 from ridecli.output import storage
 from ridecli.responses import unit_of
+from ridecli.studies.optimisation_results import OptimisationResult, OptimiseResult
 from ridecli.studies.problem import SuspensionProblem
-from ridecli.studies.results import OptimisationResult, OptimiseResult, csv_columns, snake
+from ridecli.studies.results import csv_columns, snake
 
 MANIFEST = "run.json"
 CHECKPOINTS = "checkpoints"
@@ -212,8 +213,9 @@ def _failures(problem, failed):
 
 
 def table3(setup, problem, results, final):
-    """The result of an optimisation run (:class:`ridecli.studies.results.OptimiseResult`): Table 3,
-    the original and each algorithm's best design by the optimiser's method and re-evaluated
+    """The result of an optimisation run
+    (:class:`ridecli.studies.optimisation_results.OptimiseResult`): Table 3, the original and
+    each algorithm's best design by the optimiser's method and re-evaluated
     in the time domain over ``final_realisations`` roads by ``final`` (:func:`final_problem`)."""
     optimise = setup.optimise
     names = list(results)
@@ -370,7 +372,7 @@ def table3_csv(run):
 
 def write_outputs(run, directory, convergence_png):
     """Write Table 3, convergence, constraints and the best designs of an
-    :class:`~ridecli.studies.results.OptimiseResult` as one unit
+    :class:`~ridecli.studies.optimisation_results.OptimiseResult` as one unit
     (:func:`ridecli.output.directories.commit`), then
     remove the run's checkpoints (only once everything they protect is on disk)."""
     from ridecli.output import directories

@@ -7,7 +7,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from ridecli.output import storage
-from ridecli.studies.results import ComparisonResult, OptimiseResult, SweepResult
+from ridecli.studies.optimisation_results import OptimiseResult
+from ridecli.studies.results import ComparisonResult, SweepResult
 
 
 def _table(header, rows):

@@ -27,7 +27,8 @@ from ridecli.algorithms import ALGORITHMS, PAPER_ALGORITHMS
 from ridecli.errors import ConfigError
 from ridecli.output import directories, plots, storage
 from ridecli.studies import optimisation, report, writers
-from ridecli.studies.results import SCHEMA_VERSION, OptimiseResult
+from ridecli.studies.optimisation_results import OptimiseResult
+from ridecli.studies.results import SCHEMA_VERSION
 
 STAGES = ("compare-damping", "optimise", "sweep", "road", "report")
 MANIFEST = "reproduce.json"

@@ -39,7 +39,7 @@ def csv_columns(units, labels=None):
             for key, unit in units.items()]
 
 
-def _pandas():
+def pandas_module():
     """The pandas module, or one clear line saying how to get it."""
     try:
         import pandas
@@ -112,9 +112,13 @@ class Result:
 
     def to_frame(self, section="rows"):
         """A pandas DataFrame of ``rows`` (or of another list section, e.g. ``constraints``)."""
-        pandas = _pandas()
-        records = self.rows if section == "rows" else self.sections()[section][0]
-        return pandas.DataFrame.from_records(records)
+        pandas = pandas_module()
+        tables = {"rows": self.rows, **{name: value for name, (value, _) in
+                                        self.sections().items() if isinstance(value, list)}}
+        if section not in tables:
+            raise ValueError(f"to_frame: no list section {section!r}; choose from "
+                             f"{', '.join(tables)}")
+        return pandas.DataFrame.from_records(tables[section])
 
     def plot(self):
         """A matplotlib figure of the result."""
@@ -330,161 +334,3 @@ class SweepResult(Result):
 
 #: Table 4's label of the fall-ratio rows.
 FALL_RATIO = "Fall ratio (%)"
-
-
-@dataclass
-class OptimisationResult:
-    """One algorithm's run of ``ride optimise``.
-
-    Attributes
-    ----------
-    algorithm, label : str
-        E.g. ``pso``, ``PSO``.
-    variables : list of str
-        The design variables' names, in the order of ``x``.
-    x : ndarray (n_var,)
-        The best design by Deb's rules over every evaluation.
-    fun : float
-        Its objective (eq. 22).
-    violation : float
-        Its total constraint violation (0: feasible).
-    nfev, nit : int
-    success : bool
-        Whether a feasible design was found.
-    message : str
-    wall_time : float
-        [s]
-    history : list of dict
-        Per iteration: ``iteration``, ``nfev``, ``best``, ``best_feasible``, ``violation``.
-    failed_evaluations : int
-        Candidates without a result (counted infeasible).
-    first_failure : str or None
-        Why the first of them had none.
-    """
-
-    algorithm: str
-    label: str
-    variables: list
-    x: object
-    fun: float
-    violation: float
-    nfev: int
-    nit: int
-    success: bool
-    message: str
-    wall_time: float
-    history: list
-    failed_evaluations: int = 0
-    first_failure: str | None = None
-
-    @property
-    def feasible(self):
-        """Whether the best design satisfies every constraint."""
-        return self.violation <= 0
-
-    @property
-    def design(self):
-        """Variable name -> value of the best design."""
-        return {name: float(value) for name, value in zip(self.variables, self.x, strict=True)}
-
-    def to_frame(self):
-        """A pandas DataFrame of the convergence history, one row per iteration."""
-        return _pandas().DataFrame.from_records(self.history)
-
-    def plot(self):
-        """A matplotlib figure of the convergence history."""
-        from ridecli.output import plots
-
-        return plots.history_figure(self)
-
-    def to_dict(self):
-        """A flat record: the algorithm, its outcome and the best design by variable name."""
-        return {"algorithm": self.algorithm, "label": self.label, "fun": self.fun,
-                "violation": self.violation, "feasible": self.feasible, "nfev": self.nfev,
-                "nit": self.nit, "success": self.success, "message": self.message,
-                "wall_time": self.wall_time, "failed_evaluations": self.failed_evaluations,
-                "first_failure": self.first_failure, **self.design}
-
-
-@dataclass
-class OptimiseResult(Result):
-    """``ride optimise``: Table 3 (rows: ``Original`` then each algorithm's best design), the
-    algorithms' results, convergence and constraints.
-
-    Attributes
-    ----------
-    budget : int
-        Model evaluations per algorithm.
-    objective : dict
-        ``mode``, ``method``, ``speeds_kmh``, ``final_realisations``, ``unit``.
-    terms : list of dict
-        Per term of eq. (22) and objective speed: ``term``, ``response``, ``speed_kmh``,
-        ``column`` (its key in the rows; ``time_<column>`` by the time-domain check),
-        ``unit`` and ``weight``.
-    variables : list of dict
-        ``name``, ``path``, ``unit``, ``lower``, ``upper``, ``original``.
-    results : dict
-        Algorithm name -> :class:`OptimisationResult`.
-    descriptions : dict
-        Row key -> what it is.
-    convergence : list of dict
-        ``algorithm`` (label), ``iteration``, ``nfev``, ``best``, ``best_feasible``,
-        ``violation``.
-    constraints : list of dict
-        Per design, evaluation method and constraint (``unit`` that of value and limits).
-    best_designs : dict
-        Algorithm name -> vehicle document of its best design (written as YAML, not JSON).
-    """
-
-    command: ClassVar[str] = "optimise"
-
-    budget: int = 0
-    objective: dict = field(default_factory=dict)
-    terms: list = field(default_factory=list)
-    variables: list = field(default_factory=list)
-    results: dict = field(default_factory=dict)
-    descriptions: dict = field(default_factory=dict)
-    convergence: list = field(default_factory=list)
-    constraints: list = field(default_factory=list)
-    best_designs: dict = field(default_factory=dict)
-
-    def header(self):
-        return {"algorithms": list(self.results), "budget": self.budget,
-                "descriptions": self.descriptions}
-
-    def sections(self):
-        unit = self.objective.get("unit")
-        result_units = {"fun": unit, "wall_time": "s",
-                        **{v["name"]: v["unit"] for v in self.variables}}
-        return {"objective": (self.objective, {"speeds_kmh": "km/h"}),
-                "terms": (self.terms, None), "variables": (self.variables, None),
-                "results": ([result.to_dict() for result in self.results.values()],
-                            result_units),
-                "convergence": (self.convergence, {"best": unit, "best_feasible": unit}),
-                "constraints": (self.constraints, None)}
-
-    @classmethod
-    def from_dict(cls, document):
-        """The result of a document :meth:`to_dict` wrote; the best designs are not in it."""
-        names = [variable["name"] for variable in document["variables"]]
-        results = {}
-        for record in document["results"]:
-            values = {key: record[key] for key in (
-                "algorithm", "label", "fun", "violation", "nfev", "nit", "success", "message",
-                "wall_time", "failed_evaluations", "first_failure")}
-            history = [{key: value for key, value in entry.items() if key != "algorithm"}
-                       for entry in document["convergence"]
-                       if entry["algorithm"] == record["label"]]
-            results[record["algorithm"]] = OptimisationResult(
-                variables=names, x=[record[name] for name in names], history=history, **values)
-        return super().from_dict({**document, "results": results})
-
-    @property
-    def original(self):
-        """The Table 3 row of the original design."""
-        return self.rows[0]
-
-    def plot(self):
-        from ridecli.output import plots
-
-        return plots.convergence_figure(self)

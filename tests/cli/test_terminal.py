@@ -145,7 +145,7 @@ def test_verbose_adds_timings_and_version_prints_it():
     result = ride("-v", "simulate", "--method", "frequency")
     assert result.returncode == 0, result.stderr
     assert re.search(r"^time: simulate \d+\.\d\d s$", result.stderr, flags=re.M)
-    assert re.search(r"^time: total \d+\.\d\d s$", result.stderr, flags=re.M)
+    assert re.search(r"^time: total \d+\.\d\d s \(imports included\)$", result.stderr, flags=re.M)
     from ridecli import __version__
 
     assert ride("--version").stdout == f"ride {__version__}\n"
