@@ -11,17 +11,25 @@ import pytest
 from conftest import CONFIGS, ROOT, SHORT, ride, ride_process
 
 
+def fenced_blocks(text, languages=("bash", "sh", "shell", "")):
+    """The contents of the fenced blocks of a Markdown text in one of ``languages`` (every
+    fence opens or closes a block in turn, so a ```python block is skipped whole)."""
+    blocks = re.findall(r"^```([\w-]*)\n(.*?)^```$", text, flags=re.S | re.M)
+    return [body for language, body in blocks if language in languages]
+
+
 def readme_commands():
     """The `ride ...` lines of README.md's shell blocks."""
-    text = (ROOT / "README.md").read_text()
-    blocks = re.findall(r"```(?:bash|sh|shell)?\n(.*?)```", text, flags=re.S)
+    blocks = fenced_blocks((ROOT / "README.md").read_text())
     lines = [line.split("#")[0].strip() for block in blocks for line in block.splitlines()]
-    return [line for line in lines if line.startswith("ride ")]
+    commands = [line for line in lines if line.startswith("ride ")]
+    assert len(commands) > 20, "README's examples were not found"  # a parsing slip, not a pass
+    return commands
 
 
 def test_readme_starts_with_the_two_commands_and_ci_runs_the_second():
     text = (ROOT / "README.md").read_text()
-    first_block = re.search(r"```(?:bash|sh|shell)?\n(.*?)```", text, flags=re.S).group(1)
+    first_block = fenced_blocks(text)[0]
     commands = [line for line in first_block.splitlines() if line and not line.startswith("#")]
     assert len(commands) == 2
     assert commands[0].startswith("pip install") and "ride " in commands[0]
@@ -42,6 +50,8 @@ def test_readme_command_runs(command, tmp_path):
         arguments += ["--budget", "60", "--final-realisations", "2", *SHORT]
     arguments = [str(tmp_path / a) if previous == "--out" else a  # outputs into tmp_path
                  for previous, a in zip(["", *arguments], arguments, strict=False)]
+    if name == "init":  # its directory into tmp_path too
+        arguments[-1] = str(tmp_path / arguments[-1])
     result = ride(*arguments)
     assert result.returncode == 0, result.stderr
 
