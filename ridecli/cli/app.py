@@ -370,6 +370,67 @@ def reproduce(
                    + (f" in {total:.1f} s" if report.verbose else ""))
 
 
+def _sensitivity_columns(result):
+    """Terminal columns of ``ride sensitivity``: variable, term, then each index with its
+    interval."""
+    from ridecli.cli import render
+
+    keys = [key for key in result.units if key not in ("variable", "term", "response",
+                                                       "speed_kmh")]
+    shown = [key for key in keys if not key.endswith("_conf")]
+    several = len({record["speed_kmh"] for record in result.responses}) > 1
+    columns = [render.Column("variable", lambda row: row["variable"], text=True),
+               render.Column("term", lambda row: f"{row['term']} {row['response']}" + (
+                   f" @{row['speed_kmh']:g}km/h" if several else ""), text=True)]
+    for key in shown:
+        columns.append(render.Column(f"{key}\n[{result.units[key]}]", lambda row, key=key:
+                                     render.value_text(row[key], row.get(f"{key}_conf"),
+                                                       digits=3)))
+    return columns
+
+
+@app.command()
+@reports_errors
+def sensitivity(
+    vehicle: options.VehicleOption = None,
+    road: options.RoadOption = None,
+    config: options.SensitivityConfigOption = None,
+    run: options.OptimiseRunOption = None,
+    method: options.SensitivityMethodOption = None,
+    samples: options.SensitivitySamplesOption = None,
+    seed: options.SeedOption = None,
+    set_: options.SetOption = None,
+    json_output: options.JsonOption = False,
+    out: options.SensitivityOutOption = None,
+):
+    """Which variables matter: Sobol indices (or Morris screening) of f1..f5 over the bounds."""
+    arguments = dict(locals())
+    from ridecli import studies
+    from ridecli.cli import render
+    from ridecli.studies import sensitivity as study
+
+    with _reporter() as report:
+        setup = studies.load_setup(vehicle, road, run, set_ or (), optimise=config,
+                                   options=settings.overrides("sensitivity", arguments),
+                                   sections=("vehicle", "road", "run", "optimise"))
+        if out is not None:
+            claim(out)
+        with report.timed("sensitivity"):
+            result = study.sensitivity(setup, (method or options.SensitivityMethod.sobol).value,
+                                       samples)
+        if out is not None:
+            study.write_outputs(result, out)
+            report.say(f"wrote {out}/sensitivity.csv, sensitivity.json and sensitivity.png")
+        if json_output:  # its notes are in it
+            return _json(result.to_dict())
+        for note in result.notes:
+            report.note(note)
+        render.show(_console(), f"ride sensitivity: {result.method}, {result.evaluations} "
+                    f"evaluations by {result.evaluation_method} (value±95 % half-width)",
+                    _sensitivity_columns(result), result.rows, index=2,
+                    section=lambda row: (row["term"], row["speed_kmh"]))
+
+
 @app.command()
 @reports_errors
 def warmup():

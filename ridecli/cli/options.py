@@ -172,3 +172,24 @@ RoadMethodOption = option(RoadMethod, "--method", "ou (eq. 3, exact discretisati
     "(random-phase harmonics). Default: ou.", "Run settings")
 RoadOutOption = option(Path, "--out", "Directory for road.csv ('distance [m],elevation [m]'). "
     "Default: the CSV on standard output.", "Output", "DIR")
+
+
+# ride sensitivity
+class SensitivityMethod(StrEnum):
+    """Global sensitivity methods."""
+
+    sobol = "sobol"
+    morris = "morris"
+
+
+SensitivityMethodOption = option(SensitivityMethod, "--method", "sobol (first- and total-order "
+    "indices, Saltelli sampling, bootstrap intervals) or morris (elementary-effects screening, "
+    "cheaper). Default: sobol.", "Run settings")
+SensitivityConfigOption = option(Path, "--config", "Optimise YAML: its variables and bounds are "
+    "the box, its objective terms and speeds the responses. Default: eq. 23 with Table 2's "
+    "bounds.", "Inputs", "PATH")
+SensitivitySamplesOption = option(int, "--samples", "Sobol: base sample N, a power of 2 (N (d + "
+    "2) evaluations for d variables); morris: trajectories (N (d + 1)). Default: 512 (sobol), "
+    "64 (morris).", "Run settings", "N")
+SensitivityOutOption = option(Path, "--out", "Directory for sensitivity.csv, sensitivity.json "
+    "and sensitivity.png (written as one unit).", "Output", "DIR")

@@ -39,6 +39,8 @@ SETTINGS = {
     "road": {"road_file": RECORDED, "set_": RECORDED, "seed": "run.seed",
              "road_class": "road.class", "dx": "road.dx", "length": "road.length",
              "method": "road.method"},
+    "sensitivity": {**_INPUTS, "run": RECORDED, "method": RECORDED, "samples": RECORDED,
+                    "seed": "run.seed", "out": RECORDED},
 }
 
 #: Parameters whose flag is not ``--`` + the name with dashes.

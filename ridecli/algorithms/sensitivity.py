@@ -1,0 +1,163 @@
+"""Global sensitivity indices of a batched function over a box, by SALib.
+
+Sobol first- and total-order indices from Saltelli's sampling scheme (a scrambled Sobol'
+sequence, ``N (d + 2)`` evaluations without second-order indices) with the Saltelli (2010)
+first-order and Jansen total-order estimators and bootstrap confidence intervals; Morris
+elementary-effects screening (``N (d + 1)`` evaluations) as the cheap alternative. Both come
+from SALib (Herman & Usher, JOSS 2017), which has both methods behind one interface; see
+``docs/sensitivity.md`` for why it was preferred to ``scipy.stats.sobol_indices``.
+
+The function knows nothing of vehicles: ``function(X)`` maps designs ``(n, d)`` in the box to
+responses ``(n, k)``. Every random draw (the Sobol' scrambling, Morris trajectories, bootstrap
+resamples) comes from numpy Generators seeded by :class:`numpy.random.SeedSequence` streams of
+one seed, so the same seed gives the same indices to the bit.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Sensitivity methods: name -> what it computes.
+METHODS = {"sobol": "Sobol first- and total-order indices (Saltelli sampling)",
+           "morris": "Morris elementary-effects screening"}
+
+#: Bootstrap resamples of the confidence intervals.
+RESAMPLES = 200
+
+#: Confidence level of the intervals.
+CONFIDENCE = 0.95
+
+#: Grid levels of the Morris trajectories (the usual even p = 4, step p / (2 (p - 1))).
+MORRIS_LEVELS = 4
+
+
+@dataclass
+class Indices:
+    """Sensitivity indices of k responses to d variables.
+
+    Attributes
+    ----------
+    method : str
+        ``sobol`` or ``morris``.
+    values : dict
+        Index name -> ndarray (d, k): ``s1``, ``s1_conf``, ``st``, ``st_conf`` (Sobol; a
+        ``_conf`` is the half-width of the 95 % bootstrap interval) or ``mu``, ``mu_star``,
+        ``mu_star_conf``, ``sigma`` (Morris, elementary effects per unit of the normalised range
+        [0, 1], in the response's unit).
+    evaluations : int
+        Function evaluations used.
+    """
+
+    method: str
+    values: dict
+    evaluations: int
+
+
+def _salib_problem(lower, upper):
+    names = [f"x{i}" for i in range(len(lower))]
+    return {"num_vars": len(lower), "names": names,
+            "bounds": [[float(low), float(high)] for low, high in zip(lower, upper,
+                                                                       strict=True)]}
+
+
+def _seed(sequence):
+    """A positive int seed from a SeedSequence (SALib's Sobol analysis falls back to numpy's
+    global state for seed 0, so 0 is never passed)."""
+    return int(sequence.generate_state(1, dtype=np.uint32)[0]) | 1
+
+
+def sample(method, lower, upper, samples, seed):
+    """The designs a method evaluates.
+
+    Parameters
+    ----------
+    method : {"sobol", "morris"}
+    lower, upper : array_like (d,)
+        The box.
+    samples : int
+        Sobol: the base sample N (a power of 2 keeps the Sobol' sequence balanced);
+        Morris: the number of trajectories.
+    seed : int
+
+    Returns
+    -------
+    ndarray (n, d)
+        ``N (d + 2)`` designs for Sobol, ``N (d + 1)`` for Morris.
+    """
+    from SALib.sample import morris, sobol
+
+    problem = _salib_problem(lower, upper)
+    rng = np.random.default_rng(np.random.SeedSequence([seed, 0]))
+    if method == "sobol":
+        return sobol.sample(problem, samples, calc_second_order=False, scramble=True, seed=rng)
+    return morris.sample(problem, samples, num_levels=MORRIS_LEVELS, seed=rng)
+
+
+def analyse(method, lower, upper, designs, responses, seed):
+    """Indices of each response column from the designs :func:`sample` gave.
+
+    Parameters
+    ----------
+    designs : ndarray (n, d)
+    responses : ndarray (n, k)
+    seed : int
+        The seed given to :func:`sample`; response k's bootstrap draws from the stream
+        ``SeedSequence([seed, 1, k])`` (the designs from ``[seed, 0]``).
+
+    Returns
+    -------
+    Indices
+    """
+    from SALib.analyze import morris, sobol
+
+    problem = _salib_problem(lower, upper)
+    responses = np.asarray(responses, dtype=float).reshape(len(designs), -1)
+    keys = (("s1", "S1"), ("s1_conf", "S1_conf"), ("st", "ST"), ("st_conf", "ST_conf")) \
+        if method == "sobol" else (("mu", "mu"), ("mu_star", "mu_star"),
+                                   ("mu_star_conf", "mu_star_conf"), ("sigma", "sigma"))
+    values = {key: np.empty((problem["num_vars"], responses.shape[1])) for key, _ in keys}
+    for k in range(responses.shape[1]):
+        stream = np.random.SeedSequence([seed, 1, k])  # response k's bootstrap
+        column = np.ascontiguousarray(responses[:, k])
+        if method == "sobol":
+            found = sobol.analyze(problem, column, calc_second_order=False,
+                                  num_resamples=RESAMPLES, conf_level=CONFIDENCE,
+                                  seed=_seed(stream))
+        else:
+            found = morris.analyze(problem, designs, column, num_resamples=RESAMPLES,
+                                   conf_level=CONFIDENCE, num_levels=MORRIS_LEVELS,
+                                   seed=np.random.default_rng(stream))
+        for key, name in keys:
+            values[key][:, k] = np.asarray(found[name], dtype=float)
+    return Indices(method=method, values=values, evaluations=len(designs))
+
+
+def indices(function, lower, upper, method="sobol", samples=1024, seed=0, batch=None):
+    """Sensitivity indices of a batched function over a box.
+
+    Parameters
+    ----------
+    function : callable
+        ``function(X)``: designs (n, d) -> responses (n, k) (or (n,) for one response).
+    lower, upper : array_like (d,)
+    method : {"sobol", "morris"}
+    samples : int
+        See :func:`sample`.
+    seed : int
+    batch : int, optional
+        Designs per call of ``function`` (default: all at once).
+
+    Returns
+    -------
+    Indices
+    """
+    if method not in METHODS:
+        raise ValueError(f"expected a method of {', '.join(METHODS)}, got {method!r}")
+    designs = sample(method, lower, upper, samples, seed)
+    size = batch or len(designs)
+    responses = np.concatenate([np.asarray(function(designs[i:i + size]), dtype=float)
+                                .reshape(len(designs[i:i + size]), -1)
+                                for i in range(0, len(designs), size)])
+    return analyse(method, lower, upper, designs, responses, seed)

@@ -1,0 +1,189 @@
+"""``ride sensitivity`` as library functions: global sensitivity of the eq. (22) terms (f1..f5,
+those the optimise config names) to its variables over their bounds.
+
+The designs are evaluated in batches through the optimisation problem
+(:meth:`ridecli.studies.problem.SuspensionProblem.details`, statlin by default), each term at each
+objective speed is one response, normalised by its value at the original design (Sobol indices
+do not depend on the scale; Morris effects become fractions of the original value), and the
+indices come from :mod:`ridecli.algorithms.sensitivity` (SALib).
+
+Output files (``write_outputs``): ``sensitivity.csv``/``.json`` and ``sensitivity.png``, as one
+unit (:func:`ridecli.output.directories.commit`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+import numpy as np
+
+from ridecli.studies.results import Result, csv_columns
+
+#: Designs per call of the problem: bounds the memory of one statlin batch.
+BATCH = 256
+
+#: Default ``--samples``: Sobol's base sample N (N (d + 2) evaluations) and Morris trajectories.
+DEFAULT_SAMPLES = {"sobol": 512, "morris": 64}
+
+#: Units of the rows of each method (an index is a fraction: of the variance for Sobol, of the
+#: original value of the response per full range of the variable for Morris).
+ROW_UNITS = {
+    "sobol": {"variable": None, "term": None, "response": None, "speed_kmh": "km/h",
+              "s1": "-", "s1_conf": "-", "st": "-", "st_conf": "-"},
+    "morris": {"variable": None, "term": None, "response": None, "speed_kmh": "km/h",
+               "mu": "-", "mu_star": "-", "mu_star_conf": "-", "sigma": "-"},
+}
+
+DESCRIPTIONS = {
+    "s1": "first-order Sobol index: the share of the response's variance due to the variable "
+          "alone",
+    "s1_conf": "half-width of the 95 % bootstrap confidence interval of s1",
+    "st": "total-order Sobol index: the share of the variance involving the variable, "
+          "interactions included",
+    "st_conf": "half-width of the 95 % bootstrap confidence interval of st",
+    "mu": "mean elementary effect, over the original value, per full range of the variable",
+    "mu_star": "mean absolute elementary effect (Campolongo's mu*), same scale as mu",
+    "mu_star_conf": "half-width of the 95 % bootstrap confidence interval of mu_star",
+    "sigma": "standard deviation of the elementary effects (nonlinearity, interactions)",
+}
+
+
+@dataclass
+class SensitivityResult(Result):
+    """``ride sensitivity``: one row per variable and response (term at an objective speed).
+
+    Attributes
+    ----------
+    method : str
+        ``sobol`` or ``morris``.
+    samples : int
+        Sobol's base sample N, or the number of Morris trajectories.
+    evaluations : int
+        Designs evaluated: N (d + 2) for Sobol, N (d + 1) for Morris.
+    evaluation_method : str
+        How each design was evaluated (the optimise config's ``objective.method``).
+    descriptions : dict
+        Index key -> what it is.
+    variables : list of dict
+        ``name``, ``path``, ``unit``, ``lower``, ``upper``, ``original``.
+    responses : list of dict
+        ``term``, ``response``, ``speed_kmh``, ``original`` (the value at the original design)
+        and ``unit`` (the response's).
+    """
+
+    command: ClassVar[str] = "sensitivity"
+
+    method: str = "sobol"
+    samples: int = 0
+    evaluations: int = 0
+    evaluation_method: str = "statlin"
+    descriptions: dict = field(default_factory=dict)
+    variables: list = field(default_factory=list)
+    responses: list = field(default_factory=list)
+
+    def header(self):
+        return {"method": self.method, "samples": self.samples,
+                "evaluations": self.evaluations, "evaluation_method": self.evaluation_method,
+                "descriptions": self.descriptions}
+
+    def sections(self):
+        return {"variables": (self.variables, None),
+                "responses": (self.responses, {"speed_kmh": "km/h"})}
+
+    def ranking(self, term, key=None):
+        """The variables by decreasing index of a term (``f1``): ``st`` for Sobol, ``mu_star``
+        for Morris, or ``key``."""
+        key = key or ("st" if self.method == "sobol" else "mu_star")
+        rows = [row for row in self.rows if row["term"] == term]
+        return [row["variable"] for row in sorted(rows, key=lambda row: -row[key])]
+
+    def plot(self):
+        from ridecli.output import sensitivity_plot
+
+        return sensitivity_plot.sensitivity_figure(self)
+
+
+def _columns(problem):
+    """(term index, speed index, term name, response key) of each response."""
+    names = list(problem.terms)
+    return [(i, s, name, problem.terms[name][0]) for i, name in enumerate(names)
+            for s in range(len(problem.speeds_kmh))]
+
+
+def sensitivity(setup, method="sobol", samples=None):
+    """Sensitivity indices of the setup's optimisation terms to its variables.
+
+    Parameters
+    ----------
+    setup : Setup
+        With an optimise config (variables and bounds, terms, speeds, method).
+    method : {"sobol", "morris"}
+    samples : int, optional
+        Sobol's base sample N (a power of 2), or Morris trajectories; default
+        :data:`DEFAULT_SAMPLES`.
+
+    Returns
+    -------
+    SensitivityResult
+    """
+    from ridecli.algorithms import sensitivity as indices
+    from ridecli.errors import ConfigError
+    from ridecli.responses import unit_of
+    from ridecli.studies.optimisation import build_problem
+
+    if method not in indices.METHODS:
+        raise ConfigError(f"--method {method}: expected one of {', '.join(indices.METHODS)}")
+    samples = DEFAULT_SAMPLES[method] if samples is None else samples
+    if samples < 2:
+        raise ConfigError(f"--samples {samples}: expected at least 2")
+    problem = build_problem(setup)
+    columns = _columns(problem)
+    reference = problem.reference  # (S, T) at the original design, SI
+
+    def responses(designs):
+        terms = problem.details(designs)["terms"]  # (n, S, T), SI
+        return np.stack([terms[:, s, i] / reference[s, i] for i, s, _, _ in columns], axis=1)
+
+    found = indices.indices(responses, problem.lower, problem.upper, method, samples,
+                            setup.run.seed, batch=BATCH)
+    optimise = setup.optimise
+    names = list(optimise.variables)
+    rows = []
+    for k, (_, s, term, response) in enumerate(columns):
+        for v, name in enumerate(names):
+            row = {"variable": name, "term": term, "response": response,
+                   "speed_kmh": float(problem.speeds_kmh[s])}
+            row.update({key: float(value[v, k]) for key, value in found.values.items()})
+            rows.append(row)
+    units = problem.build.units(optimise.variables)
+    factors = {name: factor for name, (_, factor) in problem.terms.items()}
+    notes = []
+    if method == "sobol" and samples & (samples - 1):
+        notes.append(f"--samples {samples} is not a power of 2: the Sobol' sequence is "
+                     "balanced only at powers of 2, so the indices converge more slowly")
+    return SensitivityResult(
+        config=setup.documents, seed=setup.run.seed, units=dict(ROW_UNITS[method]), rows=rows,
+        notes=notes, method=method, samples=samples, evaluations=found.evaluations,
+        evaluation_method=problem.settings.method,
+        descriptions={key: DESCRIPTIONS[key] for key in found.values},
+        variables=[{"name": name, "path": variable.path, "unit": unit,
+                    "lower": variable.lower, "upper": variable.upper,
+                    "original": float(original)}
+                   for (name, variable), unit, original in zip(
+                       optimise.variables.items(), units, problem.original, strict=True)],
+        responses=[{"term": term, "response": response,
+                    "speed_kmh": float(problem.speeds_kmh[s]),
+                    "original": float(reference[s, i] / factors[term]),
+                    "unit": unit_of(response)} for i, s, term, response in columns])
+
+
+def write_outputs(result, out):
+    """``sensitivity.csv``, ``sensitivity.json`` and ``sensitivity.png`` of a
+    :class:`SensitivityResult`, as one unit."""
+    from ridecli.output import directories, plots, sensitivity_plot, storage
+
+    directories.commit(out, "sensitivity", {
+        "sensitivity.csv": storage.csv_text(result.rows, csv_columns(result.units)),
+        "sensitivity.json": storage.json_text(result.to_dict()),
+        "sensitivity.png": plots.png(sensitivity_plot.sensitivity_figure(result))})
