@@ -15,6 +15,8 @@ _EXPORTS = {
     "sweep": "ridecli.api",
     "optimise": "ridecli.api",
     "suspension_problem": "ridecli.api",
+    "sensitivity": "ridecli.api",
+    "SensitivityResult": "ridecli.studies.sensitivity",
     "Problem": "ridecli.api",
     "Result": "ridecli.studies.results",
     "SimulationResult": "ridecli.studies.results",

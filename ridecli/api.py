@@ -319,3 +319,32 @@ def suspension_problem(config=None, vehicle=None, road=None, run=None, method=No
     problem = optimisation.build_problem(setup)
     return Problem(problem, setup.optimise.variables,
                    problem.build.units(setup.optimise.variables))
+
+
+def sensitivity(method="sobol", samples=None, seed=None, config=None, vehicle=None, road=None,
+                run=None, overrides=()):
+    """``ride sensitivity``: global sensitivity of the eq. (22) terms to the optimise config's
+    variables over their bounds.
+
+    Parameters
+    ----------
+    method : {"sobol", "morris"}
+        Sobol first- and total-order indices by Saltelli sampling with bootstrap intervals, or
+        Morris elementary-effects screening.
+    samples : int, optional
+        Sobol's base sample N (N (d + 2) evaluations), default 512; Morris trajectories
+        (N (d + 1)), default 64.
+    seed : int, optional
+        Seed of the sample and of the bootstrap; default the run config's (0).
+    config, vehicle, road, run : path, mapping, loaded config or None
+        As :func:`optimise`'s; the optimise config's variables, terms, speeds and method.
+
+    Returns
+    -------
+    SensitivityResult
+    """
+    from ridecli.studies import sensitivity as study
+
+    setup = _setup("sensitivity", {"vehicle": vehicle, "road": road, "run": run,
+                                   "optimise": config}, dict(seed=seed), overrides)
+    return study.sensitivity(setup, method, _integer(samples))

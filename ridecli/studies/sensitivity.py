@@ -26,6 +26,9 @@ BATCH = 256
 #: Default ``--samples``: Sobol's base sample N (N (d + 2) evaluations) and Morris trajectories.
 DEFAULT_SAMPLES = {"sobol": 512, "morris": 64}
 
+#: Largest ``--samples``: 2^20 base samples are 10 M evaluations of the paper's problem, hours.
+MAX_SAMPLES = 2**20
+
 #: Units of the rows of each method (an index is a fraction: of the variance for Sobol, of the
 #: original value of the response per full range of the variable for Morris).
 ROW_UNITS = {
@@ -135,8 +138,11 @@ def sensitivity(setup, method="sobol", samples=None):
     if method not in indices.METHODS:
         raise ConfigError(f"--method {method}: expected one of {', '.join(indices.METHODS)}")
     samples = DEFAULT_SAMPLES[method] if samples is None else samples
-    if samples < 2:
-        raise ConfigError(f"--samples {samples}: expected at least 2")
+    if isinstance(samples, bool) or not isinstance(samples, int | np.integer):
+        raise ConfigError(f"--samples {samples!r:.40}: expected a whole number")
+    if not 2 <= samples <= MAX_SAMPLES:
+        raise ConfigError(f"--samples {samples}: expected 2 to {MAX_SAMPLES}")
+    samples = int(samples)
     problem = build_problem(setup)
     columns = _columns(problem)
     reference = problem.reference  # (S, T) at the original design, SI

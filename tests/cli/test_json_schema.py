@@ -34,6 +34,7 @@ COMMANDS = {
     "optimise": ["optimise", "--algo", "pso,direct", "--budget", "40",
                  "--final-realisations", "2", "--set", "run.duration=4",
                  "--set", "run.transient=1"],
+    "sensitivity": ["sensitivity", "--method", "morris", "--samples", "4"],
 }
 
 

@@ -1,0 +1,79 @@
+"""``ride sensitivity`` on the command line and in the API: the files it writes, their layout,
+Morris effects against a brute-force one-at-a-time check, bad input (issue 11)."""
+
+import csv
+import json
+
+import numpy as np
+from conftest import check_document, ride
+
+import ridecli
+from ridecli import studies
+from ridecli.studies.optimisation import build_problem
+
+QUARTER = ["--vehicle", "configs/quarter-car.yaml", "--config",
+           "configs/optimise-quarter-car.yaml"]
+
+
+def test_out_writes_csv_json_and_png_as_one_unit(tmp_path):
+    completed = ride("sensitivity", *QUARTER, "--samples", "16", "--seed", "4", "--out",
+                     str(tmp_path))
+    assert completed.returncode == 0, completed.stderr
+    document = json.loads((tmp_path / "sensitivity.json").read_text())
+    check_document(document)
+    assert document["command"] == "sensitivity" and document["seed"] == 4
+    assert document["evaluations"] == 16 * (4 + 2)  # N (d + 2), d = 4 variables
+    # one row per variable and response: 4 variables x f1, f2, f4
+    assert [(row["variable"], row["term"]) for row in document["rows"]] == [
+        (v, t) for t in ("f1", "f2", "f4") for v in ("kfs", "cf1", "cf2", "cf3")]
+    with open(tmp_path / "sensitivity.csv") as stream:
+        header = next(csv.reader(stream))
+    assert header == ["variable", "term", "response", "speed [km/h]", "s1 [-]", "s1_conf [-]",
+                      "st [-]", "st_conf [-]"]
+    assert (tmp_path / "sensitivity.png").read_bytes()[:4] == b"\x89PNG"
+    manifest = json.loads((tmp_path / ".ride-files.json").read_text())
+    assert manifest["sensitivity"]["files"] == ["sensitivity.csv", "sensitivity.json",
+                                                "sensitivity.png"]
+
+
+def test_the_api_gives_the_command_line_document():
+    completed = ride("sensitivity", "--method", "morris", *QUARTER, "--samples", "6", "--json")
+    assert completed.returncode == 0, completed.stderr
+    result = ridecli.sensitivity(method="morris", samples=6, vehicle="configs/quarter-car.yaml",
+                                 config="configs/optimise-quarter-car.yaml")
+    assert json.loads(completed.stdout) == json.loads(json.dumps(result.to_dict()))
+
+
+def test_morris_mean_effects_against_a_one_at_a_time_change():
+    """mu against a brute-force check made here: each variable moved alone from its lower to its
+    upper bound at the original design, the change of each term over its original value. The
+    responses are nearly linear over this +-10 % box, so the mean elementary effect (the average
+    slope times the range) estimates that change; the tolerance is 4 standard errors of mu, the
+    mean of r = 32 effects of spread sigma (4 sigma / sqrt(32))."""
+    trajectories = 32
+    result = ridecli.sensitivity(method="morris", samples=trajectories,
+                                 vehicle="configs/quarter-car.yaml",
+                                 config="configs/optimise-quarter-car.yaml")
+    setup = studies.load_setup("configs/quarter-car.yaml", optimise=(
+        "configs/optimise-quarter-car.yaml"), sections=("vehicle", "road", "run", "optimise"))
+    problem = build_problem(setup)
+    for v, name in enumerate(setup.optimise.variables):
+        designs = np.repeat(problem.original[None], 2, axis=0)
+        designs[:, v] = problem.lower[v], problem.upper[v]
+        terms = problem.details(designs)["terms"][:, 0, :] / problem.reference[0]
+        change = dict(zip(problem.terms, terms[1] - terms[0], strict=True))
+        for row in (row for row in result.rows if row["variable"] == name):
+            assert abs(row["mu"] - change[row["term"]]) < 4 * row["sigma"] / np.sqrt(
+                trajectories), (name, row, change)
+
+
+def test_bad_input_is_one_line_naming_the_field():
+    for arguments, expected in (
+            (["--samples", "1"], "--samples 1: expected 2 to"),
+            (["--set", "optimise.variables.kfs.lower=500000"],
+             "--set optimise.variables.kfs.lower=500000: [variables -> kfs]"),
+            (["--vehicle", "configs/quarter-car.yaml"], "[variables -> krs -> path]")):
+        completed = ride("sensitivity", *arguments)
+        assert completed.returncode == 1, completed.stderr
+        assert expected in completed.stderr and "Traceback" not in completed.stderr
+        assert len(completed.stderr.strip().splitlines()) == 1

@@ -1,0 +1,140 @@
+"""``ride sensitivity`` against known indices (issue 11).
+
+The indices come from :func:`ridecli.algorithms.sensitivity.indices` (SALib's Saltelli sampling
+and estimators, Morris screening), the same function ``ride sensitivity`` calls. References:
+the Ishigami function's analytic Sobol indices; the exact elementary effects of a linear
+function; and, on the quarter car with linear dampers, the indices of the exact
+frequency-domain solution integrated by Gauss-Legendre quadrature over the design box, in
+this test.
+
+Tolerances: each estimate must lie within two half-widths of its own 95 % bootstrap interval
+of the reference (about four bootstrap standard deviations: the seeds are fixed, so this is a
+bound on the sampling error of the sample size used, not a flaky test), and the half-widths
+are required to be small enough for the comparison to mean something.
+"""
+
+import numpy as np
+import yaml
+from conftest import CONFIGS
+
+from ridecli import config, studies
+from ridecli.algorithms import sensitivity
+from ridecli.solvers import frequency
+from ridecli.solvers.batch import build_batch
+from ridecli.studies.sensitivity import sensitivity as study
+
+#: Ishigami's parameters and its analytic indices (Ishigami & Homma 1990; e.g. Saltelli et al.,
+#: Global Sensitivity Analysis: The Primer, 2008, sec. 4.7).
+A, B = 7.0, 0.1
+ISHIGAMI_S1 = [0.3139, 0.4424, 0.0]
+ISHIGAMI_ST = [0.5576, 0.4424, 0.2437]
+
+
+def ishigami(x):
+    return np.sin(x[:, 0]) + A * np.sin(x[:, 1]) ** 2 + B * x[:, 2] ** 4 * np.sin(x[:, 0])
+
+
+def within_intervals(estimate, half_width, reference, largest):
+    """Every estimate within two of its 95 % half-widths of the reference, every half-width
+    below ``largest``."""
+    estimate, half_width = np.ravel(estimate), np.ravel(half_width)
+    assert np.all(half_width < largest), half_width
+    np.testing.assert_array_less(np.abs(estimate - np.ravel(reference)), 2 * half_width)
+
+
+def test_ishigami_sobol_indices_against_their_analytic_values():
+    """N = 4096 (20 480 evaluations): the bootstrap half-widths are about 0.03 for S1 and
+    0.01-0.04 for ST, well below the indices' spread."""
+    found = sensitivity.indices(ishigami, [-np.pi] * 3, [np.pi] * 3, "sobol", 4096, seed=3)
+    assert found.evaluations == 4096 * 5
+    # the analytic values are given to 4 decimals: 5e-5 of rounding on top of the sampling
+    within_intervals(found.values["s1"], found.values["s1_conf"] + 5e-5, ISHIGAMI_S1, 0.05)
+    within_intervals(found.values["st"], found.values["st_conf"] + 5e-5, ISHIGAMI_ST, 0.05)
+
+
+def test_the_same_seed_gives_the_same_indices_and_another_seed_others():
+    first, again, other = (sensitivity.indices(ishigami, [-np.pi] * 3, [np.pi] * 3, "sobol",
+                                               256, seed=seed) for seed in (0, 0, 1))
+    for key in first.values:
+        np.testing.assert_array_equal(first.values[key], again.values[key])
+    assert not np.array_equal(first.values["s1"], other.values["s1"])
+
+
+def test_morris_elementary_effects_of_a_linear_function_are_exact():
+    """f = sum a_i x_i: every elementary effect per normalised range is a_i (u_i - l_i), so
+    mu = that, mu* = its absolute value and sigma = 0, up to rounding (1e-9 relative)."""
+    slopes = np.array([2.0, -0.5, 0.0, 10.0])
+    lower, upper = np.array([0.0, -1.0, 5.0, 1.0]), np.array([1.0, 3.0, 6.0, 1.5])
+    found = sensitivity.indices(lambda x: x @ slopes, lower, upper, "morris", 20, seed=2)
+    assert found.evaluations == 20 * 5
+    effect = slopes * (upper - lower)
+    np.testing.assert_allclose(found.values["mu"][:, 0], effect, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(found.values["mu_star"][:, 0], np.abs(effect), rtol=1e-9,
+                               atol=1e-9)
+    np.testing.assert_allclose(found.values["sigma"][:, 0], 0.0, atol=1e-9)
+
+
+#: The quarter car with a linear front damper (no power law): stiffness and damping vary over
+#: a box wide enough to interact.
+BOX = {"kfs": ("suspension.front.stiffness", 150000.0, 260000.0),        # [N/m]
+       "cfs": ("suspension.front.damping", 3000.0, 9000.0)}              # [N s/m]
+TERMS = {"f1": "aw_seat", "f2": "sws_front", "f4": "dtl_front"}
+
+
+def _quarter_car_document():
+    document = yaml.safe_load((CONFIGS / "quarter-car.yaml").read_text())
+    del document["suspension"]["front"]["damper"]  # linear: the equivalent damping
+    return document
+
+
+def _grid_responses(document, road, nodes):
+    """The exact frequency-domain responses (T, n, n) at every grid design (k_i, c_j)."""
+    vehicles = []
+    for stiffness in nodes[0]:
+        for damping in nodes[1]:
+            varied = yaml.safe_load(yaml.safe_dump(document))
+            varied["suspension"]["front"].update(stiffness=float(stiffness),
+                                                 damping=float(damping))
+            vehicles.append(config.to_vehicle(config.validate("vehicle", varied, "test")))
+    batch = build_batch(vehicles, [60 / 3.6], "equivalent")
+    result = frequency.responses(batch, frequency.solve(batch, road, grid=frequency.FINE_GRID),
+                                 duration=55.0)
+    return np.stack([result[key].reshape(len(nodes[0]), len(nodes[1]))
+                     for key in TERMS.values()])
+
+
+def _quadrature_indices(values, weights):
+    """First- and total-order indices of f(x1, x2) on a tensor grid with weights summing to 1
+    along each axis: S1_i = Var(E[f | x_i]) / Var f, ST_i = E[Var(f | x_~i)] / Var f."""
+    w1, w2 = weights
+    mean = w1 @ values @ w2
+    variance = w1 @ (values - mean) ** 2 @ w2
+    given_1, given_2 = values @ w2, w1 @ values  # E[f | x1], E[f | x2]
+    s1 = [w1 @ (given_1 - mean) ** 2 / variance, w2 @ (given_2 - mean) ** 2 / variance]
+    st = [w1 @ (values - given_2[None, :]) ** 2 @ w2 / variance,  # E_x2[Var_x1(f | x2)]
+          w1 @ (values - given_1[:, None]) ** 2 @ w2 / variance]  # E_x1[Var_x2(f | x1)]
+    return np.array(s1), np.array(st)
+
+
+def test_quarter_car_indices_against_a_quadrature_of_the_exact_solution():
+    """statlin on linear dampers is the exact frequency solution; the reference integrates
+    that solution over a 16 x 16 Gauss-Legendre grid of the box (the responses are smooth
+    in k and c, so the quadrature error is far below the 1e-3 of the sampling)."""
+    document = _quarter_car_document()
+    optimise = {"variables": {name: {"path": path, "lower": low, "upper": high}
+                              for name, (path, low, high) in BOX.items()},
+                "objective": {"terms": TERMS}}
+    setup = studies.load_setup(document, sections=("vehicle", "road", "run", "optimise"),
+                               optimise=optimise)
+    result = study(setup, "sobol", 1024)
+    x, w = np.polynomial.legendre.leggauss(16)
+    nodes = [low + (high - low) * (x + 1) / 2 for _, low, high in BOX.values()]
+    weights = [w / 2, w / 2]
+    grid = _grid_responses(document, config.to_road(setup.road), nodes)
+    for values, term in zip(grid, TERMS, strict=True):
+        s1, st = _quadrature_indices(values, weights)
+        rows = {row["variable"]: row for row in result.rows if row["term"] == term}
+        found = {key: [rows[name][key] for name in BOX] for key in ("s1", "s1_conf", "st",
+                                                                   "st_conf")}
+        within_intervals(found["s1"], found["s1_conf"], s1, 0.1)
+        within_intervals(found["st"], found["st_conf"], st, 0.1)
