@@ -322,7 +322,7 @@ def suspension_problem(config=None, vehicle=None, road=None, run=None, method=No
 
 
 def sensitivity(method="sobol", samples=None, seed=None, config=None, vehicle=None, road=None,
-                run=None, overrides=()):
+                run=None, design=None, overrides=()):
     """``ride sensitivity``: global sensitivity of the eq. (22) terms to the optimise config's
     variables over their bounds.
 
@@ -338,6 +338,9 @@ def sensitivity(method="sobol", samples=None, seed=None, config=None, vehicle=No
         Seed of the sample and of the bootstrap; default the run config's (0).
     config, vehicle, road, run : path, mapping, loaded config or None
         As :func:`optimise`'s; the optimise config's variables, terms, speeds and method.
+    design : path or mapping, optional
+        A vehicle (e.g. ``best-pso.yaml`` of ``ride optimise``): adds its active bounds and
+        the local elasticities there (``active_bounds``).
 
     Returns
     -------
@@ -347,4 +350,4 @@ def sensitivity(method="sobol", samples=None, seed=None, config=None, vehicle=No
 
     setup = _setup("sensitivity", {"vehicle": vehicle, "road": road, "run": run,
                                    "optimise": config}, dict(seed=seed), overrides)
-    return study.sensitivity(setup, method, _integer(samples))
+    return study.sensitivity(setup, method, _integer(samples), design)

@@ -389,6 +389,19 @@ def _sensitivity_columns(result):
     return columns
 
 
+def _active_bound_columns():
+    """Terminal columns of the active-bounds table of ``ride sensitivity --design``."""
+    from ridecli.cli import render
+
+    return [render.Column("variable", lambda row: row["variable"], text=True),
+            render.Column("active", lambda row: row["active"], text=True),
+            render.Column("term", lambda row: f"{row['term']} {row['response']}", text=True),
+            render.Column("elasticity\n[-]", lambda row: render.value_text(row["elasticity"],
+                                                                          digits=3)),
+            render.Column("gain per 1 %\nmore range [%]", lambda row: render.value_text(
+                row["gain_per_percent_range"], digits=3))]
+
+
 @app.command()
 @reports_errors
 def sensitivity(
@@ -398,6 +411,7 @@ def sensitivity(
     run: options.OptimiseRunOption = None,
     method: options.SensitivityMethodOption = None,
     samples: options.SensitivitySamplesOption = None,
+    design: options.SensitivityDesignOption = None,
     seed: options.SeedOption = None,
     set_: options.SetOption = None,
     json_output: options.JsonOption = False,
@@ -417,10 +431,12 @@ def sensitivity(
             claim(out)
         with report.timed("sensitivity"):
             result = study.sensitivity(setup, (method or options.SensitivityMethod.sobol).value,
-                                       samples)
+                                       samples, design)
         if out is not None:
             study.write_outputs(result, out)
-            report.say(f"wrote {out}/sensitivity.csv, sensitivity.json and sensitivity.png")
+            extra = ", active-bounds.csv" if result.active_bounds is not None else ""
+            report.say(f"wrote {out}/sensitivity.csv, sensitivity.json{extra} and "
+                       "sensitivity.png")
         if json_output:  # its notes are in it
             return _json(result.to_dict())
         for note in result.notes:
@@ -429,6 +445,12 @@ def sensitivity(
                     f"evaluations by {result.evaluation_method} (value±95 % half-width)",
                     _sensitivity_columns(result), result.rows, index=2,
                     section=lambda row: (row["term"], row["speed_kmh"]))
+        if result.active_bounds is not None:
+            _console().print()
+            render.show(_console(), f"at {result.design_file or 'the design'}: active bounds, "
+                        "local elasticity (x/f) df/dx, gain in % per 1 % more range",
+                        _active_bound_columns(), result.active_bounds, index=2,
+                        section=lambda row: row["variable"])
 
 
 @app.command()

@@ -193,3 +193,6 @@ SensitivitySamplesOption = option(int, "--samples", "Sobol: base sample N, a pow
     "64 (morris).", "Run settings", "N")
 SensitivityOutOption = option(Path, "--out", "Directory for sensitivity.csv, sensitivity.json "
     "and sensitivity.png (written as one unit).", "Output", "DIR")
+SensitivityDesignOption = option(Path, "--design", "Vehicle YAML of a design, e.g. an optimum "
+    "results/optimise/best-pso.yaml: adds its active bounds and the local elasticity of each "
+    "term to each variable (active-bounds.csv).", "Inputs", "PATH")

@@ -7,8 +7,10 @@ objective speed is one response, normalised by its value at the original design 
 do not depend on the scale; Morris effects become fractions of the original value), and the
 indices come from :mod:`ridecli.algorithms.sensitivity` (SALib).
 
-Output files (``write_outputs``): ``sensitivity.csv``/``.json`` and ``sensitivity.png``, as one
-unit (:func:`ridecli.output.directories.commit`).
+With a design (``--design``), the active bounds and local elasticities there
+(:mod:`ridecli.studies.active_bounds`). Output files (``write_outputs``):
+``sensitivity.csv``/``.json``, ``sensitivity.png`` and ``active-bounds.csv``, as one unit
+(:func:`ridecli.output.directories.commit`).
 """
 
 from __future__ import annotations
@@ -73,6 +75,12 @@ class SensitivityResult(Result):
     responses : list of dict
         ``term``, ``response``, ``speed_kmh``, ``original`` (the value at the original design)
         and ``unit`` (the response's).
+    design_file : str or None
+        The design of ``active_bounds`` (``--design``).
+    active_bounds : list of dict or None
+        At that design, per variable and response: ``variable``, ``active``, ``position``,
+        ``term``, ``response``, ``elasticity``, ``gain_per_percent_range``
+        (:func:`ridecli.studies.active_bounds.active_bounds`).
     """
 
     command: ClassVar[str] = "sensitivity"
@@ -84,15 +92,23 @@ class SensitivityResult(Result):
     descriptions: dict = field(default_factory=dict)
     variables: list = field(default_factory=list)
     responses: list = field(default_factory=list)
+    design_file: str | None = None
+    active_bounds: list | None = None
 
     def header(self):
-        return {"method": self.method, "samples": self.samples,
+        head = {"method": self.method, "samples": self.samples,
                 "evaluations": self.evaluations, "evaluation_method": self.evaluation_method,
                 "descriptions": self.descriptions}
+        if self.design_file is not None:
+            head["design_file"] = self.design_file
+        return head
 
     def sections(self):
+        from ridecli.studies.active_bounds import UNITS
+
         return {"variables": (self.variables, None),
-                "responses": (self.responses, {"speed_kmh": "km/h"})}
+                "responses": (self.responses, {"speed_kmh": "km/h"}),
+                "active_bounds": (self.active_bounds, UNITS)}
 
     def ranking(self, term, key=None):
         """The variables by decreasing index of a term (``f1``): ``st`` for Sobol, ``mu_star``
@@ -114,7 +130,7 @@ def _columns(problem):
             for s in range(len(problem.speeds_kmh))]
 
 
-def sensitivity(setup, method="sobol", samples=None):
+def sensitivity(setup, method="sobol", samples=None, design=None):
     """Sensitivity indices of the setup's optimisation terms to its variables.
 
     Parameters
@@ -125,6 +141,9 @@ def sensitivity(setup, method="sobol", samples=None):
     samples : int, optional
         Sobol's base sample N (a power of 2), or Morris trajectories; default
         :data:`DEFAULT_SAMPLES`.
+    design : path or mapping, optional
+        A vehicle (e.g. ``best-pso.yaml`` of ``ride optimise``): adds its active bounds and
+        local elasticities (:mod:`ridecli.studies.active_bounds`).
 
     Returns
     -------
@@ -143,6 +162,9 @@ def sensitivity(setup, method="sobol", samples=None):
     if not 2 <= samples <= MAX_SAMPLES:
         raise ConfigError(f"--samples {samples}: expected 2 to {MAX_SAMPLES}")
     samples = int(samples)
+    from ridecli.studies import active_bounds
+
+    values = None if design is None else active_bounds.design_values(setup, design)
     problem = build_problem(setup)
     columns = _columns(problem)
     reference = problem.reference  # (S, T) at the original design, SI
@@ -163,6 +185,8 @@ def sensitivity(setup, method="sobol", samples=None):
             row.update({key: float(value[v, k]) for key, value in found.values.items()})
             rows.append(row)
     units = problem.build.units(optimise.variables)
+    local = None if values is None else active_bounds.active_bounds(problem, values, names,
+                                                                     columns)
     factors = {name: factor for name, (_, factor) in problem.terms.items()}
     notes = []
     if method == "sobol" and samples & (samples - 1):
@@ -175,21 +199,27 @@ def sensitivity(setup, method="sobol", samples=None):
         descriptions={key: DESCRIPTIONS[key] for key in found.values},
         variables=[{"name": name, "path": variable.path, "unit": unit,
                     "lower": variable.lower, "upper": variable.upper,
-                    "original": float(original)}
-                   for (name, variable), unit, original in zip(
-                       optimise.variables.items(), units, problem.original, strict=True)],
+                    "original": float(original),
+                    **({} if values is None else {"design": float(values[v])})}
+                   for v, ((name, variable), unit, original) in enumerate(zip(
+                       optimise.variables.items(), units, problem.original, strict=True))],
         responses=[{"term": term, "response": response,
                     "speed_kmh": float(problem.speeds_kmh[s]),
                     "original": float(reference[s, i] / factors[term]),
-                    "unit": unit_of(response)} for i, s, term, response in columns])
+                    "unit": unit_of(response)} for i, s, term, response in columns],
+        design_file=None if design is None or isinstance(design, dict) else str(design),
+        active_bounds=local)
 
 
 def write_outputs(result, out):
-    """``sensitivity.csv``, ``sensitivity.json`` and ``sensitivity.png`` of a
-    :class:`SensitivityResult`, as one unit."""
+    """``sensitivity.csv``, ``sensitivity.json``, ``sensitivity.png`` and, with a design,
+    ``active-bounds.csv`` of a :class:`SensitivityResult`, as one unit."""
     from ridecli.output import directories, plots, sensitivity_plot, storage
+    from ridecli.studies.active_bounds import UNITS
 
-    directories.commit(out, "sensitivity", {
-        "sensitivity.csv": storage.csv_text(result.rows, csv_columns(result.units)),
-        "sensitivity.json": storage.json_text(result.to_dict()),
-        "sensitivity.png": plots.png(sensitivity_plot.sensitivity_figure(result))})
+    files = {"sensitivity.csv": storage.csv_text(result.rows, csv_columns(result.units)),
+             "sensitivity.json": storage.json_text(result.to_dict()),
+             "sensitivity.png": plots.png(sensitivity_plot.sensitivity_figure(result))}
+    if result.active_bounds is not None:
+        files["active-bounds.csv"] = storage.csv_text(result.active_bounds, csv_columns(UNITS))
+    directories.commit(out, "sensitivity", files)

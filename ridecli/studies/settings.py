@@ -40,7 +40,7 @@ SETTINGS = {
              "road_class": "road.class", "dx": "road.dx", "length": "road.length",
              "method": "road.method"},
     "sensitivity": {**_INPUTS, "run": RECORDED, "method": RECORDED, "samples": RECORDED,
-                    "seed": "run.seed", "out": RECORDED},
+                    "design": RECORDED, "seed": "run.seed", "out": RECORDED},
 }
 
 #: Parameters whose flag is not ``--`` + the name with dashes.

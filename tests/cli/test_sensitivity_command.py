@@ -77,3 +77,29 @@ def test_bad_input_is_one_line_naming_the_field():
         assert completed.returncode == 1, completed.stderr
         assert expected in completed.stderr and "Traceback" not in completed.stderr
         assert len(completed.stderr.strip().splitlines()) == 1
+
+
+def test_at_the_committed_optimum_every_bound_is_active(tmp_path):
+    """results/optimise/best-pso.yaml is the paper's corner (README, Findings): springs at
+    their lower bounds, damper parameters at their upper ones; active-bounds.csv says so."""
+    completed = ride("sensitivity", "--method", "morris", "--samples", "2", "--design",
+                     "results/optimise/best-pso.yaml", "--out", str(tmp_path))
+    assert completed.returncode == 0, completed.stderr
+    with open(tmp_path / "active-bounds.csv") as stream:
+        rows = list(csv.DictReader(stream))
+    assert list(rows[0]) == ["variable", "active", "position [-]", "term", "response",
+                             "elasticity [-]", "gain_per_percent_range [%]"]
+    active = {row["variable"]: row["active"] for row in rows}
+    assert active == {"kfs": "lower", "krs": "lower", **{name: "upper" for name in (
+        "cf1", "cf2", "cf3", "cr1", "cr2", "cr3")}}
+    # at the optimum no bound can be widened at a loss of the objective
+    assert all(float(row["gain_per_percent_range [%]"]) > 0 for row in rows
+               if row["term"] == "objective")
+    check_document(json.loads((tmp_path / "sensitivity.json").read_text()))
+
+
+def test_a_design_without_the_variables_is_one_line():
+    completed = ride("sensitivity", "--design", "configs/quarter-car.yaml")
+    assert completed.returncode == 1
+    assert "configs/quarter-car.yaml" in completed.stderr and "krs" in completed.stderr
+    assert len(completed.stderr.strip().splitlines()) == 1

@@ -14,6 +14,7 @@ are required to be small enough for the comparison to mean something.
 """
 
 import numpy as np
+import pytest
 import yaml
 from conftest import CONFIGS
 
@@ -138,3 +139,50 @@ def test_quarter_car_indices_against_a_quadrature_of_the_exact_solution():
                                                                    "st_conf")}
         within_intervals(found["s1"], found["s1_conf"], s1, 0.1)
         within_intervals(found["st"], found["st_conf"], st, 0.1)
+
+
+def test_active_bounds_and_elasticities_against_the_exact_solution():
+    """The quarter car with a linear damper at k on its lower bound, c inside the box: the
+    bound found active, and each elasticity (x / f) df/dx against the exact frequency solution
+    differentiated here with a step of 1e-4 of the value. The code's steps are 2 % of the range
+    (one-sided at the bound, central inside), so its error is bounded by Taylor's remainder:
+    h |f''| / 2 one-sided and h^2 |f'''| / 6 central; the test allows h |f''| (twice the
+    one-sided bound, f'' from the same exact solution), 1e-4 of f' (the reference's own step)
+    and the production frequency grid's error: 1e-5 of f (tests/validation/test_covariance.py)
+    in each of the two values differenced, 2e-5 x / h in the elasticity."""
+    document = _quarter_car_document()
+    optimise = {"variables": {name: {"path": path, "lower": low, "upper": high}
+                              for name, (path, low, high) in BOX.items()},
+                "objective": {"terms": TERMS}}
+    setup = studies.load_setup(document, sections=("vehicle", "road", "run", "optimise"),
+                               optimise=optimise)
+    at = {"kfs": 150000.0, "cfs": 6500.0}
+    design = yaml.safe_load(yaml.safe_dump(document))
+    design["suspension"]["front"].update(stiffness=at["kfs"], damping=at["cfs"])
+    result = study(setup, "morris", 2, design=design)
+    records = {(row["variable"], row["term"]): row for row in result.active_bounds}
+    assert {name: records[(name, "f1")]["active"] for name in BOX} == {"kfs": "lower",
+                                                                       "cfs": "no"}
+    road = config.to_road(setup.road)
+    for v, name in enumerate(BOX):
+        x = at[name]
+        step = 1e-4 * x
+        nodes = [[at["kfs"]], [at["cfs"]]]
+        nodes[v] = [x - step, x, x + step]
+        values = _grid_responses(document, road, nodes).reshape(len(TERMS), 3)
+        slope = (values[:, 2] - values[:, 0]) / (2 * step)
+        curvature = np.abs(values[:, 2] - 2 * values[:, 1] + values[:, 0]) / step**2
+        span = BOX[name][2] - BOX[name][1]
+        h = 0.02 * span
+        for k, term in enumerate(TERMS):
+            row = records[(name, term)]
+            exact = x / values[k, 1] * slope[k]
+            bound = (x / values[k, 1] * (h * curvature[k] + 1e-4 * abs(slope[k]))
+                     + 2e-5 * x / h)
+            assert row["elasticity"] == pytest.approx(exact, abs=bound), (name, term)
+            if row["active"] == "lower":  # moving the lower bound down by 1 % of the range
+                gain = 100 * slope[k] * 0.01 * span / values[k, 1]
+                assert row["gain_per_percent_range"] == pytest.approx(
+                    gain, abs=100 * 0.01 * span * bound / x)
+            else:
+                assert row["gain_per_percent_range"] is None
