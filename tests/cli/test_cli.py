@@ -40,6 +40,8 @@ def test_readme_command_runs(command, tmp_path):
                       str(tmp_path / "paper")]
     if name == "optimise":  # a small budget; the last option given wins
         arguments += ["--budget", "60", "--final-realisations", "2", *SHORT]
+    if name == "sensitivity":  # a small sample; the last option given wins
+        arguments += ["--samples", "4"]
     arguments = [str(tmp_path / a) if previous == "--out" else a  # outputs into tmp_path
                  for previous, a in zip(["", *arguments], arguments, strict=False)]
     result = ride(*arguments)
