@@ -15,6 +15,7 @@ one seed, so the same seed gives the same indices to the bit.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -91,7 +92,10 @@ def sample(method, lower, upper, samples, seed):
     problem = _salib_problem(lower, upper)
     rng = np.random.default_rng(np.random.SeedSequence([seed, 0]))
     if method == "sobol":
-        return sobol.sample(problem, samples, calc_second_order=False, scramble=True, seed=rng)
+        with warnings.catch_warnings():  # the caller notes a sample that is not a power of 2
+            warnings.filterwarnings("ignore", "The balance properties", UserWarning)
+            return sobol.sample(problem, samples, calc_second_order=False, scramble=True,
+                                seed=rng)
     return morris.sample(problem, samples, num_levels=MORRIS_LEVELS, seed=rng)
 
 
