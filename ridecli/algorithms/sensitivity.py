@@ -138,7 +138,8 @@ def analyse(method, lower, upper, designs, responses, seed):
     return Indices(method=method, values=values, evaluations=len(designs))
 
 
-def indices(function, lower, upper, method="sobol", samples=1024, seed=0, batch=None):
+def indices(function, lower, upper, method="sobol", samples=1024, seed=0, batch=None,
+            progress=None):
     """Sensitivity indices of a batched function over a box.
 
     Parameters
@@ -152,6 +153,8 @@ def indices(function, lower, upper, method="sobol", samples=1024, seed=0, batch=
     seed : int
     batch : int, optional
         Designs per call of ``function`` (default: all at once).
+    progress : callable, optional
+        ``progress(done, total)`` after each call of ``function``.
 
     Returns
     -------
@@ -161,7 +164,11 @@ def indices(function, lower, upper, method="sobol", samples=1024, seed=0, batch=
         raise ValueError(f"expected a method of {', '.join(METHODS)}, got {method!r}")
     designs = sample(method, lower, upper, samples, seed)
     size = batch or len(designs)
-    responses = np.concatenate([np.asarray(function(designs[i:i + size]), dtype=float)
-                                .reshape(len(designs[i:i + size]), -1)
-                                for i in range(0, len(designs), size)])
+    parts = []
+    for start in range(0, len(designs), size):
+        chunk = designs[start:start + size]
+        parts.append(np.asarray(function(chunk), dtype=float).reshape(len(chunk), -1))
+        if progress is not None:
+            progress(start + len(chunk), len(designs))
+    responses = np.concatenate(parts)
     return analyse(method, lower, upper, designs, responses, seed)

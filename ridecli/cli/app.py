@@ -429,9 +429,17 @@ def sensitivity(
                                    sections=("vehicle", "road", "run", "optimise"))
         if out is not None:
             claim(out)
+        reported = [0]
+
+        def progress(done, total):  # a plain line per tenth of the evaluations
+            tenth = 10 * done // total
+            if tenth > reported[0]:
+                reported[0] = tenth
+                report.say(f"sensitivity: {10 * tenth}% ({done}/{total} evaluations)")
+
         with report.timed("sensitivity"):
             result = study.sensitivity(setup, (method or options.SensitivityMethod.sobol).value,
-                                       samples, design)
+                                       samples, design, progress)
         if out is not None:
             study.write_outputs(result, out)
             extra = ", active-bounds.csv" if result.active_bounds is not None else ""

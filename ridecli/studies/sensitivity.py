@@ -130,7 +130,7 @@ def _columns(problem):
             for s in range(len(problem.speeds_kmh))]
 
 
-def sensitivity(setup, method="sobol", samples=None, design=None):
+def sensitivity(setup, method="sobol", samples=None, design=None, progress=None):
     """Sensitivity indices of the setup's optimisation terms to its variables.
 
     Parameters
@@ -144,6 +144,8 @@ def sensitivity(setup, method="sobol", samples=None, design=None):
     design : path or mapping, optional
         A vehicle (e.g. ``best-pso.yaml`` of ``ride optimise``): adds its active bounds and
         local elasticities (:mod:`ridecli.studies.active_bounds`).
+    progress : callable, optional
+        ``progress(done, total)`` designs evaluated, after each batch of :data:`BATCH`.
 
     Returns
     -------
@@ -174,7 +176,7 @@ def sensitivity(setup, method="sobol", samples=None, design=None):
         return np.stack([terms[:, s, i] / reference[s, i] for i, s, _, _ in columns], axis=1)
 
     found = indices.indices(responses, problem.lower, problem.upper, method, samples,
-                            setup.run.seed, batch=BATCH)
+                            setup.run.seed, batch=BATCH, progress=progress)
     optimise = setup.optimise
     names = list(optimise.variables)
     rows = []
