@@ -370,6 +370,97 @@ def reproduce(
                    + (f" in {total:.1f} s" if report.verbose else ""))
 
 
+def _sensitivity_columns(result):
+    """Terminal columns of ``ride sensitivity``: variable, term, then each index with its
+    interval."""
+    from ridecli.cli import render
+
+    keys = [key for key in result.units if key not in ("variable", "term", "response",
+                                                       "speed_kmh")]
+    shown = [key for key in keys if not key.endswith("_conf")]
+    several = len({record["speed_kmh"] for record in result.responses}) > 1
+    columns = [render.Column("variable", lambda row: row["variable"], text=True),
+               render.Column("term", lambda row: f"{row['term']} {row['response']}" + (
+                   f" @{row['speed_kmh']:g}km/h" if several else ""), text=True)]
+    for key in shown:
+        columns.append(render.Column(f"{key}\n[{result.units[key]}]", lambda row, key=key:
+                                     render.value_text(row[key], row.get(f"{key}_conf"),
+                                                       digits=3)))
+    return columns
+
+
+def _active_bound_columns():
+    """Terminal columns of the active-bounds table of ``ride sensitivity --design``."""
+    from ridecli.cli import render
+
+    return [render.Column("variable", lambda row: row["variable"], text=True),
+            render.Column("active", lambda row: row["active"], text=True),
+            render.Column("term", lambda row: f"{row['term']} {row['response']}", text=True),
+            render.Column("elasticity\n[-]", lambda row: render.value_text(row["elasticity"],
+                                                                          digits=3)),
+            render.Column("gain per 1 %\nmore range [%]", lambda row: render.value_text(
+                row["gain_per_percent_range"], digits=3))]
+
+
+@app.command()
+@reports_errors
+def sensitivity(
+    vehicle: options.VehicleOption = None,
+    road: options.RoadOption = None,
+    config: options.SensitivityConfigOption = None,
+    run: options.OptimiseRunOption = None,
+    method: options.SensitivityMethodOption = None,
+    samples: options.SensitivitySamplesOption = None,
+    design: options.SensitivityDesignOption = None,
+    seed: options.SeedOption = None,
+    set_: options.SetOption = None,
+    json_output: options.JsonOption = False,
+    out: options.SensitivityOutOption = None,
+):
+    """Which variables matter: Sobol indices (or Morris screening) of f1..f5 over the bounds."""
+    arguments = dict(locals())
+    from ridecli import studies
+    from ridecli.cli import render
+    from ridecli.studies import sensitivity as study
+
+    with _reporter() as report:
+        setup = studies.load_setup(vehicle, road, run, set_ or (), optimise=config,
+                                   options=settings.overrides("sensitivity", arguments),
+                                   sections=("vehicle", "road", "run", "optimise"))
+        if out is not None:
+            claim(out)
+        reported = [0]
+
+        def progress(done, total):  # a plain line per tenth of the evaluations
+            tenth = 10 * done // total
+            if tenth > reported[0]:
+                reported[0] = tenth
+                report.say(f"sensitivity: {10 * tenth}% ({done}/{total} evaluations)")
+
+        with report.timed("sensitivity"):
+            result = study.sensitivity(setup, (method or options.SensitivityMethod.sobol).value,
+                                       samples, design, progress)
+        if out is not None:
+            study.write_outputs(result, out)
+            extra = ", active-bounds.csv" if result.active_bounds is not None else ""
+            report.say(f"wrote {out}/sensitivity.csv, sensitivity.json{extra} and "
+                       "sensitivity.png")
+        if json_output:  # its notes are in it
+            return _json(result.to_dict())
+        for note in result.notes:
+            report.note(note)
+        render.show(_console(), f"ride sensitivity: {result.method}, {result.evaluations} "
+                    f"evaluations by {result.evaluation_method} (value±95 % half-width)",
+                    _sensitivity_columns(result), result.rows, index=2,
+                    section=lambda row: (row["term"], row["speed_kmh"]))
+        if result.active_bounds is not None:
+            _console().print()
+            render.show(_console(), f"at {result.design_file or 'the design'}: active bounds, "
+                        "local elasticity (x/f) df/dx, gain in % per 1 % more range",
+                        _active_bound_columns(), result.active_bounds, index=2,
+                        section=lambda row: row["variable"])
+
+
 @app.command()
 @reports_errors
 def warmup():
