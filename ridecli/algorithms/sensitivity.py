@@ -20,6 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ridecli.errors import RideError
+
 #: Sensitivity methods: name -> what it computes.
 METHODS = {"sobol": "Sobol first- and total-order indices (Saltelli sampling)",
            "morris": "Morris elementary-effects screening"}
@@ -69,6 +71,19 @@ def _seed(sequence):
     return int(sequence.generate_state(1, dtype=np.uint32)[0]) | 1
 
 
+def _salib(part):
+    """SALib's ``morris`` and ``sobol`` modules of ``part`` (``sample`` or ``analyze``), or one
+    clear line saying how to get SALib (an optional extra: it brings pandas)."""
+    import importlib
+
+    try:
+        return tuple(importlib.import_module(f"SALib.{part}.{name}")
+                     for name in ("morris", "sobol"))
+    except ImportError:
+        raise RideError("ride sensitivity needs SALib: pip install 'ridecli[sensitivity]'") \
+            from None
+
+
 def sample(method, lower, upper, samples, seed):
     """The designs a method evaluates.
 
@@ -87,8 +102,7 @@ def sample(method, lower, upper, samples, seed):
     ndarray (n, d)
         ``N (d + 2)`` designs for Sobol, ``N (d + 1)`` for Morris.
     """
-    from SALib.sample import morris, sobol
-
+    morris, sobol = _salib("sample")
     problem = _salib_problem(lower, upper)
     rng = np.random.default_rng(np.random.SeedSequence([seed, 0]))
     if method == "sobol":
@@ -114,8 +128,7 @@ def analyse(method, lower, upper, designs, responses, seed):
     -------
     Indices
     """
-    from SALib.analyze import morris, sobol
-
+    morris, sobol = _salib("analyze")
     problem = _salib_problem(lower, upper)
     responses = np.asarray(responses, dtype=float).reshape(len(designs), -1)
     keys = (("s1", "S1"), ("s1_conf", "S1_conf"), ("st", "ST"), ("st_conf", "ST_conf")) \
