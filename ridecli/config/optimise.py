@@ -3,7 +3,7 @@ algorithm's parameters (spec section 6)."""
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
 from pydantic import Field, field_validator, model_validator
 
@@ -157,6 +157,62 @@ class AlgorithmsConfig(Strict):
     de: DifferentialConfig = Field(default_factory=DifferentialConfig)
 
 
+#: ISO 8608 classes: a road case named by one sets ``road.class`` to it.
+ROAD_CLASSES = tuple("ABCDEFGH")
+
+
+class CaseConfig(Strict):
+    """One load case or road of an operating-condition set: config overrides and a weight."""
+
+    weight: NonNegativeFinite = Field(1.0, description="weight of the case [-]")
+    overrides: dict[str, Any] = Field(
+        default_factory=dict, alias="set", description="dotted config path -> value, as "
+        "--set: paths starting with road. address the road config, any other the vehicle")
+
+    @field_validator("overrides")
+    @classmethod
+    def _paths(cls, value):
+        for path in value:
+            parts = path.split(".")
+            if not path or any(not part for part in parts):
+                raise FieldsError(f"expected a dotted config path, got {excerpt(path)}",
+                                  (path,))
+            if parts[0] in ("run", "optimise") or (parts[0] in ("road", "vehicle")
+                                                   and len(parts) == 1):
+                raise FieldsError(f"expected a vehicle or road.* path, got {excerpt(path)}",
+                                  (path,))
+        return value
+
+
+class ConditionsConfig(Strict):
+    """An operating-condition set: every combination of a load case, a road and an objective
+    speed is a condition, weighted by the product of their weights; the objective is an
+    aggregate over the conditions and every constraint must hold at every condition."""
+
+    aggregate: Literal["mean", "mean_sd", "worst"] = Field(
+        "mean", description="mean: the weighted mean of the conditions' objectives; mean_sd: "
+        "that plus k weighted standard deviations; worst: their maximum")
+    k: NonNegativeFinite = Field(1.0, description="standard deviations of mean_sd [-]")
+    loads: dict[str, CaseConfig] = Field(
+        default_factory=lambda: {"nominal": CaseConfig()},
+        description="load cases: name -> weight and vehicle overrides")
+    roads: dict[str, CaseConfig] = Field(
+        default_factory=lambda: {"nominal": CaseConfig()},
+        description="roads: name -> weight and overrides; a name A-H sets road.class")
+    speed_weights: list[NonNegativeFinite] | None = Field(
+        None, description="weight of each objective speed, default 1")
+
+    @field_validator("loads", "roads")
+    @classmethod
+    def _cases(cls, value):
+        if not value:
+            raise ValueError("expected at least one case (name: {weight: w, set: {...}}), got "
+                             "none")
+        if all(case.weight == 0 for case in value.values()):
+            raise ValueError("expected a positive weight of at least one case, got all 0")
+        return value
+
+
 class OptimiseConfig(Strict):
     """The optimisation problem and its algorithms (spec section 6)."""
 
@@ -169,10 +225,22 @@ class OptimiseConfig(Strict):
     workers: PositiveInt = Field(1, le=256, description="local processes evaluating each "
                                  "batch; at most 256, more than any host has cores")
     algorithms: AlgorithmsConfig = Field(default_factory=AlgorithmsConfig)
+    conditions: ConditionsConfig | None = Field(
+        None, description="operating-condition set; absent: the one condition of the "
+        "vehicle and road configs at the objective speeds")
 
     @model_validator(mode="after")
     def _variables(self):
         if not self.variables:
             raise FieldsError("give at least one design variable", ("variables",))
+        weights = self.conditions.speed_weights if self.conditions is not None else None
+        if weights is not None:
+            speeds = self.objective.speeds
+            if len(weights) != len(speeds):
+                raise FieldsError(f"expected a weight per objective speed ({len(speeds)}), got "
+                                  f"{len(weights)}", ("conditions", "speed_weights"))
+            if not any(weights):
+                raise FieldsError("expected a positive weight of at least one speed, got all "
+                                  "0", ("conditions", "speed_weights"))
         return self
 

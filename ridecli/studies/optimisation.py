@@ -2,7 +2,8 @@
 equal budget with checkpoints, the time-domain re-evaluation of the results, Table 3.
 
 Output files (``write_outputs``): ``table3.csv``/``.json``, ``convergence.csv``/``.png``,
-``constraints.csv`` and ``best-<algo>.yaml``, written as one unit (``ridecli.output.directories``);
+``constraints.csv``, ``best-<algo>.yaml`` and, with an operating-condition set, ``conditions.csv``,
+written as one unit (``ridecli.output.directories``);
 ``run.json`` (the resolved settings) and ``checkpoints/<algo>.npz`` (evaluation journals)
 while a run is unfinished.
 """
@@ -22,6 +23,7 @@ from ridecli.algorithms.executors import ProcessExecutor, SerialExecutor
 from ridecli.errors import ConfigError, SimulationError
 from ridecli.output import storage
 from ridecli.responses import unit_of
+from ridecli.studies import conditions
 from ridecli.studies.optimisation_results import OptimisationResult, OptimiseResult
 from ridecli.studies.problem import SuspensionProblem
 from ridecli.studies.results import csv_columns, snake
@@ -32,7 +34,12 @@ CHECKPOINTS = "checkpoints"
 
 def build_problem(setup, method=None, realisations=None):
     """The suspension problem of a setup (its optimise config), optionally with another
-    method or number of realisations (the final time-domain re-evaluation)."""
+    method or number of realisations (the final time-domain re-evaluation); with
+    ``conditions`` in the optimise config the :class:`~ridecli.studies.conditions.RobustProblem`
+    over them."""
+    if setup.optimise.conditions is not None:
+        return conditions.robust_problem(
+            setup, lambda single: build_problem(single, method, realisations))
     optimise = setup.optimise
 
     def source(*path):  # the optimise file, or the override that set the field
@@ -227,9 +234,7 @@ def table3(setup, problem, results, final):
             raise final
         checked = final.details(designs, failures="report")  # a design RK4 cannot run: a note
         reasons = checked["reasons"]
-        per_realisation = final.objective(np.stack(  # the objective on each road, (n, R)
-            [np.moveaxis(checked["evaluation"].samples[key], 2, 1) * factor
-             for key, factor in final.terms.values()], axis=-1))
+        per_realisation = final.realisation_objectives(checked)  # on each road, (n, R)
     except SimulationError as error:
         checked, reasons = None, [str(error)] * len(designs)
     units = problem.build.units(optimise.variables)
@@ -286,12 +291,17 @@ def table3(setup, problem, results, final):
         notes.append("road.method file: a measured road is one realisation; the time-domain "
                      f"evaluations drove it once, not up to {asked} times, so they have no "
                      "standard errors")
+    summary = {"mode": optimise.objective.mode, "method": optimise.objective.method,
+               "speeds_kmh": problem.speeds_kmh, "unit": objective_unit,
+               "final_realisations": optimise.final_realisations}
+    condition_rows = condition_units = None
+    if isinstance(problem, conditions.RobustProblem):
+        summary.update(aggregate=problem.how, k=problem.k, conditions=len(problem.conditions))
+        condition_rows, condition_units = conditions.condition_records(problem, labels, found)
     return OptimiseResult(
         config=setup.documents, seed=setup.run.seed, units=table_units, rows=rows, notes=notes,
-        budget=optimise.budget,
-        objective={"mode": optimise.objective.mode, "method": optimise.objective.method,
-                   "speeds_kmh": problem.speeds_kmh, "unit": objective_unit,
-                   "final_realisations": optimise.final_realisations},
+        budget=optimise.budget, objective=summary,
+        conditions=condition_rows, condition_units=condition_units,
         terms=_term_records(problem, term_units),
         variables=[{"name": name, "path": v.path, "unit": unit, "lower": v.lower,
                     "upper": v.upper, "original": float(original)}
@@ -398,6 +408,8 @@ def write_outputs(run, directory, convergence_png):
                   "(docs/model.md).\n"
                   f"Use it with: ride simulate --vehicle best-{name}.yaml")
         files[f"best-{name}.yaml"] = configuration.yaml_text(vehicle, header)
+    if run.conditions is not None:
+        files["conditions.csv"] = conditions.conditions_csv(run)
     directories.commit(directory, "optimise", files)
     shutil.rmtree(directory / CHECKPOINTS, ignore_errors=True)
     (directory / MANIFEST).unlink(missing_ok=True)

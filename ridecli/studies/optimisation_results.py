@@ -112,6 +112,13 @@ class OptimiseResult(Result):
         Per design, evaluation method and constraint (``unit`` that of value and limits).
     best_designs : dict
         Algorithm name -> vehicle document of its best design (written as YAML, not JSON).
+    conditions : list of dict or None
+        With an operating-condition set: per design of Table 3 and condition, ``design``,
+        ``condition``, ``load``, ``road``, ``speed_kmh``, ``weight``, the condition's
+        ``objective``, each term (in its response's unit) and ``feasible`` (every constraint
+        at that condition); None without one.
+    condition_units : dict or None
+        The units of the ``conditions`` records.
     """
 
     command: ClassVar[str] = "optimise"
@@ -125,6 +132,8 @@ class OptimiseResult(Result):
     convergence: list = field(default_factory=list)
     constraints: list = field(default_factory=list)
     best_designs: dict = field(default_factory=dict)
+    conditions: list | None = None
+    condition_units: dict | None = None
 
     def header(self):
         return {"algorithms": list(self.results), "budget": self.budget,
@@ -139,7 +148,8 @@ class OptimiseResult(Result):
                 "results": ([result.to_dict() for result in self.results.values()],
                             result_units),
                 "convergence": (self.convergence, {"best": unit, "best_feasible": unit}),
-                "constraints": (self.constraints, None)}
+                "constraints": (self.constraints, None),
+                "conditions": (self.conditions, self.condition_units)}
 
     @classmethod
     def from_dict(cls, document):
@@ -155,7 +165,8 @@ class OptimiseResult(Result):
                        if entry["algorithm"] == record["label"]]
             results[record["algorithm"]] = OptimisationResult(
                 variables=names, x=[record[name] for name in names], history=history, **values)
-        return super().from_dict({**document, "results": results})
+        units = document.get("section_units", {}).get("conditions")
+        return super().from_dict({**document, "results": results, "condition_units": units})
 
     @property
     def original(self):

@@ -220,6 +220,12 @@ class SuspensionProblem:
         scaled = terms / self.reference if normalised else terms
         return np.mean(np.sum(scaled * self.weights, axis=-1), axis=-1)
 
+    def realisation_objectives(self, found):
+        """The objective on each road realisation (n, R) from time-domain :meth:`details`."""
+        return self.objective(np.stack(
+            [np.moveaxis(found["evaluation"].samples[key], 2, 1) * factor
+             for key, factor in self.terms.values()], axis=-1))
+
     def evaluate(self, designs):
         """Objectives (n,) and normalised constraint values (n, m), ``g <= 0`` feasible.
 
