@@ -34,6 +34,13 @@ COMMANDS = {
     "optimise": ["optimise", "--algo", "pso,direct", "--budget", "40",
                  "--final-realisations", "2", "--set", "run.duration=4",
                  "--set", "run.transient=1"],
+    "optimise-robust": ["optimise", "--algo", "pso", "--budget", "20", "--final-realisations",
+                        "1", "--vehicle", str(ROOT / "configs" / "quarter-car.yaml"),
+                        "--config", str(ROOT / "configs" / "optimise-quarter-car.yaml"),
+                        "--speeds", "40,80", "--set", "run.duration=4", "--set",
+                        "run.transient=1", "--set", "optimise.conditions={loads: {laden: {}, "
+                        "unladen: {set: {bodies.body.mass: 1400, static_load.front: 1400}}}, "
+                        "roads: {B: {}, D: {}}, aggregate: worst}"],
 }
 
 
