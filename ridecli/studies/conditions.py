@@ -100,6 +100,11 @@ def expand(setup):
                     name=snake(f"{load}_{road}_{speed:g}kmh"), load=load, road=road,
                     speed_kmh=speed, weight=load_case.weight * road_case.weight * speed_weight,
                     overrides=tuple(cases["loads"][load] + cases["roads"][road])))
+    names = [condition.name for condition in found]
+    twice = next((name for name in names if names.count(name) > 1), None)
+    if twice is not None:
+        raise ConfigError(f"{label}: [conditions] expected case names that make distinct "
+                          f"condition names, got {twice!r} twice; rename a load or road case")
     return found
 
 
@@ -178,6 +183,9 @@ class RobustProblem:
     terms : dict
         Empty: Table 3 reports the aggregate; each term at each condition is in
         :func:`condition_records`.
+    reference_constraints : list of Constraint
+        The original design's constraints at the first condition (every condition has as
+        many, in the same order).
     """
 
     def __init__(self, conditions, problems, how="mean", k=1.0):
@@ -194,6 +202,11 @@ class RobustProblem:
         self.terms = {}
         self.weights = np.zeros(0)
         self.failures = {}
+        self.reference_constraints = first.reference_constraints
+        counts = {len(problem.reference_constraints) for problem in self.problems}
+        if len(counts) > 1:  # an override made an axle's constraints appear or vanish
+            raise ConfigError(f"conditions: expected the same constraints at every condition, "
+                              f"got {', '.join(map(str, sorted(counts)))} of them")
 
     @property
     def speeds_kmh(self):

@@ -298,6 +298,9 @@ def table3(setup, problem, results, final):
     if isinstance(problem, conditions.RobustProblem):
         summary.update(aggregate=problem.how, k=problem.k, conditions=len(problem.conditions))
         condition_rows, condition_units = conditions.condition_records(problem, labels, found)
+        notes.append(f"objective: the {problem.how} of eq. (22) over {len(problem.conditions)} "
+                     "conditions, feasible only at every one; each term at each condition is "
+                     "in the conditions section (conditions.csv with --out)")
     return OptimiseResult(
         config=setup.documents, seed=setup.run.seed, units=table_units, rows=rows, notes=notes,
         budget=optimise.budget, objective=summary,

@@ -149,6 +149,9 @@ def test_robust_run_writes_the_conditions_table(tmp_path):
     ({"loads": {"a": {"set": {"suspension.front.stiffness": 4e5}}}},
      "[conditions -> loads -> a -> set -> suspension.front.stiffness] expected a field that "
      "is no design variable, got that of 'kfs'"),
+    ({"loads": {"a_b": {}, "a": {}}, "roads": {"c": {}, "b_c": {}}},
+     ": [conditions] expected case names that make distinct condition names, got "
+     "'a_b_c_60kmh' twice"),
     ({"roads": {"X": {"set": {"road.class": "Z"}}}},
      "conditions.roads.X: [class] Input should be 'A'"),
 ])
