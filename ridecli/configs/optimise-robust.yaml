@@ -39,5 +39,5 @@ conditions:
     B: {weight: 1}
     C: {weight: 2, set: {constraints.dtl_max: 0.5}}
     D: {weight: 1, set: {constraints.dtl_max: 1.0}}
-budget: 1000              # model evaluations per algorithm (each 18 conditions)
+budget: 1500              # model evaluations per algorithm (each 18 conditions); PSO converges by 1200
 final_realisations: 4     # time-domain check: 18 conditions x 4 roads per design

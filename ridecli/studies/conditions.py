@@ -177,6 +177,9 @@ class RobustProblem:
     how : {"mean", "mean_sd", "worst"}
     k : float
         Standard deviations of ``mean_sd``.
+    build : VehicleBuilder, optional
+        Design values -> the vehicle as configured, without any case's overrides (the best
+        designs' files); default the first condition's.
 
     Attributes
     ----------
@@ -188,14 +191,15 @@ class RobustProblem:
         many, in the same order).
     """
 
-    def __init__(self, conditions, problems, how="mean", k=1.0):
+    def __init__(self, conditions, problems, how="mean", k=1.0, build=None):
         self.conditions = list(conditions)
         self.problems = list(problems)
         self.how = how
         self.k = k
         self.condition_weights = np.array([c.weight for c in self.conditions])
         first = self.problems[0]
-        self.build, self.lower, self.upper = first.build, first.lower, first.upper
+        self.build = build if build is not None else first.build
+        self.lower, self.upper = first.lower, first.upper
         self.original = first.original
         self.settings = first.settings
         self.term_names = list(first.terms)
@@ -261,7 +265,9 @@ def robust_problem(setup, single):
     conditions = expand(setup)
     problems = [single(condition_setup(setup, condition)) for condition in conditions]
     spec = setup.optimise.conditions
-    return RobustProblem(conditions, problems, spec.aggregate, spec.k)
+    builder = configuration.VehicleBuilder(setup.documents["vehicle"], setup.optimise.variables,
+                                           setup.source_of("optimise", "variables"))
+    return RobustProblem(conditions, problems, spec.aggregate, spec.k, builder)
 
 
 def condition_records(problem, labels, found):

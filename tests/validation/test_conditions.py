@@ -167,3 +167,15 @@ def test_bad_condition_sets_are_one_line_errors(tmp_path, conditions, expected):
     assert "\n" not in line and "Traceback" not in line, result.stderr
     assert line.startswith(f"error: {path}"), line
     assert expected in line, line
+
+
+def test_best_designs_are_the_vehicle_as_configured():
+    """best-<algo>.yaml is the configured vehicle with the design, whichever case is first."""
+    setup = load_setup(vehicle=QUARTER, optimise=QUARTER_OPTIMISE, sections=SECTIONS,
+                       overrides=["optimise.conditions={loads: {light: {set: "
+                                  "{bodies.body.mass: 1400, static_load.front: 1400}}}}"])
+    problem = build_problem(setup)
+    document = problem.build.document_of(problem.upper)
+    assert document["bodies"]["body"]["mass"] == 2000  # configs/quarter-car.yaml's
+    assert document["static_load"]["front"] == 2000
+    assert document["suspension"]["front"]["stiffness"] == problem.upper[0]
