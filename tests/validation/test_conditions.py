@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import CONFIGS, ride
+from conftest import CONFIGS, interrupt_when, ride
 
 from ridecli.studies import load_setup
 from ridecli.studies.conditions import RobustProblem
@@ -179,3 +179,21 @@ def test_best_designs_are_the_vehicle_as_configured():
     assert document["bodies"]["body"]["mass"] == 2000  # configs/quarter-car.yaml's
     assert document["static_load"]["front"] == 2000
     assert document["suspension"]["front"]["stiffness"] == problem.upper[0]
+
+
+def test_a_robust_run_resumes_after_ctrl_c_to_the_same_result(tmp_path):
+    out = tmp_path / "run"
+    arguments = ["optimise", "--algo", "ga,pso", "--budget", "120", "--final-realisations", "1",
+                 "--vehicle", str(QUARTER), "--config", str(QUARTER_OPTIMISE), "--speeds",
+                 "40,80", "--set", CONDITIONS % ", aggregate: worst"]
+    code, stderr = interrupt_when([*arguments, "--out", out], out / "checkpoints" / "pso.npz")
+    assert code == 130, stderr
+    resumed = ride("optimise", "--resume", str(out), "--json")
+    assert resumed.returncode == 0, resumed.stderr
+    reference = ride(*arguments, "--json")
+    first, second = json.loads(resumed.stdout), json.loads(reference.stdout)
+    for document in (first, second):
+        for record in document["rows"] + document["results"]:
+            record.pop("wall_time")
+    for key in ("rows", "results", "conditions", "constraints"):
+        assert first[key] == second[key], key
