@@ -36,6 +36,8 @@ from ridecli.config.loading import (
 )
 from ridecli.config.messages import setter
 from ridecli.config.optimise import OptimiseConfig
+from ridecli.config.pareto import ParetoConfig
+from ridecli.config.pareto import objective_keys as pareto_keys
 from ridecli.config.road import RoadConfig
 from ridecli.config.run import DEFAULT_STROKE, RunConfig, StrokeConfig
 from ridecli.config.vehicle import ConstraintConfig, VehicleConfig
@@ -49,6 +51,8 @@ __all__ = [
     "DEFAULT_STROKE",
     "ConstraintConfig",
     "OptimiseConfig",
+    "ParetoConfig",
+    "pareto_keys",
     "Override",
     "RoadConfig",
     "RunConfig",

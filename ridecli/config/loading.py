@@ -16,6 +16,7 @@ from pydantic import ValidationError
 from ridecli import reading
 from ridecli.config.messages import describe, format_error, location, path_text
 from ridecli.config.optimise import OptimiseConfig
+from ridecli.config.pareto import ParetoConfig
 from ridecli.config.road import RoadConfig
 from ridecli.config.run import RunConfig, StrokeConfig
 from ridecli.config.vehicle import VehicleConfig
@@ -24,7 +25,7 @@ from ridecli.reading import excerpt
 
 #: The schema of each section; a ``--set`` path starting with a section's name addresses it.
 MODELS = {"vehicle": VehicleConfig, "road": RoadConfig, "run": RunConfig,
-          "optimise": OptimiseConfig}
+          "optimise": OptimiseConfig, "pareto": ParetoConfig}
 SECTIONS = tuple(MODELS)
 
 

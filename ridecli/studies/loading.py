@@ -34,12 +34,13 @@ class Setup:
         return owner.label if owner is not None else self.sources.get(section, f"{section} config")
 
 def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None,
-               run_defaults=None, optimise=None, options=(), sections=("vehicle", "road", "run")):
+               run_defaults=None, optimise=None, options=(), sections=("vehicle", "road", "run"),
+               pareto=None):
     """Load the configs (files or built-in defaults) with ``--set`` overrides.
 
     Parameters
     ----------
-    vehicle, road, run, optimise : path, mapping, config model or None
+    vehicle, road, run, optimise, pareto : path, mapping, config model or None
         Each section's YAML file, document or validated config; None: the built-in one.
     overrides : sequence of str
         ``dotted.path=value``.
@@ -70,7 +71,8 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
         if override.section not in sections:  # it would be silently ignored
             raise ConfigError(f"{override.label}: this command reads no {override.section} "
                               f"config (it reads {', '.join(sections)})")
-    files = {"vehicle": vehicle, "road": road, "run": run, "optimise": optimise}
+    files = {"vehicle": vehicle, "road": road, "run": run, "optimise": optimise,
+             "pareto": pareto}
     loaded = {section: configuration.load(section, files[section], parsed)
               for section in sections}
     return Setup(

@@ -93,17 +93,20 @@ class SuspensionProblem:
     source : str or dict
         How errors name the optimise config: a label, or field path (tuple) -> the label of
         the file or override that set that field, with the default at ``()``.
+    damping : {"nonlinear", "equivalent"}
+        The damper model: the links' laws, or their linear ``damping`` coefficients (the
+        method ``frequency`` needs the latter).
     """
 
     def __init__(self, build, lower, upper, original, road, settings, limits,
                  mode="normalised", weights=None, dx=0.01, terms=None,
-                 source="optimise config"):
+                 source="optimise config", damping="nonlinear"):
         self.build = build
         self.lower = np.asarray(lower, dtype=float)
         self.upper = np.asarray(upper, dtype=float)
         self.original = np.asarray(original, dtype=float)
         self.road = road
-        self.settings = replace(settings, damping="nonlinear")
+        self.settings = replace(settings, damping=damping)
         self.limits = limits
         self.mode = mode
         self.terms = objective_terms(terms)

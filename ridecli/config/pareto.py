@@ -1,0 +1,91 @@
+"""The pareto config's schema: design variables, the objectives (response keys, each
+minimised), the constraints kept, how designs are evaluated and the multi-objective
+algorithm's budget (``ride pareto``)."""
+
+from __future__ import annotations
+
+import re
+from typing import Literal
+
+from pydantic import Field, field_validator, model_validator
+
+from ridecli.config.fields import (
+    REALISATION_LIMIT,
+    FieldsError,
+    PositiveInt,
+    SpeedSpec,
+    Strict,
+    StrictInt,
+    parse_speeds,
+)
+from ridecli.config.optimise import VariableConfig
+
+#: The issue's default: f1 vs (f2 + f3) vs (f4 + f5).
+DEFAULT_OBJECTIVES = ["aw_seat", "sws_front+sws_rear", "dtl_front+dtl_rear"]
+
+_KEY = re.compile(r"[a-z][a-z0-9_]*")
+
+
+def objective_keys(objective):
+    """The response keys an objective sums (``sws_front+sws_rear`` -> both)."""
+    return [part.strip() for part in objective.split("+")]
+
+
+class ParetoConfig(Strict):
+    """A multi-objective design study (NSGA-II, or NSGA-III for three or more objectives)."""
+
+    variables: dict[str, VariableConfig]
+    objectives: list[str] = Field(
+        default_factory=lambda: list(DEFAULT_OBJECTIVES),
+        description="each minimised: a response key (aw_seat, sws_front, dtl_rear, ...) or a "
+        "sum of keys of one unit (sws_front+sws_rear), the mean over the speeds")
+    constraints: list[str] | None = Field(
+        None, description="the constraints of eqs. (24)-(26) kept (names as ride simulate "
+        "reports them); default all the vehicle has; [] none")
+    speeds: SpeedSpec = Field([60.0], description="[km/h]; each objective is its mean over them")
+    method: Literal["statlin", "time", "frequency"] = "statlin"
+    damping: Literal["nonlinear", "equivalent"] = "nonlinear"
+    realisations: PositiveInt = Field(1, le=REALISATION_LIMIT,
+                                      description="frozen roads of the time method")
+    algorithm: Literal["auto", "nsga2", "nsga3"] = Field(
+        "auto", description="auto: NSGA-II for two objectives, NSGA-III for more")
+    population: StrictInt = Field(40, ge=4, le=10000, description="designs per generation")
+    budget: PositiveInt = Field(2000, description="model evaluations, exactly")
+    workers: PositiveInt = Field(1, le=256, description="local processes evaluating each batch")
+
+    @field_validator("speeds", mode="before")
+    @classmethod
+    def _parse_speeds(cls, value):
+        return parse_speeds(value)
+
+    @field_validator("objectives", mode="before")
+    @classmethod
+    def _split(cls, value):
+        if isinstance(value, str):  # --objectives aw_seat,dtl_rear
+            value = [part for part in value.split(",")]
+        return value
+
+    @field_validator("objectives")
+    @classmethod
+    def _objectives(cls, value):
+        if len(value) < 2:
+            raise ValueError(f"expected at least two objectives (a front needs a trade-off), "
+                             f"got {len(value)}")
+        for objective in value:
+            for key in objective_keys(objective):
+                if not _KEY.fullmatch(key):
+                    raise ValueError(f"expected response keys such as aw_seat or "
+                                     f"sws_front+sws_rear, got {objective!r:.40}")
+        if len(set(value)) < len(value):
+            raise ValueError("expected each objective once, got one twice")
+        return [objective.replace(" ", "") for objective in value]
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        if not self.variables:
+            raise FieldsError("give at least one design variable", ("variables",))
+        if self.method == "frequency" and self.damping == "nonlinear":
+            raise FieldsError("method 'frequency' solves the linear model: use damping "
+                              "'equivalent', or method 'statlin' or 'time' for the nonlinear "
+                              "dampers", ("method",), ("damping",))
+        return self

@@ -1,0 +1,294 @@
+"""``ride pareto`` as library functions: the multi-objective problem from the configs (design
+variables, objectives that are response keys or sums of them, the constraints kept), the
+NSGA-II/III run with its checkpoint, and the front with its knee and extremes.
+
+Output files (:func:`write_outputs`): ``pareto.csv``/``.json``, ``evaluations.csv``,
+``convergence.csv``/``.png``, ``pareto.png`` and ``design-<k>.yaml`` (the knee and the
+extreme of each objective), written as one unit; ``pareto-run.json`` (the resolved settings)
+and ``pareto-checkpoint.npz`` (the evaluation journal) while a run is unfinished.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+from ridecli import config as configuration
+from ridecli.algorithms import pareto as moo
+from ridecli.algorithms.executors import ProcessExecutor, SerialExecutor
+from ridecli.errors import ConfigError, SimulationError
+from ridecli.output import storage
+from ridecli.responses import unit_of
+from ridecli.studies.optimisation import best_design
+from ridecli.studies.pareto_results import ParetoResult, objective_column
+from ridecli.studies.problem import SuspensionProblem
+
+MANIFEST = "pareto-run.json"
+CHECKPOINT = "pareto-checkpoint.npz"
+#: Reference point of the hypervolume in objectives scaled to [0, 1] over the final front.
+REFERENCE = 1.1
+
+
+class ParetoProblem:
+    """Design vectors -> objectives (n, M) in their response units and the kept constraints
+    (n, m) normalised, ``<= 0`` feasible (picklable, for worker processes).
+
+    Parameters
+    ----------
+    suspension : SuspensionProblem
+        With a term per response key the objectives use (mode ``raw``).
+    objectives : list of str
+        Response keys or sums of keys (``sws_front+sws_rear``).
+    kept : list of int
+        Indices of the constraints kept among the suspension problem's.
+    """
+
+    def __init__(self, suspension, objectives, kept):
+        self.suspension = suspension
+        self.objectives = list(objectives)
+        self.kept = list(kept)
+        self.lower, self.upper = suspension.lower, suspension.upper
+        keys = list(suspension.terms)
+        # F = terms (SI) averaged over speeds @ sums: each term back to its response's unit
+        self.sums = np.zeros((len(keys), len(objectives)))
+        for j, objective in enumerate(objectives):
+            for key in configuration.pareto_keys(objective):
+                self.sums[keys.index(key), j] += 1 / suspension.terms[key][1]
+
+    @property
+    def constraint_names(self):
+        """Names of the kept constraints."""
+        return [self.suspension.reference_constraints[i].name for i in self.kept]
+
+    def evaluate(self, designs):
+        """Objectives (n, M) and kept constraint values (n, m) of a batch; a design without a
+        result has ``+inf`` in both (with statlin a failed batch is evaluated again one design
+        at a time, to find the designs without a result)."""
+        designs = np.atleast_2d(designs)
+        try:
+            found = self.suspension.details(designs, failures="report")
+        except SimulationError:
+            if self.suspension.settings.method == "time" or len(designs) == 1:
+                if len(designs) > 1:
+                    raise
+                return (np.full((1, len(self.objectives)), np.inf),
+                        np.full((1, len(self.kept)), np.inf))
+            parts = [self.evaluate(design[None]) for design in designs]
+            return (np.concatenate([F for F, _ in parts]),
+                    np.concatenate([G for _, G in parts]))
+        F = found["terms"].mean(axis=1) @ self.sums
+        G = np.full((len(designs), len(self.kept)), np.inf)
+        for d, (row, reason) in enumerate(zip(found["constraints"], found["reasons"],
+                                              strict=True)):
+            if reason is not None:
+                F[d] = np.inf
+            else:
+                G[d] = [row[i].normalised for i in self.kept]
+        return F, G
+
+
+def load_config(setup):
+    """The validated pareto config of a setup (loaded with the ``pareto`` section)."""
+    return configuration.validate("pareto", setup.documents["pareto"],
+                                  setup.sources.get("pareto", "pareto config"))
+
+
+def build_problem(setup, config):
+    """The :class:`ParetoProblem` of a setup and its pareto config; ConfigError naming the
+    field when a variable, objective or constraint does not fit the vehicle."""
+    def source(*path):
+        return setup.source_of("pareto", *path)
+
+    builder = configuration.VehicleBuilder(setup.documents["vehicle"], config.variables,
+                                           source("variables"))
+    lower = np.array([v.lower for v in config.variables.values()])
+    upper = np.array([v.upper for v in config.variables.values()])
+    for name, value, low, high in zip(config.variables, builder.original, lower, upper,
+                                      strict=True):
+        if not low <= value <= high:
+            raise ConfigError(f"{source('variables', name)}: [variables -> {name}] the original "
+                              f"value {value:g} lies outside the bounds [{low:g}, {high:g}]")
+    for values in (lower, upper):
+        builder.config(values, source="pareto config: a corner of the bounds")
+    for i, objective in enumerate(config.objectives):
+        units = set()
+        for key in configuration.pareto_keys(objective):
+            try:
+                units.add(unit_of(key))
+            except KeyError:
+                units.add(None)  # not a response: refused against the vehicle's below
+        if len(units) > 1:
+            raise ConfigError(f"{source('objectives')}: [objectives -> {i}] expected a sum of "
+                              f"responses of one unit, got {objective} ("
+                              f"{', '.join(sorted(str(u) for u in units))})")
+    keys = list(dict.fromkeys(key for objective in config.objectives
+                              for key in configuration.pareto_keys(objective)))
+    settings = replace(configuration.to_run(setup.run),
+                       speeds=np.asarray(config.speeds, dtype=float) / 3.6,
+                       method=config.method, realisations=config.realisations,
+                       damping=config.damping)
+    if setup.road.method == "file":  # a measured road repeated is still one realisation
+        settings = replace(settings, realisations=1)
+    labels = {(): source("objectives"),
+              **{("objective", "terms", key): source("objectives") for key in keys}}
+    try:
+        suspension = SuspensionProblem(builder, lower, upper, builder.original,
+                                       configuration.to_road(setup.road), settings,
+                                       setup.vehicle.constraints, "raw", dx=setup.road.dx,
+                                       terms={key: key for key in keys}, source=labels,
+                                       damping=config.damping)
+    except ConfigError as error:  # its terms are this config's objectives
+        text = str(error)
+        for key in keys:
+            text = text.replace(f"[objective -> terms -> {key}]", "[objectives]")
+        raise ConfigError(text) from None
+    names = [c.name for c in suspension.reference_constraints]
+    chosen = names if config.constraints is None else config.constraints
+    for i, name in enumerate(chosen):
+        if name not in names:
+            raise ConfigError(f"{source('constraints')}: [constraints -> {i}] expected a "
+                              f"constraint of the vehicle ({', '.join(names) or 'none'}), got "
+                              f"{name!r:.40}")
+    return ParetoProblem(suspension, config.objectives, [names.index(n) for n in chosen])
+
+
+def _stamp(setup):
+    return storage.fingerprint(storage.provenance("pareto", setup.documents, setup.run.seed))
+
+
+def pareto(setup, directory=None, resume=False, progress=None):
+    """Run NSGA-II/III on the setup's pareto problem.
+
+    Parameters
+    ----------
+    setup : Setup
+        Loaded with the ``pareto`` section.
+    directory : Path, optional
+        Where ``pareto-run.json`` and the checkpoint go; without it nothing can be resumed.
+    resume : bool
+        Continue from the checkpoint in ``directory``.
+    progress : callable, optional
+        ``progress(name, nfev, budget, front, front)`` after every generation (``front``: the
+        number of feasible nondominated designs so far).
+
+    Returns
+    -------
+    ParetoResult
+    """
+    config = load_config(setup)
+    problem = build_problem(setup, config)
+    stamp = _stamp(setup)
+    checkpoint = Path(directory) / CHECKPOINT if directory is not None else None
+    replay = None
+    if checkpoint is not None and resume and checkpoint.exists():
+        arrays = storage.read_checkpoint(checkpoint, stamp)
+        replay = moo.ParetoRun(arrays["X"], arrays["F"], arrays["G"])
+    elif checkpoint is not None and checkpoint.exists():
+        raise ConfigError(f"{directory}: holds the checkpoint of an unfinished ride pareto run; "
+                          f"continue it with --resume {directory}, or choose another --out")
+    record = storage.provenance("pareto", setup.documents, setup.run.seed)
+
+    def generation(run):
+        if checkpoint is not None:
+            if len(run.generations) == 1 and not resume:
+                storage.atomic_write(Path(directory) / MANIFEST, storage.json_text(record))
+            storage.write_checkpoint(checkpoint, {"X": run.X, "F": run.F, "G": run.G}, stamp)
+        if progress is not None:
+            front = len(moo.nondominated(run.F[run.feasible]))
+            progress("pareto", len(run.X), config.budget, front, front)
+
+    executor = (ProcessExecutor(problem, config.workers) if config.workers > 1
+                else SerialExecutor())
+    try:
+        run = moo.search(problem, len(config.objectives), len(problem.kept), config.budget,
+                         setup.run.seed, config.algorithm, config.population, executor, replay,
+                         generation)
+    except BaseException:
+        if isinstance(executor, ProcessExecutor):
+            executor.close(abort=True)
+        raise
+    executor.close()
+    return assemble(setup, config, problem, run)
+
+
+def _convergence(run, ideal, span):
+    """Hypervolume of the feasible front after each generation, objectives scaled to [0, 1]
+    over the final front, reference :data:`REFERENCE` in each."""
+    reference = np.full(len(ideal), REFERENCE)
+    rows = []
+    for nfev in run.generations:
+        F = run.F[:nfev][run.feasible[:nfev]]
+        front = F[moo.nondominated(F)] if len(F) else F
+        rows.append({"nfev": int(nfev), "front_size": len(front),
+                     "hypervolume": moo.hypervolume((front - ideal) / span, reference)})
+    return rows
+
+
+def assemble(setup, config, problem, run):
+    """The :class:`ParetoResult` of a finished run."""
+    builder = problem.suspension.build
+    units = builder.units(config.variables)
+    columns = [objective_column(o) for o in config.objectives]
+    objective_units = [unit_of(configuration.pareto_keys(o)[0]) for o in config.objectives]
+    feasible = np.flatnonzero(run.feasible)
+    front = feasible[moo.nondominated(run.F[feasible])]
+    front = front[np.lexsort(run.F[front].T[::-1])]  # by the first objective, then the next
+
+    def record(i, **extra):
+        return {"evaluation": int(i), **{n: float(x) for n, x in zip(config.variables,
+                                                                     run.X[i], strict=True)},
+                **{c: float(f) for c, f in zip(columns, run.F[i], strict=True)}, **extra}
+
+    F = run.F[front]
+    ideal, nadir = (F.min(axis=0), F.max(axis=0)) if len(front) else (None, None)
+    chosen = {}
+    if len(front):
+        chosen["knee"] = int(front[moo.knee(F)])
+        for j, column in enumerate(columns):
+            best = np.lexsort(np.vstack([F.sum(axis=1), F[:, j]]))[0]
+            chosen[f"min-{column}"] = int(front[best])
+    violation = np.sum(np.maximum(run.G, 0), axis=1)
+    evaluations = [record(i, violation=float(violation[i]), feasible=bool(run.feasible[i]))
+                   for i in range(len(run.X))]
+    span = np.where(nadir - ideal > 0, nadir - ideal, 1.0) if len(front) else None
+    original_F, _ = problem.evaluate(problem.suspension.original[None])
+    notes = [] if len(front) else ["no feasible design was found: the front is empty"]
+    return ParetoResult(
+        config=setup.documents, seed=setup.run.seed,
+        units={"evaluation": None, **dict(zip(config.variables, units, strict=True)),
+               **dict(zip(columns, objective_units, strict=True))},
+        rows=[record(i) for i in front], notes=notes,
+        algorithm=run.algorithm, budget=config.budget, nfev=len(run.X),
+        method=config.method, damping=config.damping, speeds_kmh=list(config.speeds),
+        objectives=[{"column": c, "objective": o, "unit": u} for c, o, u in
+                    zip(columns, config.objectives, objective_units, strict=True)],
+        constraint_names=problem.constraint_names,
+        original={"evaluation": None, **{n: float(x) for n, x in zip(
+            config.variables, problem.suspension.original, strict=True)},
+                  **{c: float(f) for c, f in zip(columns, original_F[0], strict=True)}},
+        chosen=chosen, evaluations=evaluations,
+        convergence=_convergence(run, ideal, span) if len(front) else [],
+        designs={name: best_design(builder, run.X[i], f"{name} of ride pareto seed "
+                                   f"{setup.run.seed}") for name, i in chosen.items()})
+
+
+def write_outputs(result, directory):
+    """Write the front, every evaluation, convergence, figures and the chosen designs as one
+    unit (:func:`ridecli.output.directories.commit`), then remove the run's checkpoint."""
+    from ridecli.output import directories, pareto_plots
+    from ridecli.studies.pareto_results import csv_files
+
+    directory = Path(directory)
+    files = {**csv_files(result), "pareto.json": storage.json_text(result.to_dict()),
+             "pareto.png": pareto_plots.png(pareto_plots.front_figure(result)),
+             "convergence.png": pareto_plots.png(pareto_plots.convergence_figure(result))}
+    for name, vehicle in result.designs.items():
+        i = result.chosen[name]
+        header = (f"{name} design of ride pareto (seed {result.seed}, evaluation {i}).\n"
+                  f"Use it with: ride simulate --vehicle design-{name}.yaml")
+        files[f"design-{name}.yaml"] = configuration.yaml_text(vehicle, header)
+    directories.commit(directory, "pareto", files)
+    (directory / CHECKPOINT).unlink(missing_ok=True)
+    (directory / MANIFEST).unlink(missing_ok=True)

@@ -1,0 +1,101 @@
+"""The result of ``ride pareto``: the front (one row per nondominated feasible design), every
+evaluation, the hypervolume convergence, the knee and the extremes."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+from ridecli.studies.results import Result, csv_columns, snake
+
+
+def objective_column(objective):
+    """The key of an objective in the rows (``sws_front+sws_rear``: ``sws_front_plus_sws_rear``)."""
+    return "_plus_".join(snake(part) for part in objective.split("+"))
+
+
+#: Units of the convergence records.
+CONVERGENCE_UNITS = {"nfev": None, "front_size": None, "hypervolume": "-"}
+
+
+@dataclass
+class ParetoResult(Result):
+    """``ride pareto``: the rows are the nondominated feasible designs (``evaluation``, the
+    design variables, the objectives), ordered by the first objective.
+
+    Attributes
+    ----------
+    algorithm : str
+        ``nsga2`` or ``nsga3``.
+    budget, nfev : int
+        Evaluations asked for and made (equal).
+    method, damping : str
+    speeds_kmh : list of float
+        Objective speeds [km/h]; each objective is the mean over them.
+    objectives : list of dict
+        ``column`` (its key in the rows), ``objective`` (response keys, ``+`` for a sum),
+        ``unit``.
+    constraint_names : list of str
+        The constraints a feasible design satisfies.
+    original : dict
+        The original design's record (variables and objectives).
+    chosen : dict
+        ``knee`` and ``min-<column>`` -> the evaluation index of that design.
+    evaluations : list of dict
+        Every evaluated design: the row's keys, ``violation`` (sum of the normalised
+        constraints' positive parts) and ``feasible``.
+    convergence : list of dict
+        After each generation: ``nfev``, ``front_size``, ``hypervolume`` of the feasible front
+        so far with the objectives scaled to [0, 1] over the final front, reference 1.1.
+    designs : dict
+        Chosen name -> vehicle document (``ride simulate --vehicle``).
+    """
+
+    command: ClassVar[str] = "pareto"
+
+    algorithm: str = "nsga2"
+    budget: int = 0
+    nfev: int = 0
+    method: str = "statlin"
+    damping: str = "nonlinear"
+    speeds_kmh: list = field(default_factory=list)
+    objectives: list = field(default_factory=list)
+    constraint_names: list = field(default_factory=list)
+    original: dict = field(default_factory=dict)
+    chosen: dict = field(default_factory=dict)
+    evaluations: list = field(default_factory=list)
+    convergence: list = field(default_factory=list)
+    designs: dict = field(default_factory=dict)
+
+    def header(self):
+        return {"algorithm": self.algorithm, "budget": self.budget, "nfev": self.nfev,
+                "method": self.method, "damping": self.damping,
+                "speeds_kmh": self.speeds_kmh, "objectives": self.objectives,
+                "constraint_names": self.constraint_names, "chosen": self.chosen}
+
+    def sections(self):
+        return {"original": ([self.original], self.units),
+                "evaluations": (self.evaluations, self.evaluation_units),
+                "convergence": (self.convergence, CONVERGENCE_UNITS),
+                "designs": (self.designs, None)}
+
+    @property
+    def evaluation_units(self):
+        """Units of the evaluation records."""
+        return {**self.units, "violation": "-", "feasible": None}
+
+    def plot(self):
+        from ridecli.output import pareto_plots
+
+        return pareto_plots.front_figure(self)
+
+
+def csv_files(result):
+    """``pareto.csv``, ``evaluations.csv`` and ``convergence.csv`` of a result (text)."""
+    from ridecli.output import storage
+
+    return {"pareto.csv": storage.csv_text(result.rows, csv_columns(result.units)),
+            "evaluations.csv": storage.csv_text(result.evaluations,
+                                                csv_columns(result.evaluation_units)),
+            "convergence.csv": storage.csv_text(result.convergence,
+                                                csv_columns(CONVERGENCE_UNITS))}
