@@ -14,6 +14,7 @@ _EXPORTS = {
     "compare_damping": "ridecli.api",
     "sweep": "ridecli.api",
     "optimise": "ridecli.api",
+    "pareto": "ridecli.api",
     "suspension_problem": "ridecli.api",
     "Problem": "ridecli.api",
     "Result": "ridecli.studies.results",
@@ -22,6 +23,7 @@ _EXPORTS = {
     "SweepResult": "ridecli.studies.results",
     "OptimisationResult": "ridecli.studies.optimisation_results",
     "OptimiseResult": "ridecli.studies.optimisation_results",
+    "ParetoResult": "ridecli.studies.pareto_results",
     "ConfigError": "ridecli.errors",
     "RideError": "ridecli.errors",
 }

@@ -54,7 +54,8 @@ def _setup(command, configs, values, overrides=(), run_defaults=None):
     return studies.load_setup(
         configs.get("vehicle"), configs.get("road"), configs.get("run"), _overrides(overrides),
         run_defaults=run_defaults, optimise=configs.get("optimise"),
-        options=settings.overrides(command, values), sections=tuple(configs))
+        options=settings.overrides(command, values), sections=tuple(configs),
+        pareto=configs.get("pareto"))
 
 
 def _number_text(value):
@@ -239,6 +240,40 @@ def optimise(algo="all", budget=None, seed=None, config=None, vehicle=None, road
     setup = _optimise_setup(config, vehicle, road, run, speeds, method, objective,
                             realisations, budget, final_realisations, workers, seed, overrides)
     return optimisation.optimise(setup, names)
+
+
+def pareto(config=None, objectives=None, budget=None, seed=None, vehicle=None, road=None,
+           run=None, speeds=None, method=None, damping=None, realisations=None,
+           population=None, algorithm=None, workers=None, overrides=()):
+    """``ride pareto``: the front of nondominated feasible designs by NSGA-II (NSGA-III for
+    three or more objectives), with every evaluation, the knee and the extremes.
+
+    Parameters
+    ----------
+    config : path, mapping or None
+        The pareto config; None: the wide box (``configs/pareto-wide.yaml``).
+    objectives : str or sequence of str, optional
+        Response keys, ``+`` for a sum (``["aw_seat", "dtl_rear"]`` or ``"aw_seat,dtl_rear"``);
+        default the config's.
+    budget : int, optional
+        Model evaluations, exactly; default 2000.
+    speeds, method, damping, realisations, population, algorithm, workers : optional
+        As ``ride pareto``'s options.
+
+    Returns
+    -------
+    ParetoResult
+    """
+    from ridecli.studies import pareto as study
+
+    if objectives is not None and not isinstance(objectives, str):
+        objectives = ",".join(objectives)
+    setup = _setup("pareto", {"vehicle": vehicle, "road": road, "run": run, "pareto": config},
+                   dict(objectives=objectives, budget=budget, seed=seed, speeds=speeds,
+                        method=method, damping=damping, realisations=realisations,
+                        population=population, algorithm=algorithm, workers=workers),
+                   overrides)
+    return study.pareto(setup)
 
 
 class Problem:

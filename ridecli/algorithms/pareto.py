@@ -17,6 +17,7 @@ feasible, a design without a result carrying ``+inf`` objectives and constraints
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from math import comb
 
 import numpy as np
 
@@ -26,9 +27,6 @@ from ridecli.errors import RideError
 #: Stand-in objective value pymoo is told for a design without a result (it is infeasible, so
 #: its objectives do not rank it; a finite value keeps pymoo's crowding arithmetic finite).
 FAILED = 1e300
-
-#: Partitions of NSGA-III's Das-Dennis reference directions by number of objectives.
-PARTITIONS = {3: 12, 4: 8, 5: 6}
 
 
 @dataclass
@@ -93,7 +91,9 @@ def knee(F):
 
 
 def make_algorithm(name, objectives, population, seed):
-    """pymoo's NSGA-II or NSGA-III (``auto``: NSGA-III for three or more objectives)."""
+    """pymoo's NSGA-II or NSGA-III (``auto``: NSGA-III for three or more objectives), the
+    latter with as many Das-Dennis reference directions as the population holds (H partitions
+    give C(H + M - 1, M - 1) directions)."""
     if name == "auto":
         name = "nsga3" if objectives >= 3 else "nsga2"
     if name == "nsga3":
@@ -102,8 +102,11 @@ def make_algorithm(name, objectives, population, seed):
 
         if objectives < 2:
             raise ValueError("NSGA-III needs at least two objectives")
+        partitions = 1  # the most Das-Dennis partitions whose directions fit the population
+        while comb(partitions + objectives, objectives - 1) <= population:
+            partitions += 1
         directions = get_reference_directions("das-dennis", objectives,
-                                              n_partitions=PARTITIONS.get(objectives, 4))
+                                              n_partitions=partitions)
         return name, NSGA3(ref_dirs=directions, pop_size=population, seed=seed)
     from pymoo.algorithms.moo.nsga2 import NSGA2
 

@@ -370,6 +370,87 @@ def reproduce(
                    + (f" in {total:.1f} s" if report.verbose else ""))
 
 
+@app.command("pareto")
+@reports_errors
+def pareto_command(
+    vehicle: options.VehicleOption = None,
+    road: options.RoadOption = None,
+    config: options.ParetoConfigOption = None,
+    run: options.OptimiseRunOption = None,
+    objectives: options.ParetoObjectivesOption = None,
+    speeds: options.ParetoSpeedsOption = None,
+    method: options.ParetoMethodOption = None,
+    damping: options.ParetoDampingOption = None,
+    realisations: options.ParetoRealisationsOption = None,
+    budget: options.ParetoBudgetOption = None,
+    population: options.ParetoPopulationOption = None,
+    algorithm: options.ParetoAlgorithmOption = None,
+    workers: options.WorkersOption = None,
+    seed: options.SeedOption = None,
+    set_: options.SetOption = None,
+    json_output: options.JsonOption = False,
+    out: options.ParetoOutOption = None,
+    resume: options.ParetoResumeOption = None,
+):
+    """Multi-objective fronts (NSGA-II, NSGA-III for 3+ objectives): what comfort costs in
+    working space and tyre load."""
+    arguments = dict(locals())
+    from ridecli import studies
+    from ridecli.cli import render
+    from ridecli.studies import pareto as study
+
+    sections = ("vehicle", "road", "run", "pareto")
+    if resume is not None:
+        _refuse_with_resume("pareto", resume / study.MANIFEST, arguments)
+        record = studies.check_record(resume, study.MANIFEST, "pareto",
+                                      "; a finished run removes it")
+        setup = studies.load_resolved(record["config"], str(resume / study.MANIFEST), sections)
+        out = resume
+    else:
+        setup = studies.load_setup(vehicle, road, run, set_ or (), pareto=config,
+                                   options=settings.overrides("pareto", arguments),
+                                   sections=sections)
+    if out is not None:
+        claim(out)
+    with _reporter() as report:
+        shown = [0]
+
+        def progress(name, nfev, budget, front, _):  # a line per tenth of the budget
+            if nfev * 10 // budget > shown[0]:
+                shown[0] = nfev * 10 // budget
+                report.say(f"pareto: {100 * nfev // budget}% ({nfev}/{budget} evaluations), "
+                           f"{front} nondominated feasible designs")
+
+        try:
+            with report.timed("pareto"):
+                result = study.pareto(setup, out, resume is not None, progress)
+        except KeyboardInterrupt as error:
+            report.close()
+            where = (f"the checkpoint in {out} keeps every finished generation; continue "
+                     f"with: ride pareto --resume {out}") if out is not None else (
+                     "nothing was saved (no --out)")
+            typer.echo(f"interrupted: {where}", err=True)
+            raise typer.Exit(interrupt_code(error)) from None
+        report.close()
+        if out is not None:
+            study.write_outputs(result, out)
+            designs = ", ".join(f"design-{name}.yaml" for name in result.designs)
+            report.say(f"wrote {out}/pareto.csv, pareto.json, evaluations.csv, pareto.png, "
+                       f"convergence.csv, convergence.png{', ' + designs if designs else ''}")
+        if json_output:
+            return _json(result.to_dict())
+        for note in result.notes:
+            report.note(note)
+        chosen = [{"design": "original", **result.original}] + [
+            {"design": name, **result.evaluations[i]} for name, i in result.chosen.items()]
+        columns = [render.Column("design", lambda row: row["design"], text=True)] + [
+            render.Column(f"{key}\n[{unit}]", lambda row, key=key: render.value_text(row[key]))
+            for key, unit in result.units.items() if key != "evaluation"]
+        render.show(_console(), f"ride pareto: {result.algorithm.upper()}, {result.nfev} "
+                    f"evaluations, {len(result.rows)} nondominated feasible designs; the "
+                    "original, the knee and each objective's extreme", columns, chosen)
+
+
 @app.command()
 @reports_errors
 def warmup():

@@ -172,3 +172,38 @@ RoadMethodOption = option(RoadMethod, "--method", "ou (eq. 3, exact discretisati
     "(random-phase harmonics). Default: ou.", "Run settings")
 RoadOutOption = option(Path, "--out", "Directory for road.csv ('distance [m],elevation [m]'). "
     "Default: the CSV on standard output.", "Output", "DIR")
+
+
+# ride pareto
+class ParetoAlgorithm(StrEnum):
+    """Multi-objective algorithms (pymoo)."""
+
+    auto = "auto"
+    nsga2 = "nsga2"
+    nsga3 = "nsga3"
+
+
+ParetoConfigOption = option(Path, "--config", "Pareto YAML (variables and bounds, objectives, "
+    "constraints kept, budget). Default: configs/pareto-wide.yaml, the eight variables in a "
+    "wide box.", "Inputs", "PATH")
+ParetoObjectivesOption = option(str, "--objectives", "Objectives, each minimised: response keys "
+    "(aw_seat, sws_front, dtl_rear, ...), a + sums keys of one unit. Default: "
+    "aw_seat,sws_front+sws_rear,dtl_front+dtl_rear.", "Run settings", "KEYS")
+ParetoSpeedsOption = option(str, "--speeds", "Objective speeds [km/h]: 60, 40,60,80 or "
+    "30:100:10; each objective is their mean. Default: 60.", "Run settings", "SPEEDS")
+ParetoMethodOption = option(Method, "--method", "statlin, time (frozen roads) or frequency "
+    "(exact linear; needs --damping equivalent). Default: statlin.", "Run settings")
+ParetoDampingOption = option(Damping, "--damping", "nonlinear (the damper laws) or equivalent "
+    "(the links' linear damping). Default: nonlinear.", "Run settings")
+ParetoRealisationsOption = option(int, "--realisations", "Frozen roads of the time method. "
+    "Default: 1.", "Run settings", "N")
+ParetoBudgetOption = option(int, "--budget", "Model evaluations, exactly. Default: 2000.",
+                            "Run settings", "N")
+ParetoPopulationOption = option(int, "--population", "Designs per generation. Default: 40.",
+                                "Run settings", "N")
+ParetoAlgorithmOption = option(ParetoAlgorithm, "--algorithm", "nsga2, nsga3 or auto (NSGA-III "
+    "for 3+ objectives). Default: auto.", "Run settings")
+ParetoOutOption = option(Path, "--out", "Directory for pareto.csv/.json, evaluations.csv, "
+    "pareto.png, convergence.csv/.png, design-<k>.yaml and the checkpoint.", "Output", "DIR")
+ParetoResumeOption = option(Path, "--resume", "Continue the interrupted run in this directory "
+    "(its settings come from DIR/pareto-run.json).", "Inputs", "DIR")

@@ -12,6 +12,7 @@ from ridecli.errors import RideError
 USES = (("road", "--road FILE of simulate, compare-damping, sweep, optimise, reproduce, road"),
         ("run", "--config FILE of simulate, compare-damping, sweep; --run FILE of optimise"),
         ("optimise", "--config FILE of ride optimise and ride reproduce"),
+        ("pareto", "--config FILE of ride pareto"),
         ("", "--vehicle FILE of every command but road"))
 
 

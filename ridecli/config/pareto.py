@@ -88,4 +88,9 @@ class ParetoConfig(Strict):
             raise FieldsError("method 'frequency' solves the linear model: use damping "
                               "'equivalent', or method 'statlin' or 'time' for the nonlinear "
                               "dampers", ("method",), ("damping",))
+        if (self.algorithm == "nsga3" or self.algorithm == "auto" and len(self.objectives) > 2) \
+                and self.population < len(self.objectives):
+            raise FieldsError(f"NSGA-III needs a population of at least one design per "
+                              f"objective ({len(self.objectives)}), got {self.population}",
+                              ("population",))
         return self

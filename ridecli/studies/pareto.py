@@ -248,7 +248,7 @@ def assemble(setup, config, problem, run):
         chosen["knee"] = int(front[moo.knee(F)])
         for j, column in enumerate(columns):
             best = np.lexsort(np.vstack([F.sum(axis=1), F[:, j]]))[0]
-            chosen[f"min-{column}"] = int(front[best])
+            chosen[f"min_{column}"] = int(front[best])
     violation = np.sum(np.maximum(run.G, 0), axis=1)
     evaluations = [record(i, violation=float(violation[i]), feasible=bool(run.feasible[i]))
                    for i in range(len(run.X))]
@@ -261,10 +261,11 @@ def assemble(setup, config, problem, run):
                **dict(zip(columns, objective_units, strict=True))},
         rows=[record(i) for i in front], notes=notes,
         algorithm=run.algorithm, budget=config.budget, nfev=len(run.X),
-        method=config.method, damping=config.damping, speeds_kmh=list(config.speeds),
+        settings={"method": config.method, "damping": config.damping,
+                  "speeds_kmh": list(config.speeds), "realisations": config.realisations},
         objectives=[{"column": c, "objective": o, "unit": u} for c, o, u in
                     zip(columns, config.objectives, objective_units, strict=True)],
-        constraint_names=problem.constraint_names,
+        constraints=[{"constraint": name} for name in problem.constraint_names],
         original={"evaluation": None, **{n: float(x) for n, x in zip(
             config.variables, problem.suspension.original, strict=True)},
                   **{c: float(f) for c, f in zip(columns, original_F[0], strict=True)}},

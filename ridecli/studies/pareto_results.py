@@ -29,18 +29,18 @@ class ParetoResult(Result):
         ``nsga2`` or ``nsga3``.
     budget, nfev : int
         Evaluations asked for and made (equal).
-    method, damping : str
-    speeds_kmh : list of float
-        Objective speeds [km/h]; each objective is the mean over them.
+    settings : dict
+        How designs were evaluated: ``method``, ``damping``, ``speeds_kmh`` (the objective
+        speeds [km/h]; each objective is the mean over them), ``realisations``.
     objectives : list of dict
         ``column`` (its key in the rows), ``objective`` (response keys, ``+`` for a sum),
         ``unit``.
-    constraint_names : list of str
-        The constraints a feasible design satisfies.
+    constraints : list of dict
+        ``constraint``: the constraints a feasible design satisfies (eqs. 24-26 kept).
     original : dict
         The original design's record (variables and objectives).
     chosen : dict
-        ``knee`` and ``min-<column>`` -> the evaluation index of that design.
+        ``knee`` and ``min_<column>`` -> the evaluation index of that design.
     evaluations : list of dict
         Every evaluated design: the row's keys, ``violation`` (sum of the normalised
         constraints' positive parts) and ``feasible``.
@@ -48,7 +48,8 @@ class ParetoResult(Result):
         After each generation: ``nfev``, ``front_size``, ``hypervolume`` of the feasible front
         so far with the objectives scaled to [0, 1] over the final front, reference 1.1.
     designs : dict
-        Chosen name -> vehicle document (``ride simulate --vehicle``).
+        Chosen name -> vehicle document (``ride simulate --vehicle``; written as
+        ``design-<name>.yaml``, not part of the JSON).
     """
 
     command: ClassVar[str] = "pareto"
@@ -56,11 +57,9 @@ class ParetoResult(Result):
     algorithm: str = "nsga2"
     budget: int = 0
     nfev: int = 0
-    method: str = "statlin"
-    damping: str = "nonlinear"
-    speeds_kmh: list = field(default_factory=list)
+    settings: dict = field(default_factory=dict)
     objectives: list = field(default_factory=list)
-    constraint_names: list = field(default_factory=list)
+    constraints: list = field(default_factory=list)
     original: dict = field(default_factory=dict)
     chosen: dict = field(default_factory=dict)
     evaluations: list = field(default_factory=list)
@@ -69,15 +68,13 @@ class ParetoResult(Result):
 
     def header(self):
         return {"algorithm": self.algorithm, "budget": self.budget, "nfev": self.nfev,
-                "method": self.method, "damping": self.damping,
-                "speeds_kmh": self.speeds_kmh, "objectives": self.objectives,
-                "constraint_names": self.constraint_names, "chosen": self.chosen}
+                "settings": self.settings, "objectives": self.objectives,
+                "constraints": self.constraints, "chosen": self.chosen}
 
     def sections(self):
         return {"original": ([self.original], self.units),
                 "evaluations": (self.evaluations, self.evaluation_units),
-                "convergence": (self.convergence, CONVERGENCE_UNITS),
-                "designs": (self.designs, None)}
+                "convergence": (self.convergence, CONVERGENCE_UNITS)}
 
     @property
     def evaluation_units(self):

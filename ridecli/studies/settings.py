@@ -36,6 +36,12 @@ SETTINGS = {
     "reproduce": {
         **_INPUTS, "budget": "optimise.budget", "realisations": "run.realisations",
         "seed": "run.seed", "workers": "optimise.workers", "quick": RECORDED},
+    "pareto": {
+        **_INPUTS, "run": RECORDED, "objectives": "pareto.objectives",
+        "speeds": "pareto.speeds", "method": "pareto.method", "damping": "pareto.damping",
+        "realisations": "pareto.realisations", "budget": "pareto.budget",
+        "population": "pareto.population", "algorithm": "pareto.algorithm",
+        "workers": "pareto.workers", "seed": "run.seed", "out": RECORDED},
     "road": {"road_file": RECORDED, "set_": RECORDED, "seed": "run.seed",
              "road_class": "road.class", "dx": "road.dx", "length": "road.length",
              "method": "road.method"},

@@ -34,6 +34,8 @@ COMMANDS = {
     "optimise": ["optimise", "--algo", "pso,direct", "--budget", "40",
                  "--final-realisations", "2", "--set", "run.duration=4",
                  "--set", "run.transient=1"],
+    "pareto": ["pareto", "--vehicle", "configs/quarter-car.yaml", "--config",
+               "configs/pareto-quarter-car.yaml", "--budget", "60", "--population", "20"],
 }
 
 
@@ -53,7 +55,7 @@ def test_json_output_follows_the_schema(name):
 
 def test_written_files_follow_the_schema_and_csv_headers_come_from_the_units(tmp_path):
     sweep_design = None
-    for name in ("simulate", "compare-damping", "optimise"):
+    for name in ("simulate", "compare-damping", "optimise", "pareto"):
         out = tmp_path / name
         run([*COMMANDS[name], "--out", str(out)])
         for path in _documents(out):

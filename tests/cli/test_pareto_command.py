@@ -1,0 +1,100 @@
+"""ride pareto on the command line and as a library function: its files, the designs it
+writes against ride simulate, resuming, and bad input as one line."""
+
+import json
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+import ridecli
+from ridecli import studies
+from ridecli.cli import app
+from ridecli.studies import pareto as study
+from tests.conftest import CONFIGS, check_document
+
+QUARTER = ["pareto", "--vehicle", str(CONFIGS / "quarter-car.yaml"), "--config",
+           str(CONFIGS / "pareto-quarter-car.yaml")]
+
+
+def invoke(arguments):
+    return CliRunner().invoke(app, [str(a) for a in arguments])
+
+
+def test_quarter_car_files_and_designs(tmp_path):
+    out = tmp_path / "front"
+    result = invoke([*QUARTER, "--budget", "120", "--population", "20", "--out", out])
+    assert result.exit_code == 0, result.output
+    names = {path.name for path in out.iterdir() if not path.name.startswith(".")}
+    assert names == {"pareto.csv", "pareto.json", "evaluations.csv", "pareto.png",
+                     "convergence.csv", "convergence.png", "design-knee.yaml",
+                     "design-min_aw_seat.yaml", "design-min_dtl_front.yaml"}
+    document = json.loads((out / "pareto.json").read_text())
+    check_document(document)
+    assert document["nfev"] == 120 and len(document["evaluations"]) == 120
+    assert document["constraints"] == []  # the config keeps none: every design is feasible
+    assert all(e["feasible"] for e in document["evaluations"])
+    header = (out / "pareto.csv").read_text().splitlines()[0]
+    assert header == "evaluation,kfs [N/m],cf [N s/m],aw_seat [m/s^2],dtl_front [-]"
+    # no row is dominated by any evaluated design (a brute-force check of the front)
+    every = np.array([[e["aw_seat"], e["dtl_front"]] for e in document["evaluations"]])
+    for row in document["rows"]:
+        point = np.array([row["aw_seat"], row["dtl_front"]])
+        assert not np.any(np.all(every <= point, axis=1) & np.any(every < point, axis=1))
+    # the knee's vehicle file, simulated by ride simulate, gives the knee's objectives
+    knee = document["evaluations"][document["chosen"]["knee"]]
+    simulated = invoke(["simulate", "--vehicle", out / "design-knee.yaml", "--method",
+                        "frequency", "--damping", "equivalent", "--json"])
+    assert simulated.exit_code == 0, simulated.output
+    row = json.loads(simulated.stdout)["rows"][0]
+    # the same exact solution at the same speed, but ride simulate integrates on quadrature
+    # nodes fitted to the knee, the study on the original's (fixed, so that a design's value
+    # does not depend on its batch): they differ by 5.5e-5 here; 2e-4 leaves a margin
+    assert row["aw_seat"] == pytest.approx(knee["aw_seat"], rel=2e-4)
+    assert row["dtl_front"] == pytest.approx(knee["dtl_front"], rel=2e-4)
+
+
+def _setup(budget=80):
+    return studies.load_setup(CONFIGS / "quarter-car.yaml", sections=(
+        "vehicle", "road", "run", "pareto"), pareto=CONFIGS / "pareto-quarter-car.yaml",
+        overrides=[f"pareto.budget={budget}", "pareto.population=20"])
+
+
+def test_resume_after_an_interruption_gives_the_uninterrupted_run(tmp_path):
+    whole = study.pareto(_setup())
+
+    def interrupt(name, nfev, budget, *_):
+        if nfev >= 40:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        study.pareto(_setup(), tmp_path, progress=interrupt)
+    assert (tmp_path / study.CHECKPOINT).exists() and (tmp_path / study.MANIFEST).exists()
+    with pytest.raises(ridecli.ConfigError, match="--resume"):  # not started over silently
+        study.pareto(_setup(), tmp_path)
+    resumed = study.pareto(_setup(), tmp_path, resume=True)
+    assert resumed.rows == whole.rows and resumed.evaluations == whole.evaluations
+
+
+def test_api_same_seed_same_front_and_objectives_as_a_list():
+    a = ridecli.pareto(CONFIGS / "pareto-quarter-car.yaml", ["aw_seat", "dtl_front"], 60,
+                       vehicle=CONFIGS / "quarter-car.yaml", population=20, seed=5)
+    b = ridecli.pareto(CONFIGS / "pareto-quarter-car.yaml", "aw_seat,dtl_front", 60,
+                       vehicle=CONFIGS / "quarter-car.yaml", population=20, seed=5)
+    assert a.rows == b.rows and a.nfev == 60
+
+
+@pytest.mark.parametrize("arguments, expected", [
+    (["--objectives", "aw_seat,foo"], "[objectives] expected a response of the vehicle"),
+    (["--objectives", "aw_seat"], "[objectives] expected at least two objectives"),
+    (["--objectives", "aw_seat+dtl_front,sws_front"], "[objectives -> 0] expected a sum of "
+                                                      "responses of one unit"),
+    (["--set", "pareto.constraints=[dtl_rear]"], "[constraints -> 0] expected a constraint"),
+    (["--method", "frequency", "--damping", "nonlinear"], "[method, damping] method "
+                                                          "'frequency' solves the linear"),
+])
+def test_bad_input_is_one_line(arguments, expected):
+    result = invoke([*QUARTER, "--budget", "20", *arguments])
+    assert result.exit_code == 1, result.output
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and expected in lines[0], result.stderr
