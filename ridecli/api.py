@@ -244,7 +244,7 @@ def optimise(algo="all", budget=None, seed=None, config=None, vehicle=None, road
 
 def pareto(config=None, objectives=None, budget=None, seed=None, vehicle=None, road=None,
            run=None, speeds=None, method=None, damping=None, realisations=None,
-           population=None, algorithm=None, workers=None, overrides=()):
+           population=None, algorithm=None, workers=None, compare=(), overrides=()):
     """``ride pareto``: the front of nondominated feasible designs by NSGA-II (NSGA-III for
     three or more objectives), with every evaluation, the knee and the extremes.
 
@@ -259,6 +259,8 @@ def pareto(config=None, objectives=None, budget=None, seed=None, vehicle=None, r
         Model evaluations, exactly; default 2000.
     speeds, method, damping, realisations, population, algorithm, workers : optional
         As ``ride pareto``'s options.
+    compare : sequence of path
+        Vehicle files to mark on the front (``--compare``), e.g. a ``best-pso.yaml``.
 
     Returns
     -------
@@ -273,7 +275,7 @@ def pareto(config=None, objectives=None, budget=None, seed=None, vehicle=None, r
                         method=method, damping=damping, realisations=realisations,
                         population=population, algorithm=algorithm, workers=workers),
                    overrides)
-    return study.pareto(setup)
+    return study.pareto(setup, compare=compare)
 
 
 class Problem:

@@ -387,6 +387,7 @@ def pareto_command(
     algorithm: options.ParetoAlgorithmOption = None,
     workers: options.WorkersOption = None,
     seed: options.SeedOption = None,
+    compare: options.ParetoCompareOption = None,
     set_: options.SetOption = None,
     json_output: options.JsonOption = False,
     out: options.ParetoOutOption = None,
@@ -423,7 +424,7 @@ def pareto_command(
 
         try:
             with report.timed("pareto"):
-                result = study.pareto(setup, out, resume is not None, progress)
+                result = study.pareto(setup, out, resume is not None, progress, compare or ())
         except KeyboardInterrupt as error:
             report.close()
             where = (f"the checkpoint in {out} keeps every finished generation; continue "
@@ -442,13 +443,16 @@ def pareto_command(
         for note in result.notes:
             report.note(note)
         chosen = [{"design": "original", **result.original}] + [
-            {"design": name, **result.evaluations[i]} for name, i in result.chosen.items()]
+            {"design": name, **result.evaluations[i]} for name, i in result.chosen.items()] + [
+            {**row, "design": Path(row["design"]).name} for row in result.compared]
         columns = [render.Column("design", lambda row: row["design"], text=True)] + [
-            render.Column(f"{key}\n[{unit}]", lambda row, key=key: render.value_text(row[key]))
+            render.Column(f"{key}\n[{unit}]", lambda row, key=key: render.value_text(
+                row.get(key)))
             for key, unit in result.units.items() if key != "evaluation"]
         render.show(_console(), f"ride pareto: {result.algorithm.upper()}, {result.nfev} "
                     f"evaluations, {len(result.rows)} nondominated feasible designs; the "
-                    "original, the knee and each objective's extreme", columns, chosen)
+                    "original, the knee, each objective's extreme and the compared designs",
+                    columns, chosen)
 
 
 @app.command()

@@ -207,3 +207,6 @@ ParetoOutOption = option(Path, "--out", "Directory for pareto.csv/.json, evaluat
     "pareto.png, convergence.csv/.png, design-<k>.yaml and the checkpoint.", "Output", "DIR")
 ParetoResumeOption = option(Path, "--resume", "Continue the interrupted run in this directory "
     "(its settings come from DIR/pareto-run.json).", "Inputs", "DIR")
+ParetoCompareOption = option(list[Path], "--compare", "Vehicle YAML of a design to mark on the "
+    "front, e.g. results/optimise/best-pso.yaml (the weighted-sum optimum); evaluated like "
+    "every design. Repeatable.", "Inputs", "PATH")

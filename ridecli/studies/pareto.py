@@ -10,6 +10,7 @@ and ``pareto-checkpoint.npz`` (the evaluation journal) while a run is unfinished
 
 from __future__ import annotations
 
+import copy
 from dataclasses import replace
 from pathlib import Path
 
@@ -158,7 +159,33 @@ def _stamp(setup):
     return storage.fingerprint(storage.provenance("pareto", setup.documents, setup.run.seed))
 
 
-def pareto(setup, directory=None, resume=False, progress=None):
+def compared(setup, config, problem, vehicles):
+    """Records of whole vehicles to mark on the front (e.g. ``ride optimise``'s best design),
+    evaluated as the front's designs are: ``design`` (the file), each variable's value in it,
+    the objectives and ``feasible``."""
+    found = []
+    for path in vehicles:
+        model, document = configuration.load("vehicle", path)
+        vehicle = configuration.to_vehicle(model)
+        suspension = copy.copy(problem.suspension)
+        suspension.build = lambda _design, vehicle=vehicle: vehicle
+        other = copy.copy(problem)
+        other.suspension = suspension
+        F, G = other.evaluate(suspension.original[None])
+        values = {}
+        for name, variable in config.variables.items():
+            node = document
+            for key in variable.path.split("."):
+                node = node.get(key) if isinstance(node, dict) else None
+            values[name] = node if isinstance(node, int | float) else None
+        found.append({"design": str(path), **values,
+                      **{objective_column(o): float(f) for o, f in zip(config.objectives, F[0],
+                                                                       strict=True)},
+                      "feasible": bool(np.all(G <= 0) and np.all(np.isfinite(F)))})
+    return found
+
+
+def pareto(setup, directory=None, resume=False, progress=None, compare=()):
     """Run NSGA-II/III on the setup's pareto problem.
 
     Parameters
@@ -172,6 +199,8 @@ def pareto(setup, directory=None, resume=False, progress=None):
     progress : callable, optional
         ``progress(name, nfev, budget, front, front)`` after every generation (``front``: the
         number of feasible nondominated designs so far).
+    compare : sequence of path
+        Vehicle files to mark on the front (:func:`compared`).
 
     Returns
     -------
@@ -210,7 +239,9 @@ def pareto(setup, directory=None, resume=False, progress=None):
             executor.close(abort=True)
         raise
     executor.close()
-    return assemble(setup, config, problem, run)
+    result = assemble(setup, config, problem, run)
+    result.compared = compared(setup, config, problem, compare)
+    return result
 
 
 def _convergence(run, ideal, span):

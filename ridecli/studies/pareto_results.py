@@ -47,6 +47,9 @@ class ParetoResult(Result):
     convergence : list of dict
         After each generation: ``nfev``, ``front_size``, ``hypervolume`` of the feasible front
         so far with the objectives scaled to [0, 1] over the final front, reference 1.1.
+    compared : list of dict
+        Vehicle files marked on the front: ``design`` (the file), each variable's value in it,
+        the objectives, ``feasible``.
     designs : dict
         Chosen name -> vehicle document (``ride simulate --vehicle``; written as
         ``design-<name>.yaml``, not part of the JSON).
@@ -64,6 +67,7 @@ class ParetoResult(Result):
     chosen: dict = field(default_factory=dict)
     evaluations: list = field(default_factory=list)
     convergence: list = field(default_factory=list)
+    compared: list = field(default_factory=list)
     designs: dict = field(default_factory=dict)
 
     def header(self):
@@ -74,7 +78,8 @@ class ParetoResult(Result):
     def sections(self):
         return {"original": ([self.original], self.units),
                 "evaluations": (self.evaluations, self.evaluation_units),
-                "convergence": (self.convergence, CONVERGENCE_UNITS)}
+                "convergence": (self.convergence, CONVERGENCE_UNITS),
+                "compared": (self.compared, {"design": None, **self.units, "feasible": None})}
 
     @property
     def evaluation_units(self):

@@ -52,6 +52,15 @@ def test_quarter_car_files_and_designs(tmp_path):
     # does not depend on its batch): they differ by 5.5e-5 here; 2e-4 leaves a margin
     assert row["aw_seat"] == pytest.approx(knee["aw_seat"], rel=2e-4)
     assert row["dtl_front"] == pytest.approx(knee["dtl_front"], rel=2e-4)
+    # marked on a front (--compare) it is evaluated as the front's designs are: the same
+    # values (YAML keeps every float's digits; 1e-12 allows for summation order only)
+    marked = invoke([*QUARTER, "--budget", "20", "--population", "20", "--compare",
+                     out / "design-knee.yaml", "--json"])
+    assert marked.exit_code == 0, marked.output
+    compared = json.loads(marked.stdout)["compared"][0]
+    assert compared["kfs"] == knee["kfs"] and compared["feasible"]
+    assert compared["aw_seat"] == pytest.approx(knee["aw_seat"], rel=1e-12)
+    assert compared["dtl_front"] == pytest.approx(knee["dtl_front"], rel=1e-12)
 
 
 def _setup(budget=80):
