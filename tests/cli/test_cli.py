@@ -46,8 +46,9 @@ def test_readme_command_runs(command, tmp_path):
     assert result.returncode == 0, result.stderr
 
 
-@pytest.mark.parametrize("vehicle", sorted(p.name for p in CONFIGS.glob("*.yaml")
-                                           if not p.name.startswith(("road", "run", "optimise"))))
+@pytest.mark.parametrize("vehicle", sorted(
+    p.name for p in CONFIGS.glob("*.yaml")
+    if not p.name.startswith(("road", "run", "optimise", "pareto"))))
 @pytest.mark.parametrize("method", ["time", "statlin", "frequency"])
 def test_every_vehicle_config_runs(vehicle, method):
     result = ride("simulate", "--vehicle", str(CONFIGS / vehicle), "--method", method,

@@ -74,7 +74,7 @@ def test_a_table_in_mm_per_s_and_a_linear_law_are_converted_to_si():
 def test_the_built_in_defaults_are_the_package_data_files():
     from importlib import resources
 
-    for section in ("vehicle", "road", "run", "optimise"):
+    for section in ("vehicle", "road", "run", "optimise", "pareto"):
         path = resources.files("ridecli").joinpath("defaults", f"{section}.yaml")
         assert path.is_file()
         assert config.load(section)[1] == config.load(section, path)[1]
