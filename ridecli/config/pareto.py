@@ -69,15 +69,14 @@ class ParetoConfig(Strict):
     @classmethod
     def _objectives(cls, value):
         if len(value) < 2:
-            raise ValueError(f"expected at least two objectives (a front needs a trade-off), "
-                             f"got {len(value)}")
+            raise ValueError("expected at least two objectives (a front needs a trade-off)")
         for objective in value:
             for key in objective_keys(objective):
                 if not _KEY.fullmatch(key):
-                    raise ValueError(f"expected response keys such as aw_seat or "
-                                     f"sws_front+sws_rear, got {objective!r:.40}")
+                    raise ValueError("expected response keys such as aw_seat, or sums of them "
+                                     "such as sws_front+sws_rear")
         if len(set(value)) < len(value):
-            raise ValueError("expected each objective once, got one twice")
+            raise ValueError("expected each objective once")
         return [objective.replace(" ", "") for objective in value]
 
     @model_validator(mode="after")

@@ -159,13 +159,20 @@ def _stamp(setup):
     return storage.fingerprint(storage.provenance("pareto", setup.documents, setup.run.seed))
 
 
-def compared(setup, config, problem, vehicles):
+def compared(config, problem, vehicles):
     """Records of whole vehicles to mark on the front (e.g. ``ride optimise``'s best design),
     evaluated as the front's designs are: ``design`` (the file), each variable's value in it,
-    the objectives and ``feasible``."""
+    the objectives and ``feasible``.
+
+    Parameters
+    ----------
+    config : ParetoConfig
+    problem : ParetoProblem
+    vehicles : list of (path, (VehicleConfig, dict))
+        Each file and what :func:`ridecli.config.load` read from it.
+    """
     found = []
-    for path in vehicles:
-        model, document = configuration.load("vehicle", path)
+    for path, (model, document) in vehicles:
         vehicle = configuration.to_vehicle(model)
         suspension = copy.copy(problem.suspension)
         suspension.build = lambda _design, vehicle=vehicle: vehicle
@@ -208,6 +215,7 @@ def pareto(setup, directory=None, resume=False, progress=None, compare=()):
     """
     config = load_config(setup)
     problem = build_problem(setup, config)
+    marked = [(path, configuration.load("vehicle", path)) for path in compare]  # before the run
     stamp = _stamp(setup)
     checkpoint = Path(directory) / CHECKPOINT if directory is not None else None
     replay = None
@@ -240,7 +248,7 @@ def pareto(setup, directory=None, resume=False, progress=None, compare=()):
         raise
     executor.close()
     result = assemble(setup, config, problem, run)
-    result.compared = compared(setup, config, problem, compare)
+    result.compared = compared(config, problem, marked)
     return result
 
 

@@ -99,6 +99,7 @@ def test_api_same_seed_same_front_and_objectives_as_a_list():
     (["--objectives", "aw_seat+dtl_front,sws_front"], "[objectives -> 0] expected a sum of "
                                                       "responses of one unit"),
     (["--set", "pareto.constraints=[dtl_rear]"], "[constraints -> 0] expected a constraint"),
+    (["--compare", "/nonexistent/best.yaml"], "/nonexistent/best.yaml: cannot read"),
     (["--method", "frequency", "--damping", "nonlinear"], "[method, damping] method "
                                                           "'frequency' solves the linear"),
 ])
