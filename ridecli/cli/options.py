@@ -187,8 +187,9 @@ ParetoConfigOption = option(Path, "--config", "Pareto YAML (variables and bounds
     "constraints kept, budget). Default: configs/pareto-wide.yaml, the eight variables in a "
     "wide box.", "Inputs", "PATH")
 ParetoObjectivesOption = option(str, "--objectives", "Objectives, each minimised: response keys "
-    "(aw_seat, sws_front, dtl_rear, ...), a + sums keys of one unit. Default: "
-    "aw_seat,sws_front+sws_rear,dtl_front+dtl_rear.", "Run settings", "KEYS")
+    "(aw_seat, sws_front, dtl_rear, ...; the mean over the speeds, or aw_seat@80 at one), a + "
+    "sums parts of one unit. Default: aw_seat,sws_front+sws_rear,dtl_front+dtl_rear.",
+    "Run settings", "KEYS")
 ParetoSpeedsOption = option(str, "--speeds", "Objective speeds [km/h]: 60, 40,60,80 or "
     "30:100:10; each objective is their mean. Default: 60.", "Run settings", "SPEEDS")
 ParetoMethodOption = option(Method, "--method", "statlin, time (frozen roads) or frequency "

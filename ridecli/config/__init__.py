@@ -38,6 +38,7 @@ from ridecli.config.messages import setter
 from ridecli.config.optimise import OptimiseConfig
 from ridecli.config.pareto import ParetoConfig
 from ridecli.config.pareto import objective_keys as pareto_keys
+from ridecli.config.pareto import objective_parts as pareto_parts
 from ridecli.config.road import RoadConfig
 from ridecli.config.run import DEFAULT_STROKE, RunConfig, StrokeConfig
 from ridecli.config.vehicle import ConstraintConfig, VehicleConfig
@@ -53,6 +54,7 @@ __all__ = [
     "OptimiseConfig",
     "ParetoConfig",
     "pareto_keys",
+    "pareto_parts",
     "Override",
     "RoadConfig",
     "RunConfig",

@@ -23,12 +23,23 @@ from ridecli.config.optimise import VariableConfig
 #: The issue's default: f1 vs (f2 + f3) vs (f4 + f5).
 DEFAULT_OBJECTIVES = ["aw_seat", "sws_front+sws_rear", "dtl_front+dtl_rear"]
 
-_KEY = re.compile(r"[a-z][a-z0-9_]*")
+_PART = re.compile(r"([a-z][a-z0-9_]*)(?:@([0-9]+(?:\.[0-9]*)?))?")
+
+
+def objective_parts(objective):
+    """What an objective sums: (response key, speed [km/h] or None for the mean over the
+    objective speeds) per ``+`` part (``aw_seat@80+aw_seat@40``, ``sws_front+sws_rear``)."""
+    parts = []
+    for text in objective.split("+"):
+        match = _PART.fullmatch(text.strip())
+        parts.append((text.strip(), None) if match is None else
+                     (match[1], None if match[2] is None else float(match[2])))
+    return parts
 
 
 def objective_keys(objective):
     """The response keys an objective sums (``sws_front+sws_rear`` -> both)."""
-    return [part.strip() for part in objective.split("+")]
+    return [key for key, _ in objective_parts(objective)]
 
 
 class ParetoConfig(Strict):
@@ -37,8 +48,9 @@ class ParetoConfig(Strict):
     variables: dict[str, VariableConfig]
     objectives: list[str] = Field(
         default_factory=lambda: list(DEFAULT_OBJECTIVES),
-        description="each minimised: a response key (aw_seat, sws_front, dtl_rear, ...) or a "
-        "sum of keys of one unit (sws_front+sws_rear), the mean over the speeds")
+        description="each minimised: a response key (aw_seat, sws_front, dtl_rear, ...), the "
+        "mean over the speeds, or key@speed at one of them (aw_seat@80); + sums parts of one "
+        "unit (sws_front+sws_rear)")
     constraints: list[str] | None = Field(
         None, description="the constraints of eqs. (24)-(26) kept (names as ride simulate "
         "reports them); default all the vehicle has; [] none")
@@ -71,10 +83,11 @@ class ParetoConfig(Strict):
         if len(value) < 2:
             raise ValueError("expected at least two objectives (a front needs a trade-off)")
         for objective in value:
-            for key in objective_keys(objective):
-                if not _KEY.fullmatch(key):
-                    raise ValueError("expected response keys such as aw_seat, or sums of them "
-                                     "such as sws_front+sws_rear")
+            for part in objective.split("+"):
+                if not _PART.fullmatch(part.strip()):
+                    raise ValueError("expected response keys such as aw_seat, aw_seat@80 (at "
+                                     "one objective speed [km/h]), or sums of them such as "
+                                     "sws_front+sws_rear")
         if len(set(value)) < len(value):
             raise ValueError("expected each objective once")
         return [objective.replace(" ", "") for objective in value]
@@ -83,6 +96,13 @@ class ParetoConfig(Strict):
     def _consistent(self):
         if not self.variables:
             raise FieldsError("give at least one design variable", ("variables",))
+        for i, objective in enumerate(self.objectives):
+            for _, speed in objective_parts(objective):
+                if speed is not None and speed not in self.speeds:
+                    known = ", ".join(f"{v:g}" for v in self.speeds)
+                    raise FieldsError(f"objective {objective}: expected a speed among the "
+                                      f"objective speeds ({known} km/h), got {speed:g}",
+                                      ("objectives", i))
         if self.method == "frequency" and self.damping == "nonlinear":
             raise FieldsError("method 'frequency' solves the linear model: use damping "
                               "'equivalent', or method 'statlin' or 'time' for the nonlinear "

@@ -41,7 +41,8 @@ class ParetoProblem:
     suspension : SuspensionProblem
         With a term per response key the objectives use (mode ``raw``).
     objectives : list of str
-        Response keys or sums of keys (``sws_front+sws_rear``).
+        Response keys (``aw_seat``, the mean over the speeds; ``aw_seat@80`` at one) or sums of
+        them (``sws_front+sws_rear``).
     kept : list of int
         Indices of the constraints kept among the suspension problem's.
     """
@@ -51,12 +52,17 @@ class ParetoProblem:
         self.objectives = list(objectives)
         self.kept = list(kept)
         self.lower, self.upper = suspension.lower, suspension.upper
-        keys = list(suspension.terms)
-        # F = terms (SI) averaged over speeds @ sums: each term back to its response's unit
-        self.sums = np.zeros((len(keys), len(objectives)))
+        keys, speeds = list(suspension.terms), list(suspension.speeds_kmh)
+        # F[n, m] = sum over speeds s and terms t of terms[n, s, t] sums[s, t, m]: each term
+        # back to its response's unit, averaged over the speeds or taken at one
+        self.sums = np.zeros((len(speeds), len(keys), len(objectives)))
         for j, objective in enumerate(objectives):
-            for key in configuration.pareto_keys(objective):
-                self.sums[keys.index(key), j] += 1 / suspension.terms[key][1]
+            for key, speed in configuration.pareto_parts(objective):
+                back = 1 / suspension.terms[key][1]
+                if speed is None:
+                    self.sums[:, keys.index(key), j] += back / len(speeds)
+                else:
+                    self.sums[speeds.index(speed), keys.index(key), j] += back
 
     @property
     def constraint_names(self):
@@ -79,7 +85,7 @@ class ParetoProblem:
             parts = [self.evaluate(design[None]) for design in designs]
             return (np.concatenate([F for F, _ in parts]),
                     np.concatenate([G for _, G in parts]))
-        F = found["terms"].mean(axis=1) @ self.sums
+        F = np.einsum("nst,stm->nm", found["terms"], self.sums)
         G = np.full((len(designs), len(self.kept)), np.inf)
         for d, (row, reason) in enumerate(zip(found["constraints"], found["reasons"],
                                               strict=True)):

@@ -10,8 +10,10 @@ from ridecli.studies.results import Result, csv_columns, snake
 
 
 def objective_column(objective):
-    """The key of an objective in the rows (``sws_front+sws_rear``: ``sws_front_plus_sws_rear``)."""
-    return "_plus_".join(snake(part) for part in objective.split("+"))
+    """The key of an objective in the rows (``sws_front+sws_rear``: ``sws_front_plus_sws_rear``;
+    ``aw_seat@80``: ``aw_seat_at_80kmh``)."""
+    return "_plus_".join(snake(part.replace("@", "_at_") + ("kmh" if "@" in part else ""))
+                         for part in objective.split("+"))
 
 
 #: Units of the convergence records.

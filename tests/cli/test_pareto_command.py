@@ -93,6 +93,26 @@ def test_api_same_seed_same_front_and_objectives_as_a_list():
     assert a.rows == b.rows and a.nfev == 60
 
 
+def test_objectives_per_speed_and_summed_against_ride_simulate():
+    front = ridecli.pareto(CONFIGS / "pareto-quarter-car.yaml",
+                           ["aw_seat@40", "aw_seat@100", "dtl_front", "aw_seat@40+aw_seat@100"],
+                           20, vehicle=CONFIGS / "quarter-car.yaml", population=20,
+                           speeds="40,100")
+    assert [o["column"] for o in front.objectives] == [
+        "aw_seat_at_40kmh", "aw_seat_at_100kmh", "dtl_front",
+        "aw_seat_at_40kmh_plus_aw_seat_at_100kmh"]
+    rows = ridecli.simulate(vehicle=CONFIGS / "quarter-car.yaml", method="frequency",
+                            damping="equivalent", speeds="40,100").rows
+    original = front.original
+    # the same exact solution of the original on the same quadrature nodes: to rounding
+    assert original["aw_seat_at_40kmh"] == pytest.approx(rows[0]["aw_seat"], rel=1e-12)
+    assert original["aw_seat_at_100kmh"] == pytest.approx(rows[1]["aw_seat"], rel=1e-12)
+    assert original["dtl_front"] == pytest.approx(
+        (rows[0]["dtl_front"] + rows[1]["dtl_front"]) / 2, rel=1e-12)  # the mean over speeds
+    assert original["aw_seat_at_40kmh_plus_aw_seat_at_100kmh"] == pytest.approx(
+        rows[0]["aw_seat"] + rows[1]["aw_seat"], rel=1e-12)
+
+
 @pytest.mark.parametrize("arguments, expected", [
     (["--objectives", "aw_seat,foo"], "[objectives] expected a response of the vehicle"),
     (["--objectives", "aw_seat"], "[objectives] expected at least two objectives"),
@@ -100,6 +120,8 @@ def test_api_same_seed_same_front_and_objectives_as_a_list():
                                                       "responses of one unit"),
     (["--set", "pareto.constraints=[dtl_rear]"], "[constraints -> 0] expected a constraint"),
     (["--compare", "/nonexistent/best.yaml"], "/nonexistent/best.yaml: cannot read"),
+    (["--objectives", "aw_seat@80,dtl_front"], "[objectives -> 0] objective aw_seat@80: "
+                                               "expected a speed among the objective speeds"),
     (["--method", "frequency", "--damping", "nonlinear"], "[method, damping] method "
                                                           "'frequency' solves the linear"),
 ])
