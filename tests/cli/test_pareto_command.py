@@ -11,7 +11,7 @@ import ridecli
 from ridecli import studies
 from ridecli.cli import app
 from ridecli.studies import pareto as study
-from tests.conftest import CONFIGS, check_document
+from tests.conftest import CONFIGS, check_document, interrupt_when
 
 QUARTER = ["pareto", "--vehicle", str(CONFIGS / "quarter-car.yaml"), "--config",
            str(CONFIGS / "pareto-quarter-car.yaml")]
@@ -83,6 +83,21 @@ def test_resume_after_an_interruption_gives_the_uninterrupted_run(tmp_path):
         study.pareto(_setup(), tmp_path)
     resumed = study.pareto(_setup(), tmp_path, resume=True)
     assert resumed.rows == whole.rows and resumed.evaluations == whole.evaluations
+
+
+def test_ctrl_c_then_resume_on_the_command_line(tmp_path):
+    out = tmp_path / "run"
+    arguments = [*QUARTER, "--budget", "400", "--population", "20"]
+    code, stderr = interrupt_when([*arguments, "--out", out], out / study.CHECKPOINT)
+    assert code == 130, stderr
+    assert f"ride pareto --resume {out}" in stderr
+    refused = invoke(["pareto", "--resume", out, "--budget", "10"])
+    assert refused.exit_code == 2 and "drop --budget" in refused.output
+    resumed = invoke(["pareto", "--resume", out, "--json"])
+    assert resumed.exit_code == 0, resumed.output
+    whole = invoke([*arguments, "--json"])
+    assert json.loads(resumed.stdout)["evaluations"] == json.loads(whole.stdout)["evaluations"]
+    assert not (out / study.CHECKPOINT).exists() and (out / "pareto.csv").exists()
 
 
 def test_api_same_seed_same_front_and_objectives_as_a_list():
