@@ -72,8 +72,8 @@ def nondominated(F):
 
 
 def hypervolume(F, reference):
-    """Hypervolume of the points ``F`` (n, M) dominated-space up to ``reference`` (M,), by
-    pymoo's exact algorithm (points beyond the reference count nothing)."""
+    """Hypervolume of the points ``F`` (n, M): the volume they dominate up to ``reference``
+    (M,), by pymoo's exact algorithm (points beyond the reference count nothing)."""
     from pymoo.indicators.hv import HV
 
     F = np.asarray(F, dtype=float).reshape(-1, len(reference))
@@ -113,19 +113,19 @@ def make_algorithm(name, objectives, population, seed):
     return name, NSGA2(pop_size=population, seed=seed)
 
 
-def _told(problem_shape, X, F, G):
+def _told(shape, X, F, G):
     """A pymoo population of ``X`` with its values, as pymoo's evaluator would set them."""
     from pymoo.core.evaluator import Evaluator
     from pymoo.core.population import Population
     from pymoo.problems.static import StaticProblem
 
-    shaped, failed = problem_shape, ~np.all(np.isfinite(F), axis=1)
+    failed = ~np.all(np.isfinite(F), axis=1)
     F = np.where(failed[:, None], FAILED, F)
     values = {"F": F}
     if G.shape[1]:
         values["G"] = np.where(np.isfinite(G), G, FAILED)
     population = Population.new(X=X)
-    Evaluator().eval(StaticProblem(shaped, **values), population)
+    Evaluator().eval(StaticProblem(shape, **values), population)
     return population
 
 
