@@ -145,3 +145,20 @@ def test_bad_input_is_one_line(arguments, expected):
     assert result.exit_code == 1, result.output
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and expected in lines[0], result.stderr
+
+
+@pytest.mark.parametrize("vehicle", ["vehicle.yaml", "tandem.yaml"])
+def test_every_truck_runs_the_default_study(vehicle):
+    result = invoke(["pareto", "--vehicle", CONFIGS / vehicle, "--budget", "40", "--json"])
+    assert result.exit_code == 0, result.output
+    document = json.loads(result.stdout)
+    check_document(document)
+    assert document["algorithm"] == "nsga3" and document["nfev"] == 40
+    assert len(document["constraints"]) == 7  # eqs. (24)-(26) of both axles, all kept
+
+
+def test_workers_give_the_serial_run_to_the_bit():
+    arguments = [*QUARTER, "--budget", "60", "--population", "20", "--json"]
+    serial, parallel = invoke(arguments), invoke([*arguments, "--workers", "2"])
+    assert serial.exit_code == 0 and parallel.exit_code == 0, parallel.output
+    assert json.loads(serial.stdout)["evaluations"] == json.loads(parallel.stdout)["evaluations"]
