@@ -191,7 +191,8 @@ ParetoObjectivesOption = option(str, "--objectives", "Objectives, each minimised
     "sums parts of one unit. Default: aw_seat,sws_front+sws_rear,dtl_front+dtl_rear.",
     "Run settings", "KEYS")
 ParetoSpeedsOption = option(str, "--speeds", "Objective speeds [km/h]: 60, 40,60,80 or "
-    "30:100:10; each objective is their mean. Default: 60.", "Run settings", "SPEEDS")
+    "30:100:10; an objective is their mean unless it names one (aw_seat@80). Default: 60.",
+    "Run settings", "SPEEDS")
 ParetoMethodOption = option(Method, "--method", "statlin, time (frozen roads) or frequency "
     "(exact linear; needs --damping equivalent). Default: statlin.", "Run settings")
 ParetoDampingOption = option(Damping, "--damping", "nonlinear (the damper laws) or equivalent "
