@@ -42,6 +42,8 @@ COMMANDS = {
                         "run.transient=1", "--set", "optimise.conditions={loads: {laden: {}, "
                         "unladen: {set: {bodies.body.mass: 1400, static_load.front: 1400}}}, "
                         "roads: {B: {}, D: {}}, aggregate: worst}"],
+    "pareto": ["pareto", "--vehicle", "configs/quarter-car.yaml", "--config",
+               "configs/pareto-quarter-car.yaml", "--budget", "60", "--population", "20"],
 }
 
 
@@ -61,7 +63,7 @@ def test_json_output_follows_the_schema(name):
 
 def test_written_files_follow_the_schema_and_csv_headers_come_from_the_units(tmp_path):
     sweep_design = None
-    for name in ("simulate", "compare-damping", "optimise"):
+    for name in ("simulate", "compare-damping", "optimise", "pareto"):
         out = tmp_path / name
         run([*COMMANDS[name], "--out", str(out)])
         for path in _documents(out):
