@@ -6,6 +6,7 @@ Each algorithm is one module with a class carrying its metadata once (``name``, 
 budget. A new algorithm is one module plus one line in :data:`ALGORITHMS`.
 """
 
+from ridecli.algorithms.cmaes import CovarianceMatrixAdaptation
 from ridecli.algorithms.cuckoo import CuckooSearch
 from ridecli.algorithms.differential import DifferentialEvolution
 from ridecli.algorithms.direct import Direct
@@ -14,7 +15,8 @@ from ridecli.algorithms.swarm import ParticleSwarm
 
 #: Algorithm classes by their command-line name, in the order tables list them.
 ALGORITHMS = {algorithm.name: algorithm for algorithm in (
-    CuckooSearch, Direct, GeneticAlgorithm, ParticleSwarm, DifferentialEvolution)}
+    CuckooSearch, Direct, GeneticAlgorithm, ParticleSwarm, DifferentialEvolution,
+    CovarianceMatrixAdaptation)}
 
 #: The paper's four algorithms (Table 3), what ``--algo all`` runs.
 PAPER_ALGORITHMS = tuple(name for name, algorithm in ALGORITHMS.items() if algorithm.in_paper)

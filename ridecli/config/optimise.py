@@ -8,6 +8,7 @@ from typing import Literal
 from pydantic import Field, field_validator, model_validator
 
 from ridecli.algorithms import (
+    CovarianceMatrixAdaptation,
     CuckooSearch,
     DifferentialEvolution,
     Direct,
@@ -143,7 +144,22 @@ class DifferentialConfig(Strict):
     population: StrictInt = Field(DifferentialEvolution.population, ge=4)
     mutation: tuple[NonNegativeFinite, NonNegativeFinite] = DifferentialEvolution.mutation
     recombination: Finite = Field(DifferentialEvolution.recombination, ge=0, le=1)
-    penalty: PositiveFinite = DifferentialEvolution.penalty
+    constraints: Literal["deb", "penalty"] = Field(
+        DifferentialEvolution.constraints, description="deb: Deb's feasibility rules; "
+        "penalty: objective + penalty x violation")
+    penalty: PositiveFinite = Field(DifferentialEvolution.penalty,
+                                    description="with constraints: penalty only")
+
+
+class CmaesConfig(Strict):
+    """CMA-ES parameters (``ridecli/algorithms/cmaes.py``)."""
+
+    population: StrictInt | None = Field(CovarianceMatrixAdaptation.population, ge=2,
+                                         description="default cma's 4 + 3 ln n_var")
+    sigma: Finite = Field(CovarianceMatrixAdaptation.sigma, gt=0, le=1,
+                          description="initial step, fraction of each variable's range")
+    restart_growth: Finite = Field(CovarianceMatrixAdaptation.restart_growth, ge=1,
+                                   description="population factor at each restart (IPOP)")
 
 
 class AlgorithmsConfig(Strict):
@@ -155,6 +171,7 @@ class AlgorithmsConfig(Strict):
     ga: GeneticConfig = Field(default_factory=GeneticConfig)
     direct: DirectConfig = Field(default_factory=DirectConfig)
     de: DifferentialConfig = Field(default_factory=DifferentialConfig)
+    cmaes: CmaesConfig = Field(default_factory=CmaesConfig)
 
 
 class OptimiseConfig(Strict):

@@ -23,4 +23,5 @@ algorithms:
   cs: {nests: 25, discovery: 0.25, step_scale: 1.0, levy_exponent: 1.5}
   ga: {population: 40, crossover: 0.9, eta_c: 15, eta_m: 20, elites: 2}
   direct: {penalty: 1000, locally_biased: true, eps: 0.0001}
-  de: {population: 40, mutation: [0.5, 1.0], recombination: 0.7, penalty: 1000}
+  de: {population: 16, mutation: [0.5, 1.0], recombination: 0.7, constraints: deb, penalty: 1000}
+  cmaes: {population: null, sigma: 0.3, restart_growth: 2.0}
