@@ -279,10 +279,20 @@ def main():
     parser.add_argument("--repeats", type=int, default=7, help="repetitions of our cases")
     parser.add_argument("--no-optimise", action="store_true",
                         help="skip the optimisation figures (about 40 s)")
-    parser.add_argument("--only", choices=("solvers", "startup"),
-                        help="one section: the solvers against solve_ivp, or the commands' "
-                             "start-up (about 1 min); default both")
+    parser.add_argument("--only", choices=("solvers", "startup", "optimisers"),
+                        help="one section: the solvers against solve_ivp, the commands' "
+                             "start-up (about 1 min), or every optimiser on the default and "
+                             "CEC 2006 problems (ridecli.bench_optimisers; only this way); "
+                             "default the first two")
+    parser.add_argument("--seeds", type=int, default=10, help="seeds of the optimiser section")
+    parser.add_argument("--workers", type=int, default=1,
+                        help="processes of the optimiser section")
     arguments = parser.parse_args()
+    if arguments.only == "optimisers":
+        from ridecli.bench_optimisers import benchmark
+
+        print(benchmark(seeds=arguments.seeds, workers=arguments.workers).table())
+        return
     if arguments.only != "startup":
         run(arguments.baseline_seconds, arguments.repeats, optimise=not arguments.no_optimise)
     if arguments.only != "solvers":

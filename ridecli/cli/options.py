@@ -99,8 +99,8 @@ MethodOption = option(Method, "--method", "time: compiled RK4 of the nonlinear m
 DampingOption = option(Damping, "--damping", "nonlinear (eq. 5 power law) or equivalent "
                        "(Table 1 linear). Default: nonlinear; equivalent for --method "
                        "frequency.", "Run settings")
-AlgoOption = option(str, "--algo", "pso, cs, direct, ga, de, a comma list, or all (the paper's "
-                    "CS, DIRECT, GA and PSO). Default: all.", "Run settings", "NAMES")
+AlgoOption = option(str, "--algo", "pso, cs, direct, ga, de, cmaes, a comma list, or all (the "
+                    "paper's CS, DIRECT, GA and PSO). Default: all.", "Run settings", "NAMES")
 ObjectiveOption = option(Objective, "--objective", "normalised (each fi over its original "
                          "value) or raw (SI sum). Default: normalised.", "Run settings")
 BudgetOption = option(int, "--budget", "Model evaluations per algorithm. Default: 2000.",
