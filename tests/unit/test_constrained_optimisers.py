@@ -119,3 +119,14 @@ def test_deb_fitness_orders_as_debs_rules():
         fitness = deb_fitness(objectives, violations)
         expected = deb_order(objectives, violations)
         assert np.argsort(fitness, kind="stable").tolist() == expected.tolist()
+
+
+@pytest.mark.parametrize("name", ["de", "cmaes"])
+def test_numpys_global_random_state_is_left_alone(name):
+    """Every draw comes from the run's seeded Generator (cma's ``randn`` option): numpy's
+    legacy global state is the same before and after a run."""
+    np.random.seed(12345)
+    _, key, position, *_ = np.random.get_state()
+    minimize(g06(), ALGORITHMS[name](), 300, 0)
+    _, key_after, position_after, *_ = np.random.get_state()
+    assert np.array_equal(key_after, key) and position_after == position
