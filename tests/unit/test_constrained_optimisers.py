@@ -125,8 +125,8 @@ def test_deb_fitness_orders_as_debs_rules():
 def test_numpys_global_random_state_is_left_alone(name):
     """Every draw comes from the run's seeded Generator (cma's ``randn`` option): numpy's
     legacy global state is the same before and after a run."""
-    np.random.seed(12345)
-    _, key, position, *_ = np.random.get_state()
+    # the legacy state is what this test watches, so it reads it (NPY002 on purpose)
+    _, key, position, *_ = np.random.get_state()  # noqa: NPY002
     minimize(g06(), ALGORITHMS[name](), 300, 0)
-    _, key_after, position_after, *_ = np.random.get_state()
+    _, key_after, position_after, *_ = np.random.get_state()  # noqa: NPY002
     assert np.array_equal(key_after, key) and position_after == position
