@@ -1,0 +1,44 @@
+"""`ride optimise --algo de,cmaes` (issue 11): the two algorithms beyond the paper through the
+command line, their outputs, and Ctrl-C then --resume equal to an uninterrupted run."""
+
+import json
+
+import pytest
+from conftest import SHORT, interrupt_when, ride
+
+ARGUMENTS = ["optimise", "--algo", "de,cmaes", "--budget", "300", "--final-realisations", "2",
+             *SHORT]
+
+
+def _comparable(document):
+    """A Table 3 document without the wall times, which differ between sessions."""
+    for row in document["rows"]:
+        row.pop("wall_time")
+    for result in document["results"]:
+        result.pop("wall_time")
+    return {key: document[key] for key in ("rows", "results", "convergence", "constraints")}
+
+
+def test_writes_their_best_designs(tmp_path):
+    out = tmp_path / "run"
+    result = ride(*ARGUMENTS, "--out", str(out), "--json")
+    assert result.returncode == 0, result.stderr
+    document = json.loads(result.stdout)
+    assert [row["design"] for row in document["rows"]] == ["Original", "DE", "CMA-ES"]
+    nfev = {outcome["algorithm"]: outcome["nfev"] for outcome in document["results"]}
+    assert nfev == {"de": 288, "cmaes": 300}  # DE: whole generations of 16, 17 + 1 = 18
+    for name in ("de", "cmaes"):
+        simulated = ride("simulate", "--vehicle", str(out / f"best-{name}.yaml"), "--method",
+                         "statlin")
+        assert simulated.returncode == 0, simulated.stderr
+
+
+@pytest.mark.parametrize("when", ["de.npz", "cmaes.npz"])
+def test_interrupt_and_resume_equals_an_uninterrupted_run(tmp_path, when):
+    out = tmp_path / "run"
+    code, stderr = interrupt_when([*ARGUMENTS, "--out", out], out / "checkpoints" / when)
+    assert code == 130, stderr
+    resumed = ride("optimise", "--resume", str(out), "--json")
+    assert resumed.returncode == 0, resumed.stderr
+    reference = ride(*ARGUMENTS, "--json")
+    assert _comparable(json.loads(resumed.stdout)) == _comparable(json.loads(reference.stdout))
