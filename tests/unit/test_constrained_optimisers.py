@@ -130,3 +130,16 @@ def test_numpys_global_random_state_is_left_alone(name):
     minimize(g06(), ALGORITHMS[name](), 300, 0)
     _, key_after, position_after, *_ = np.random.get_state()  # noqa: NPY002
     assert np.array_equal(key_after, key) and position_after == position
+
+
+def test_the_static_penalty_is_the_earlier_de_bit_for_bit():
+    """``constraints="penalty"`` with the earlier population of 40 is the DE of commit
+    b8e16a6: its result on the constrained quadratic of test_optimisers, recorded from that
+    commit (float.hex of x and fun)."""
+    from test_optimisers import constrained
+
+    result = minimize(constrained(), ALGORITHMS["de"](population=40, constraints="penalty"),
+                      800, 3)
+    assert [value.hex() for value in result.x] == ["0x1.00448babcee1ap-1",
+                                                   "0x1.7fdd9d5b640f8p+0"]
+    assert result.fun.hex() == 0.5011663681260996.hex() and result.nfev == 800
