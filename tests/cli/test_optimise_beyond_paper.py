@@ -3,7 +3,6 @@ command line, their outputs, and Ctrl-C then --resume equal to an uninterrupted 
 
 import json
 
-import pytest
 from conftest import SHORT, interrupt_when, ride
 
 ARGUMENTS = ["optimise", "--algo", "de,cmaes", "--budget", "300", "--final-realisations", "2",
@@ -33,10 +32,11 @@ def test_writes_their_best_designs(tmp_path):
         assert simulated.returncode == 0, simulated.stderr
 
 
-@pytest.mark.parametrize("when", ["de.npz", "cmaes.npz"])
-def test_interrupt_and_resume_equals_an_uninterrupted_run(tmp_path, when):
+def test_interrupt_and_resume_equals_an_uninterrupted_run(tmp_path):
+    """Ctrl-C once CMA-ES has checkpointed (DE finished before it); resuming from DE's journal
+    is tested in tests/unit/test_constrained_optimisers.py."""
     out = tmp_path / "run"
-    code, stderr = interrupt_when([*ARGUMENTS, "--out", out], out / "checkpoints" / when)
+    code, stderr = interrupt_when([*ARGUMENTS, "--out", out], out / "checkpoints" / "cmaes.npz")
     assert code == 130, stderr
     resumed = ride("optimise", "--resume", str(out), "--json")
     assert resumed.returncode == 0, resumed.stderr

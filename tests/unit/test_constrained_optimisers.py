@@ -73,11 +73,11 @@ def test_deb_rules_beat_the_static_penalty_on_g06():
 
 
 def test_cmaes_reaches_the_g10_optimum():
-    """Seeds 0 and 1 at 10 000 evaluations end 0.13 and 0.04 above the optimum; 0.1 %
-    relative (7.0) is the benchmark's success threshold."""
-    for seed in range(2):
-        result = minimize(g10(), ALGORITHMS["cmaes"](), 10_000, seed)
-        assert result.feasible and G10 - 1e-6 <= result.fun <= G10 * 1.001, (seed, result.fun)
+    """Seeds 0, 1 and 2 at 10 000 evaluations end 0.13, 0.04 and 0.88 above the optimum
+    (seed 0 here, to keep the suite fast); 0.1 % relative (7.0) is the benchmark's success
+    threshold."""
+    result = minimize(g10(), ALGORITHMS["cmaes"](), 10_000, 0)
+    assert result.feasible and G10 - 1e-6 <= result.fun <= G10 * 1.001, result.fun
 
 
 def test_de_finds_g10_feasible_where_the_static_penalty_does_not():
