@@ -263,8 +263,11 @@ def optimise_command(
         if out is not None:
             optimisation.write_outputs(run_result, out, plots.convergence(run_result))
             best = ", ".join(f"best-{name}.yaml" for name in run_result.best_designs)
+            extra = "".join(f"{name}, " for name, present in (
+                ("active-bounds.csv", run_result.active_bounds),
+                ("conditions.csv", run_result.conditions)) if present)
             report.say(f"wrote {out}/table3.csv, table3.json, convergence.csv, "
-                       f"convergence.png, constraints.csv and {best}")
+                       f"convergence.png, constraints.csv, {extra}{best}")
         if json_output:  # its notes and each algorithm's message are in it
             return _json(run_result.to_dict())
         for note in run_result.notes:

@@ -67,6 +67,14 @@ def _points(values, lower, upper):
     return np.array(designs)
 
 
+def response_columns(problem):
+    """(term index, speed index, term name, response key) of each term of a problem at each
+    of its objective speeds: the responses :func:`active_bounds` reports."""
+    names = list(problem.terms)
+    return [(i, s, name, problem.terms[name][0]) for i, name in enumerate(names)
+            for s in range(len(problem.speeds_kmh))]
+
+
 def active_bounds(problem, values, names, columns):
     """The ``active_bounds`` records at a design.
 

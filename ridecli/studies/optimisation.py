@@ -23,6 +23,7 @@ from ridecli.algorithms.executors import ProcessExecutor, SerialExecutor
 from ridecli.errors import ConfigError, SimulationError
 from ridecli.output import storage
 from ridecli.responses import unit_of
+from ridecli.studies import active_bounds as bounds
 from ridecli.studies import conditions
 from ridecli.studies.optimisation_results import OptimisationResult, OptimiseResult
 from ridecli.studies.problem import SuspensionProblem
@@ -219,6 +220,15 @@ def _failures(problem, failed):
     return len(failed), problem.failures.get(tuple(float(x) for x in design), "unknown")
 
 
+def _active_bounds(problem, results, names):
+    """Which bounds each algorithm's best design presses against, and how much each term and
+    eq. (22) would gain per 1 % more range there (``active-bounds.csv``)."""
+    columns = bounds.response_columns(problem)
+    return [{"design": ALGORITHMS[name].label, **record} for name, result in results.items()
+            for record in bounds.active_bounds(problem, np.asarray(result.x, float), names,
+                                               columns)]
+
+
 def table3(setup, problem, results, final):
     """The result of an optimisation run
     (:class:`ridecli.studies.optimisation_results.OptimiseResult`): Table 3, the original and
@@ -305,6 +315,7 @@ def table3(setup, problem, results, final):
         config=setup.documents, seed=setup.run.seed, units=table_units, rows=rows, notes=notes,
         budget=optimise.budget, objective=summary,
         conditions=condition_rows, condition_units=condition_units,
+        active_bounds=_active_bounds(problem, results, list(optimise.variables)),
         terms=_term_records(problem, term_units),
         variables=[{"name": name, "path": v.path, "unit": unit, "lower": v.lower,
                     "upper": v.upper, "original": float(original)}
@@ -413,6 +424,9 @@ def write_outputs(run, directory, convergence_png):
         files[f"best-{name}.yaml"] = configuration.yaml_text(vehicle, header)
     if run.conditions is not None:
         files["conditions.csv"] = conditions.conditions_csv(run)
+    if run.active_bounds:
+        files["active-bounds.csv"] = storage.csv_text(
+            run.active_bounds, csv_columns({"design": None, **bounds.UNITS}))
     directories.commit(directory, "optimise", files)
     shutil.rmtree(directory / CHECKPOINTS, ignore_errors=True)
     (directory / MANIFEST).unlink(missing_ok=True)

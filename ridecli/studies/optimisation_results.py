@@ -7,6 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import ClassVar
 
+from ridecli.studies import active_bounds as bounds
 from ridecli.studies.results import Result, pandas_module
 
 
@@ -119,6 +120,10 @@ class OptimiseResult(Result):
         at that condition); None without one.
     condition_units : dict or None
         The units of the ``conditions`` records.
+    active_bounds : list of dict or None
+        Per algorithm's best design (``design``, its label), variable and response: which
+        bound is active and the local elasticity there
+        (:func:`ridecli.studies.active_bounds.active_bounds`); None in files written before.
     """
 
     command: ClassVar[str] = "optimise"
@@ -134,6 +139,7 @@ class OptimiseResult(Result):
     best_designs: dict = field(default_factory=dict)
     conditions: list | None = None
     condition_units: dict | None = None
+    active_bounds: list | None = None
 
     def header(self):
         return {"algorithms": list(self.results), "budget": self.budget,
@@ -149,7 +155,9 @@ class OptimiseResult(Result):
                             result_units),
                 "convergence": (self.convergence, {"best": unit, "best_feasible": unit}),
                 "constraints": (self.constraints, None),
-                "conditions": (self.conditions, self.condition_units)}
+                "conditions": (self.conditions, self.condition_units),
+                "active_bounds": (self.active_bounds,
+                                  {"design": None, **bounds.UNITS} if self.active_bounds else None)}
 
     @classmethod
     def from_dict(cls, document):

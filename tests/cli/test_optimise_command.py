@@ -143,3 +143,27 @@ def test_bad_configs_exit_1_with_the_field_path(arguments, expected):
 def test_bad_usage_exits_2(arguments):
     result = ride("optimise", *arguments)
     assert result.returncode == 2 and "Traceback" not in result.stderr
+
+
+def test_active_bounds_name_the_bounds_the_best_designs_press_against(tmp_path):
+    """active-bounds.csv (issue 11): a variable is 'lower'/'upper' exactly when the best
+    design's value in table3.json sits on that bound of the config (checked here from the two
+    files, not by the code that wrote them), and each design has a row per variable and term."""
+    out = tmp_path / "run"
+    # 600 evaluations: PSO is at Table 2's corner by ~400 (README), so bounds are active
+    assert ride("optimise", "--algo", "pso,ga", "--budget", "600", "--final-realisations", "2",
+                *SHORT, "--out", out).returncode == 0
+    document = json.loads((out / "table3.json").read_text())
+    with open(out / "active-bounds.csv") as handle:
+        records = list(csv.DictReader(handle))
+    bounds = {v["name"]: (v["lower"], v["upper"]) for v in document["variables"]}
+    for row in document["rows"][1:]:
+        mine = [r for r in records if r["design"] == row["design"]]
+        assert len(mine) == len(bounds) * (len(document["terms"]) + 1)  # the terms, eq. (22)
+        for name, (lower, upper) in bounds.items():
+            span = upper - lower
+            # 1e-6 of the range: the tolerance the code states (active_bounds.AT_BOUND)
+            expected = ("lower" if row[name] - lower <= 1e-6 * span else
+                        "upper" if upper - row[name] <= 1e-6 * span else "no")
+            assert {r["active"] for r in mine if r["variable"] == name} == {expected}, name
+    assert any(r["active"] != "no" for r in records)  # the check above met an active bound
