@@ -121,9 +121,11 @@ def _told(shape, X, F, G):
 
     failed = ~np.all(np.isfinite(F), axis=1)
     F = np.where(failed[:, None], FAILED, F)
-    values = {"F": F}
-    if G.shape[1]:
-        values["G"] = np.where(np.isfinite(G), G, FAILED)
+    # one more constraint, violated only by a design without a result: without it, a failed
+    # design of a problem with no constraints would count as feasible, and its FAILED values
+    # could enter NSGA-III's ideal and nadir points (-1 elsewhere: no violation, no change)
+    G = np.where(np.isfinite(G), G, FAILED)
+    values = {"G": np.column_stack([G, np.where(failed, FAILED, -1.0)]), "F": F}
     population = Population.new(X=X)
     Evaluator().eval(StaticProblem(shape, **values), population)
     return population
@@ -161,7 +163,7 @@ def search(problem, objectives, constraints, budget, seed, algorithm="auto", pop
 
     executor = executor or SerialExecutor()
     lower, upper = np.asarray(problem.lower, float), np.asarray(problem.upper, float)
-    shape = Problem(n_var=len(lower), n_obj=objectives, n_ieq_constr=constraints, xl=lower,
+    shape = Problem(n_var=len(lower), n_obj=objectives, n_ieq_constr=constraints + 1, xl=lower,
                     xu=upper)
     name, method = make_algorithm(algorithm, objectives, population, seed)
     method.setup(shape, termination=("n_eval", budget), verbose=False)

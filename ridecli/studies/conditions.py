@@ -202,7 +202,6 @@ class RobustProblem:
         self.lower, self.upper = first.lower, first.upper
         self.original = first.original
         self.settings = first.settings
-        self.term_names = list(first.terms)
         self.terms = {}
         self.weights = np.zeros(0)
         self.failures = {}
