@@ -62,14 +62,14 @@ def constrained():
 CASES = [(sphere, 0.0, 0.03), (rastrigin, 0.0, 0.05), (constrained, 0.5, 0.05)]
 
 
-@pytest.mark.parametrize("name", sorted(ALGORITHMS))
-@pytest.mark.parametrize(("make", "optimum", "tolerance"), CASES)
+# CMA-ES is not asked for Rastrigin: it is a local search restarted (IPOP); in 2-D Rastrigin's
+# box of ~100 local minima, 2000 evaluations allow 2-3 runs, and seed 0 ends in the neighbour
+# minimum 0.995 (4 of 6 seeds find 0). Its global test is CEC 2006 g10
+# (tests/unit/test_constrained_optimisers.py).
+@pytest.mark.parametrize(("name", "make", "optimum", "tolerance"), [
+    (name, *case) for case in CASES for name in sorted(ALGORITHMS)
+    if not (name == "cmaes" and case[0] is rastrigin)])
 def test_reaches_the_known_optimum(name, make, optimum, tolerance):
-    if name == "cmaes" and make is rastrigin:
-        # CMA-ES is a local search restarted (IPOP); in 2-D Rastrigin's box of ~100 local
-        # minima, 2000 evaluations allow 2-3 runs, and seed 0 ends in the neighbour minimum
-        # 0.995 (4 of 6 seeds find 0). Its global test is CEC 2006 g10 below.
-        pytest.skip("a local method on a multimodal function: see the comment")
     for seed in range(3):
         problem = make()
         result = minimize(problem, ALGORITHMS[name](), 2000, seed)
