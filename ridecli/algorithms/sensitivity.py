@@ -151,8 +151,74 @@ def analyse(method, lower, upper, designs, responses, seed):
     return Indices(method=method, values=values, evaluations=len(designs))
 
 
+def evaluations(method, samples, dimensions):
+    """Designs a method evaluates: ``N (d + 2)`` for Sobol, ``N (d + 1)`` for Morris."""
+    return samples * (dimensions + (2 if method == "sobol" else 1))
+
+
+def _call(function, designs):
+    return np.asarray(function(designs), dtype=float).reshape(len(designs), -1)
+
+
+def evaluate(function, designs, batch=None, done=None, progress=None, saved=None):
+    """The responses of every design, in chunks of ``batch``, continuing a checkpoint.
+
+    Parameters
+    ----------
+    function : callable
+        ``function(X)``: designs (n, d) -> responses (n, k).
+    designs : ndarray (n, d)
+    batch : int, optional
+        Designs per call of ``function`` (default: all at once); chunk ``j`` is always the
+        designs ``j batch`` to ``(j + 1) batch``, so a resumed run makes the same calls.
+    done : ndarray (m, k), optional
+        The responses of the first ``m`` designs (a checkpoint of an earlier run, ``m`` a
+        multiple of ``batch``); its last chunk is evaluated again and must give the same
+        values to the bit (evaluations are deterministic).
+    progress : callable, optional
+        ``progress(done, total)`` after each call of ``function``.
+    saved : callable, optional
+        ``saved(responses)``, the responses (m, k) so far, after each call (a checkpoint).
+
+    Returns
+    -------
+    ndarray (n, k)
+
+    Raises
+    ------
+    CheckpointError
+        ``done`` does not fit the designs, or its last chunk does not replay to the bit.
+    """
+    from ridecli.algorithms.base import CheckpointError
+
+    size = batch or len(designs)
+    parts, start = [], 0
+    if done is not None and len(done):
+        done = np.asarray(done, dtype=float)
+        if done.ndim != 2 or len(done) > len(designs) or (
+                len(done) % size and len(done) != len(designs)):
+            raise CheckpointError(f"checkpoint of {done.shape} responses does not fit "
+                                  f"{len(designs)} designs in chunks of {size}; delete it to "
+                                  "start again")
+        last = (len(done) - 1) // size * size
+        again = _call(function, designs[last:len(done)])
+        if again.shape != done[last:].shape or again.tobytes() != done[last:].tobytes():
+            raise CheckpointError(f"checkpoint values do not match a re-evaluation (chunk "
+                                  f"{last // size + 1}): edited or from another version; "
+                                  "delete it to start again")
+        parts, start = [done], len(done)
+    for first in range(start, len(designs), size):
+        chunk = designs[first:first + size]
+        parts.append(_call(function, chunk))
+        if saved is not None:
+            saved(np.concatenate(parts))
+        if progress is not None:
+            progress(first + len(chunk), len(designs))
+    return np.concatenate(parts)
+
+
 def indices(function, lower, upper, method="sobol", samples=1024, seed=0, batch=None,
-            progress=None):
+            progress=None, done=None, saved=None):
     """Sensitivity indices of a batched function over a box.
 
     Parameters
@@ -164,10 +230,8 @@ def indices(function, lower, upper, method="sobol", samples=1024, seed=0, batch=
     samples : int
         See :func:`sample`.
     seed : int
-    batch : int, optional
-        Designs per call of ``function`` (default: all at once).
-    progress : callable, optional
-        ``progress(done, total)`` after each call of ``function``.
+    batch, progress, done, saved
+        Chunks, progress and checkpoint of the evaluations (:func:`evaluate`).
 
     Returns
     -------
@@ -176,12 +240,5 @@ def indices(function, lower, upper, method="sobol", samples=1024, seed=0, batch=
     if method not in METHODS:
         raise ValueError(f"expected a method of {', '.join(METHODS)}, got {method!r}")
     designs = sample(method, lower, upper, samples, seed)
-    size = batch or len(designs)
-    parts = []
-    for start in range(0, len(designs), size):
-        chunk = designs[start:start + size]
-        parts.append(np.asarray(function(chunk), dtype=float).reshape(len(chunk), -1))
-        if progress is not None:
-            progress(start + len(chunk), len(designs))
-    responses = np.concatenate(parts)
+    responses = evaluate(function, designs, batch, done, progress, saved)
     return analyse(method, lower, upper, designs, responses, seed)

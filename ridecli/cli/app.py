@@ -416,6 +416,7 @@ def sensitivity(
     set_: options.SetOption = None,
     json_output: options.JsonOption = False,
     out: options.SensitivityOutOption = None,
+    resume: options.SensitivityResumeOption = None,
 ):
     """Which variables matter: Sobol indices (or Morris screening) of f1..f5 over the bounds."""
     arguments = dict(locals())
@@ -423,12 +424,28 @@ def sensitivity(
     from ridecli.cli import render
     from ridecli.studies import sensitivity as study
 
-    with _reporter() as report:
+    sections = ("vehicle", "road", "run", "optimise")
+    if resume is not None:
+        _refuse_with_resume("sensitivity", resume / study.MANIFEST, arguments)
+        record = studies.check_record(resume, study.MANIFEST, "sensitivity",
+                                      "; a finished run removes it",
+                                      (("method", str), ("samples", int)))
+        setup = studies.load_resolved(record["config"], str(resume / study.MANIFEST), sections)
+        method_name, samples, design = record["method"], record["samples"], record.get("design")
+        if design is not None and not isinstance(design, str):
+            from ridecli.errors import ConfigError
+
+            raise ConfigError(f"{resume / study.MANIFEST}: [design] expected a path or null, "
+                              f"got {design!r:.40}")
+        out = resume
+    else:
         setup = studies.load_setup(vehicle, road, run, set_ or (), optimise=config,
                                    options=settings.overrides("sensitivity", arguments),
-                                   sections=("vehicle", "road", "run", "optimise"))
-        if out is not None:
-            claim(out)
+                                   sections=sections)
+        method_name = (method or options.SensitivityMethod.sobol).value
+    if out is not None:
+        claim(out)
+    with _reporter() as report:
         reported = [0]
 
         def progress(done, total):  # a plain line per tenth of the evaluations
@@ -437,9 +454,18 @@ def sensitivity(
                 reported[0] = tenth
                 report.say(f"sensitivity: {10 * tenth}% ({done}/{total} evaluations)")
 
-        with report.timed("sensitivity"):
-            result = study.sensitivity(setup, (method or options.SensitivityMethod.sobol).value,
-                                       samples, design, progress)
+        try:
+            with report.timed("sensitivity"):
+                result = study.sensitivity(setup, method_name, samples, design, progress, out,
+                                           resume is not None)
+        except KeyboardInterrupt as error:
+            report.close()
+            where = (f"the checkpoint in {out} keeps every finished chunk; continue with: "
+                     f"ride sensitivity --resume {out}") if out is not None else (
+                     "nothing was saved (no --out)")
+            typer.echo(f"interrupted: {where}", err=True)
+            raise typer.Exit(interrupt_code(error)) from None
+        report.close()
         if out is not None:
             study.write_outputs(result, out)
             extra = ", active-bounds.csv" if result.active_bounds is not None else ""

@@ -235,3 +235,7 @@ ParetoResumeOption = option(Path, "--resume", "Continue the interrupted run in t
 ParetoCompareOption = option(list[Path], "--compare", "Vehicle YAML of a design to mark on the "
     "front, e.g. results/optimise/best-pso.yaml (the weighted-sum optimum); evaluated like "
     "every design. Repeatable.", "Inputs", "PATH")
+
+# ride sensitivity --resume
+SensitivityResumeOption = option(Path, "--resume", "Continue the interrupted run in this "
+    "directory (its settings come from DIR/sensitivity-run.json).", "Inputs", "DIR")

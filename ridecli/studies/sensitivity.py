@@ -10,20 +10,30 @@ indices come from :mod:`ridecli.algorithms.sensitivity` (SALib).
 With a design (``--design``), the active bounds and local elasticities there
 (:mod:`ridecli.studies.active_bounds`). Output files (``write_outputs``):
 ``sensitivity.csv``/``.json``, ``sensitivity.png`` and ``active-bounds.csv``, as one unit
-(:func:`ridecli.output.directories.commit`).
+(:func:`ridecli.output.directories.commit`); ``sensitivity-run.json`` (the resolved settings)
+and ``sensitivity-checkpoint.npz`` (the responses of the chunks evaluated so far) while a run
+with a directory is unfinished.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import ClassVar
 
 import numpy as np
 
 from ridecli.studies.results import Result, csv_columns
 
-#: Designs per call of the problem: bounds the memory of one statlin batch.
+#: Most designs per call of the problem: bounds the memory of one statlin batch.
 BATCH = 256
+
+#: Chunks of the sample (at most :data:`BATCH` designs each): a checkpoint after each.
+CHUNKS = 10
+
+MANIFEST = "sensitivity-run.json"
+CHECKPOINT = "sensitivity-checkpoint.npz"
 
 #: Default ``--samples``: Sobol's base sample N (N (d + 2) evaluations) and Morris trajectories.
 DEFAULT_SAMPLES = {"sobol": 512, "morris": 64}
@@ -130,7 +140,26 @@ def _columns(problem):
             for s in range(len(problem.speeds_kmh))]
 
 
-def sensitivity(setup, method="sobol", samples=None, design=None, progress=None):
+def chunk_size(method, samples, dimensions):
+    """Designs per chunk: a tenth of the sample, rounded up, at most :data:`BATCH`."""
+    from ridecli.algorithms.sensitivity import evaluations
+
+    return min(BATCH, math.ceil(evaluations(method, samples, dimensions) / CHUNKS))
+
+
+def run_record(setup, method, samples, design, values):
+    """``sensitivity-run.json``: the resolved configs, seed, method, samples and design (as
+    given, with its variables' values, so that a changed file does not resume)."""
+    from ridecli.output import storage
+
+    return {**storage.provenance("sensitivity", setup.documents, setup.run.seed),
+            "method": method, "samples": samples,
+            "design": None if design is None or isinstance(design, dict) else str(design),
+            "design_values": None if values is None else [float(v) for v in values]}
+
+
+def sensitivity(setup, method="sobol", samples=None, design=None, progress=None,
+                directory=None, resume=False):
     """Sensitivity indices of the setup's optimisation terms to its variables.
 
     Parameters
@@ -145,13 +174,20 @@ def sensitivity(setup, method="sobol", samples=None, design=None, progress=None)
         A vehicle (e.g. ``best-pso.yaml`` of ``ride optimise``): adds its active bounds and
         local elasticities (:mod:`ridecli.studies.active_bounds`).
     progress : callable, optional
-        ``progress(done, total)`` designs evaluated, after each batch of :data:`BATCH`.
+        ``progress(done, total)`` designs evaluated, after each chunk (:func:`chunk_size`).
+    directory : Path, optional
+        Where ``sensitivity-run.json`` and the checkpoint go (after each chunk); without it
+        nothing can be resumed.
+    resume : bool
+        Continue from the checkpoint in ``directory``: its last chunk is evaluated again and
+        must give the same values to the bit.
 
     Returns
     -------
     SensitivityResult
     """
     from ridecli.algorithms import sensitivity as indices
+    from ridecli.algorithms.base import CheckpointError
     from ridecli.errors import ConfigError
     from ridecli.responses import unit_of
     from ridecli.studies.optimisation import build_problem
@@ -175,8 +211,14 @@ def sensitivity(setup, method="sobol", samples=None, design=None, progress=None)
         terms = problem.details(designs)["terms"]  # (n, S, T), SI
         return np.stack([terms[:, s, i] / reference[s, i] for i, s, _, _ in columns], axis=1)
 
-    found = indices.indices(responses, problem.lower, problem.upper, method, samples,
-                            setup.run.seed, batch=BATCH, progress=progress)
+    record = run_record(setup, method, samples, design, values)
+    done, saved = _checkpoint(record, directory, resume)
+    try:
+        found = indices.indices(responses, problem.lower, problem.upper, method, samples,
+                                setup.run.seed, chunk_size(method, samples, len(problem.lower)),
+                                progress, done, saved)
+    except CheckpointError as error:
+        raise CheckpointError(f"{Path(directory) / CHECKPOINT}: {error}") from None
     optimise = setup.optimise
     names = list(optimise.variables)
     rows = []
@@ -213,9 +255,46 @@ def sensitivity(setup, method="sobol", samples=None, design=None, progress=None)
         active_bounds=local)
 
 
+def _checkpoint(record, directory, resume):
+    """The responses a checkpoint holds (or None) and the function saving one after each
+    chunk (or None without a directory).
+
+    Raises
+    ------
+    ConfigError
+        ``directory`` holds an unfinished run and ``resume`` is not given, or its checkpoint
+        is damaged, edited or of other settings.
+    """
+    from ridecli.errors import ConfigError
+    from ridecli.output import storage
+
+    if directory is None:
+        return None, None
+    stamp = storage.fingerprint(record)
+    path = Path(directory) / CHECKPOINT
+    done = None
+    if path.exists() and resume:
+        done = storage.read_checkpoint(path, stamp).get("responses")
+        if done is None:
+            raise ConfigError(f"{path}: checkpoint without responses; delete it to start again")
+    elif path.exists():
+        raise ConfigError(f"{directory}: holds the checkpoint of an unfinished ride sensitivity "
+                          f"run; continue it with --resume {directory}, or choose another --out")
+    first = [not resume]
+
+    def saved(responses):
+        if first[0]:
+            storage.atomic_write(Path(directory) / MANIFEST, storage.json_text(record))
+            first[0] = False
+        storage.write_checkpoint(path, {"responses": responses}, stamp)
+
+    return done, saved
+
+
 def write_outputs(result, out):
     """``sensitivity.csv``, ``sensitivity.json``, ``sensitivity.png`` and, with a design,
-    ``active-bounds.csv`` of a :class:`SensitivityResult`, as one unit."""
+    ``active-bounds.csv`` of a :class:`SensitivityResult`, as one unit; then remove the run's
+    checkpoint."""
     from ridecli.output import directories, plots, sensitivity_plot, storage
     from ridecli.studies.active_bounds import UNITS
 
@@ -225,3 +304,5 @@ def write_outputs(result, out):
     if result.active_bounds is not None:
         files["active-bounds.csv"] = storage.csv_text(result.active_bounds, csv_columns(UNITS))
     directories.commit(out, "sensitivity", files)
+    (Path(out) / CHECKPOINT).unlink(missing_ok=True)
+    (Path(out) / MANIFEST).unlink(missing_ok=True)
