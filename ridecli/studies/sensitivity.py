@@ -133,13 +133,6 @@ class SensitivityResult(Result):
         return sensitivity_plot.sensitivity_figure(self)
 
 
-def _columns(problem):
-    """(term index, speed index, term name, response key) of each response."""
-    names = list(problem.terms)
-    return [(i, s, name, problem.terms[name][0]) for i, name in enumerate(names)
-            for s in range(len(problem.speeds_kmh))]
-
-
 def chunk_size(method, samples, dimensions):
     """Designs per chunk: a tenth of the sample, rounded up, at most :data:`BATCH`."""
     from ridecli.algorithms.sensitivity import evaluations
@@ -203,8 +196,12 @@ def sensitivity(setup, method="sobol", samples=None, design=None, progress=None,
     from ridecli.studies import active_bounds
 
     values = None if design is None else active_bounds.design_values(setup, design)
+    if setup.optimise.conditions is not None:  # a RobustProblem has no per-speed terms
+        raise ConfigError(f"{setup.source_of('optimise', 'conditions')}: [conditions] ride "
+                          "sensitivity studies one operating condition; remove the conditions "
+                          "section (or study each condition by its own --set overrides)")
     problem = build_problem(setup)
-    columns = _columns(problem)
+    columns = active_bounds.response_columns(problem)
     reference = problem.reference  # (S, T) at the original design, SI
 
     def responses(designs):

@@ -5,7 +5,7 @@ import csv
 import json
 
 import numpy as np
-from conftest import check_document, ride
+from conftest import CONFIGS, check_document, ride
 
 import ridecli
 from ridecli import studies
@@ -103,3 +103,13 @@ def test_a_design_without_the_variables_is_one_line():
     assert completed.returncode == 1
     assert "configs/quarter-car.yaml" in completed.stderr and "krs" in completed.stderr
     assert len(completed.stderr.strip().splitlines()) == 1
+
+
+def test_a_config_with_operating_conditions_is_refused_in_one_line():
+    """A robust optimise config has no per-speed terms to take indices of (review of issue
+    11: it used to end in a traceback)."""
+    done = ride("sensitivity", "--config", str(CONFIGS / "optimise-robust.yaml"), "--method",
+                "morris", "--samples", "2")
+    assert done.returncode == 1 and "Traceback" not in done.stderr
+    assert done.stderr.strip().splitlines() == [done.stderr.strip()]
+    assert "optimise-robust.yaml: [conditions]" in done.stderr
