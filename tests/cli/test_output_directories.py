@@ -27,8 +27,9 @@ def test_a_second_run_replaces_the_first_runs_files(tmp_path):
     assert (out / "best-cs.yaml").exists()
     second = ride("optimise", "--algo", "pso", *SMALL, "--out", out)
     assert second.returncode == 0, second.stderr
-    assert sorted(_files(out)) == ["best-pso.yaml", "constraints.csv", "convergence.csv",
-                                   "convergence.png", "table3.csv", "table3.json"]
+    assert sorted(_files(out)) == ["active-bounds.csv", "best-pso.yaml", "constraints.csv",
+                                   "convergence.csv", "convergence.png", "table3.csv",
+                                   "table3.json"]
 
 
 def test_a_full_disk_leaves_the_previous_set_unchanged(tmp_path, monkeypatch):

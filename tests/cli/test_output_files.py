@@ -10,7 +10,7 @@ from conftest import SHORT, ride
 #: Columns whose cells are words, not numbers (every other column must parse with float()).
 TEXT_COLUMNS = {"comfort", "design", "model", "algorithm", "constraint", "equation", "unit",
                 "satisfied", "quantity", "row", "evaluation", "feasible", "time_feasible",
-                "verdict"}
+                "verdict", "variable", "active", "term", "response"}
 
 
 def _no_constant(name):
