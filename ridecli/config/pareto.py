@@ -18,7 +18,7 @@ from ridecli.config.fields import (
     StrictInt,
     parse_speeds,
 )
-from ridecli.config.optimise import VariableConfig
+from ridecli.config.optimise import ConditionsConfig, VariableConfig
 
 #: The issue's default: f1 vs (f2 + f3) vs (f4 + f5).
 DEFAULT_OBJECTIVES = ["aw_seat", "sws_front+sws_rear", "dtl_front+dtl_rear"]
@@ -64,6 +64,10 @@ class ParetoConfig(Strict):
     population: StrictInt = Field(40, ge=4, le=10000, description="designs per generation")
     budget: PositiveInt = Field(2000, description="model evaluations, exactly")
     workers: PositiveInt = Field(1, le=256, description="local processes evaluating each batch")
+    conditions: ConditionsConfig | None = Field(
+        None, description="operating-condition set (as ride optimise's): each objective the "
+        "aggregate over the conditions, every kept constraint at every condition; absent: the "
+        "one condition of the vehicle and road configs at the speeds")
 
     @field_validator("speeds", mode="before")
     @classmethod
@@ -103,6 +107,8 @@ class ParetoConfig(Strict):
                     raise FieldsError(f"objective {objective}: expected a speed among the "
                                       f"objective speeds ({known} km/h), got {speed:g}",
                                       ("objectives", i))
+        if self.conditions is not None:
+            self._conditions()
         if self.method == "frequency" and self.damping == "nonlinear":
             raise FieldsError("method 'frequency' solves the linear model: use damping "
                               "'equivalent', or method 'statlin' or 'time' for the nonlinear "
@@ -113,3 +119,18 @@ class ParetoConfig(Strict):
                               f"objective ({len(self.objectives)}), got {self.population}",
                               ("population",))
         return self
+
+    def _conditions(self):
+        """Each condition has one speed: no ``@speed`` objectives; a weight per speed."""
+        for i, objective in enumerate(self.objectives):
+            if any(speed is not None for _, speed in objective_parts(objective)):
+                raise FieldsError(f"objective {objective}: expected no @speed with conditions "
+                                  f"(each condition is one speed), got one", ("objectives", i))
+        weights = self.conditions.speed_weights
+        if weights is not None:
+            if len(weights) != len(self.speeds):
+                raise FieldsError(f"expected a weight per speed ({len(self.speeds)}), got "
+                                  f"{len(weights)}", ("conditions", "speed_weights"))
+            if not any(weights):
+                raise FieldsError("expected a positive weight of at least one speed, got all "
+                                  "0", ("conditions", "speed_weights"))

@@ -64,21 +64,30 @@ def _case_overrides(kind, name, case, label):
     return found
 
 
-def expand(setup):
-    """The conditions of a setup's optimise config (its ``conditions``), in the order load,
-    road, speed.
+def _study(setup, section):
+    """The validated config of a setup's study section (``optimise`` or ``pareto``) and its
+    objective speeds [km/h]."""
+    if section == "optimise":
+        return setup.optimise, [float(v) for v in setup.optimise.objective.speeds]
+    study = configuration.validate(section, setup.documents[section],
+                                   setup.sources.get(section, f"{section} config"))
+    return study, [float(v) for v in study.speeds]
+
+
+def expand(setup, section="optimise"):
+    """The conditions of a setup's optimise (or pareto) config (its ``conditions``), in the
+    order load, road, speed.
 
     Raises
     ------
     ConfigError
         A case sets a design variable (the design would overwrite it).
     """
-    optimise = setup.optimise
-    conditions = optimise.conditions
-    label = setup.source_of("optimise", "conditions")
+    study, speeds = _study(setup, section)
+    conditions = study.conditions
+    label = setup.source_of(section, "conditions")
     variables = {tuple(v.path.removeprefix("vehicle.").split(".")): name
-                 for name, v in optimise.variables.items()}
-    speeds = [float(v) for v in optimise.objective.speeds]
+                 for name, v in study.variables.items()}
     speed_weights = conditions.speed_weights or [1.0] * len(speeds)
     found = []
     cases = {kind: {name: _case_overrides(kind, name, case, label)
@@ -108,24 +117,29 @@ def expand(setup):
     return found
 
 
-def condition_setup(setup, condition):
+def condition_setup(setup, condition, section="optimise"):
     """The single-condition setup of a condition: the vehicle and road configs with the
-    condition's overrides, the optimise config with its one speed and no ``conditions``."""
+    condition's overrides, the optimise (or pareto) config with its one speed and no
+    ``conditions``."""
     documents = copy.deepcopy(setup.documents)
     models = {}
-    for section in ("vehicle", "road"):
-        mine = [o for o in condition.overrides if o.section == section]
+    for part in ("vehicle", "road"):
+        mine = [o for o in condition.overrides if o.section == part]
         for override in mine:
-            configuration.apply_override(documents[section], override)
-        models[section] = configuration.validate(section, documents[section],
-                                                 setup.sources.get(section, section), mine)
-        documents[section] = models[section].model_dump(mode="json", by_alias=True,
-                                                        exclude_none=True)
-    optimise = documents["optimise"]
-    optimise.pop("conditions", None)
-    optimise["objective"]["speeds"] = [condition.speed_kmh]
-    models["optimise"] = configuration.validate("optimise", optimise,
-                                                setup.sources.get("optimise", "optimise"))
+            configuration.apply_override(documents[part], override)
+        models[part] = configuration.validate(part, documents[part],
+                                              setup.sources.get(part, part), mine)
+        documents[part] = models[part].model_dump(mode="json", by_alias=True,
+                                                  exclude_none=True)
+    study = documents[section]
+    study.pop("conditions", None)
+    if section == "optimise":
+        study["objective"]["speeds"] = [condition.speed_kmh]
+        models["optimise"] = configuration.validate("optimise", study,
+                                                    setup.sources.get("optimise", "optimise"))
+    else:  # the pareto config is validated where it is read (ridecli.studies.pareto)
+        study["speeds"] = [condition.speed_kmh]
+        models["optimise"] = setup.optimise
     return Setup(vehicle=models["vehicle"], road=models["road"], run=setup.run,
                  documents=documents, optimise=models["optimise"], sources=setup.sources,
                  overrides=setup.overrides + condition.overrides)

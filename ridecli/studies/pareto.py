@@ -69,6 +69,26 @@ class ParetoProblem:
         """Names of the kept constraints."""
         return [self.suspension.reference_constraints[i].name for i in self.kept]
 
+    @property
+    def build(self):
+        """Design values -> the vehicle (the suspension problem's builder)."""
+        return self.suspension.build
+
+    @property
+    def original(self):
+        """The original design's values."""
+        return self.suspension.original
+
+    def whole(self, model, document, label):
+        """Objectives (1, M) and kept constraints (1, m) of a whole vehicle (its validated
+        ``model``; ``document`` and ``label`` are for a condition set's overrides)."""
+        vehicle = configuration.to_vehicle(model)
+        suspension = copy.copy(self.suspension)
+        suspension.build = lambda _design, vehicle=vehicle: vehicle
+        other = copy.copy(self)
+        other.suspension = suspension
+        return other.evaluate(suspension.original[None])
+
     def evaluate(self, designs):
         """Objectives (n, M) and kept constraint values (n, m) of a batch; a design without a
         result has ``+inf`` in both (with statlin a failed batch is evaluated again one design
@@ -161,6 +181,17 @@ def build_problem(setup, config):
     return ParetoProblem(suspension, config.objectives, [names.index(n) for n in chosen])
 
 
+def problem_of(setup, config):
+    """The problem of a setup: :func:`build_problem`'s, or over the config's ``conditions`` a
+    :class:`~ridecli.studies.pareto_conditions.RobustParetoProblem` of them."""
+    if config.conditions is None:
+        return build_problem(setup, config)
+    from ridecli.studies import pareto_conditions
+
+    return pareto_conditions.robust_problem(
+        setup, config, lambda single: build_problem(single, load_config(single)))
+
+
 def _stamp(setup):
     return storage.fingerprint(storage.provenance("pareto", setup.documents, setup.run.seed))
 
@@ -173,18 +204,13 @@ def compared(config, problem, vehicles):
     Parameters
     ----------
     config : ParetoConfig
-    problem : ParetoProblem
+    problem : ParetoProblem or RobustParetoProblem
     vehicles : list of (path, (VehicleConfig, dict))
         Each file and what :func:`ridecli.config.load` read from it.
     """
     found = []
     for path, (model, document) in vehicles:
-        vehicle = configuration.to_vehicle(model)
-        suspension = copy.copy(problem.suspension)
-        suspension.build = lambda _design, vehicle=vehicle: vehicle
-        other = copy.copy(problem)
-        other.suspension = suspension
-        F, G = other.evaluate(suspension.original[None])
+        F, G = problem.whole(model, document, str(path))
         values = {}
         for name, variable in config.variables.items():
             node = document
@@ -220,7 +246,7 @@ def pareto(setup, directory=None, resume=False, progress=None, compare=()):
     ParetoResult
     """
     config = load_config(setup)
-    problem = build_problem(setup, config)
+    problem = problem_of(setup, config)
     marked = [(path, configuration.load("vehicle", path)) for path in compare]  # before the run
     stamp = _stamp(setup)
     checkpoint = Path(directory) / CHECKPOINT if directory is not None else None
@@ -273,7 +299,7 @@ def _convergence(run, ideal, span):
 
 def assemble(setup, config, problem, run):
     """The :class:`ParetoResult` of a finished run."""
-    builder = problem.suspension.build
+    builder = problem.build
     units = builder.units(config.variables)
     columns = [objective_column(o) for o in config.objectives]
     objective_units = [unit_of(configuration.pareto_keys(o)[0]) for o in config.objectives]
@@ -298,9 +324,9 @@ def assemble(setup, config, problem, run):
     evaluations = [record(i, violation=float(violation[i]), feasible=bool(run.feasible[i]))
                    for i in range(len(run.X))]
     span = np.where(nadir - ideal > 0, nadir - ideal, 1.0) if len(front) else None
-    original_F, _ = problem.evaluate(problem.suspension.original[None])
+    original_F, _ = problem.evaluate(problem.original[None])
     notes = [] if len(front) else ["no feasible design was found: the front is empty"]
-    return ParetoResult(
+    result = ParetoResult(
         config=setup.documents, seed=setup.run.seed,
         units={"evaluation": None, **dict(zip(config.variables, units, strict=True)),
                **dict(zip(columns, objective_units, strict=True))},
@@ -312,12 +338,24 @@ def assemble(setup, config, problem, run):
                     zip(columns, config.objectives, objective_units, strict=True)],
         constraints=[{"constraint": name} for name in problem.constraint_names],
         original={"evaluation": None, **{n: float(x) for n, x in zip(
-            config.variables, problem.suspension.original, strict=True)},
+            config.variables, problem.original, strict=True)},
                   **{c: float(f) for c, f in zip(columns, original_F[0], strict=True)}},
         chosen=chosen, evaluations=evaluations,
         convergence=_convergence(run, ideal, span) if len(front) else [],
         designs={name: best_design(builder, run.X[i], f"{name} of ride pareto seed "
                                    f"{setup.run.seed}") for name, i in chosen.items()})
+    if config.conditions is not None:
+        from ridecli.studies.pareto_conditions import condition_records
+
+        result.settings.update(aggregate=problem.how, k=problem.k,
+                               conditions=len(problem.conditions))
+        result.conditions, result.condition_units = condition_records(
+            problem, chosen, run.X, columns, objective_units)
+        result.notes.append(f"objectives: each the {problem.how} over "
+                            f"{len(problem.conditions)} conditions, feasible only at every one; "
+                            "the chosen designs at each condition are in the conditions section "
+                            "(conditions.csv with --out)")
+    return result
 
 
 def write_outputs(result, directory):

@@ -55,6 +55,11 @@ class ParetoResult(Result):
     designs : dict
         Chosen name -> vehicle document (``ride simulate --vehicle``; written as
         ``design-<name>.yaml``, not part of the JSON).
+    conditions : list of dict or None
+        With an operating-condition set, every objective of each chosen design at every
+        condition (:func:`ridecli.studies.pareto_conditions.condition_records`); else None.
+    condition_units : dict or None
+        Units of the condition records.
     """
 
     command: ClassVar[str] = "pareto"
@@ -71,6 +76,8 @@ class ParetoResult(Result):
     convergence: list = field(default_factory=list)
     compared: list = field(default_factory=list)
     designs: dict = field(default_factory=dict)
+    conditions: list | None = None
+    condition_units: dict | None = None
 
     def header(self):
         return {"algorithm": self.algorithm, "budget": self.budget, "nfev": self.nfev,
@@ -81,7 +88,8 @@ class ParetoResult(Result):
         return {"original": ([self.original], self.units),
                 "evaluations": (self.evaluations, self.evaluation_units),
                 "convergence": (self.convergence, CONVERGENCE_UNITS),
-                "compared": (self.compared, {"design": None, **self.units, "feasible": None})}
+                "compared": (self.compared, {"design": None, **self.units, "feasible": None}),
+                "conditions": (self.conditions, self.condition_units)}
 
     @property
     def evaluation_units(self):
@@ -95,10 +103,13 @@ class ParetoResult(Result):
 
 
 def csv_files(result):
-    """``pareto.csv``, ``evaluations.csv`` and ``convergence.csv`` of a result (text)."""
+    """``pareto.csv``, ``evaluations.csv``, ``convergence.csv`` and, with conditions,
+    ``conditions.csv`` of a result (text)."""
     from ridecli.output import storage
 
-    return {"pareto.csv": storage.csv_text(result.rows, csv_columns(result.units)),
+    files = {} if result.conditions is None else {
+        "conditions.csv": storage.csv_text(result.conditions, csv_columns(result.condition_units))}
+    return {**files, "pareto.csv": storage.csv_text(result.rows, csv_columns(result.units)),
             "evaluations.csv": storage.csv_text(result.evaluations,
                                                 csv_columns(result.evaluation_units)),
             "convergence.csv": storage.csv_text(result.convergence,

@@ -44,6 +44,9 @@ COMMANDS = {
                         "roads: {B: {}, D: {}}, aggregate: worst}"],
     "pareto": ["pareto", "--vehicle", "configs/quarter-car.yaml", "--config",
                "configs/pareto-quarter-car.yaml", "--budget", "60", "--population", "20"],
+    "pareto-robust": ["pareto", "--vehicle", "configs/quarter-car.yaml", "--config",
+                      "configs/pareto-robust-quarter-car.yaml", "--budget", "20",
+                      "--population", "10"],
 }
 
 
