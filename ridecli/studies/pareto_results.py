@@ -91,6 +91,15 @@ class ParetoResult(Result):
                 "compared": (self.compared, {"design": None, **self.units, "feasible": None}),
                 "conditions": (self.conditions, self.condition_units)}
 
+    @classmethod
+    def from_dict(cls, document):
+        """The result of a ``pareto.json`` document (its ``original`` section is a list of the
+        one record), the condition records' units included."""
+        units = document.get("section_units", {}).get("conditions")
+        original = document.get("original", [{}])
+        return super().from_dict({**document, "condition_units": units,
+                                  "original": original[0] if original else {}})
+
     @property
     def evaluation_units(self):
         """Units of the evaluation records."""

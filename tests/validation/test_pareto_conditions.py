@@ -11,7 +11,9 @@ import pytest
 from typer.testing import CliRunner
 
 import ridecli
+from ridecli import studies
 from ridecli.cli import app
+from ridecli.studies import pareto as study
 from tests.conftest import CONFIGS, check_document
 
 QUARTER = CONFIGS / "quarter-car.yaml"
@@ -66,6 +68,7 @@ def test_aggregates_against_each_condition_run_alone(aggregate, tmp_path):
     result = ridecli.pareto(config(aggregate=aggregate, k=2.0, loads=LOADS, roads=ROADS,
                                    speed_weights=SPEED_WEIGHTS), vehicle=QUARTER, seed=3)
     check_document(result.to_dict())
+    assert type(result).from_dict(result.to_dict()).to_dict() == result.to_dict()
     names = list(result.chosen)
     designs = [result.designs[name] for name in names]
     rows = [result.evaluations[result.chosen[name]] for name in names]
@@ -120,6 +123,23 @@ def test_one_condition_reproduces_the_plain_run_to_the_bit():
     assert b.original == a.original and b.convergence == a.convergence
     assert a.conditions is None and "conditions" not in a.to_dict()
     assert [r["condition"] for r in b.conditions] == ["nominal_nominal_60kmh"] * len(b.chosen)
+
+
+def test_resume_over_conditions_gives_the_uninterrupted_run(tmp_path):
+    def setup():
+        return studies.load_setup(QUARTER, sections=("vehicle", "road", "run", "pareto"),
+                                  pareto=CONFIGS / "pareto-robust-quarter-car.yaml",
+                                  overrides=["pareto.budget=40", "pareto.population=10"])
+
+    def interrupt(name, nfev, budget, *_):
+        if nfev >= 20:
+            raise KeyboardInterrupt
+
+    whole = study.pareto(setup())
+    with pytest.raises(KeyboardInterrupt):
+        study.pareto(setup(), tmp_path, progress=interrupt)
+    resumed = study.pareto(setup(), tmp_path, resume=True)
+    assert resumed.evaluations == whole.evaluations and resumed.conditions == whole.conditions
 
 
 def test_cli_writes_conditions_csv_and_compares_over_the_set(tmp_path):
