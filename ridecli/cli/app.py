@@ -556,8 +556,10 @@ def pareto_command(
         if out is not None:
             study.write_outputs(result, out)
             designs = ", ".join(f"design-{name}.yaml" for name in result.designs)
+            conditions = ", conditions.csv" if result.conditions else ""
             report.say(f"wrote {out}/pareto.csv, pareto.json, evaluations.csv, pareto.png, "
-                       f"convergence.csv, convergence.png{', ' + designs if designs else ''}")
+                       f"convergence.csv, convergence.png{conditions}"
+                       f"{', ' + designs if designs else ''}")
         if json_output:
             return _json(result.to_dict())
         for note in result.notes:
