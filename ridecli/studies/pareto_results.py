@@ -88,8 +88,15 @@ class ParetoResult(Result):
         return {"original": ([self.original], self.units),
                 "evaluations": (self.evaluations, self.evaluation_units),
                 "convergence": (self.convergence, CONVERGENCE_UNITS),
-                "compared": (self.compared, {"design": None, **self.units, "feasible": None}),
+                "compared": (self.compared, self._compared_units()),
                 "conditions": (self.conditions, self.condition_units)}
+
+    def _compared_units(self):
+        """The units of the ``compared`` records: the rows' units of the keys they have (a
+        marked design has no evaluation number)."""
+        units = {"design": None, **self.units, "feasible": None}
+        keys = set().union(*map(set, self.compared)) if self.compared else set(units)
+        return {key: unit for key, unit in units.items() if key in keys}
 
     @classmethod
     def from_dict(cls, document):

@@ -162,3 +162,14 @@ def test_workers_give_the_serial_run_to_the_bit():
     serial, parallel = invoke(arguments), invoke([*arguments, "--workers", "2"])
     assert serial.exit_code == 0 and parallel.exit_code == 0, parallel.output
     assert json.loads(serial.stdout)["evaluations"] == json.loads(parallel.stdout)["evaluations"]
+
+
+def test_a_compared_design_keeps_the_document_in_the_schema():
+    """--compare adds a 'compared' section whose units name only keys its records have (a
+    marked design has no evaluation number; the schema check used to fail on it)."""
+    result = invoke([*QUARTER, "--budget", "60", "--population", "20", "--json",
+                     "--compare", str(CONFIGS / "quarter-car.yaml")])
+    assert result.exit_code == 0, result.output
+    document = json.loads(result.stdout)
+    assert document["compared"] and "evaluation" not in document["section_units"]["compared"]
+    check_document(document)
