@@ -69,6 +69,34 @@ class VehicleBuilder:
                 found.append(VARIABLE_UNITS[path[-1]])
         return found
 
+    def bounds(self, variables, source, section):
+        """The variables' lower and upper bounds [their units], once the original design is
+        found inside them and both corners of the box build valid vehicles.
+
+        Parameters
+        ----------
+        variables : dict
+            Name -> :class:`VariableConfig`, those the builder was made with.
+        source : callable
+            ``source(*path)``: how an error names the field (the file or the override).
+        section : str
+            The config holding the variables (``optimise``, ``pareto``), for the corners' errors.
+
+        Returns
+        -------
+        (list of float, list of float)
+        """
+        lower = [variable.lower for variable in variables.values()]
+        upper = [variable.upper for variable in variables.values()]
+        for name, value, low, high in zip(variables, self.original, lower, upper, strict=True):
+            if not low <= value <= high:
+                raise ConfigError(f"{source('variables', name)}: [variables -> {name}] the "
+                                  f"original value {value:g} lies outside the bounds "
+                                  f"[{low:g}, {high:g}]")
+        for values in (lower, upper):
+            self.config(values, source=f"{section} config: a corner of the bounds")
+        return lower, upper
+
     def document_of(self, values):
         """The vehicle document with the design's values set."""
         document = copy.deepcopy(self.document)

@@ -56,15 +56,7 @@ def build_problem(setup, method=None, realisations=None):
                        damping="nonlinear")
     if setup.road.method == "file":  # a measured road repeated is still one realisation
         settings = replace(settings, realisations=1)
-    lower = [variable.lower for variable in optimise.variables.values()]
-    upper = [variable.upper for variable in optimise.variables.values()]
-    for name, value, low, high in zip(optimise.variables, builder.original, lower, upper,
-                                      strict=True):
-        if not low <= value <= high:
-            raise ConfigError(f"{source('variables', name)}: [variables -> {name}] the original "
-                              f"value {value:g} lies outside the bounds [{low:g}, {high:g}]")
-    for values in (lower, upper):
-        builder.config(values, source="optimise config: a corner of the bounds")
+    lower, upper = builder.bounds(optimise.variables, source, "optimise")
     fields = [("objective", "terms"), *(("objective", "terms", name) for name in objective.terms),
               *(("objective", "weights", name) for name in objective.weights)]
     labels = {(): source("objective"), **{path: source(*path) for path in fields}}

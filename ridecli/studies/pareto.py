@@ -130,15 +130,7 @@ def build_problem(setup, config):
 
     builder = configuration.VehicleBuilder(setup.documents["vehicle"], config.variables,
                                            source("variables"))
-    lower = np.array([v.lower for v in config.variables.values()])
-    upper = np.array([v.upper for v in config.variables.values()])
-    for name, value, low, high in zip(config.variables, builder.original, lower, upper,
-                                      strict=True):
-        if not low <= value <= high:
-            raise ConfigError(f"{source('variables', name)}: [variables -> {name}] the original "
-                              f"value {value:g} lies outside the bounds [{low:g}, {high:g}]")
-    for values in (lower, upper):
-        builder.config(values, source="pareto config: a corner of the bounds")
+    lower, upper = map(np.array, builder.bounds(config.variables, source, "pareto"))
     for i, objective in enumerate(config.objectives):
         units = set()
         for key in configuration.pareto_keys(objective):
