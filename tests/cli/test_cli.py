@@ -50,6 +50,8 @@ def test_readme_command_runs(command, tmp_path):
         arguments += ["--budget", "60", "--final-realisations", "2", *SHORT]
     if name == "sensitivity":  # a small sample; the last option given wins
         arguments += ["--samples", "4"]
+    if name == "pareto":  # two generations of the default population: the command's path
+        arguments += ["--budget", "80"]
     arguments = [str(tmp_path / a) if previous == "--out" else a  # outputs into tmp_path
                  for previous, a in zip(["", *arguments], arguments, strict=False)]
     if name == "init":  # its directory into tmp_path too
