@@ -108,7 +108,6 @@ def simulate(
     arguments = dict(locals())
     from ridecli import studies
     from ridecli.cli import render
-    from ridecli.studies import writers
 
     with _reporter() as report:
         setup = studies.load_setup(vehicle, road, config, set_ or (),
@@ -118,6 +117,8 @@ def simulate(
         with report.timed("simulate"):
             result = studies.simulate(setup)
         if out is not None:
+            from ridecli.studies import writers  # only when writing: it loads the plots
+
             writers.write_simulate(result, out)
             report.say(f"wrote {out / 'simulate.csv'} and {out / 'simulate.json'}")
         if json_output:  # its notes are in it
@@ -160,7 +161,6 @@ def compare_damping(
     from ridecli import config as configuration
     from ridecli import studies
     from ridecli.cli import render
-    from ridecli.studies import writers
 
     with _reporter() as report:
         stroke = (configuration.parse_stroke(equivalent_at) if equivalent_at is not None
@@ -173,6 +173,8 @@ def compare_damping(
         with report.timed("compare-damping"):
             result = studies.compare_damping(setup, stroke, reference)
         if out is not None:
+            from ridecli.studies import writers  # only when writing: it loads the plots
+
             writers.write_compare_damping(setup, result, out)
             report.say(f"wrote {out}/compare-damping.csv, .json and the plots")
         if json_output:  # its notes are in it
@@ -307,7 +309,6 @@ def sweep(
     arguments = dict(locals())
     from ridecli import studies
     from ridecli.cli import render
-    from ridecli.studies import writers
 
     with _reporter() as report:
         setup = studies.load_setup(vehicle, road, config, set_ or (),
@@ -318,6 +319,8 @@ def sweep(
         with report.timed("sweep"):
             result = studies.sweep(setup, design, psd_speed)
         if out is not None:
+            from ridecli.studies import writers  # only when writing: it loads the plots
+
             writers.write_sweep(result, out)
             report.say(f"wrote {out}/table4.csv, table4.json and f-vs-speed.png")
         if json_output:  # its notes are in it
