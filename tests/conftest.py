@@ -109,6 +109,16 @@ VALIDATOR = jsonschema.Draft202012Validator(json.loads(
     (ROOT / "docs" / "schema" / "ride-output.schema.json").read_text()))
 
 
+def comparable_table3(document):
+    """A Table 3 document (``ride optimise --json``) without the wall times, the one thing
+    that legitimately differs between two runs of the same settings."""
+    for row in document["rows"]:
+        row.pop("wall_time")
+    for result in document["results"]:
+        result.pop("wall_time")
+    return {key: document[key] for key in ("rows", "results", "convergence", "constraints")}
+
+
 def check_document(document):
     """Assert that an output document follows the schema, and the rules it cannot state: every
     key of ``rows`` has a unit, and so has every key of a section's units map."""

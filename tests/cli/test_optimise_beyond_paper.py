@@ -3,19 +3,10 @@ command line, their outputs, and Ctrl-C then --resume equal to an uninterrupted 
 
 import json
 
-from conftest import SHORT, interrupt_when, ride
+from conftest import SHORT, comparable_table3, interrupt_when, ride
 
 ARGUMENTS = ["optimise", "--algo", "de,cmaes", "--budget", "300", "--final-realisations", "2",
              *SHORT]
-
-
-def _comparable(document):
-    """A Table 3 document without the wall times, which differ between sessions."""
-    for row in document["rows"]:
-        row.pop("wall_time")
-    for result in document["results"]:
-        result.pop("wall_time")
-    return {key: document[key] for key in ("rows", "results", "convergence", "constraints")}
 
 
 def test_writes_their_best_designs(tmp_path):
@@ -41,4 +32,5 @@ def test_interrupt_and_resume_equals_an_uninterrupted_run(tmp_path):
     resumed = ride("optimise", "--resume", str(out), "--json")
     assert resumed.returncode == 0, resumed.stderr
     reference = ride(*ARGUMENTS, "--json")
-    assert _comparable(json.loads(resumed.stdout)) == _comparable(json.loads(reference.stdout))
+    assert (comparable_table3(json.loads(resumed.stdout))
+            == comparable_table3(json.loads(reference.stdout)))

@@ -5,20 +5,11 @@ import csv
 import json
 
 import pytest
-from conftest import CONFIGS, SHORT, interrupt_when, ride
+from conftest import CONFIGS, SHORT, comparable_table3, interrupt_when, ride
 
 import ridecli
 
 SMALL = ["--budget", "120", "--final-realisations", "2", *SHORT]
-
-
-def _comparable(document):
-    """A Table 3 document without what legitimately differs between sessions."""
-    for row in document["rows"]:
-        row.pop("wall_time")
-    for result in document["results"]:
-        result.pop("wall_time")
-    return {key: document[key] for key in ("rows", "results", "convergence", "constraints")}
 
 
 @pytest.mark.parametrize("arguments", [
@@ -77,7 +68,7 @@ def test_all_writes_every_output_and_best_designs_simulate(tmp_path):
 def test_same_seed_same_result():
     first = json.loads(ride("optimise", "--algo", "ga", *SMALL, "--json").stdout)
     second = json.loads(ride("optimise", "--algo", "ga", *SMALL, "--json").stdout)
-    assert _comparable(first) == _comparable(second)
+    assert comparable_table3(first) == comparable_table3(second)
 
 
 @pytest.mark.parametrize("when", ["ga.npz", "direct.npz"])
@@ -92,7 +83,8 @@ def test_interrupt_and_resume_equals_an_uninterrupted_run(tmp_path, when):
     resumed = ride("optimise", "--resume", str(out), "--json")
     assert resumed.returncode == 0, resumed.stderr
     reference = ride(*arguments, "--json")
-    assert _comparable(json.loads(resumed.stdout)) == _comparable(json.loads(reference.stdout))
+    assert (comparable_table3(json.loads(resumed.stdout))
+            == comparable_table3(json.loads(reference.stdout)))
     assert (out / "table3.csv").exists() and not (out / "checkpoints").exists()
 
 

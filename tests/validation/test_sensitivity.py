@@ -117,16 +117,22 @@ def _quadrature_indices(values, weights):
     return np.array(s1), np.array(st)
 
 
-def test_quarter_car_indices_against_a_quadrature_of_the_exact_solution():
-    """statlin on linear dampers is the exact frequency solution; the reference integrates
-    that solution over a 16 x 16 Gauss-Legendre grid of the box (the responses are smooth
-    in k and c, so the quadrature error is far below the 1e-3 of the sampling)."""
+def _quarter_car_setup():
+    """The quarter car with a linear damper and the setup over :data:`BOX` and :data:`TERMS`:
+    (its vehicle document, the setup)."""
     document = _quarter_car_document()
     optimise = {"variables": {name: {"path": path, "lower": low, "upper": high}
                               for name, (path, low, high) in BOX.items()},
                 "objective": {"terms": TERMS}}
-    setup = studies.load_setup(document, sections=("vehicle", "road", "run", "optimise"),
-                               optimise=optimise)
+    return document, studies.load_setup(document, optimise=optimise,
+                                        sections=("vehicle", "road", "run", "optimise"))
+
+
+def test_quarter_car_indices_against_a_quadrature_of_the_exact_solution():
+    """statlin on linear dampers is the exact frequency solution; the reference integrates
+    that solution over a 16 x 16 Gauss-Legendre grid of the box (the responses are smooth
+    in k and c, so the quadrature error is far below the 1e-3 of the sampling)."""
+    document, setup = _quarter_car_setup()
     result = study(setup, "sobol", 1024)
     x, w = np.polynomial.legendre.leggauss(16)
     nodes = [low + (high - low) * (x + 1) / 2 for _, low, high in BOX.values()]
@@ -150,12 +156,7 @@ def test_active_bounds_and_elasticities_against_the_exact_solution():
     one-sided bound, f'' from the same exact solution), 1e-4 of f' (the reference's own step)
     and the production frequency grid's error: 1e-5 of f (tests/validation/test_covariance.py)
     in each of the two values differenced, 2e-5 x / h in the elasticity."""
-    document = _quarter_car_document()
-    optimise = {"variables": {name: {"path": path, "lower": low, "upper": high}
-                              for name, (path, low, high) in BOX.items()},
-                "objective": {"terms": TERMS}}
-    setup = studies.load_setup(document, sections=("vehicle", "road", "run", "optimise"),
-                               optimise=optimise)
+    document, setup = _quarter_car_setup()
     at = {"kfs": 150000.0, "cfs": 6500.0}
     design = yaml.safe_load(yaml.safe_dump(document))
     design["suspension"]["front"].update(stiffness=at["kfs"], damping=at["cfs"])
