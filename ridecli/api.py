@@ -374,7 +374,9 @@ def sensitivity(method="sobol", samples=None, seed=None, config=None, vehicle=No
     seed : int, optional
         Seed of the sample and of the bootstrap; default the run config's (0).
     config, vehicle, road, run : path, mapping, loaded config or None
-        As :func:`optimise`'s; the optimise config's variables, terms, speeds and method.
+        As :func:`optimise`'s; the optimise config's variables, terms, speeds and method, or
+        a pareto config's (one naming ``objectives``): its variables, and as responses the
+        response keys its objectives use at its speeds.
     design : path or mapping, optional
         A vehicle (e.g. ``best-pso.yaml`` of ``ride optimise``): adds its active bounds and
         the local elasticities there (``active_bounds``).
@@ -383,8 +385,10 @@ def sensitivity(method="sobol", samples=None, seed=None, config=None, vehicle=No
     -------
     SensitivityResult
     """
+    from ridecli import config as configuration
     from ridecli.studies import sensitivity as study
 
     setup = _setup("sensitivity", {"vehicle": vehicle, "road": road, "run": run,
-                                   "optimise": config}, dict(seed=seed), overrides)
+                                   configuration.study_section(config): config},
+                   dict(seed=seed), overrides)
     return study.sensitivity(setup, method, _integer(samples), design)

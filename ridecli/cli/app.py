@@ -430,13 +430,15 @@ def sensitivity(
     from ridecli.cli import render
     from ridecli.studies import sensitivity as study
 
-    sections = ("vehicle", "road", "run", "optimise")
     if resume is not None:
         _refuse_with_resume("sensitivity", resume / study.MANIFEST, arguments)
         record = studies.check_record(resume, study.MANIFEST, "sensitivity",
                                       "; a finished run removes it",
                                       (("method", str), ("samples", int)))
-        setup = studies.load_resolved(record["config"], str(resume / study.MANIFEST), sections)
+        section = ("pareto" if isinstance(record["config"], dict)
+                   and "pareto" in record["config"] else "optimise")
+        setup = studies.load_resolved(record["config"], str(resume / study.MANIFEST),
+                                      ("vehicle", "road", "run", section))
         method_name, samples, design = record["method"], record["samples"], record.get("design")
         if design is not None and not isinstance(design, str):
             from ridecli.errors import ConfigError
@@ -445,9 +447,8 @@ def sensitivity(
                               f"got {design!r:.40}")
         out = resume
     else:
-        setup = studies.load_setup(vehicle, road, run, set_ or (), optimise=config,
-                                   options=settings.overrides("sensitivity", arguments),
-                                   sections=sections)
+        setup = study.load_study(vehicle, road, run, config, set_ or (),
+                                 settings.overrides("sensitivity", arguments))
         method_name = (method or options.SensitivityMethod.sobol).value
     if out is not None:
         claim(out)

@@ -186,8 +186,9 @@ SensitivityMethodOption = option(SensitivityMethod, "--method", "sobol (first- a
     "indices, Saltelli sampling, bootstrap intervals) or morris (elementary-effects screening, "
     "cheaper). Default: sobol.", "Run settings")
 SensitivityConfigOption = option(Path, "--config", "Optimise YAML: its variables and bounds are "
-    "the box, its objective terms and speeds the responses. Default: eq. 23 with Table 2's "
-    "bounds.", "Inputs", "PATH")
+    "the box, its objective terms and speeds the responses; or pareto YAML: its variables, and "
+    "the responses its objectives name, at its speeds. Default: eq. 23 with Table 2's bounds.",
+    "Inputs", "PATH")
 SensitivitySamplesOption = option(int, "--samples", "Sobol: base sample N, a power of 2 (N (d + "
     "2) evaluations for d variables); morris: trajectories (N (d + 1)). Default: 512 (sobol), "
     "64 (morris).", "Run settings", "N")

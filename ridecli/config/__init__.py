@@ -31,6 +31,7 @@ from ridecli.config.loading import (
     parse_stroke,
     read_yaml,
     source_name,
+    study_section,
     validate,
     yaml_text,
 )
@@ -45,6 +46,7 @@ from ridecli.config.vehicle import ConstraintConfig, VehicleConfig
 
 __all__ = [
     "source_name",
+    "study_section",
     "MODELS",
     "default_document",
     "read_yaml",

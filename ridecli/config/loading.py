@@ -303,6 +303,17 @@ def _document(section, source):
                       f"config, got {type(source).__name__}")
 
 
+def study_section(source):
+    """Which study a config of ``ride sensitivity`` is: ``pareto`` for a pareto config (it
+    names ``objectives``), else ``optimise`` (the built-in one when ``source`` is None)."""
+    if source is None or isinstance(source, MODELS["optimise"]):
+        return "optimise"
+    if isinstance(source, MODELS["pareto"]):
+        return "pareto"
+    document = _document("optimise", source)
+    return "pareto" if isinstance(document, dict) and "objectives" in document else "optimise"
+
+
 def load(section, source=None, overrides=()):
     """Load a section with overrides applied.
 

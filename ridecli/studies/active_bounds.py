@@ -26,12 +26,13 @@ UNITS = {"variable": None, "active": None, "position": "-", "term": None, "respo
          "elasticity": "-", "gain_per_percent_range": "%"}
 
 
-def design_values(setup, design):
-    """The optimise config's variables read from a vehicle document at their paths.
+def design_values(variables, design):
+    """A study's variables read from a vehicle document at their paths.
 
     Parameters
     ----------
-    setup : Setup
+    variables : dict
+        Name -> variable config (path, lower, upper) of the optimise or pareto config.
     design : path or mapping
         A vehicle YAML (e.g. ``best-pso.yaml`` of ``ride optimise``) or its document.
 
@@ -44,9 +45,9 @@ def design_values(setup, design):
 
     _, document = configuration.load("vehicle", design, [])
     label = str(design) if not isinstance(design, dict) else "design"
-    values = np.array(configuration.VehicleBuilder(document, setup.optimise.variables,
+    values = np.array(configuration.VehicleBuilder(document, variables,
                                                    label).original)
-    for (name, variable), value in zip(setup.optimise.variables.items(), values, strict=True):
+    for (name, variable), value in zip(variables.items(), values, strict=True):
         if not variable.lower <= value <= variable.upper:
             raise ConfigError(f"{label}: [{variable.path.replace('.', ' -> ')}] expected a "
                               f"value within the bounds of {name} [{variable.lower:g}, "

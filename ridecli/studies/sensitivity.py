@@ -140,6 +140,18 @@ def chunk_size(method, samples, dimensions):
     return min(BATCH, math.ceil(evaluations(method, samples, dimensions) / CHUNKS))
 
 
+def load_study(vehicle, road, run, config, overrides=(), options=()):
+    """The setup of ``ride sensitivity``: with an optimise config (the built-in one when
+    ``config`` is None) or a pareto config (one that names ``objectives``), each as its own
+    section, so that errors name its fields."""
+    from ridecli import config as configuration
+    from ridecli.studies.loading import load_setup
+
+    section = configuration.study_section(config)
+    return load_setup(vehicle, road, run, overrides, options=options,
+                      sections=("vehicle", "road", "run", section), **{section: config})
+
+
 def run_record(setup, method, samples, design, values):
     """``sensitivity-run.json``: the resolved configs, seed, method, samples and design (as
     given, with its variables' values, so that a changed file does not resume)."""
@@ -183,7 +195,6 @@ def sensitivity(setup, method="sobol", samples=None, design=None, progress=None,
     from ridecli.algorithms.base import CheckpointError
     from ridecli.errors import ConfigError
     from ridecli.responses import unit_of
-    from ridecli.studies.optimisation import build_problem
 
     if method not in indices.METHODS:
         raise ConfigError(f"--method {method}: expected one of {', '.join(indices.METHODS)}")
@@ -195,12 +206,8 @@ def sensitivity(setup, method="sobol", samples=None, design=None, progress=None,
     samples = int(samples)
     from ridecli.studies import active_bounds
 
-    values = None if design is None else active_bounds.design_values(setup, design)
-    if setup.optimise.conditions is not None:  # a RobustProblem has no per-speed terms
-        raise ConfigError(f"{setup.source_of('optimise', 'conditions')}: [conditions] ride "
-                          "sensitivity studies one operating condition; remove the conditions "
-                          "section (or study each condition by its own --set overrides)")
-    problem = build_problem(setup)
+    problem, variables = _problem(setup)
+    values = None if design is None else active_bounds.design_values(variables, design)
     columns = active_bounds.response_columns(problem)
     reference = problem.reference  # (S, T) at the original design, SI
 
@@ -216,8 +223,7 @@ def sensitivity(setup, method="sobol", samples=None, design=None, progress=None,
                                 progress, done, saved)
     except CheckpointError as error:
         raise CheckpointError(f"{Path(directory) / CHECKPOINT}: {error}") from None
-    optimise = setup.optimise
-    names = list(optimise.variables)
+    names = list(variables)
     rows = []
     for k, (_, s, term, response) in enumerate(columns):
         for v, name in enumerate(names):
@@ -225,7 +231,7 @@ def sensitivity(setup, method="sobol", samples=None, design=None, progress=None,
                    "speed_kmh": float(problem.speeds_kmh[s])}
             row.update({key: float(value[v, k]) for key, value in found.values.items()})
             rows.append(row)
-    units = problem.build.units(optimise.variables)
+    units = problem.build.units(variables)
     local = None if values is None else active_bounds.active_bounds(problem, values, names,
                                                                      columns)
     factors = {name: factor for name, (_, factor) in problem.terms.items()}
@@ -243,13 +249,43 @@ def sensitivity(setup, method="sobol", samples=None, design=None, progress=None,
                     "original": float(original),
                     **({} if values is None else {"design": float(values[v])})}
                    for v, ((name, variable), unit, original) in enumerate(zip(
-                       optimise.variables.items(), units, problem.original, strict=True))],
+                       variables.items(), units, problem.original, strict=True))],
         responses=[{"term": term, "response": response,
                     "speed_kmh": float(problem.speeds_kmh[s]),
                     "original": float(reference[s, i] / factors[term]),
                     "unit": unit_of(response)} for i, s, term, response in columns],
         design_file=None if design is None or isinstance(design, dict) else str(design),
         active_bounds=local)
+
+
+def _problem(setup):
+    """The suspension problem of a setup and its variables: the optimise config's terms (f1..f5
+    of eq. 22) at its speeds, or a pareto config's response keys (those its objectives sum) at
+    its speeds.
+
+    Raises
+    ------
+    ConfigError
+        The config has operating conditions (a robust problem has no per-speed terms).
+    """
+    from ridecli.errors import ConfigError
+
+    section = "optimise" if setup.optimise is not None else "pareto"
+    if section == "optimise":
+        from ridecli.studies.optimisation import build_problem
+
+        config = setup.optimise
+    else:
+        from ridecli.studies import pareto
+
+        config = pareto.load_config(setup)
+    if config.conditions is not None:
+        raise ConfigError(f"{setup.source_of(section, 'conditions')}: [conditions] ride "
+                          "sensitivity studies one operating condition; remove the conditions "
+                          "section (or study each condition by its own --set overrides)")
+    if section == "optimise":
+        return build_problem(setup), config.variables
+    return pareto.build_problem(setup, config).suspension, config.variables
 
 
 def _checkpoint(record, directory, resume):

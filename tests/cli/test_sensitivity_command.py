@@ -5,6 +5,7 @@ import csv
 import json
 
 import numpy as np
+import pytest
 from conftest import CONFIGS, check_document, ride
 
 import ridecli
@@ -113,3 +114,38 @@ def test_a_config_with_operating_conditions_is_refused_in_one_line():
     assert done.returncode == 1 and "Traceback" not in done.stderr
     assert done.stderr.strip().splitlines() == [done.stderr.strip()]
     assert "optimise-robust.yaml: [conditions]" in done.stderr
+
+
+def test_a_pareto_config_gives_its_box_and_the_responses_its_objectives_name(tmp_path):
+    """``ride sensitivity --config configs/pareto-wide.yaml`` (issue 11's example): the eight
+    variables with the wide box, the five response keys of its three objectives at 60 km/h,
+    and each response's value at the original design equal to what ``ride simulate`` reports
+    for that vehicle by the same method (statlin: the same model by another command; rel 1e-5,
+    statlin's fixed-point tolerance on every equivalent coefficient, where the two routes may
+    stop an iteration apart)."""
+    done = ride("sensitivity", "--config", str(CONFIGS / "pareto-wide.yaml"), "--method",
+                "morris", "--samples", "2", "--json")
+    assert done.returncode == 0, done.stderr
+    document = json.loads(done.stdout)
+    check_document(document)
+    assert set(document["config"]) == {"vehicle", "road", "run", "pareto"}
+    assert [v["name"] for v in document["variables"]] == ["kfs", "krs", "cf1", "cf2", "cf3",
+                                                           "cr1", "cr2", "cr3"]
+    assert document["variables"][0]["lower"] == 246000
+    responses = {r["response"]: r for r in document["responses"]}
+    assert set(responses) == {"aw_seat", "sws_front", "sws_rear", "dtl_front", "dtl_rear"}
+    simulated = ride("simulate", "--method", "statlin", "--speeds", "60", "--json")
+    assert simulated.returncode == 0, simulated.stderr
+    row = json.loads(simulated.stdout)["rows"][0]
+    units = json.loads(simulated.stdout)["units"]
+    for key, response in responses.items():
+        assert response["speed_kmh"] == 60 and response["unit"] == units[key]
+        assert response["original"] == pytest.approx(row[key], rel=1e-5), key
+
+
+def test_a_pareto_config_with_operating_conditions_is_refused_in_one_line():
+    done = ride("sensitivity", "--vehicle", "configs/quarter-car.yaml", "--config",
+                str(CONFIGS / "pareto-robust-quarter-car.yaml"), "--samples", "2")
+    assert done.returncode == 1 and "Traceback" not in done.stderr
+    assert done.stderr.strip().splitlines() == [done.stderr.strip()]
+    assert "pareto-robust-quarter-car.yaml: [conditions]" in done.stderr

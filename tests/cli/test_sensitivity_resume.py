@@ -128,3 +128,28 @@ def test_resume_refuses_every_other_option(tmp_path):
             "--vehicle", "--config", "--design")], ["--out", str(tmp_path)]):
         completed = ride("sensitivity", "--resume", str(tmp_path), *option)
         assert completed.returncode == 2 and f"drop {option[0]}" in completed.stderr, option
+
+
+def test_a_pareto_config_run_resumes_from_the_command_line(tmp_path):
+    """The record of a pareto-config run holds a pareto section, and ``--resume`` reads it as
+    one: the resumed files equal an uninterrupted run's, byte for byte."""
+    def setup():
+        return study.load_study(CONFIGS / "quarter-car.yaml", None, None,
+                                CONFIGS / "pareto-quarter-car.yaml")
+
+    def interrupt(done, total):
+        if done >= 6:
+            raise KeyboardInterrupt
+
+    out, whole = tmp_path / "run", tmp_path / "whole"
+    with pytest.raises(KeyboardInterrupt):
+        study.sensitivity(setup(), "morris", 4, progress=interrupt, directory=out)
+    assert "pareto" in json.loads((out / study.MANIFEST).read_text())["config"]
+    resumed = ride("sensitivity", "--resume", str(out))
+    assert resumed.returncode == 0, resumed.stderr
+    completed = ride("sensitivity", "--vehicle", str(CONFIGS / "quarter-car.yaml"), "--config",
+                     str(CONFIGS / "pareto-quarter-car.yaml"), "--method", "morris",
+                     "--samples", "4", "--out", str(whole))
+    assert completed.returncode == 0, completed.stderr
+    for name in ("sensitivity.csv", "sensitivity.json"):
+        assert (out / name).read_bytes() == (whole / name).read_bytes(), name

@@ -5,6 +5,7 @@ method against a brute-force grid of its exact stationary response computed here
 import numpy as np
 import pytest
 from pymoo.problems import get_problem
+from quarter_car_exact import exact_objectives
 
 from ridecli import studies
 from ridecli.algorithms import pareto as moo
@@ -77,42 +78,6 @@ def test_replay_reproduces_the_uninterrupted_run():
     resumed = moo.search(Counting("zdt1"), 2, 0, 100, seed=4, population=20, replay=part)
     assert sum(counted) == 40  # only what the journal did not hold
     assert np.array_equal(resumed.X, whole.X) and np.array_equal(resumed.F, whole.F)
-
-
-# The quarter car (configs/quarter-car.yaml) with linear damping, from first principles.
-BODY, WHEEL, TYRE = 2000.0, 303.5, 900000.0  # [kg], [kg], [N/m]
-GQ_N0, N0, NQ = 256e-6, 0.1, 0.011  # ISO 8608 class C [m^3], [cycles/m], eq. (3) [cycles/m]
-GRAVITY = 9.81  # [m/s^2]
-
-
-def exact_objectives(stiffness, damping, speed):
-    """aw_seat [m/s^2] (eqs. 15-17, the paper's asymptotic weighting over 0.5-80 Hz) and
-    dtl_front [-] of the two-DOF quarter car, for arrays of designs, by direct quadrature of
-    |H|^2 times eq. (3)'s road PSD on a fine grid (the 2x2 system solved in closed form)."""
-    stiffness, damping = np.asarray(stiffness)[:, None], np.asarray(damping)[:, None]
-
-    def responses(f):
-        w = 2 * np.pi * f
-        link = stiffness + 1j * w * damping
-        a11, a22 = -w**2 * BODY + link, -w**2 * WHEEL + link + TYRE
-        det = a11 * a22 - link**2
-        body, wheel = link * TYRE / det, a11 * TYRE / det  # per unit road displacement
-        road = GQ_N0 * N0**2 / ((f / speed) ** 2 + NQ**2) / speed  # [m^2/Hz]
-        return body, wheel, road
-
-    f = np.geomspace(0.5, 80, 8001)  # 1.3e-3 Hz apart at 2 Hz; the resonances' widths > 0.07 Hz
-    weight = np.select([f < 2, f < 4, f < 12.5], [0.5, f / 4, 1.0], 12.5 / f)
-    body, _, road = responses(f)
-    aw = np.sqrt(np.trapezoid(weight**2 * np.abs((2 * np.pi * f) ** 2 * body) ** 2 * road,
-                              f, axis=1))
-    f = np.geomspace(1e-3, 1000, 8001)
-    _, wheel, road = responses(f)
-    load = (BODY + WHEEL) * GRAVITY
-    integrand = np.abs(TYRE * (wheel - 1)) ** 2 * road / load**2
-    # beyond 1000 Hz the wheel is still, the integrand TYRE^2 road / load^2 ~ 1/f^2: its tail
-    tail = (TYRE / load) ** 2 * GQ_N0 * N0**2 * speed / f[-1]
-    dtl = np.sqrt(np.trapezoid(integrand, f, axis=1) + tail)
-    return aw, dtl
 
 
 def test_quarter_car_front_against_a_brute_force_grid():

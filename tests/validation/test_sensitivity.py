@@ -3,9 +3,9 @@
 The indices come from :func:`ridecli.algorithms.sensitivity.indices` (SALib's Saltelli sampling
 and estimators, Morris screening), the same function ``ride sensitivity`` calls. References:
 the Ishigami function's analytic Sobol indices; the exact elementary effects of a linear
-function; and, on the quarter car with linear dampers, the indices of the exact
-frequency-domain solution integrated by Gauss-Legendre quadrature over the design box, in
-this test.
+function; and, on the quarter car with linear dampers, the indices of its closed-form
+frequency solution (quarter_car_exact.py) integrated by Gauss-Legendre quadrature over the
+design box, in this test.
 
 Tolerances: each estimate must lie within two half-widths of its own 95 % bootstrap interval
 of the reference (about four bootstrap standard deviations: the seeds are fixed, so this is a
@@ -17,11 +17,13 @@ import numpy as np
 import pytest
 import yaml
 from conftest import CONFIGS
+from quarter_car_exact import exact_objectives
 
 from ridecli import config, studies
 from ridecli.algorithms import sensitivity
 from ridecli.solvers import frequency
 from ridecli.solvers.batch import build_batch
+from ridecli.studies.sensitivity import load_study
 from ridecli.studies.sensitivity import sensitivity as study
 
 #: Ishigami's parameters and its analytic indices (Ishigami & Homma 1990; e.g. Saltelli et al.,
@@ -128,23 +130,35 @@ def _quarter_car_setup():
                                         sections=("vehicle", "road", "run", "optimise"))
 
 
-def test_quarter_car_indices_against_a_quadrature_of_the_exact_solution():
-    """statlin on linear dampers is the exact frequency solution; the reference integrates
-    that solution over a 16 x 16 Gauss-Legendre grid of the box (the responses are smooth
-    in k and c, so the quadrature error is far below the 1e-3 of the sampling)."""
-    document, setup = _quarter_car_setup()
+def test_quarter_car_indices_against_a_quadrature_of_the_closed_form_solution():
+    """``ride sensitivity --config configs/pareto-quarter-car.yaml`` (a pareto config: its
+    objectives aw_seat and dtl_front are the responses) against the Sobol indices of the
+    quarter car's closed-form frequency solution (quarter_car_exact.py, none of ride's code)
+    integrated over a 24 x 24 Gauss-Legendre grid of the config's box (smooth responses: the
+    quadrature error, 16 against 24 nodes, is below 1e-4).
+
+    Tolerance: 0.025 absolute on every index at N = 1024. The largest error over seeds 0, 1, 2
+    measured 0.11, 0.036, 0.020 and 0.013 at N = 128, 256, 512 and 1024 (scrambled Sobol'
+    points: about 1/N), so 0.025 is twice the worst at this N; a wrong variable, estimator or
+    normalisation moves an index by 0.02-0.5. The bootstrap intervals must cover the reference
+    too (they are wider: 0.02-0.10)."""
+    setup = load_study(CONFIGS / "quarter-car.yaml", None, None,
+                       CONFIGS / "pareto-quarter-car.yaml")
     result = study(setup, "sobol", 1024)
-    x, w = np.polynomial.legendre.leggauss(16)
-    nodes = [low + (high - low) * (x + 1) / 2 for _, low, high in BOX.values()]
-    weights = [w / 2, w / 2]
-    grid = _grid_responses(document, config.to_road(setup.road), nodes)
-    for values, term in zip(grid, TERMS, strict=True):
-        s1, st = _quadrature_indices(values, weights)
-        rows = {row["variable"]: row for row in result.rows if row["term"] == term}
-        found = {key: [rows[name][key] for name in BOX] for key in ("s1", "s1_conf", "st",
-                                                                   "st_conf")}
-        within_intervals(found["s1"], found["s1_conf"], s1, 0.1)
-        within_intervals(found["st"], found["st_conf"], st, 0.1)
+    x, w = np.polynomial.legendre.leggauss(24)
+    box = {"kfs": (1e5, 4e5), "cf": (1e3, 12e3)}  # configs/pareto-quarter-car.yaml [N/m], [N s/m]
+    stiffness, damping = (low + (high - low) * (x + 1) / 2 for low, high in box.values())
+    grid = np.meshgrid(stiffness, damping, indexing="ij")
+    exact = exact_objectives(grid[0].ravel(), grid[1].ravel(), 60 / 3.6)
+    assert [variable["name"] for variable in result.variables] == list(box)
+    for values, response in zip(exact, ("aw_seat", "dtl_front"), strict=True):
+        s1, st = _quadrature_indices(values.reshape(24, 24), [w / 2, w / 2])
+        rows = {row["variable"]: row for row in result.rows if row["response"] == response}
+        for key, reference in (("s1", s1), ("st", st)):
+            found = np.array([rows[name][key] for name in box])
+            np.testing.assert_allclose(found, reference, rtol=0, atol=0.025)
+            within_intervals(found, [rows[name][key + "_conf"] for name in box], reference,
+                             0.15)
 
 
 def test_active_bounds_and_elasticities_against_the_exact_solution():
