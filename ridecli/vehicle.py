@@ -131,6 +131,13 @@ class Vehicle:
         """The links of one role, in order."""
         return tuple(link for link in self.links if link.role == role)
 
+    @property
+    def topology(self):
+        """What two designs of one vehicle share: each body's name and whether it pitches, and
+        the links' names, in order."""
+        return ([(body.name, body.pitch_inertia is None) for body in self.bodies],
+                [link.name for link in self.links])
+
 
 @dataclass(frozen=True)
 class Assembly:

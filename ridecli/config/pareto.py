@@ -100,6 +100,7 @@ class ParetoConfig(Strict):
     def _consistent(self):
         if not self.variables:
             raise FieldsError("give at least one design variable", ("variables",))
+        seen = {}
         for i, objective in enumerate(self.objectives):
             for _, speed in objective_parts(objective):
                 if speed is not None and speed not in self.speeds:
@@ -107,6 +108,10 @@ class ParetoConfig(Strict):
                     raise FieldsError(f"objective {objective}: expected a speed among the "
                                       f"objective speeds ({known} km/h), got {speed:g}",
                                       ("objectives", i))
+            same = seen.setdefault(self._meaning(objective, i), objective)
+            if same != objective:
+                raise FieldsError(f"expected each objective once, got {objective}, the same as "
+                                  f"{same} at these speeds", ("objectives", i))
         if self.conditions is not None:
             self._conditions()
         if self.method == "frequency" and self.damping == "nonlinear":
@@ -119,6 +124,17 @@ class ParetoConfig(Strict):
                               f"objective ({len(self.objectives)}), got {self.population}",
                               ("population",))
         return self
+
+    def _meaning(self, objective, index):
+        """What an objective sums, independent of how it is written: its (key, speed) parts as
+        a set, where with one objective speed ``key`` (the mean over the speeds) is
+        ``key@speed``; a part given twice is refused."""
+        parts = [(key, self.speeds[0] if speed is None and len(self.speeds) == 1 else speed)
+                 for key, speed in objective_parts(objective)]
+        if len(set(parts)) < len(parts):
+            raise FieldsError(f"objective {objective}: expected each part once",
+                              ("objectives", index))
+        return frozenset(parts)
 
     def _conditions(self):
         """Each condition has one speed: no ``@speed`` objectives; a weight per speed."""

@@ -240,6 +240,11 @@ def pareto(setup, directory=None, resume=False, progress=None, compare=()):
     config = load_config(setup)
     problem = problem_of(setup, config)
     marked = [(path, configuration.load("vehicle", path)) for path in compare]  # before the run
+    topology = configuration.to_vehicle(setup.vehicle).topology
+    for path, (model, _) in marked:
+        if configuration.to_vehicle(model).topology != topology:
+            raise ConfigError(f"{path}: [bodies, links] expected a design of the study's "
+                              "vehicle (its bodies and links), got another vehicle's")
     stamp = _stamp(setup)
     checkpoint = Path(directory) / CHECKPOINT if directory is not None else None
     replay = None

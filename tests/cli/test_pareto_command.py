@@ -11,7 +11,7 @@ import ridecli
 from ridecli import studies
 from ridecli.cli import app
 from ridecli.studies import pareto as study
-from tests.conftest import CONFIGS, check_document, interrupt_when
+from tests.conftest import CONFIGS, check_document, interrupt_when, ride
 
 QUARTER = ["pareto", "--vehicle", str(CONFIGS / "quarter-car.yaml"), "--config",
            str(CONFIGS / "pareto-quarter-car.yaml")]
@@ -139,6 +139,14 @@ def test_objectives_per_speed_and_summed_against_ride_simulate():
                                                "expected a speed among the objective speeds"),
     (["--method", "frequency", "--damping", "nonlinear"], "[method, damping] method "
                                                           "'frequency' solves the linear"),
+    # one objective twice, written two ways (review of issue 11): at one speed key is key@speed
+    (["--objectives", "aw_seat,aw_seat@60"], "[objectives -> 1] expected each objective "
+                                             "once, got aw_seat@60, the same as aw_seat"),
+    (["--objectives", "dtl_front,sws_front+sws_front"], "[objectives -> 1] objective "
+                                                        "sws_front+sws_front: expected each "
+                                                        "part once"),
+    (["--objectives", "aw_seat@40+aw_seat@80,aw_seat@80+aw_seat@40", "--speeds", "40,80"],
+     "[objectives -> 1] expected each objective once"),
 ])
 def test_bad_input_is_one_line(arguments, expected):
     result = invoke([*QUARTER, "--budget", "20", *arguments])
@@ -173,3 +181,15 @@ def test_a_compared_design_keeps_the_document_in_the_schema():
     document = json.loads(result.stdout)
     assert document["compared"] and "evaluation" not in document["section_units"]["compared"]
     check_document(document)
+
+
+def test_compare_refuses_a_design_of_another_vehicle_before_the_run():
+    """A quarter-car front does not mark a truck design (review of issue 11): one line naming
+    the file, and no evaluation spent (the budget below would take minutes on the truck)."""
+    done = ride("pareto", "--vehicle", "configs/quarter-car.yaml", "--config",
+                "configs/pareto-quarter-car.yaml", "--compare",
+                "results/optimise/best-pso.yaml", "--budget", "100000")
+    assert done.returncode == 1 and "Traceback" not in done.stderr
+    assert done.stderr.strip().splitlines() == [
+        "error: results/optimise/best-pso.yaml: [bodies, links] expected a design of the "
+        "study's vehicle (its bodies and links), got another vehicle's"]
