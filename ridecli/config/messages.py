@@ -118,10 +118,13 @@ def setter(overrides, parts, inside=False):
 
 def _owner(parts, overrides, kind):
     """The last override that set the field at ``parts`` (see :func:`setter`; for an unknown
-    field, also the override that created it); failing that, for one field's error, the last
-    override of a sibling or a child of the field, which it may have left incomplete."""
+    field or a validator's error about a mapping, also one that set a field inside it);
+    failing that, for one field's error, the last override of a sibling or a child of the
+    field, which it may have left incomplete."""
     exact = setter(overrides, parts, inside=kind == "extra_forbidden")
-    if exact is not None or kind == "fields" or not parts:
+    if exact is None and kind == "fields":  # a validator's verdict on a mapping: whoever set
+        return setter(overrides, parts, inside=True)  # a field in it (a body --set made)
+    if exact is not None or not parts:
         return exact
     nearby = [o for o in overrides if _shared(parts, o.path) >= len(parts) - 1 >= 1]
     return nearby[-1] if nearby else None
@@ -129,7 +132,7 @@ def _owner(parts, overrides, kind):
 
 def _label(override):
     """How an error names an override: its label, an option's long value cut to an excerpt."""
-    return excerpt(override.label, 2 * EXCERPT_LIMIT, quote=False)
+    return excerpt(override.label, 4 * EXCERPT_LIMIT, quote=False)
 
 
 def path_text(parts):

@@ -222,6 +222,13 @@ class VehicleConfig(Strict):
                                   (group, *key, "upper", "body"))
             if (link.lower.body == ROAD_BODY) != (group == "tyre"):
                 raise FieldsError("only tyres stand on the road", (group, *key, "lower", "body"))
+        joined = {getattr(link, end).body for _, _, link in self.named_links()
+                  for end in ("upper", "lower")}
+        for name in self.bodies:
+            if name not in joined:  # it would float free: a singular stiffness matrix
+                raise FieldsError("expected every body joined to another or to the road by a "
+                                  f"link (seat, cab_mount, suspension, tyre), got none at "
+                                  f"{excerpt(name)}", ("bodies", name))
         for name, tyre in self.tyre.items():
             axle = tyre.axle or name
             if axle not in self.static_load:

@@ -241,3 +241,18 @@ def test_an_override_of_a_config_the_command_does_not_read_is_refused(command):
     # on main: silently ignored, exit 0
     refused(ride(command, "--set", "optimise.budget=3"),
             "--set optimise.budget=3: this command reads no optimise config")
+
+
+@pytest.mark.parametrize(("arguments", "origin"), [
+    (["simulate", "--method", "frequency", "--set", "bodies.foo.mass=1400"],
+     "--set bodies.foo.mass=1400"),
+    # in a load case of an operating-condition set (review of issue 11: it ended in "the
+    # stiffness matrix is singular", naming neither the case nor the body)
+    (["pareto", "--vehicle", "configs/quarter-car.yaml", "--config",
+      "configs/pareto-robust-quarter-car.yaml", "--budget", "20", "--set",
+      "pareto.conditions.loads.laden.set={bodies.foo.mass: 1400}"],
+     "--set pareto.conditions.loads.laden.set={bodies.foo.mass: 1400}: conditions.loads.laden"),
+])
+def test_a_body_no_link_joins_is_refused_naming_who_made_it(arguments, origin):
+    refused(ride(*arguments), f"error: {origin}: [bodies -> foo] expected every body joined to "
+            "another or to the road by a link")
