@@ -150,6 +150,13 @@ def static_constraints(front_stiffness, rear_stiffness, front_load, rear_load, g
     return found
 
 
+def base_name(name):
+    """A constraint's name without the speed of eq. (26)'s (``dtl_rear@40km/h`` ->
+    ``dtl_rear``); the others' names unchanged."""
+    head, at, speed = name.rpartition("@")
+    return head if at and speed.endswith("km/h") else name
+
+
 def tyre_load_constraints(dtl_by_axle, speeds_kmh, limit, errors_by_axle=None, roads=None):
     """Eq. (26): RMS dynamic tyre load of each axle at most ``limit`` at every speed.
 

@@ -53,7 +53,8 @@ class ParetoConfig(Strict):
         "unit (sws_front+sws_rear)")
     constraints: list[str] | None = Field(
         None, description="the constraints of eqs. (24)-(26) kept (names as ride simulate "
-        "reports them); default all the vehicle has; [] none")
+        "reports them, or eq. (26)'s without @speed: at every speed); default all the vehicle "
+        "has; [] none")
     speeds: SpeedSpec = Field([60.0], description="[km/h]; each objective is its mean over them")
     method: Literal["statlin", "time", "frequency"] = "statlin"
     damping: Literal["nonlinear", "equivalent"] = "nonlinear"
@@ -142,6 +143,12 @@ class ParetoConfig(Strict):
             if any(speed is not None for _, speed in objective_parts(objective)):
                 raise FieldsError(f"objective {objective}: expected no @speed with conditions "
                                   f"(each condition is one speed), got one", ("objectives", i))
+        for i, name in enumerate(self.constraints or ()):
+            if re.search(r"@[^@]*km/h$", name):
+                raise FieldsError(f"constraint {name}: expected no @speed with conditions (each "
+                                  "condition is one speed; the name without it keeps the "
+                                  "constraint at every condition), got one",
+                                  ("constraints", i))
         weights = self.conditions.speed_weights
         if weights is not None:
             if len(weights) != len(self.speeds):

@@ -19,6 +19,7 @@ import numpy as np
 from ridecli import config as configuration
 from ridecli.algorithms import pareto as moo
 from ridecli.algorithms.executors import ProcessExecutor, SerialExecutor
+from ridecli.constraints import base_name
 from ridecli.errors import ConfigError, SimulationError
 from ridecli.output import storage
 from ridecli.responses import unit_of
@@ -164,13 +165,18 @@ def build_problem(setup, config):
             text = text.replace(f"[objective -> terms -> {key}]", "[objectives]")
         raise ConfigError(text) from None
     names = [c.name for c in suspension.reference_constraints]
-    chosen = names if config.constraints is None else config.constraints
-    for i, name in enumerate(chosen):
-        if name not in names:
-            raise ConfigError(f"{source('constraints')}: [constraints -> {i}] expected a "
-                              f"constraint of the vehicle ({', '.join(names) or 'none'}), got "
-                              f"{name!r:.40}")
-    return ParetoProblem(suspension, config.objectives, [names.index(n) for n in chosen])
+    kept = list(range(len(names)))
+    if config.constraints is not None:  # each by its name, or eq. (26)'s at every speed by
+        kept = []                       # its name without the speed (dtl_rear)
+        for i, name in enumerate(config.constraints):
+            found = [j for j, known in enumerate(names) if name in (known, base_name(known))]
+            if not found:
+                known = ", ".join(dict.fromkeys(names + [base_name(n) for n in names]))
+                raise ConfigError(f"{source('constraints')}: [constraints -> {i}] expected a "
+                                  f"constraint of the vehicle ({known or 'none'}), got "
+                                  f"{name!r:.40}")
+            kept += [j for j in found if j not in kept]
+    return ParetoProblem(suspension, config.objectives, kept)
 
 
 def problem_of(setup, config):

@@ -9,11 +9,11 @@ required at every condition, as :class:`ridecli.studies.conditions.RobustProblem
 from __future__ import annotations
 
 import copy
-import re
 
 import numpy as np
 
 from ridecli import config as configuration
+from ridecli.constraints import base_name
 from ridecli.errors import ConfigError
 from ridecli.studies import conditions as robust
 
@@ -85,7 +85,7 @@ class RobustParetoProblem:
 
 def _unspeeded(names):
     """Constraint names without their speed (``dtl_rear@40km/h`` -> ``dtl_rear``)."""
-    return [re.sub(r"@[0-9.]+km/h$", "", name) for name in names]
+    return [base_name(name) for name in names]
 
 
 def _overridden(document, overrides):

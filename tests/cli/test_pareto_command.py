@@ -193,3 +193,33 @@ def test_compare_refuses_a_design_of_another_vehicle_before_the_run():
     assert done.stderr.strip().splitlines() == [
         "error: results/optimise/best-pso.yaml: [bodies, links] expected a design of the "
         "study's vehicle (its bodies and links), got another vehicle's"]
+
+
+def test_a_tyre_load_constraint_by_its_name_without_speed_is_kept_at_every_speed():
+    """``constraints: [dtl_front]`` keeps eq. (26) at each objective speed (review of issue 11:
+    the name without its speed was refused, so a condition set could keep it only by keeping
+    every constraint)."""
+    result = invoke([*QUARTER, "--speeds", "40,80", "--budget", "20", "--population", "10",
+                     "--set", "pareto.constraints=[dtl_front]", "--json"])
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.stdout)["constraints"] == [
+        {"constraint": "dtl_front@40km/h"}, {"constraint": "dtl_front@80km/h"}]
+
+
+def test_over_conditions_a_constraint_by_its_name_holds_at_every_condition():
+    robust = ["pareto", "--vehicle", "configs/quarter-car.yaml", "--config",
+              "configs/pareto-robust-quarter-car.yaml", "--budget", "60", "--population", "20"]
+    refused = invoke([*robust, "--set", "pareto.constraints=[dtl_front@40km/h]"])
+    assert refused.exit_code == 1 and "[constraints -> 0] constraint dtl_front@40km/h: " \
+        "expected no @speed with conditions" in refused.stderr
+    # class B only (class D's tyre loads exceed 1/3 everywhere in the box)
+    result = invoke([*robust, "--set", "pareto.constraints=[dtl_front]", "--set",
+                     "pareto.conditions.roads={B: {weight: 1}}", "--json"])
+    assert result.exit_code == 0, result.output
+    document = json.loads(result.stdout)
+    assert document["constraints"] == [{"constraint": "dtl_front"}]
+    assert document["rows"], "no feasible design: the test would prove nothing"
+    records = document["conditions"]
+    assert {record["condition"] for record in records} == {
+        f"{load}_b_{speed}kmh" for load in ("laden", "unladen") for speed in (40, 80)}
+    assert all(record["feasible"] for record in records)  # the chosen designs, everywhere
