@@ -58,6 +58,33 @@ def _setup(command, configs, values, overrides=(), run_defaults=None):
         pareto=configs.get("pareto"))
 
 
+def _resumed(command, directory, manifest, values, fields=()):
+    """The record of the interrupted run in ``directory`` (its ``manifest``), refusing any
+    argument given beside ``resume`` (``values``: name -> value, None or ``()`` when not
+    given): every setting comes from the record, as with ``--resume``."""
+    from pathlib import Path
+
+    given = [name for name, value in values.items() if value is not None and value != ()]
+    if given:
+        raise ConfigError(f"resume takes every setting from {Path(directory) / manifest}; "
+                          f"drop {', '.join(given)}")
+    return studies.check_record(directory, manifest, command, "; a finished run removes it",
+                                fields)
+
+
+def _written(directory, run, write):
+    """``run(directory)``'s result, written by ``write(result, directory)`` when a directory
+    is given, which is claimed (created, locked) for the run, as ``--out``."""
+    if directory is None:
+        return run(None)
+    from ridecli.output import directories
+
+    with directories.claimed(directory, "out") as claimed:
+        result = run(claimed)
+        write(result, claimed)
+    return result
+
+
 def _number_text(value):
     """A speed as exact text, ``40`` not ``40.0``: the run config's speeds are text."""
     text = repr(float(value))
@@ -244,7 +271,8 @@ def optimise(algo="all", budget=None, seed=None, config=None, vehicle=None, road
 
 def pareto(config=None, objectives=None, budget=None, seed=None, vehicle=None, road=None,
            run=None, speeds=None, method=None, damping=None, realisations=None,
-           population=None, algorithm=None, workers=None, compare=(), overrides=()):
+           population=None, algorithm=None, workers=None, compare=(), overrides=(),
+           out=None, resume=None):
     """``ride pareto``: the front of nondominated feasible designs by NSGA-II (NSGA-III for
     three or more objectives), with every evaluation, the knee and the extremes.
 
@@ -261,6 +289,12 @@ def pareto(config=None, objectives=None, budget=None, seed=None, vehicle=None, r
         As ``ride pareto``'s options.
     compare : sequence of path
         Vehicle files to mark on the front (``--compare``), e.g. a ``best-pso.yaml``.
+    out : path, optional
+        Directory of ``ride pareto --out``'s files (written as one unit), checkpointed after
+        every generation while the run lasts.
+    resume : path, optional
+        The directory of an interrupted run: continue it there (``--resume``); every setting
+        comes from its record, so no other argument but ``compare`` may be given.
 
     Returns
     -------
@@ -270,12 +304,21 @@ def pareto(config=None, objectives=None, budget=None, seed=None, vehicle=None, r
 
     if objectives is not None and not isinstance(objectives, str):
         objectives = ",".join(objectives)
-    setup = _setup("pareto", {"vehicle": vehicle, "road": road, "run": run, "pareto": config},
-                   dict(objectives=objectives, budget=budget, seed=seed, speeds=speeds,
-                        method=method, damping=damping, realisations=realisations,
-                        population=population, algorithm=algorithm, workers=workers),
-                   overrides)
-    return study.pareto(setup, compare=compare)
+    values = dict(objectives=objectives, budget=budget, seed=seed, speeds=speeds,
+                  method=method, damping=damping, realisations=realisations,
+                  population=population, algorithm=algorithm, workers=workers)
+    sections = {"vehicle": vehicle, "road": road, "run": run}
+    if resume is not None:
+        record = _resumed("pareto", resume, study.MANIFEST, {
+            **values, **sections, "config": config, "overrides": tuple(_overrides(overrides)),
+            "out": out})
+        setup = studies.load_resolved(record["config"], f"{resume}/{study.MANIFEST}",
+                                      (*sections, "pareto"))
+        out = resume
+    else:
+        setup = _setup("pareto", {**sections, "pareto": config}, values, overrides)
+    return _written(out, lambda directory: study.pareto(setup, directory, resume is not None,
+                                                        compare=compare), study.write_outputs)
 
 
 class Problem:
@@ -359,7 +402,7 @@ def suspension_problem(config=None, vehicle=None, road=None, run=None, method=No
 
 
 def sensitivity(method="sobol", samples=None, seed=None, config=None, vehicle=None, road=None,
-                run=None, design=None, overrides=()):
+                run=None, design=None, overrides=(), out=None, resume=None):
     """``ride sensitivity``: global sensitivity of the eq. (22) terms to the optimise config's
     variables over their bounds.
 
@@ -380,15 +423,34 @@ def sensitivity(method="sobol", samples=None, seed=None, config=None, vehicle=No
     design : path or mapping, optional
         A vehicle (e.g. ``best-pso.yaml`` of ``ride optimise``): adds its active bounds and
         the local elasticities there (``active_bounds``).
+    out : path, optional
+        Directory of ``ride sensitivity --out``'s files (written as one unit), checkpointed
+        after every tenth of the sample while the run lasts.
+    resume : path, optional
+        The directory of an interrupted run: continue it there (``--resume``); every setting
+        comes from its record, so no other argument may be given.
 
     Returns
     -------
     SensitivityResult
     """
-    from ridecli import config as configuration
     from ridecli.studies import sensitivity as study
 
-    setup = _setup("sensitivity", {"vehicle": vehicle, "road": road, "run": run,
-                                   configuration.study_section(config): config},
-                   dict(seed=seed), overrides)
-    return study.sensitivity(setup, method, _integer(samples), design)
+    sections = {"vehicle": vehicle, "road": road, "run": run}
+    if resume is not None:
+        record = _resumed("sensitivity", resume, study.MANIFEST, {
+            **sections, "config": config, "seed": seed, "design": design, "out": out,
+            "samples": samples, "method": None if method == "sobol" else method,
+            "overrides": tuple(_overrides(overrides))}, (("method", str), ("samples", int)))
+        section = ("pareto" if isinstance(record["config"], dict)
+                   and "pareto" in record["config"] else "optimise")
+        setup = studies.load_resolved(record["config"], f"{resume}/{study.MANIFEST}",
+                                      (*sections, section))
+        method, samples, design, out = (record["method"], record["samples"],
+                                        record.get("design"), resume)
+    else:
+        setup = _setup("sensitivity", {**sections, configuration.study_section(config): config},
+                       dict(seed=seed), overrides)
+    return _written(out, lambda directory: study.sensitivity(
+        setup, method, _integer(samples), design, directory=directory,
+        resume=resume is not None), study.write_outputs)

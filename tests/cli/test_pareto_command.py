@@ -223,3 +223,25 @@ def test_over_conditions_a_constraint_by_its_name_holds_at_every_condition():
     assert {record["condition"] for record in records} == {
         f"{load}_b_{speed}kmh" for load in ("laden", "unladen") for speed in (40, 80)}
     assert all(record["feasible"] for record in records)  # the chosen designs, everywhere
+
+
+def test_the_api_writes_out_and_resumes_an_interrupted_run(tmp_path):
+    """``ridecli.pareto(out=..., resume=...)`` as ``--out`` and ``--resume``: the resumed
+    run's files equal an uninterrupted run's, byte for byte (review of issue 11: only the
+    command line had them)."""
+    def interrupt(name, nfev, budget, *_):
+        if nfev >= 40:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        study.pareto(_setup(), tmp_path / "run", progress=interrupt)
+    with pytest.raises(ridecli.ConfigError, match="drop budget"):
+        ridecli.pareto(resume=tmp_path / "run", budget=10)
+    resumed = ridecli.pareto(resume=tmp_path / "run")
+    whole = ridecli.pareto(CONFIGS / "pareto-quarter-car.yaml", vehicle=CONFIGS /
+                           "quarter-car.yaml", budget=80, population=20, out=tmp_path / "whole")
+    assert resumed.to_dict() == whole.to_dict()
+    for name in ("pareto.csv", "pareto.json", "evaluations.csv", "design-knee.yaml"):
+        assert (tmp_path / "run" / name).read_bytes() == (tmp_path / "whole" / name
+                                                          ).read_bytes(), name
+    assert not (tmp_path / "run" / study.CHECKPOINT).exists()

@@ -153,3 +153,19 @@ def test_a_pareto_config_run_resumes_from_the_command_line(tmp_path):
     assert completed.returncode == 0, completed.stderr
     for name in ("sensitivity.csv", "sensitivity.json"):
         assert (out / name).read_bytes() == (whole / name).read_bytes(), name
+
+
+def test_the_api_writes_out_and_resumes_an_interrupted_run(tmp_path):
+    """``ridecli.sensitivity(out=..., resume=...)`` as ``--out`` and ``--resume``."""
+    _interrupted(tmp_path / "run")
+    with pytest.raises(ridecli.ConfigError, match="drop samples"):
+        ridecli.sensitivity(resume=tmp_path / "run", samples=8)
+    resumed = ridecli.sensitivity(resume=tmp_path / "run")
+    whole = ridecli.sensitivity("morris", 4, vehicle=CONFIGS / "quarter-car.yaml",
+                                config=CONFIGS / "optimise-quarter-car.yaml",
+                                out=tmp_path / "whole")
+    assert resumed.to_dict() == whole.to_dict()
+    for name in ("sensitivity.csv", "sensitivity.json", "sensitivity.png"):
+        assert (tmp_path / "run" / name).read_bytes() == (tmp_path / "whole" / name
+                                                          ).read_bytes(), name
+    assert not (tmp_path / "run" / study.CHECKPOINT).exists()
