@@ -263,7 +263,9 @@ def optimise_command(
             raise typer.Exit(interrupt_code(error)) from None
         report.close()
         if out is not None:
-            optimisation.write_outputs(run_result, out, plots.convergence(run_result))
+            from ridecli.studies import optimisation_outputs
+
+            optimisation_outputs.write_outputs(run_result, out, plots.convergence(run_result))
             best = ", ".join(f"best-{name}.yaml" for name in run_result.best_designs)
             extra = "".join(f"{name}, " for name, present in (
                 ("active-bounds.csv", run_result.active_bounds),

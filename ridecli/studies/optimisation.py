@@ -1,16 +1,13 @@
 """``ride optimise`` as library functions: the problem from the configs, every algorithm at an
 equal budget with checkpoints, the time-domain re-evaluation of the results, Table 3.
 
-Output files (``write_outputs``): ``table3.csv``/``.json``, ``convergence.csv``/``.png``,
-``constraints.csv``, ``best-<algo>.yaml`` and, with an operating-condition set, ``conditions.csv``,
-written as one unit (``ridecli.output.directories``);
-``run.json`` (the resolved settings) and ``checkpoints/<algo>.npz`` (evaluation journals)
-while a run is unfinished.
+While a run is unfinished its directory holds ``run.json`` (the resolved settings) and
+``checkpoints/<algo>.npz`` (evaluation journals); its output files are
+:mod:`ridecli.studies.optimisation_outputs`'s.
 """
 
 from __future__ import annotations
 
-import shutil
 from dataclasses import replace
 from pathlib import Path
 
@@ -25,9 +22,10 @@ from ridecli.output import storage
 from ridecli.responses import unit_of
 from ridecli.studies import active_bounds as bounds
 from ridecli.studies import conditions
+from ridecli.studies.designs import best_design
 from ridecli.studies.optimisation_results import OptimisationResult, OptimiseResult
 from ridecli.studies.problem import SuspensionProblem
-from ridecli.studies.results import csv_columns, snake
+from ridecli.studies.results import snake
 
 MANIFEST = "run.json"
 CHECKPOINTS = "checkpoints"
@@ -324,104 +322,6 @@ def table3(setup, problem, results, final):
                                         f"best of {ALGORITHMS[name].label}, ride optimise seed "
                                         f"{setup.run.seed}") for name in names},
     )
-
-
-def _link_node(document, group, name):
-    """The document node of a link ``named_links`` yields as (group, name)."""
-    return document[group] if group == "seat" else document[group][name]
-
-
-def best_design(builder, values, produced_by):
-    """The vehicle document of a design, consistent with its values throughout.
-
-    Its ``name`` is the original's followed by ``produced_by``. A link's ``damping`` (the
-    equivalent linear coefficient of Table 1 that goes with a nonlinear ``damper`` law, used by
-    ``--damping equivalent``) is not a design variable unless the optimise config makes it
-    one; where it is not, it is scaled by the ratio of the eq. (8) coefficients, at
-    :data:`ridecli.config.DEFAULT_STROKE`, of the design's law to the original law:
-    ``damping = damping_original * c_e(design law) / c_e(original law)``. The original design
-    maps to itself exactly, and the coefficient is linear in ``c1`` as eq. (8) is.
-    """
-    from ridecli import dampers
-
-    document = builder.document_of(values)
-    original = configuration.validate("vehicle", builder.document, "vehicle")
-    design = builder.config(values, source="best design")
-    optimised = {path for path in builder.paths}
-    stroke = configuration.DEFAULT_STROKE
-    for (group, name, before), (_, _, after) in zip(original.named_links(),
-                                                    design.named_links(), strict=True):
-        path = (group,) if group == "seat" else (group, name)
-        if after.damper is None or (*path, "damping") in optimised or after == before:
-            continue
-        ratio = (dampers.equivalent_coefficient(configuration.to_damper(after.damper),
-                                                stroke["amplitude"], stroke["frequency"])
-                 / dampers.equivalent_coefficient(configuration.to_damper(before.damper),
-                                                  stroke["amplitude"], stroke["frequency"]))
-        node = _link_node(document, group, name)
-        node["damping"] = float(before.damping * ratio)
-    document["name"] = ", ".join(part for part in (builder.document.get("name"), produced_by)
-                                 if part)
-    return document
-
-
-CONVERGENCE_COLUMNS = [("algorithm", "algorithm"), ("iteration", "iteration"),
-                       ("nfev", "nfev"), ("best", "best objective"),
-                       ("best_feasible", "best feasible objective")]
-
-CONSTRAINT_COLUMNS = [(key, key) for key in ("design", "evaluation", "constraint", "equation",
-                                             "value", "lower", "upper", "unit", "margin",
-                                             "satisfied", "standard_error", "verdict")]
-
-
-def table3_csv(run):
-    """``table3.csv``: a column ``name [unit]`` per key of Table 3, the terms named with their
-    response (``f1 aw_seat [m/s^2]``, ``time_f1 aw_seat [m/s^2]``)."""
-    several = len(run.objective["speeds_kmh"]) > 1
-    labels = {}
-    for term in run.terms:
-        where = f" @{term['speed_kmh']:g}km/h" if several else ""
-        label = f"{term['term']} {term['response']}{where}"
-        labels[term["column"]], labels[f"time_{term['column']}"] = label, f"time_{label}"
-    return storage.csv_text(run.rows, csv_columns(run.units, labels))
-
-
-def write_outputs(run, directory, convergence_png):
-    """Write Table 3, convergence, constraints and the best designs of an
-    :class:`~ridecli.studies.optimisation_results.OptimiseResult` as one unit
-    (:func:`ridecli.output.directories.commit`), then
-    remove the run's checkpoints (only once everything they protect is on disk)."""
-    from ridecli.output import directories
-
-    directory = Path(directory)
-    document = run.to_dict()
-    files = {"table3.csv": table3_csv(run),
-             "table3.json": storage.json_text(document),
-             "convergence.csv": storage.csv_text(run.convergence, CONVERGENCE_COLUMNS),
-             "convergence.png": convergence_png,
-             "constraints.csv": storage.csv_text(run.constraints, CONSTRAINT_COLUMNS)}
-    stroke = configuration.DEFAULT_STROKE
-    for name, vehicle in run.best_designs.items():
-        result = run.results[name]
-        header = (f"Best design of {result.label} from ride optimise (ride "
-                  f"{document['ride_version']}, seed {run.seed}): objective "
-                  f"{result.fun:.6g} by {run.objective['method']}, "
-                  f"{'feasible' if result.success else 'INFEASIBLE'}.\n"
-                  "Each damped link's 'damping' (the equivalent linear coefficient used by "
-                  "--damping equivalent) is the original's\n"
-                  f"times c_e(optimised law) / c_e(original law), eq. (8) at a "
-                  f"{stroke['amplitude'] * 1e3:g} mm, {stroke['frequency']:g} Hz stroke "
-                  "(docs/model.md).\n"
-                  f"Use it with: ride simulate --vehicle best-{name}.yaml")
-        files[f"best-{name}.yaml"] = configuration.yaml_text(vehicle, header)
-    if run.conditions is not None:
-        files["conditions.csv"] = conditions.conditions_csv(run)
-    if run.active_bounds:
-        files["active-bounds.csv"] = storage.csv_text(
-            run.active_bounds, csv_columns({"design": None, **bounds.UNITS}))
-    directories.commit(directory, "optimise", files)
-    shutil.rmtree(directory / CHECKPOINTS, ignore_errors=True)
-    (directory / MANIFEST).unlink(missing_ok=True)
 
 
 def read_manifest(directory):

@@ -23,7 +23,7 @@ from ridecli.constraints import base_name
 from ridecli.errors import ConfigError, SimulationError
 from ridecli.output import storage
 from ridecli.responses import unit_of
-from ridecli.studies.optimisation import best_design
+from ridecli.studies.designs import best_design
 from ridecli.studies.pareto_results import ParetoResult, objective_column
 from ridecli.studies.problem import SuspensionProblem
 

@@ -26,7 +26,7 @@ from ridecli import studies
 from ridecli.algorithms import ALGORITHMS, PAPER_ALGORITHMS
 from ridecli.errors import ConfigError
 from ridecli.output import directories, plots, storage
-from ridecli.studies import optimisation, report, writers
+from ridecli.studies import optimisation, optimisation_outputs, report, writers
 from ridecli.studies.optimisation_results import OptimiseResult
 from ridecli.studies.results import SCHEMA_VERSION
 
@@ -202,7 +202,7 @@ def _stage(setup, out, folder, name, resume, record, optimise_progress):
         studies.check_checkpoint_folder(folder)
         run = optimisation.optimise(setup, PAPER_ALGORITHMS, folder, continuing,
                                     optimise_progress)
-        optimisation.write_outputs(run, folder, plots.convergence(run))
+        optimisation_outputs.write_outputs(run, folder, plots.convergence(run))
     elif name == "sweep":
         run = OptimiseResult.from_dict(storage.read_json(out / "optimise" / "table3.json"))
         best = _best_algorithm(run)

@@ -4,7 +4,7 @@ command's files as one unit (:func:`ridecli.output.directories.commit`).
 CSV columns are ``name [unit]`` from a result's units map
 (:func:`ridecli.studies.results.csv_columns`);
 the JSON is the result's :meth:`~ridecli.studies.results.Result.to_dict`. ``ride optimise`` writes
-through :func:`ridecli.studies.optimisation.write_outputs`.
+through :func:`ridecli.studies.optimisation_outputs.write_outputs`.
 """
 
 from __future__ import annotations

@@ -8,7 +8,7 @@ import yaml
 from conftest import SHORT, ride
 
 from ridecli import studies
-from ridecli.studies import optimisation
+from ridecli.studies import designs, optimisation
 
 
 @pytest.fixture(scope="module")
@@ -18,7 +18,7 @@ def builder():
 
 
 def test_the_original_design_maps_to_itself_exactly(builder):
-    document = optimisation.best_design(builder, builder.original, "best of PSO")
+    document = designs.best_design(builder, builder.original, "best of PSO")
     assert document.pop("name") == f"{builder.document['name']}, best of PSO"
     original = dict(builder.document)
     original.pop("name")
@@ -30,7 +30,7 @@ def test_damping_scales_with_c1_as_eq_8_does(builder):
     names = builder.names
     values[names.index("cf1")] *= 1.05  # inside Table 2's bounds (+-10 %)
     values[names.index("cr1")] *= 0.95
-    document = optimisation.best_design(builder, values, "best of X")
+    document = designs.best_design(builder, values, "best of X")
     # eq. (8) is linear in c1 (the force is); 1e-12: the rounding of its quadrature sum
     assert document["suspension"]["front"]["damping"] == pytest.approx(12000 * 1.05, rel=1e-12)
     assert document["suspension"]["rear"]["damping"] == pytest.approx(15000 * 0.95, rel=1e-12)

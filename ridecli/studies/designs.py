@@ -1,0 +1,46 @@
+"""The vehicle document of a design vector (``best-<algo>.yaml`` of ``ride optimise``,
+``design-<k>.yaml`` of ``ride pareto``): the variables set, and each nonlinear damper's
+equivalent linear coefficient kept consistent with its law."""
+
+from __future__ import annotations
+
+from ridecli import config as configuration
+
+
+def _link_node(document, group, name):
+    """The document node of a link ``named_links`` yields as (group, name)."""
+    return document[group] if group == "seat" else document[group][name]
+
+
+def best_design(builder, values, produced_by):
+    """The vehicle document of a design, consistent with its values throughout.
+
+    Its ``name`` is the original's followed by ``produced_by``. A link's ``damping`` (the
+    equivalent linear coefficient of Table 1 that goes with a nonlinear ``damper`` law, used by
+    ``--damping equivalent``) is not a design variable unless the optimise config makes it
+    one; where it is not, it is scaled by the ratio of the eq. (8) coefficients, at
+    :data:`ridecli.config.DEFAULT_STROKE`, of the design's law to the original law:
+    ``damping = damping_original * c_e(design law) / c_e(original law)``. The original design
+    maps to itself exactly, and the coefficient is linear in ``c1`` as eq. (8) is.
+    """
+    from ridecli import dampers
+
+    document = builder.document_of(values)
+    original = configuration.validate("vehicle", builder.document, "vehicle")
+    design = builder.config(values, source="best design")
+    optimised = {path for path in builder.paths}
+    stroke = configuration.DEFAULT_STROKE
+    for (group, name, before), (_, _, after) in zip(original.named_links(),
+                                                    design.named_links(), strict=True):
+        path = (group,) if group == "seat" else (group, name)
+        if after.damper is None or (*path, "damping") in optimised or after == before:
+            continue
+        ratio = (dampers.equivalent_coefficient(configuration.to_damper(after.damper),
+                                                stroke["amplitude"], stroke["frequency"])
+                 / dampers.equivalent_coefficient(configuration.to_damper(before.damper),
+                                                  stroke["amplitude"], stroke["frequency"]))
+        node = _link_node(document, group, name)
+        node["damping"] = float(before.damping * ratio)
+    document["name"] = ", ".join(part for part in (builder.document.get("name"), produced_by)
+                                 if part)
+    return document
