@@ -582,6 +582,49 @@ def pareto_command(
 
 @app.command()
 @reports_errors
+def frf(
+    vehicle: options.VehicleOption = None,
+    road: options.RoadOption = None,
+    design: options.FrfDesignOption = None,
+    speed: options.FrfSpeedOption = None,
+    damping: options.FrfDampingOption = None,
+    frequencies: options.FrfFrequenciesOption = None,
+    set_: options.SetOption = None,
+    json_output: options.JsonOption = False,
+    out: options.FrfOutOption = None,
+):
+    """Transfer functions and response PSDs from the road to seat, working space and tyre
+    load, designs overlaid: which frequencies a design improves."""
+    arguments = dict(locals())
+    from ridecli import studies
+    from ridecli.cli import frequency_response as shown
+    from ridecli.studies import frequency_response as study
+
+    with _reporter() as report:
+        grid = study.parse_frequencies(frequencies) if frequencies is not None else None
+        setup = studies.load_setup(vehicle, road, None, set_ or (),
+                                   run_defaults=study.FRF_DEFAULTS,
+                                   options=settings.overrides("frf", arguments))
+        if out is not None:
+            claim(out)
+        with report.timed("frf"):
+            result = study.frequency_response(setup, design or (), grid)
+        if out is not None:
+            study.write_outputs(result, out)
+            report.say(f"wrote {out}/frf.csv, frf.json and frf.png")
+        if json_output:  # its notes are in it
+            return _json(result.to_dict())
+        for note in result.notes:
+            report.note(note)
+        render_title = shown.title(result, setup.vehicle.name)
+        from ridecli.cli import render
+
+        render.show(_console(), render_title, shown.summary_columns(), result.summary,
+                    index=2, section=lambda row: row["design"])
+
+
+@app.command()
+@reports_errors
 def warmup():
     """Compile the simulation kernel now (once per install; later runs load it from the cache)."""
     from ridecli.solvers import time as time_solver

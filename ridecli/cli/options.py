@@ -239,3 +239,17 @@ ParetoCompareOption = option(list[Path], "--compare", "Vehicle YAML of a design 
 # ride sensitivity --resume
 SensitivityResumeOption = option(Path, "--resume", "Continue the interrupted run in this "
     "directory (its settings come from DIR/sensitivity-run.json).", "Inputs", "DIR")
+
+# ride frf
+FrfSpeedOption = option(float, "--speed", "Speed [km/h] of the road input's delay and PSD (and "
+    "of statlin's linearisation). Default: 60.", "Run settings", "KMH")
+FrfDampingOption = option(Damping, "--damping", "equivalent (the links' linear coefficients, "
+    "Table 1) or nonlinear (eq. 5 dampers linearised by statlin at --speed on the road). "
+    "Default: equivalent.", "Run settings")
+FrfDesignOption = option(list[Path], "--design", "Vehicle YAML of a design to overlay on the "
+    "original, e.g. results/optimise/best-pso.yaml, labelled by its file name. Repeatable.",
+    "Inputs", "PATH")
+FrfFrequenciesOption = option(str, "--frequencies", "Log-spaced grid LOW:HIGH:POINTS [Hz]. "
+    "Default: 0.1:80:200.", "Run settings", "GRID")
+FrfOutOption = option(Path, "--out", "Directory for frf.csv (a row per design and frequency: "
+    "gain, phase, PSD of each response), frf.json and frf.png.", "Output", "DIR")

@@ -47,6 +47,9 @@ COMMANDS = {
     "pareto-robust": ["pareto", "--vehicle", "configs/quarter-car.yaml", "--config",
                       "configs/pareto-robust-quarter-car.yaml", "--budget", "20",
                       "--population", "10"],
+    "frf": ["frf", "--design", str(ROOT / "results" / "optimise" / "best-pso.yaml"),
+            "--frequencies", "0.5:20:40"],
+    "frf-statlin": ["frf", "--damping", "nonlinear", "--frequencies", "0.5:20:40"],
 }
 
 
