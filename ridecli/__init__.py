@@ -26,6 +26,8 @@ _EXPORTS = {
     "OptimisationResult": "ridecli.studies.optimisation_results",
     "OptimiseResult": "ridecli.studies.optimisation_results",
     "ParetoResult": "ridecli.studies.pareto_results",
+    "frf": "ridecli.api",
+    "FrequencyResponseResult": "ridecli.studies.frequency_response",
     "ConfigError": "ridecli.errors",
     "RideError": "ridecli.errors",
 }

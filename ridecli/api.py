@@ -388,3 +388,44 @@ def sensitivity(method="sobol", samples=None, seed=None, config=None, vehicle=No
     setup = _setup("sensitivity", {"vehicle": vehicle, "road": road, "run": run,
                                    "optimise": config}, dict(seed=seed), overrides)
     return study.sensitivity(setup, method, _integer(samples), design)
+
+
+def frf(vehicle=None, road=None, design=(), speed=None, damping=None, frequencies=None,
+        overrides=()):
+    """``ride frf``: transfer functions from the road (per metre of elevation under the front
+    wheel, the rear delayed) to the seat acceleration (unweighted and Wk-weighted), each
+    suspension's working space and each tyre's dynamic load, with the response PSDs at
+    ``speed`` on ``road``, for the original and each compared design.
+
+    Parameters
+    ----------
+    vehicle, road : path, mapping, loaded config or None
+        As :func:`simulate`'s.
+    design : path, mapping or sequence of them
+        Compared designs (``--design``), e.g. a ``best-pso.yaml``; a file is labelled by its
+        stem.
+    speed : float, optional
+        [km/h]; default 60.
+    damping : {"equivalent", "nonlinear"}, optional
+        The links' linear coefficients (default) or the nonlinear dampers linearised by
+        statlin at ``speed`` on ``road``.
+    frequencies : str or (float, float, int), optional
+        ``"LOW:HIGH:POINTS"`` or ``(low, high, points)``: the log-spaced grid [Hz]; default
+        0.1-80 Hz, 200 points.
+
+    Returns
+    -------
+    FrequencyResponseResult
+    """
+    from pathlib import Path
+
+    from ridecli.studies import frequency_response as study
+
+    designs = [design] if isinstance(design, str | Path | dict) else list(design)
+    if frequencies is not None:
+        text = frequencies if isinstance(frequencies, str) else ":".join(map(str, frequencies))
+        frequencies = study.parse_frequencies(text, "frequencies")
+    setup = _setup("frf", {"vehicle": vehicle, "road": road, "run": None},
+                   dict(speed=speed, damping=damping), overrides,
+                   run_defaults=study.FRF_DEFAULTS)
+    return study.frequency_response(setup, designs, frequencies)
