@@ -101,3 +101,15 @@ def test_bad_input_is_one_line_and_exit_1(arguments, message):
 
 def test_bad_usage_exits_2():
     assert ride("frf", "--damping", "soft").returncode == 2
+
+
+def test_the_api_result_has_a_frame_a_summary_frame_and_a_figure():
+    from matplotlib.figure import Figure
+
+    import ridecli
+
+    result = ridecli.frf(vehicle=CONFIGS / "quarter-car.yaml", frequencies="1:10:6")
+    assert len(result.to_frame()) == 6 and set(result.to_frame().columns) == set(result.units)
+    assert list(result.to_frame("summary")["response"]) == result.responses
+    assert isinstance(result.plot(), Figure)
+    assert ridecli.FrequencyResponseResult.from_dict(result.to_dict()).rows == result.rows

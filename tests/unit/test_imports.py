@@ -81,6 +81,11 @@ def test_frequency_simulation_loads_only_what_it_uses():
     assert not loaded & {*NEVER_ON_START, *SCIPY_EXTRAS}
 
 
+def test_frf_without_out_loads_neither_the_kernel_nor_the_plots():
+    loaded = loaded_after(command("frf", "--damping", "nonlinear", "--frequencies", "1:10:5"))
+    assert not loaded & {*NEVER_ON_START, *SCIPY_EXTRAS}
+
+
 def test_first_order_recursion_is_lfilter_bit_for_bit(monkeypatch):
     rng = np.random.default_rng(4)
     for shape in [(1, 1), (1, 2), (3, 20_001)]:
