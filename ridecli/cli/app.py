@@ -598,6 +598,7 @@ def frf(
     arguments = dict(locals())
     from ridecli import studies
     from ridecli.cli import frequency_response as shown
+    from ridecli.cli import render
     from ridecli.studies import frequency_response as study
 
     with _reporter() as report:
@@ -616,11 +617,9 @@ def frf(
             return _json(result.to_dict())
         for note in result.notes:
             report.note(note)
-        render_title = shown.title(result, setup.vehicle.name)
-        from ridecli.cli import render
-
-        render.show(_console(), render_title, shown.summary_columns(), result.summary,
-                    index=2, section=lambda row: row["design"])
+        render.show(_console(), shown.title(result, setup.vehicle.name),
+                    shown.summary_columns(), result.summary, index=2,
+                    section=lambda row: row["design"])
 
 
 @app.command()
