@@ -582,6 +582,42 @@ def pareto_command(
 
 @app.command()
 @reports_errors
+def modes(
+    vehicle: options.VehicleOption = None,
+    road: options.RoadOption = None,
+    damping: options.ModesDampingOption = None,
+    speed: options.ModesSpeedOption = None,
+    set_: options.SetOption = None,
+    json_output: options.JsonOption = False,
+    out: options.ModesOutOption = None,
+):
+    """Natural modes: undamped and damped frequencies, damping ratios, shapes, energy shares."""
+    arguments = dict(locals())
+    from ridecli import studies
+    from ridecli.cli import modes as render_modes
+    from ridecli.studies import modes as study
+
+    with _reporter() as report:
+        setup = studies.load_setup(vehicle, road, None, set_ or (),
+                                   run_defaults=study.RUN_DEFAULTS,
+                                   options=settings.overrides("modes", arguments))
+        if out is not None:
+            claim(out)
+        with report.timed("modes"):
+            result = study.modes(setup)
+        if out is not None:
+            study.write_outputs(result, out)
+            report.say(f"wrote {out}/modes.csv, damped-modes.csv, mode-shapes.csv, modes.json "
+                       "and modes.png")
+        if json_output:  # its notes are in it
+            return _json(result.to_dict())
+        for note in result.notes:
+            report.note(note)
+        render_modes.show(_console(), result, setup.vehicle.name or "vehicle")
+
+
+@app.command()
+@reports_errors
 def warmup():
     """Compile the simulation kernel now (once per install; later runs load it from the cache)."""
     from ridecli.solvers import time as time_solver

@@ -239,3 +239,12 @@ ParetoCompareOption = option(list[Path], "--compare", "Vehicle YAML of a design 
 # ride sensitivity --resume
 SensitivityResumeOption = option(Path, "--resume", "Continue the interrupted run in this "
     "directory (its settings come from DIR/sensitivity-run.json).", "Inputs", "DIR")
+
+# ride modes
+ModesDampingOption = option(Damping, "--damping", "equivalent (each link's linear damping "
+    "coefficient) or nonlinear (statistical linearisation of the dampers at --speed on the "
+    "road). Default: equivalent.", "Run settings")
+ModesSpeedOption = option(float, "--speed", "Speed of the linearisation of --damping nonlinear "
+    "[km/h]. Default: 60.", "Run settings", "KMH")
+ModesOutOption = option(Path, "--out", "Directory for modes.csv, damped-modes.csv, "
+    "mode-shapes.csv, modes.json and modes.png (the shapes on the side view).", "Output", "DIR")

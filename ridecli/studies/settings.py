@@ -48,6 +48,7 @@ SETTINGS = {
              "method": "road.method"},
     "sensitivity": {**_INPUTS, "run": RECORDED, "method": RECORDED, "samples": RECORDED,
                     "design": RECORDED, "seed": "run.seed", "out": RECORDED},
+    "modes": {**_INPUTS, "speed": "run.speeds", "damping": "run.damping"},
 }
 
 #: Parameters whose flag is not ``--`` + the name with dashes.
