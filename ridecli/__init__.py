@@ -26,6 +26,8 @@ _EXPORTS = {
     "OptimisationResult": "ridecli.studies.optimisation_results",
     "OptimiseResult": "ridecli.studies.optimisation_results",
     "ParetoResult": "ridecli.studies.pareto_results",
+    "modes": "ridecli.api",
+    "ModesResult": "ridecli.studies.modes",
     "ConfigError": "ridecli.errors",
     "RideError": "ridecli.errors",
 }

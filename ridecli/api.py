@@ -388,3 +388,30 @@ def sensitivity(method="sobol", samples=None, seed=None, config=None, vehicle=No
     setup = _setup("sensitivity", {"vehicle": vehicle, "road": road, "run": run,
                                    "optimise": config}, dict(seed=seed), overrides)
     return study.sensitivity(setup, method, _integer(samples), design)
+
+
+def modes(vehicle=None, road=None, damping=None, speed=None, overrides=()):
+    """``ride modes``: the undamped and damped natural modes of a vehicle.
+
+    Parameters
+    ----------
+    vehicle, road : path, mapping, loaded config or None
+        None: the built-in paper truck and class C road (the road matters to ``nonlinear``).
+    damping : {"equivalent", "nonlinear"}, optional
+        The links' damping coefficients (default), or statistical linearisation's at
+        ``speed`` on the road.
+    speed : float, optional
+        Speed of the linearisation [km/h]; default 60.
+    overrides : sequence of str
+        ``dotted.path=value`` of the vehicle, road or run config.
+
+    Returns
+    -------
+    ModesResult
+    """
+    from ridecli.studies import modes as study
+
+    setup = _setup("modes", {"vehicle": vehicle, "road": road, "run": None},
+                   dict(damping=damping, speed=speed), overrides,
+                   run_defaults=study.RUN_DEFAULTS)
+    return study.modes(setup)

@@ -136,7 +136,7 @@ def _linearised(setup, vehicle, notes):
         notes.append("damping nonlinear: the vehicle has no nonlinear damper; the links' "
                      "damping coefficients are used")
         return vehicle, None
-    from ridecli.modes import with_link_damping
+    from ridecli.modal import with_link_damping
 
     coefficients = dict(zip(evaluation.info["nonlinear_links"], evaluation.info["c_eq"][0, 0],
                             strict=True))
@@ -167,7 +167,7 @@ def modes(setup):
     import numpy as np
 
     from ridecli import config as configuration
-    from ridecli import modes as analysis
+    from ridecli import modal as analysis
     from ridecli.vehicle import assemble, with_equivalent_damping
 
     vehicle = configuration.to_vehicle(setup.vehicle)

@@ -47,6 +47,9 @@ COMMANDS = {
     "pareto-robust": ["pareto", "--vehicle", "configs/quarter-car.yaml", "--config",
                       "configs/pareto-robust-quarter-car.yaml", "--budget", "20",
                       "--population", "10"],
+    "modes": ["modes"],
+    "modes-nonlinear": ["modes", "--vehicle", "configs/tandem.yaml", "--damping", "nonlinear",
+                        "--speed", "80"],
 }
 
 
@@ -66,7 +69,7 @@ def test_json_output_follows_the_schema(name):
 
 def test_written_files_follow_the_schema_and_csv_headers_come_from_the_units(tmp_path):
     sweep_design = None
-    for name in ("simulate", "compare-damping", "optimise", "pareto"):
+    for name in ("simulate", "compare-damping", "optimise", "pareto", "modes"):
         out = tmp_path / name
         run([*COMMANDS[name], "--out", str(out)])
         for path in _documents(out):
