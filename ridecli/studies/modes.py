@@ -18,7 +18,15 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import ClassVar
 
+import numpy as np
+
+from ridecli import config as configuration
+from ridecli import modal as analysis
+from ridecli.errors import ConfigError
+from ridecli.responses import evaluate
+from ridecli.studies.records import statlin_records
 from ridecli.studies.results import STATLIN_UNITS, Result, csv_columns, snake
+from ridecli.vehicle import assemble, with_equivalent_damping
 
 #: Kinetic energy share of the dominant coordinate below which a mode's name adds the next
 #: coordinate's ("cab heave / frame pitch"): below a half, no one motion is most of the mode.
@@ -120,11 +128,6 @@ class ModesResult(Result):
 def _linearised(setup, vehicle, notes):
     """The vehicle with statlin's ``c_eq`` at the run's one speed as the links' damping, and
     statlin's records (None when the vehicle has no nonlinear damper)."""
-    from ridecli import config as configuration
-    from ridecli.errors import ConfigError
-    from ridecli.responses import evaluate
-    from ridecli.studies.records import statlin_records
-
     speeds = setup.run.speeds
     if len(speeds) != 1:
         raise ConfigError(f"{setup.source_of('run', 'speeds')}: [speeds] expected one speed "
@@ -136,11 +139,9 @@ def _linearised(setup, vehicle, notes):
         notes.append("damping nonlinear: the vehicle has no nonlinear damper; the links' "
                      "damping coefficients are used")
         return vehicle, None
-    from ridecli.modal import with_link_damping
-
     coefficients = dict(zip(evaluation.info["nonlinear_links"], evaluation.info["c_eq"][0, 0],
                             strict=True))
-    return with_link_damping(vehicle, coefficients), statlin_records(evaluation, speeds)
+    return analysis.with_link_damping(vehicle, coefficients), statlin_records(evaluation, speeds)
 
 
 def _energy_shares(mode, bodies_of_dofs, keys):
@@ -164,18 +165,16 @@ def modes(setup):
     -------
     ModesResult
     """
-    import numpy as np
-
-    from ridecli import config as configuration
-    from ridecli import modal as analysis
-    from ridecli.vehicle import assemble, with_equivalent_damping
-
     vehicle = configuration.to_vehicle(setup.vehicle)
     notes, statlin, derived, speed = [], None, None, None
     if setup.run.damping == "nonlinear":
         vehicle, statlin = _linearised(setup, vehicle, notes)
         speed = float(setup.run.speeds[0])
-    elif setup.run.equivalent_at is not None:
+    elif any(override.section == "run" and override.path[:1] == ("speeds",)
+             for override in setup.overrides):
+        notes.append("the speed applies to damping nonlinear only (statistical "
+                     "linearisation); the equivalent model's modes do not depend on it")
+    if setup.run.damping == "equivalent" and setup.run.equivalent_at is not None:
         stroke = setup.run.equivalent_at
         vehicle, derived = with_equivalent_damping(vehicle, stroke.amplitude, stroke.frequency)
     assembly = assemble(vehicle, "equivalent")
