@@ -252,9 +252,10 @@ def scale_to_points(shape, dof_names, vehicle):
         Heave per unit largest displacement [m/m] and pitch [rad/m].
     """
     index = {name: i for i, name in enumerate(dof_names)}
+    extents = body_extents(vehicle)
     displacements = []
     for body in vehicle.bodies:
-        low, high = body_extents(vehicle)[body.name]
+        low, high = extents[body.name]
         for x in (low, body.x, high):
             value = shape[index[f"{body.name}.z"]]
             pitch = index.get(f"{body.name}.theta")
