@@ -28,6 +28,8 @@ _EXPORTS = {
     "ParetoResult": "ridecli.studies.pareto_results",
     "frf": "ridecli.api",
     "FrequencyResponseResult": "ridecli.studies.frequency_response",
+    "modes": "ridecli.api",
+    "ModesResult": "ridecli.studies.modes",
     "ConfigError": "ridecli.errors",
     "RideError": "ridecli.errors",
 }

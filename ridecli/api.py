@@ -495,3 +495,30 @@ def frf(vehicle=None, road=None, design=(), speed=None, damping=None, frequencie
                    dict(speed=speed, damping=damping), overrides,
                    run_defaults=study.FRF_DEFAULTS)
     return study.frequency_response(setup, designs, frequencies)
+
+
+def modes(vehicle=None, road=None, damping=None, speed=None, overrides=()):
+    """``ride modes``: the undamped and damped natural modes of a vehicle.
+
+    Parameters
+    ----------
+    vehicle, road : path, mapping, loaded config or None
+        None: the built-in paper truck and class C road (the road matters to ``nonlinear``).
+    damping : {"equivalent", "nonlinear"}, optional
+        The links' damping coefficients (default), or statistical linearisation's at
+        ``speed`` on the road.
+    speed : float, optional
+        Speed of the linearisation [km/h]; default 60.
+    overrides : sequence of str
+        ``dotted.path=value`` of the vehicle, road or run config.
+
+    Returns
+    -------
+    ModesResult
+    """
+    from ridecli.studies import modes as study
+
+    setup = _setup("modes", {"vehicle": vehicle, "road": road, "run": None},
+                   dict(damping=damping, speed=speed), overrides,
+                   run_defaults=study.RUN_DEFAULTS)
+    return study.modes(setup)

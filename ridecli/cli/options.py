@@ -254,3 +254,12 @@ FrfFrequenciesOption = option(str, "--frequencies", "Log-spaced grid LOW:HIGH:PO
     "Default: 0.1:80:200.", "Run settings", "GRID")
 FrfOutOption = option(Path, "--out", "Directory for frf.csv (a row per design and frequency: "
     "gain, phase, PSD of each response), frf.json and frf.png.", "Output", "DIR")
+
+# ride modes
+ModesDampingOption = option(Damping, "--damping", "equivalent (each link's linear damping "
+    "coefficient) or nonlinear (statistical linearisation of the dampers at --speed on the "
+    "road). Default: equivalent.", "Run settings")
+ModesSpeedOption = option(float, "--speed", "Speed of the linearisation of --damping nonlinear "
+    "[km/h]. Default: 60.", "Run settings", "KMH")
+ModesOutOption = option(Path, "--out", "Directory for modes.csv, damped-modes.csv, "
+    "mode-shapes.csv, modes.json and modes.png (the shapes on the side view).", "Output", "DIR")

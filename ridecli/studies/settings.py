@@ -49,6 +49,7 @@ SETTINGS = {
     "sensitivity": {**_INPUTS, "run": RECORDED, "method": RECORDED, "samples": RECORDED,
                     "design": RECORDED, "seed": "run.seed", "out": RECORDED},
     "frf": {**_INPUTS, "speed": "run.speeds", "damping": "run.damping"},
+    "modes": {**_INPUTS, "speed": "run.speeds", "damping": "run.damping"},
 }
 
 #: Parameters whose flag is not ``--`` + the name with dashes.
