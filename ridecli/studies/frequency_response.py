@@ -88,12 +88,6 @@ def parse_frequencies(text, label="--frequencies"):
     return low, high, points
 
 
-def topology(vehicle):
-    """Bodies (with or without pitch) and link names: what designs of one vehicle share."""
-    return ([(body.name, body.pitch_inertia is None) for body in vehicle.bodies],
-            [link.name for link in vehicle.links])
-
-
 def _labels(designs):
     """Each compared design's label: its file's stem, or its path when two stems agree."""
     stems = [Path(d).stem if isinstance(d, str | Path) else f"design {i + 1}"
@@ -166,7 +160,7 @@ def _vehicles(setup, designs):
     for label, design in zip(_labels(designs), designs, strict=True):
         compared, document = configuration.load("vehicle", design)
         vehicle = configuration.to_vehicle(compared)
-        if topology(vehicle) != topology(original):
+        if vehicle.topology != original.topology:
             raise ConfigError(f"{configuration.source_name('vehicle', design)}: the design's "
                               "bodies and links differ from the original's; ride frf overlays "
                               "designs of one vehicle")
