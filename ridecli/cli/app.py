@@ -305,7 +305,7 @@ def sweep(
     json_output: options.JsonOption = False,
     out: options.SweepOutOption = None,
 ):
-    """The original (and a compared design) at every speed: the paper's Table 4 and Figure 10."""
+    """The original (and compared designs) at every speed: the paper's Table 4 and Figure 10."""
     arguments = dict(locals())
     from ridecli import studies
     from ridecli.cli import render
@@ -317,7 +317,7 @@ def sweep(
         if out is not None:
             claim(out)
         with report.timed("sweep"):
-            result = studies.sweep(setup, design, psd_speed)
+            result = studies.sweep(setup, design or None, psd_speed)
         if out is not None:
             from ridecli.studies import writers  # only when writing: it loads the plots
 

@@ -149,9 +149,10 @@ OptimiseOutOption = option(Path, "--out", "Directory for table3.csv/.json, conve
     "constraints.csv, best-<algo>.yaml and the checkpoints.", "Output", "DIR")
 OptimiseResumeOption = option(Path, "--resume", "Continue the interrupted run in this directory "
     "(its settings come from DIR/run.json).", "Inputs", "DIR")
-SweepDesignOption = option(Path, "--design", "Vehicle YAML of the compared (Optimized) design, "
-    "e.g. results/optimise/best-pso.yaml. Default: the original only.", "Inputs", "PATH")
-SweepRealisationsOption = option(int, "--realisations", "Road realisations shared by both designs "
+SweepDesignOption = option(list[Path], "--design", "Vehicle YAML of a compared design, e.g. "
+    "results/optimise/best-pso.yaml; repeatable: each against the original (one is labelled "
+    "Optimized, several by their file names). Default: the original only.", "Inputs", "PATH")
+SweepRealisationsOption = option(int, "--realisations", "Road realisations shared by all designs "
     "(paired fall ratios). Default: 8.", "Run settings", "N")
 SweepPsdSpeedOption = option(float, "--psd-speed", "Speed of the seat-acceleration PSD panel "
     "[km/h]. Default: 60, or the middle speed.", "Output", "KMH")

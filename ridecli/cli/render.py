@@ -229,7 +229,7 @@ def table4_rows(result):
         line = 0 if row["quantity"] != previous else line + 1
         previous = row["quantity"]
         name, unit = row["quantity"].split(" [", 1)
-        if result.design_file is None:  # one row per quantity
+        if len(result.designs) == 1:  # the original alone: one row per quantity
             name, unit = row["quantity"], ""
         label = name if line == 0 else f"[{unit}" if line == 1 else ""
         rows.append({**row, "_label": label, "_se": errors[(row["quantity"], row["row"])]})

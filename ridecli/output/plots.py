@@ -163,20 +163,30 @@ def equivalent_coefficient(curves, amplitude, frequency):
         axes.plot(amplitude * 1e3, marked / 1e3, "o", color=color)
     axes.axvline(amplitude * 1e3, color="0.5", linewidth=0.8)
     axes.set_xlabel("stroke amplitude X [mm]")
-    axes.set_ylabel("equivalent coefficient c_e [kN s/m]")
+    axes.set_ylabel("equivalent coefficient $c_e$ [kN s/m]")
     axes.set_title(f"eq. (8) at {frequency:g} Hz; marked: the stated stroke {amplitude * 1e3:g} mm")
-    from matplotlib.ticker import ScalarFormatter
-
-    for axis in (axes.xaxis, axes.yaxis):
-        axis.set_major_formatter(ScalarFormatter())
-        axis.set_minor_formatter(ScalarFormatter())
+    _plain_log_ticks(axes)
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(fontsize=8)
     return png(figure)
 
 
+def _plain_log_ticks(axes):
+    """Log axes labelled in plain numbers at 1, 2 and 5 times each power of ten, the other
+    minor ticks unlabelled (labelling every minor tick made them overlap)."""
+    from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter
+
+    for axis in (axes.xaxis, axes.yaxis):
+        axis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
+        axis.set_major_formatter(FormatStrFormatter("%g"))
+        axis.set_minor_locator(LogLocator(base=10.0, subs=(3.0, 4.0, 6.0, 7.0, 8.0, 9.0)))
+        axis.set_minor_formatter(NullFormatter())
+
+
 def convergence_figure(run):
-    """Best objective against iteration for every algorithm (the paper's Figure 9).
+    """Best objective against model evaluations for every algorithm (the paper's Figure 9),
+    as steps: at equal budgets the algorithms compare at equal numbers of evaluations, which
+    their iterations (of different sizes) are not.
 
     Parameters
     ----------
@@ -189,19 +199,20 @@ def convergence_figure(run):
     labels = list(dict.fromkeys(row["algorithm"] for row in run.convergence))
     for number, label in enumerate(labels):
         rows = [row for row in run.convergence if row["algorithm"] == label]
-        iteration = np.array([row["iteration"] for row in rows])
+        nfev = np.array([row["nfev"] for row in rows])
         feasible = np.array([np.nan if row["best_feasible"] is None else row["best_feasible"]
                              for row in rows], dtype=float)
         best = np.array([row["best"] for row in rows], dtype=float)
-        axes.plot(iteration, feasible, color=f"C{number}", label=f"{label} (best feasible)")
+        axes.step(nfev, feasible, where="post", color=f"C{number}",
+                  label=f"{label} (best feasible)")
         before = np.isnan(feasible)
         if before.any():
-            axes.plot(iteration[before], best[before], color=f"C{number}", linestyle="--",
-                      label=f"{label} (infeasible, least violation)")
+            axes.step(nfev[before], best[before], where="post", color=f"C{number}",
+                      linestyle="--", label=f"{label} (infeasible, least violation)")
     axes.axhline(run.original["objective"], color="0.4", linewidth=0.8, linestyle=":",
                  label="original design")
-    axes.set_xscale("log")
-    axes.set_xlabel("iteration")
+    axes.set_xlim(0, run.budget)
+    axes.set_xlabel("model evaluations")
     axes.set_ylabel(f"objective f, eq. (22) [{run.units['objective']}]")
     axes.set_title(f"convergence at a budget of {run.budget} evaluations "
                    f"({run.objective['method']})")
@@ -211,7 +222,7 @@ def convergence_figure(run):
 
 
 def history_figure(result):
-    """Best objective against iteration of one algorithm's run.
+    """Best objective against model evaluations of one algorithm's run, as steps.
 
     Parameters
     ----------
@@ -219,12 +230,12 @@ def history_figure(result):
     """
     figure = _figure(figsize=(7.0, 4.5))
     axes = figure.add_subplot()
-    iteration = [entry["iteration"] for entry in result.history]
+    nfev = [entry["nfev"] for entry in result.history]
     for key, style in (("best", "--"), ("best_feasible", "-")):
         values = [np.nan if entry[key] is None else entry[key] for entry in result.history]
-        axes.plot(iteration, values, linestyle=style, label=key.replace("_", " "))
-    axes.set_xscale("log")
-    axes.set_xlabel("iteration")
+        axes.step(nfev, values, where="post", linestyle=style, label=key.replace("_", " "))
+    axes.set_xlim(0, result.nfev)
+    axes.set_xlabel("model evaluations")
     axes.set_ylabel("objective f, eq. (22)")
     axes.set_title(f"{result.label}: {result.nfev} evaluations, {result.message}", fontsize=9)
     axes.grid(True, which="both", alpha=0.3)
@@ -248,26 +259,24 @@ def f_against_speed_figure(result):
     figure = _figure(figsize=(13.0, 7.5), layout="constrained")
     terms = list(dict.fromkeys((row["term"], row["response"], row["unit"])
                                for row in result.table4 if row["row"] != "Fall ratio (%)"))
+    styles = _design_styles(result.designs)
     for index, (term, response, unit) in enumerate(terms):
         axes = figure.add_subplot(2, 3, index + 1)
-        for number, label in enumerate(("Original", "Optimized")):
+        for label in result.designs:
             rows = [row for row in result.table4 if row["term"] == term and row["row"] == label]
-            if not rows:
-                continue
             axes.errorbar([row["speed_kmh"] for row in rows], [row["value"] for row in rows],
                           yerr=[row["standard_error"] or 0.0 for row in rows], capsize=3,
-                          marker="os"[number], color=f"C{3 * (1 - number)}", label=label)
+                          label=label, **styles[label])
         axes.set_xlabel("speed [km/h]")
         axes.set_ylabel(f"{term} {response} [{unit}]".replace("^2", "$^2$"))
         axes.grid(True, alpha=0.3)
         axes.legend(fontsize=8)
     axes = figure.add_subplot(2, 3, 6)
     frequency = np.array([record["frequency"] for record in result.psd])
-    keep = (frequency > 0.3) & (frequency < 30)
-    for number, (label, key) in enumerate(zip(result.designs, result.designs_keys(),
-                                              strict=True)):
+    keep = (frequency > 0.3) & (frequency <= 80)  # the weighting's band, 0.5-80 Hz
+    for label, key in zip(result.designs, result.designs_keys(), strict=True):
         values = np.array([record[key] for record in result.psd])
-        axes.loglog(frequency[keep], values[keep], color=f"C{3 * (1 - number)}", label=label)
+        axes.loglog(frequency[keep], values[keep], color=styles[label]["color"], label=label)
     axes.set_xlabel("frequency [Hz]")
     axes.set_ylabel("seat acceleration PSD [(m/s$^2$)$^2$/Hz]")
     axes.set_title(f"at {result.psd_speed_kmh:g} km/h", fontsize=9)
@@ -276,6 +285,15 @@ def f_against_speed_figure(result):
     figure.suptitle(f"ride sweep: {result.method} method, {result.realisations} "
                     "realisation(s), ±1 SE")
     return figure
+
+
+def _design_styles(labels):
+    """Colour and marker of each design of a sweep: the original red circles, the one
+    optimised design blue squares, further designs the next colours."""
+    colours = ["C3", "C0", "C2", "C1", "C4", "C5", "C6", "C8", "C9", "C7"]
+    markers = "osD^vP*Xhp"
+    return {label: {"color": colours[k % len(colours)], "marker": markers[k % len(markers)]}
+            for k, label in enumerate(labels)}
 
 
 def f_against_speed(result):

@@ -241,19 +241,23 @@ class SweepResult(Result):
     method, damping : str
     realisations : int
     table4 : list of dict
-        ``term`` (f1..f5), ``response``, ``row`` (``Original``, ``Optimized``,
+        ``term`` (f1..f5), ``response``, ``design`` (the design the record is of),
+        ``row`` (``Original``, the compared design's label (``Optimized`` when there is one),
         ``Fall ratio (%)``), ``speed_kmh``, ``value``, ``standard_error`` and ``unit`` (the
         response's, ``%`` for a fall ratio).
     table4_average : list of dict
-        Per term with a compared design: ``term``, ``response``, ``average`` and
+        Per term and compared design: ``term``, ``response``, ``design``, ``average`` and
         ``standard_error`` of the fall ratio over the speeds [%].
     psd_speed_kmh : float
         Speed of the seat-acceleration PSD [km/h].
     psd : list of dict
-        ``frequency`` [Hz] and, per design (key ``original``, ``optimized``), the seat PSD
-        [(m/s^2)^2/Hz].
+        ``frequency`` [Hz] and, per design (key ``original``, ``optimized``, or each design's
+        label in snake_case), the seat PSD [(m/s^2)^2/Hz].
     design_file, design_algorithm : str or None
-        The compared design's vehicle file and the algorithm that produced it (reproduce).
+        The one compared design's vehicle file and the algorithm that produced it
+        (reproduce).
+    compared_designs : list of dict or None
+        Each compared design: ``design`` (its label), ``file`` (None for a document).
     """
 
     command: ClassVar[str] = "sweep"
@@ -268,6 +272,7 @@ class SweepResult(Result):
     psd: list = field(default_factory=list)
     design_file: str | None = None
     design_algorithm: str | None = None
+    compared_designs: list | None = None
 
     def header(self):
         head = {"method": self.method, "damping": self.damping,
@@ -284,7 +289,8 @@ class SweepResult(Result):
         return {"table4": (self.table4, {"speed_kmh": "km/h"}),
                 "table4_average": (self.table4_average, {"average": "%",
                                                          "standard_error": "%"}),
-                "psd": (self.psd, psd_units)}
+                "psd": (self.psd, psd_units),
+                "compared_designs": (self.compared_designs, None)}
 
     @property
     def designs(self):
@@ -292,7 +298,7 @@ class SweepResult(Result):
         return list(dict.fromkeys(row["design"] for row in self.rows))
 
     def designs_keys(self):
-        """The PSD record key of each design (``original``, ``optimized``)."""
+        """The PSD record key of each design (``original``, ``optimized``, ...)."""
         return [snake(label) for label in self.designs]
 
     @property
@@ -303,20 +309,26 @@ class SweepResult(Result):
     def table4_wide(self):
         """The paper's layout of Table 4: (columns, rows, errors), a row per term and row label
         with a column ``<speed> km/h`` per speed and ``Average (%)``; rows and errors are
-        records ``quantity`` (``f1 aw_seat [m/s^2]``), ``row`` and the columns."""
+        records ``quantity`` (``f1 aw_seat [m/s^2]``), ``row`` and the columns. With several
+        compared designs a fall-ratio row names its design: ``Fall ratio (%) of best-pso``."""
         columns = [f"{speed:g} km/h" for speed in self.speeds_kmh] + ["Average (%)"]
-        averages = {row["term"]: row for row in self.table4_average}
+        several = len(self.designs) > 2
+        averages = {(row["term"], row.get("design", "Optimized")): row
+                    for row in self.table4_average}
         rows, errors = {}, {}
         for record in self.table4:
-            unit = record["unit"] if record["row"] != FALL_RATIO else self._unit(record)
-            key = (f"{record['term']} {record['response']} [{unit}]", record["row"])
+            fall = record["row"] == FALL_RATIO
+            unit = record["unit"] if not fall else self._unit(record)
+            label = f"{FALL_RATIO} of {record['design']}" if fall and several else record["row"]
+            key = (f"{record['term']} {record['response']} [{unit}]", label)
             for table, name in ((rows, "value"), (errors, "standard_error")):
                 entry = table.setdefault(key, {"quantity": key[0], "row": key[1],
                                                "Average (%)": None})
                 entry[f"{record['speed_kmh']:g} km/h"] = record[name]
-                if record["row"] == FALL_RATIO:
-                    entry["Average (%)"] = averages[record["term"]][
-                        "average" if name == "value" else "standard_error"]
+                if fall:
+                    entry["Average (%)"] = averages[(record["term"], record.get(
+                        "design", "Optimized"))]["average" if name == "value"
+                                                 else "standard_error"]
         keys = ["quantity", "row", *columns]
         return columns, *([{key: entry[key] for key in keys} for entry in table.values()]
                           for table in (rows, errors))

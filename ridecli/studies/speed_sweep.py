@@ -1,4 +1,4 @@
-"""``ride sweep``: the original (and a compared design) at every speed, the paper's Table 4 and
+"""``ride sweep``: the original (and compared designs) at every speed, the paper's Table 4 and
 Figure 10."""
 
 from __future__ import annotations
@@ -26,6 +26,7 @@ from ridecli.studies.results import (
     SweepResult,
     snake,
 )
+from ridecli.studies.sweep_designs import compared_designs
 
 #: Highest frequency of the seat PSD a sweep reports: the paper weighting's upper band edge.
 PSD_LIMIT = 80.0  # [Hz]
@@ -70,37 +71,31 @@ def _psd_speed(speeds_kmh, chosen):
     return 60.0 if 60.0 in speeds_kmh else speeds_kmh[len(speeds_kmh) // 2]
 
 def sweep(setup, design=None, psd_speed=None):
-    """``ride sweep``: the original design, and optionally a compared one, at every speed over
+    """``ride sweep``: the original design, and optionally compared ones, at every speed over
     the same roads; the paper's Table 4.
 
     Parameters
     ----------
     setup : Setup
-    design : path, optional
-        A vehicle YAML of the compared ("Optimized") design, e.g. ``best-pso.yaml``; it must
-        have the original's bodies and links.
+    design : path, mapping, config or a list of them, optional
+        Vehicle YAMLs of the compared designs, e.g. ``best-pso.yaml``; each must have the
+        original's bodies and links. One design is labelled ``Optimized`` (Table 4's row),
+        several by their file stems (``best-pso``; ``Design k`` when the stems do not give
+        distinct keys).
     psd_speed : float, optional
         Speed of the seat-acceleration PSD [km/h].
 
     Returns
     -------
     SweepResult
-        Per-design response ``rows`` (as ``simulate``'s, key ``design``), Table 4 and the PSD
-        of each design at ``psd_speed``.
+        Per-design response ``rows`` (as ``simulate``'s, key ``design``), Table 4 with each
+        compared design's fall ratios and their paired errors against the original, and the
+        PSD of each design at ``psd_speed``.
     """
-    vehicles = [configuration.to_vehicle(setup.vehicle)]
-    labels = ["Original"]
-    if design is not None:
-        compared, compared_document = configuration.load("vehicle", design)
-        vehicles.append(configuration.to_vehicle(compared))
-        labels.append("Optimized")
-        def topology(vehicle):
-            return ([(body.name, body.pitch_inertia is None) for body in vehicle.bodies],
-                    [link.name for link in vehicle.links])
-
-        if topology(vehicles[0]) != topology(vehicles[1]):
-            raise ConfigError(f"{design}: the design's bodies and links differ from the "
-                              "original's; Table 4 compares two designs of one vehicle")
+    original = configuration.to_vehicle(setup.vehicle)
+    compared = compared_designs(original, design)
+    vehicles = [original, *(entry.vehicle for entry in compared)]
+    labels = ["Original", *(entry.label for entry in compared)]
     road = configuration.to_road(setup.road)
     settings = configuration.to_run(setup.run)
     notes = []
@@ -122,17 +117,20 @@ def sweep(setup, design=None, psd_speed=None):
         quantity = {"term": term, "response": key}
         for d, label in enumerate(labels):
             means, errors = samples[d].mean(axis=1), standard_error(samples[d])
-            table += [{**quantity, "row": label, "speed_kmh": speed, "value": float(value),
+            table += [{**quantity, "design": label, "row": label, "speed_kmh": speed,
+                       "value": float(value),
                        "standard_error": float(error) if realisations > 1 else None,
                        "unit": unit_of(key)}
                       for speed, value, error in zip(speeds_kmh, means, errors, strict=True)]
-        if design is not None:
-            fall = fall_ratio(samples[0], samples[1])
-            table += [{**quantity, "row": FALL_RATIO, "speed_kmh": speed, "value": float(value),
-                       "standard_error": float(error), "unit": "%"}
+            if d == 0:
+                continue
+            # each compared design against the original over the same roads (paired)
+            fall = fall_ratio(samples[0], samples[d])
+            table += [{**quantity, "design": label, "row": FALL_RATIO, "speed_kmh": speed,
+                       "value": float(value), "standard_error": float(error), "unit": "%"}
                       for speed, value, error in zip(speeds_kmh, fall["ratio"], fall["ratio_se"],
                                                      strict=True)]
-            averages.append({**quantity, "average": fall["average"],
+            averages.append({**quantity, "design": label, "average": fall["average"],
                              "standard_error": fall["average_se"]})
     s = speeds_kmh.index(chosen)
     shown = evaluation.info["psd_frequency"] <= PSD_LIMIT
@@ -140,8 +138,10 @@ def sweep(setup, design=None, psd_speed=None):
     seat = {snake(label): evaluation.info["seat_psd"][d, s][:, shown].mean(axis=0)
             for d, label in enumerate(labels)}
     config = dict(setup.documents)
-    if design is not None:
-        config["design"] = compared_document
+    if len(compared) == 1:
+        config["design"] = compared[0].document
+    elif compared:
+        config["designs"] = {entry.label: entry.document for entry in compared}
     suffixes = ("", "_se") if realisations > 1 else ("",)
     return SweepResult(
         config=config, seed=setup.run.seed, notes=notes,
@@ -153,5 +153,6 @@ def sweep(setup, design=None, psd_speed=None):
         psd_speed_kmh=chosen,
         psd=[{"frequency": float(f), **{key: float(values[i]) for key, values in seat.items()}}
              for i, f in enumerate(frequency)],
-        design_file=None if design is None else str(design),
+        design_file=compared[0].file if len(compared) == 1 else None,
+        compared_designs=[{"design": entry.label, "file": entry.file} for entry in compared] or None,
     )

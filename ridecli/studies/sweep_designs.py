@@ -1,0 +1,103 @@
+"""The compared designs of ``ride sweep``: any number of vehicle files (or documents) against
+the original, each checked to be a design of the original's vehicle and given a label."""
+
+from __future__ import annotations
+
+import os
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from ridecli import config as configuration
+from ridecli.errors import ConfigError
+from ridecli.studies.results import snake
+
+#: The label of the one compared design (the paper's Table 4 row).
+OPTIMIZED = "Optimized"
+
+#: Snake keys a compared design's label may not take: the original's and the PSD's frequency.
+RESERVED_KEYS = ("original", "frequency")
+
+
+@dataclass(frozen=True)
+class ComparedDesign:
+    """One compared design of a sweep.
+
+    Attributes
+    ----------
+    label : str
+        Its row label: ``Optimized`` when it is the only one, else its file's stem
+        (``best-pso``) or ``Design k``.
+    vehicle : Vehicle
+        The numeric model.
+    document : dict
+        Its fully resolved vehicle config.
+    file : str or None
+        Its file, None for a document given to the Python API.
+    """
+
+    label: str
+    vehicle: object
+    document: dict
+    file: str | None
+
+
+def as_list(design):
+    """The compared designs as a list: None -> [], one path, document or config -> [it]."""
+    if design is None:
+        return []
+    if isinstance(design, list | tuple):
+        return list(design)
+    return [design]
+
+
+def _labels(sources):
+    """Row labels: ``Optimized`` for one design; for several their file stems when those give
+    distinct snake_case keys (the PSD's keys), else ``Design 1``, ``Design 2``, ..."""
+    if len(sources) == 1:
+        return [OPTIMIZED]
+    stems = [Path(source).stem if isinstance(source, str | os.PathLike) else "" for source in
+             sources]
+    keys = [snake(stem) for stem in stems]
+    usable = (all(re.fullmatch(r"[a-z][a-z0-9_]*", key) for key in keys)
+              and len(set(keys)) == len(keys) and not set(keys) & set(RESERVED_KEYS))
+    return stems if usable else [f"Design {k}" for k in range(1, len(sources) + 1)]
+
+
+def _topology(vehicle):
+    """What two designs of one vehicle share: bodies (with or without pitch) and links."""
+    return ([(body.name, body.pitch_inertia is None) for body in vehicle.bodies],
+            [link.name for link in vehicle.links])
+
+
+def compared_designs(original, design):
+    """Load and check the compared designs.
+
+    Parameters
+    ----------
+    original : Vehicle
+        The original design's numeric model.
+    design : path, mapping, config, a list of them, or None
+
+    Returns
+    -------
+    list of ComparedDesign
+
+    Raises
+    ------
+    ConfigError
+        A design that cannot be read, is invalid, or is not a design of the original's
+        vehicle (other bodies or links), naming its file.
+    """
+    sources = as_list(design)
+    found = []
+    for label, source in zip(_labels(sources), sources, strict=True):
+        loaded, document = configuration.load("vehicle", source)
+        vehicle = configuration.to_vehicle(loaded)
+        if _topology(vehicle) != _topology(original):
+            raise ConfigError(f"{configuration.source_name('vehicle', source)}: the design's "
+                              "bodies and links differ from the original's; Table 4 compares "
+                              "designs of one vehicle")
+        file = str(source) if isinstance(source, str | os.PathLike) else None
+        found.append(ComparedDesign(label, vehicle, document, file))
+    return found

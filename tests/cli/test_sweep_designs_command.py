@@ -1,0 +1,50 @@
+"""`ride sweep --design A --design B` from the shell (issue 12): every design against the
+original, in the JSON, the CSV and the table; a bad design among several names its file."""
+
+import csv
+import json
+
+from conftest import CONFIGS, ROOT, ride
+
+DESIGNS = [ROOT / "results" / "optimise" / f"best-{name}.yaml" for name in ("pso", "ga")]
+FAST = ["--method", "statlin", "--speeds", "40,80"]
+
+
+def _designs():
+    return [argument for path in DESIGNS for argument in ("--design", str(path))]
+
+
+def test_several_designs_each_get_rows_fall_ratios_and_averages(tmp_path):
+    result = ride("sweep", *FAST, *_designs(), "--out", str(tmp_path), "--json")
+    assert result.returncode == 0, result.stderr
+    document = json.loads(result.stdout)
+    assert {row["design"] for row in document["rows"]} == {"Original", "best-pso", "best-ga"}
+    falls = {(row["design"], row["term"]) for row in document["table4"]
+             if row["row"] == "Fall ratio (%)"}
+    assert falls == {(d, f"f{k}") for d in ("best-pso", "best-ga") for k in range(1, 6)}
+    assert len(document["table4_average"]) == 10
+    assert [d["file"] for d in document["compared_designs"]] == [str(p) for p in DESIGNS]
+    assert set(document["psd"][0]) == {"frequency", "original", "best_pso", "best_ga"}
+    with open(tmp_path / "table4.csv") as handle:
+        table = list(csv.reader(handle))
+    assert [row[1] for row in table[1:6]] == ["Original", "best-pso", "Fall ratio (%) of best-pso",
+                                             "best-ga", "Fall ratio (%) of best-ga"]
+    assert all(row[-1] != "" for row in table[1:6] if row[1].startswith("Fall"))
+    printed = ride("sweep", *FAST, *_designs())
+    assert printed.returncode == 0 and "best-ga" in printed.stdout
+
+
+def test_one_design_keeps_the_papers_labels():
+    result = ride("sweep", *FAST, "--design", str(DESIGNS[0]), "--json")
+    document = json.loads(result.stdout)
+    assert {row["row"] for row in document["table4"]} == {"Original", "Optimized",
+                                                         "Fall ratio (%)"}
+    assert document["design_file"] == str(DESIGNS[0]) and "design" in document["config"]
+
+
+def test_a_bad_design_among_several_names_its_file(tmp_path):
+    result = ride("sweep", *FAST, *_designs(), "--design", str(CONFIGS / "quarter-car.yaml"))
+    assert result.returncode == 1 and "Traceback" not in result.stderr
+    assert "quarter-car.yaml: the design's bodies and links differ" in result.stderr
+    missing = ride("sweep", *FAST, *_designs(), "--design", str(tmp_path / "none.yaml"))
+    assert missing.returncode == 1 and "none.yaml: cannot read" in missing.stderr
