@@ -640,6 +640,11 @@ def init(
             report.say(f"wrote {path}  ({use})")
 
 
+from ridecli.cli.damper import damper_app  # noqa: E402  (it uses this module's helpers)
+
+app.add_typer(damper_app, name="damper")
+
+
 #: The options of ``ride`` itself, also accepted after the command (``ride simulate -q``).
 _GLOBAL_FLAGS = ("-q", "--quiet", "-v", "--verbose")
 

@@ -240,3 +240,34 @@ ParetoCompareOption = option(list[Path], "--compare", "Vehicle YAML of a design 
 # ride sensitivity --resume
 SensitivityResumeOption = option(Path, "--resume", "Continue the interrupted run in this "
     "directory (its settings come from DIR/sensitivity-run.json).", "Inputs", "DIR")
+
+# ride damper fit, ride damper plot
+class DamperLaw(StrEnum):
+    """Damper laws a bench fit knows."""
+
+    power = "power"
+    textbook = "textbook"
+    linear = "linear"
+
+
+class DamperVelocityUnit(StrEnum):
+    """Velocity units of a fitted power law's parameters."""
+
+    mm_s = "mm/s"
+    m_s = "m/s"
+
+
+DamperLawOption = option(DamperLaw, "--law", "power (eq. 5: c1, c2, c3), textbook (c, eta, n: "
+    "the same curve) or linear (c). Default: power.", "Run settings")
+DamperVelocityUnitOption = option(DamperVelocityUnit, "--velocity-unit", "Velocity unit of the "
+    "fitted power law's parameters (the vehicle config's velocity_unit). Default: mm/s, the "
+    "paper's.", "Run settings")
+DamperBleedOption = option(float, "--v-bleed", "Bleed velocity of the power laws, in "
+    "--velocity-unit: linear below it (spec section 3). Default: 1 mm/s.", "Run settings",
+    "VELOCITY")
+DamperFitOutOption = option(Path, "--out", "Directory for fit.csv, fit.json, fit.png (data vs "
+    "fit, residuals) and damper.yaml (the vehicle-config fragment).", "Output", "DIR")
+DamperMaxVelocityOption = option(float, "--max-velocity", "Half-width of the velocity range "
+    "drawn [m/s]. Default: 1.", "Run settings", "M/S")
+DamperPlotOutOption = option(Path, "--out", "Directory for dampers.png, dampers.csv (the force "
+    "table) and dampers.json.", "Output", "DIR")

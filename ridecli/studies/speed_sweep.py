@@ -154,5 +154,6 @@ def sweep(setup, design=None, psd_speed=None):
         psd=[{"frequency": float(f), **{key: float(values[i]) for key, values in seat.items()}}
              for i, f in enumerate(frequency)],
         design_file=compared[0].file if len(compared) == 1 else None,
-        compared_designs=[{"design": entry.label, "file": entry.file} for entry in compared] or None,
+        compared_designs=[{"design": entry.label, "file": entry.file}
+                          for entry in compared] or None,
     )
