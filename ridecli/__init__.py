@@ -26,6 +26,10 @@ _EXPORTS = {
     "OptimisationResult": "ridecli.studies.optimisation_results",
     "OptimiseResult": "ridecli.studies.optimisation_results",
     "ParetoResult": "ridecli.studies.pareto_results",
+    "damper_fit": "ridecli.api",
+    "damper_plot": "ridecli.api",
+    "DamperFitResult": "ridecli.studies.damper_results",
+    "DamperPlotResult": "ridecli.studies.damper_results",
     "ConfigError": "ridecli.errors",
     "RideError": "ridecli.errors",
 }

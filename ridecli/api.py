@@ -388,3 +388,51 @@ def sensitivity(method="sobol", samples=None, seed=None, config=None, vehicle=No
     setup = _setup("sensitivity", {"vehicle": vehicle, "road": road, "run": run,
                                    "optimise": config}, dict(seed=seed), overrides)
     return study.sensitivity(setup, method, _integer(samples), design)
+
+
+def damper_fit(bench, law="power", velocity_unit="mm/s", v_bleed=None):
+    """``ride damper fit``: a damper law fitted to force-velocity bench data by least squares,
+    with 95 % confidence intervals from the Jacobian.
+
+    Parameters
+    ----------
+    bench : path
+        CSV with columns ``velocity [<unit>]`` and ``force [<unit>]``, velocity and force
+        positive in extension (eq. 5's convention).
+    law : {"power", "textbook", "linear"}
+        Eq. (5) (c1, c2, c3), its textbook form (c, eta, n) or ``F = c v``.
+    velocity_unit : {"mm/s", "m/s"}
+        The unit the power laws' parameters are for.
+    v_bleed : float, optional
+        Bleed velocity in ``velocity_unit``; default 1 mm/s.
+
+    Returns
+    -------
+    DamperFitResult
+        ``parameters`` (value, standard error, interval), ``damper`` (the vehicle config's
+        ``damper`` entry), ``rows`` (each point with its fitted force).
+    """
+    from ridecli.studies import damper as study
+
+    return study.damper_fit(bench, law, velocity_unit, v_bleed)
+
+
+def damper_plot(vehicle=None, max_velocity=None, overrides=()):
+    """``ride damper plot``: every damper link's force-velocity law of a vehicle.
+
+    Parameters
+    ----------
+    vehicle : path, mapping, loaded config or None
+    max_velocity : float, optional
+        Half-width of the velocity range [m/s]; default 1.
+
+    Returns
+    -------
+    DamperPlotResult
+        ``rows`` the force table (``link``, ``velocity`` [m/s], ``force`` [N]), ``dampers``
+        each link's law, linear coefficient, bleed velocity and rebound/compression ratio.
+    """
+    from ridecli.studies import damper as study
+
+    setup = studies.load_setup(vehicle, None, None, _overrides(overrides))
+    return study.damper_plot(setup, max_velocity)

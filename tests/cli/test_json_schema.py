@@ -31,6 +31,9 @@ COMMANDS = {
     "simulate-statlin": ["simulate", "--method", "statlin", "--speeds", "60"],
     "compare-damping": ["compare-damping", "--speeds", "40,80", *SHORT],
     "sweep": ["sweep", "--method", "statlin", "--speeds", "40,80"],
+    "sweep-designs": ["sweep", "--method", "statlin", "--speeds", "40,80", "--design",
+                      str(ROOT / "results" / "optimise" / "best-pso.yaml"), "--design",
+                      str(ROOT / "results" / "optimise" / "best-ga.yaml")],
     "optimise": ["optimise", "--algo", "pso,direct", "--budget", "40",
                  "--final-realisations", "2", "--set", "run.duration=4",
                  "--set", "run.transient=1"],
@@ -47,6 +50,8 @@ COMMANDS = {
     "pareto-robust": ["pareto", "--vehicle", "configs/quarter-car.yaml", "--config",
                       "configs/pareto-robust-quarter-car.yaml", "--budget", "20",
                       "--population", "10"],
+    "damper-fit": ["damper", "fit", str(ROOT / "configs" / "damper-bench.csv")],
+    "damper-plot": ["damper", "plot", "--vehicle", str(ROOT / "configs" / "tandem.yaml")],
 }
 
 
@@ -60,7 +65,9 @@ def run(arguments):
 def test_json_output_follows_the_schema(name):
     document = json.loads(run([*COMMANDS[name], "--json"]).stdout)
     assert document["schema_version"] == 1
-    assert document["command"] == COMMANDS[name][0]
+    arguments = COMMANDS[name]  # a sub-app's command is named by both words: damper-fit
+    assert document["command"] == ("-".join(arguments[:2]) if arguments[0] == "damper"
+                                   else arguments[0])
     check_document(document)
 
 
