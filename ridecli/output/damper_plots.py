@@ -84,9 +84,8 @@ def laws_figure(result):
         velocity = np.array([row["velocity"] for row in rows])
         force = np.array([row["force"] for row in rows])
         axes.plot(velocity, force / 1e3, "k", linewidth=2, label=f"{damper['law']} law")
-        if damper["law"] != "linear":
-            axes.plot(velocity, damper["damping"] * velocity / 1e3, color="C0", linestyle="--",
-                      linewidth=1, label=f"linear damping {damper['damping']:g} N s/m")
+        axes.plot(velocity, damper["damping"] * velocity / 1e3, color="C0", linestyle="--",
+                  linewidth=1, label=f"linear damping {damper['damping']:g} N s/m")
         axes.axhline(0.0, color="0.5", linewidth=0.6)
         axes.axvline(0.0, color="0.5", linewidth=0.6)
         ratio = damper["rebound_compression_ratio"]

@@ -172,14 +172,14 @@ def equivalent_coefficient(curves, amplitude, frequency):
 
 
 def _plain_log_ticks(axes):
-    """Log axes labelled in plain numbers at 1, 2 and 5 times each power of ten, the other
+    """Log axes labelled in plain numbers at 1, 2, 3 and 5 times each power of ten, the other
     minor ticks unlabelled (labelling every minor tick made them overlap)."""
     from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter
 
     for axis in (axes.xaxis, axes.yaxis):
-        axis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
+        axis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 3.0, 5.0)))
         axis.set_major_formatter(FormatStrFormatter("%g"))
-        axis.set_minor_locator(LogLocator(base=10.0, subs=(3.0, 4.0, 6.0, 7.0, 8.0, 9.0)))
+        axis.set_minor_locator(LogLocator(base=10.0, subs=(4.0, 6.0, 7.0, 8.0, 9.0)))
         axis.set_minor_formatter(NullFormatter())
 
 
