@@ -4,6 +4,8 @@ original, in the JSON, the CSV and the table; a bad design among several names i
 import csv
 import json
 
+import pytest
+import yaml
 from conftest import CONFIGS, ROOT, ride
 
 DESIGNS = [ROOT / "results" / "optimise" / f"best-{name}.yaml" for name in ("pso", "ga")]
@@ -48,3 +50,27 @@ def test_a_bad_design_among_several_names_its_file(tmp_path):
     assert "quarter-car.yaml: the design's bodies and links differ" in result.stderr
     missing = ride("sweep", *FAST, *_designs(), "--design", str(tmp_path / "none.yaml"))
     assert missing.returncode == 1 and "none.yaml: cannot read" in missing.stderr
+
+
+@pytest.mark.parametrize("vehicle", ["vehicle", "tandem", "quarter-car"])
+def test_every_shipped_vehicle_sweeps_several_designs(vehicle, tmp_path):
+    """Two designs of each vehicle whose files share a stem: labelled Design 1, Design 2."""
+    source = CONFIGS / f"{vehicle}.yaml"
+    document = yaml.safe_load(source.read_text())
+    document["suspension"]["front"]["stiffness"] *= 0.9
+    paths = []
+    for folder in ("a", "b"):
+        (tmp_path / folder).mkdir()
+        paths.append(tmp_path / folder / "design.yaml")
+    paths[0].write_text(source.read_text())
+    paths[1].write_text(yaml.safe_dump(document, sort_keys=False))
+    result = ride("sweep", *FAST, "--vehicle", str(source), "--design", str(paths[0]),
+                  "--design", str(paths[1]), "--json")
+    assert result.returncode == 0, result.stderr
+    document = json.loads(result.stdout)
+    assert document["compared_designs"][0]["design"] == "Design 1"
+    falls = {row["design"]: row["value"] for row in document["table4"]
+             if row["row"] == "Fall ratio (%)" and row["term"] == "f1"
+             and row["speed_kmh"] == 80}
+    assert falls["Design 1"] == 0.0  # the original itself, over the same roads: exactly
+    assert falls["Design 2"] != 0.0
