@@ -179,8 +179,9 @@ def sweep(vehicle=None, road=None, design=None, speeds=None, method=None, dampin
 
     Parameters
     ----------
-    design : path, optional
-        The compared design, e.g. a ``best-pso.yaml`` of ``ride optimise``.
+    design : path, mapping, loaded config or a list of them, optional
+        The compared design, e.g. a ``best-pso.yaml`` of ``ride optimise`` (``Optimized``), or
+        several, each against the original (labelled by their file stems).
     psd_speed : float, optional
         Speed of the seat PSD [km/h].
 
