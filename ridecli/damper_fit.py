@@ -106,31 +106,26 @@ class FitLaw:
 
     def initial(self, velocity, force, bleed):
         """A starting point from straight lines in log-log axes, one per side with a common
-        slope (the exponent), outside the bleed region."""
+        slope (the exponent), through the points outside the bleed region that oppose the
+        motion; rebound level ``c1 (1 + c2)``, compression level ``c1 (c2 - 1)``."""
         if self.name == "linear":
             return np.array([max(np.dot(velocity, force) / np.dot(velocity, velocity), 1e-9)])
         keep = (np.abs(velocity) > bleed) & (force * velocity > 0)
-        rebound, compression = keep & (velocity > 0), keep & (velocity < 0)
+        sides = [keep & (velocity > 0), keep & (velocity < 0)]
         exponent, levels = 0.6, [1.0, 0.2]
-        if rebound.sum() >= 2 and compression.sum() >= 2:
-            logs = np.log(np.abs(velocity[keep]))
-            centred = [np.log(np.abs(force[side])) - np.log(np.abs(force[side])).mean()
-                       for side in (rebound, compression)]
-            spread = [np.log(np.abs(velocity[side])) - np.log(np.abs(velocity[side])).mean()
-                      for side in (rebound, compression)]
-            denominator = sum(np.dot(x, x) for x in spread)
-            if denominator > 0 and logs.size:
-                exponent = float(np.clip(sum(np.dot(x, y) for x, y in zip(
-                    spread, centred, strict=True)) / denominator, 0.05, 0.95 * EXPONENT_LIMIT))
-            levels = [float(np.exp(np.mean(np.log(np.abs(force[side]))
-                                           - exponent * np.log(np.abs(velocity[side])))))
-                      for side in (rebound, compression)]
+        if all(side.sum() >= 2 for side in sides):
+            logs = [(np.log(np.abs(velocity[side])), np.log(np.abs(force[side])))
+                    for side in sides]
+            spread = sum(np.sum((x - x.mean()) ** 2) for x, _ in logs)
+            if spread > 0:
+                slope = sum(np.dot(x - x.mean(), y - y.mean()) for x, y in logs) / spread
+                exponent = float(np.clip(slope, 0.05, 0.95 * EXPONENT_LIMIT))
+            levels = [float(np.exp(np.mean(y - exponent * x))) for x, y in logs]
         upper, lower = levels
         asymmetry = (upper + lower) / (upper - lower) if upper > 1.01 * lower else 1.5
-        if self.name == "power":  # upper = c1 (1 + c2), lower = c1 (c2 - 1)
-            return np.array([(upper - lower) / 2 if upper > lower else upper / 2.5,
-                             asymmetry, exponent])
         c1 = (upper - lower) / 2 if upper > lower else upper / 2.5
+        if self.name == "power":
+            return np.array([c1, asymmetry, exponent])
         return np.array([c1 * asymmetry, 1.0 / asymmetry, exponent])  # c = c1 c2, eta = 1/c2
 
 
@@ -272,8 +267,11 @@ def fit_law(velocity, force, law="power", velocity_scale=1e3, bleed=1e-3, confid
     rss = float(np.dot(residuals, residuals))
     information = matrix.T @ matrix
     if np.linalg.matrix_rank(information) < values.size:
+        hint = ("; a symmetric curve (rebound force equal to compression force) has no "
+                "finite c2: fit --law textbook or linear" if law == "power" else "")
         raise ConfigError(f"{source}: the data do not determine the {law} law's parameters "
-                          f"({', '.join(model.parameters)}): give velocities over a wider range")
+                          f"({', '.join(model.parameters)}): give velocities over a wider "
+                          f"range{hint}")
     covariance = rss / dof * np.linalg.inv(information)
     errors = np.sqrt(np.diag(covariance))
     t_quantile = float(stats.t.ppf(0.5 + confidence / 2, dof))

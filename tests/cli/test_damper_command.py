@@ -99,3 +99,16 @@ def test_bad_options_exit_1_or_2():
     assert missing.returncode == 1 and "no-such.csv: cannot read" in missing.stderr
     for outcome in (bleed, velocity, missing):
         assert "Traceback" not in outcome.stderr
+
+
+def test_a_symmetric_damper_is_refused_by_eq_5_and_fitted_by_the_textbook_law(tmp_path):
+    """Eq. (5) cannot be symmetric (c2 -> infinity); the textbook form reaches eta = 0, its
+    bound, and says that the interval does not hold."""
+    speeds = (50, 100, 200, 400, 800, 1200)
+    path = _bench(tmp_path, "velocity [mm/s],force [N]\n" + "".join(
+        f"{sign}{v},{sign}{10 * v}\n" for v in speeds for sign in ("", "-")))
+    power = ride("damper", "fit", str(path))
+    assert power.returncode == 1 and "has no finite c2" in power.stderr
+    textbook = ride("damper", "fit", str(path), "--law", "textbook")
+    assert textbook.returncode == 0, textbook.stderr
+    assert "eta ended on a bound" in textbook.stderr
