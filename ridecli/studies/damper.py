@@ -9,7 +9,7 @@ import numpy as np
 
 from ridecli import config as configuration
 from ridecli.damper_data import read_force_velocity
-from ridecli.damper_fit import LAWS, confidence_band, fit_law
+from ridecli.damper_fitting import LAWS, confidence_band, fit_law
 from ridecli.errors import ConfigError
 from ridecli.studies.damper_results import FIT_UNITS, DamperFitResult, DamperPlotResult
 

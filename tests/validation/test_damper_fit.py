@@ -16,7 +16,7 @@ from damper_bench import FILE, FRONT, NOISE, SPEEDS, bench_text
 from scipy import stats
 
 from ridecli import config
-from ridecli.damper_fit import fit_law
+from ridecli.damper_fitting import fit_law
 from ridecli.dampers import PowerLawDamper
 from ridecli.studies.damper import damper_fit, damper_yaml
 
