@@ -30,6 +30,10 @@ _EXPORTS = {
     "FrequencyResponseResult": "ridecli.studies.frequency_response",
     "modes": "ridecli.api",
     "ModesResult": "ridecli.studies.modes",
+    "damper_fit": "ridecli.api",
+    "damper_plot": "ridecli.api",
+    "DamperFitResult": "ridecli.studies.damper_results",
+    "DamperPlotResult": "ridecli.studies.damper_results",
     "ConfigError": "ridecli.errors",
     "RideError": "ridecli.errors",
 }

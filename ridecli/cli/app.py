@@ -307,7 +307,7 @@ def sweep(
     json_output: options.JsonOption = False,
     out: options.SweepOutOption = None,
 ):
-    """The original (and a compared design) at every speed: the paper's Table 4 and Figure 10."""
+    """The original (and compared designs) at every speed: the paper's Table 4 and Figure 10."""
     arguments = dict(locals())
     from ridecli import studies
     from ridecli.cli import render
@@ -319,7 +319,7 @@ def sweep(
         if out is not None:
             claim(out)
         with report.timed("sweep"):
-            result = studies.sweep(setup, design, psd_speed)
+            result = studies.sweep(setup, design or None, psd_speed)
         if out is not None:
             from ridecli.studies import writers  # only when writing: it loads the plots
 
@@ -719,6 +719,11 @@ def init(
     with _reporter() as report:
         for path, use in templates.write(directory, force):
             report.say(f"wrote {path}  ({use})")
+
+
+from ridecli.cli.damper import damper_app  # noqa: E402  (it uses this module's helpers)
+
+app.add_typer(damper_app, name="damper")
 
 
 #: The options of ``ride`` itself, also accepted after the command (``ride simulate -q``).

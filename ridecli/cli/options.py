@@ -149,9 +149,10 @@ OptimiseOutOption = option(Path, "--out", "Directory for table3.csv/.json, conve
     "constraints.csv, best-<algo>.yaml and the checkpoints.", "Output", "DIR")
 OptimiseResumeOption = option(Path, "--resume", "Continue the interrupted run in this directory "
     "(its settings come from DIR/run.json).", "Inputs", "DIR")
-SweepDesignOption = option(Path, "--design", "Vehicle YAML of the compared (Optimized) design, "
-    "e.g. results/optimise/best-pso.yaml. Default: the original only.", "Inputs", "PATH")
-SweepRealisationsOption = option(int, "--realisations", "Road realisations shared by both designs "
+SweepDesignOption = option(list[Path], "--design", "Vehicle YAML of a compared design, e.g. "
+    "results/optimise/best-pso.yaml; repeatable: each against the original (one is labelled "
+    "Optimized, several by their file names). Default: the original only.", "Inputs", "PATH")
+SweepRealisationsOption = option(int, "--realisations", "Road realisations shared by all designs "
     "(paired fall ratios). Default: 8.", "Run settings", "N")
 SweepPsdSpeedOption = option(float, "--psd-speed", "Speed of the seat-acceleration PSD panel "
     "[km/h]. Default: 60, or the middle speed.", "Output", "KMH")
@@ -263,3 +264,34 @@ ModesSpeedOption = option(float, "--speed", "Speed of the linearisation of --dam
     "[km/h]. Default: 60.", "Run settings", "KMH")
 ModesOutOption = option(Path, "--out", "Directory for modes.csv, damped-modes.csv, "
     "mode-shapes.csv, modes.json and modes.png (the shapes on the side view).", "Output", "DIR")
+
+# ride damper fit, ride damper plot
+class DamperLaw(StrEnum):
+    """Damper laws a bench fit knows."""
+
+    power = "power"
+    textbook = "textbook"
+    linear = "linear"
+
+
+class DamperVelocityUnit(StrEnum):
+    """Velocity units of a fitted power law's parameters."""
+
+    mm_s = "mm/s"
+    m_s = "m/s"
+
+
+DamperLawOption = option(DamperLaw, "--law", "power (eq. 5: c1, c2, c3), textbook (c, eta, n: "
+    "the same curve) or linear (c). Default: power.", "Run settings")
+DamperVelocityUnitOption = option(DamperVelocityUnit, "--velocity-unit", "Velocity unit of the "
+    "fitted power law's parameters (the vehicle config's velocity_unit). Default: mm/s, the "
+    "paper's.", "Run settings")
+DamperBleedOption = option(float, "--v-bleed", "Bleed velocity of the power laws, in "
+    "--velocity-unit: linear below it (spec section 3). Default: 1 mm/s.", "Run settings",
+    "VELOCITY")
+DamperFitOutOption = option(Path, "--out", "Directory for fit.csv, fit.json, fit.png (data vs "
+    "fit, residuals) and damper.yaml (the vehicle-config fragment).", "Output", "DIR")
+DamperMaxVelocityOption = option(float, "--max-velocity", "Half-width of the velocity range "
+    "drawn [m/s]. Default: 1.", "Run settings", "M/S")
+DamperPlotOutOption = option(Path, "--out", "Directory for dampers.png, dampers.csv (the force "
+    "table) and dampers.json.", "Output", "DIR")
