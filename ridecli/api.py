@@ -112,7 +112,7 @@ def load_road(source=None, overrides=()):
 
 def simulate(vehicle=None, road=None, speeds=None, method=None, damping=None,
              realisations=None, seed=None, duration=None, transient=None, time_step=None,
-             run=None, overrides=()):
+             run=None, overrides=(), histories=False):
     """``ride simulate``: responses and constraints at each speed.
 
     Parameters
@@ -128,6 +128,8 @@ def simulate(vehicle=None, road=None, speeds=None, method=None, damping=None,
         [s]
     overrides : sequence of str
         ``dotted.path=value`` of any config read.
+    histories : bool
+        Keep the time histories (time method): ``result.histories.to_frame()``.
 
     Returns
     -------
@@ -137,7 +139,7 @@ def simulate(vehicle=None, road=None, speeds=None, method=None, damping=None,
                    dict(speeds=speeds, duration=duration, transient=transient,
                         time_step=time_step, seed=seed, realisations=realisations,
                         method=method, damping=damping), overrides)
-    return studies.simulate(setup)
+    return studies.simulate(setup, histories=histories)
 
 
 def compare_damping(vehicle=None, road=None, speeds=None, realisations=None, seed=None,

@@ -102,6 +102,52 @@ def vibration_dose_value(weighted, sample_rate):
     return (np.sum(weighted**4, axis=-1) / sample_rate) ** 0.25
 
 
+#: Integration time of the running RMS for the MTVV, ISO 2631-1:1997 clause 6.3.1 [s].
+RUNNING_RMS_TIME = 1.0
+
+#: Ratios above which ISO 2631-1:1997 clause 6.3.3 (eqs. 9-10) says the basic method (aw)
+#: underestimates the effect of shocks: MTVV / aw and VDV / (aw T^(1/4)) [-].
+MTVV_RATIO_LIMIT = 1.5
+VDV_RATIO_LIMIT = 1.75
+
+
+def running_rms(weighted, sample_rate, integration_time=RUNNING_RMS_TIME):
+    """Running RMS with linear integration, ISO 2631-1:1997 clause 6.3.1, eq. (7):
+    ``a_w(t0) = [1/tau integral_{t0 - tau}^{t0} a_w(t)^2 dt]^(1/2)``.
+
+    Evaluated at every sample ``t0`` from one full integration time on (the integral before
+    the record starts is undefined), as the mean of the ``tau f_s`` squared samples up to it.
+
+    Parameters
+    ----------
+    weighted : ndarray (..., n)
+        Weighted acceleration [m/s^2].
+    sample_rate : float
+        [Hz]
+    integration_time : float
+        tau [s]; the standard recommends 1 s.
+
+    Returns
+    -------
+    ndarray (..., n - window + 1)
+        [m/s^2]
+    """
+    window = int(round(integration_time * sample_rate))
+    if not 1 <= window <= weighted.shape[-1]:
+        raise ValueError(f"the running RMS over {integration_time:g} s needs at least "
+                         f"{window} samples, got {weighted.shape[-1]}")
+    total = np.cumsum(weighted**2, axis=-1)
+    zero = np.zeros(weighted.shape[:-1] + (1,))
+    total = np.concatenate((zero, total), axis=-1)
+    mean_square = (total[..., window:] - total[..., :-window]) / window
+    return np.sqrt(np.maximum(mean_square, 0.0))  # rounding of the difference: never below 0
+
+
+def maximum_transient_vibration_value(weighted, sample_rate):
+    """MTVV, the largest 1 s running RMS, ISO 2631-1:1997 clause 6.3.1, eq. (8) [m/s^2]."""
+    return np.max(running_rms(weighted, sample_rate), axis=-1)
+
+
 def crest_factor(weighted):
     """Crest factor: peak over RMS of the weighted acceleration, ISO 2631-1 clause 6.2.1 [-]."""
     rms = np.sqrt(np.mean(weighted**2, axis=-1))

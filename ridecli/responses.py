@@ -16,7 +16,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ridecli import budget, stability
-from ridecli.errors import SimulationError
+from ridecli.errors import ConfigError, SimulationError
+from ridecli.events import EventRoad
 from ridecli.solvers import frequency, statlin
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
@@ -184,6 +185,8 @@ def time_profiles(vehicles, road, settings, dx=0.01, length=None):
     """
     batch = build_batch(list(vehicles), settings.speeds, settings.damping)
     needed = time_solver.required_length(batch, settings.time_settings)
+    if isinstance(road, EventRoad):  # the leading contact starts ahead of the trailing one
+        road = road.placed(batch.road_x[0, 0] - batch.road_x[0, -1])
     return road_profiles(road, max(needed, length or 0.0), dx, settings.seed,
                          settings.realisations)
 
@@ -198,7 +201,7 @@ PSD_SEGMENT = 8.192
 
 
 def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, nodes=None,
-             spectra=False, failures="raise"):
+             spectra=False, failures="raise", histories=False):
     """Evaluate designs at the run's speeds with its method and damping.
 
     Parameters
@@ -225,6 +228,10 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
         simulation diverges (SimulationError); ``report`` gives such systems NaN responses and
         lists them in ``info["failed"]`` (D, S, R) and ``info["reasons"]``. Every response
         returned otherwise is finite (SimulationError if not).
+    histories : bool
+        Time method: also return the time histories, ``info["histories"]`` key -> (D, S, R,
+        n_recorded), ``info["history_units"]`` and ``info["history_static"]`` (see
+        :func:`ridecli.histories.named_histories`).
 
     Returns
     -------
@@ -246,12 +253,17 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
         if profiles is None:
             profiles = time_profiles(vehicles, road, settings, dx, length)
         road_of = np.tile(np.repeat(np.arange(realisations), speeds), designs)
-        chunks, psd, failed, reasons = [], [], [], []
+        chunks, psd, failed, reasons, series = [], [], [], [], []
         for start in range(0, batch.size, chunk):
             part = np.arange(start, min(start + chunk, batch.size))
             piece = batch.subset(part)
             result = time_solver.simulate(piece, profiles, dx, road_of[part], time_settings,
-                                          failures=failures)
+                                          failures=failures, histories=histories)
+            if histories:
+                from ridecli.histories import named_histories
+
+                named, history_units, history_static = named_histories(piece, result)
+                series.append(named)
             with np.errstate(over="ignore", invalid="ignore"):  # see _check_finite
                 chunks.append(time_solver.responses(piece, result))
             failed.append(result["failed"])
@@ -271,6 +283,12 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
         _check_finite(values, batch, "time", failed)
         samples = {k: _reshape(v, designs, speeds, realisations) for k, v in values.items()}
         info = {"realisations": realisations}
+        if histories:
+            info["history_units"] = history_units
+            info["history_static"] = history_static
+            info["histories"] = {key: np.moveaxis(np.concatenate([part[key] for part in series])
+                                                  .reshape(designs, realisations, speeds, -1),
+                                                  1, 2) for key in history_units}
         if failures == "report":
             info["failed"] = _reshape(failed, designs, speeds, realisations)
             info["reasons"] = reasons  # in batch order: design, realisation, speed
@@ -281,6 +299,10 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
                 power.reshape(designs, realisations, speeds, -1), 1, 2)
         return Evaluation(settings.speeds, samples, info)
 
+    if isinstance(road, EventRoad):
+        raise ConfigError(f"road: [method] a discrete event (method event) is no stationary "
+                          f"random road: only the time method simulates it, got method "
+                          f"{settings.method}")
     batch = build_batch(vehicles, settings.speeds, settings.damping)
     info = {"realisations": 1}
     linear_damping = batch.damping.copy()

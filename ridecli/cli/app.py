@@ -103,24 +103,28 @@ def simulate(
     set_: options.SetOption = None,
     json_output: options.JsonOption = False,
     out: options.SimulateOutOption = None,
+    save_histories: options.SaveHistoriesOption = False,
 ):
     """Simulate the vehicle on a random road: seat comfort, working space, tyre load per speed."""
     arguments = dict(locals())
     from ridecli import studies
     from ridecli.cli import render
 
+    if save_histories and out is None:
+        raise typer.BadParameter("--save-histories writes DIR/histories.npz: give --out DIR")
     with _reporter() as report:
         setup = studies.load_setup(vehicle, road, config, set_ or (),
                                  options=settings.overrides("simulate", arguments))
         if out is not None:
             claim(out)
         with report.timed("simulate"):
-            result = studies.simulate(setup)
+            result = studies.simulate(setup, histories=save_histories)
         if out is not None:
             from ridecli.studies import writers  # only when writing: it loads the plots
 
             writers.write_simulate(result, out)
-            report.say(f"wrote {out / 'simulate.csv'} and {out / 'simulate.json'}")
+            report.say(f"wrote {out / 'simulate.csv'} and {out / 'simulate.json'}" + (
+                f" and {out / 'histories.npz'}" if save_histories else ""))
         if json_output:  # its notes are in it
             return _json(result.to_dict())
         for note in result.notes:
@@ -136,6 +140,13 @@ def simulate(
             render.show(console, "constraints (eqs. 24-26" + (
                 "; value ± 1 SE over the roads, uncertain within 2 SE)" if sampled else ")"),
                 render.constraint_columns(), result.constraints)
+        if result.shocks:
+            from ridecli.cli.events import shock_columns
+
+            console.print()
+            render.show(console, "shocks (ISO 2631-1 6.3: MTVV over 1 s, VDV; aw "
+                        "underestimates beyond MTVV/aw 1.5, VDV/(aw T^1/4) 1.75)",
+                        shock_columns(result), result.shocks, index=2)
 
 
 @app.command("compare-damping")

@@ -124,6 +124,9 @@ SimulateRealisationsOption = option(int, "--realisations", "Independent road rea
     "method); values are means with standard errors (*_se). Default: 1.", "Run settings", "N")
 SimulateOutOption = option(Path, "--out", "Directory for simulate.csv and simulate.json (written as"
     " one unit).", "Output", "DIR")
+SaveHistoriesOption = switch(["--save-histories"], "Also write DIR/histories.npz: the time "
+    "histories of seat, bodies, suspensions, tyres and road (time method; needs --out).",
+    "Output")
 CompareRealisationsOption = option(int, "--realisations", "Road realisations shared by every "
     "time-domain model (paired errors). Default: 8.", "Run settings", "N")
 CompareEquivalentAtOption = option(str, "--equivalent-at", "Stroke of the eq. (8) coefficients: "

@@ -66,6 +66,12 @@ def to_road(config):
     """Convert a validated :class:`RoadConfig` into a road model."""
     from ridecli import road
 
+    if config.method == "event":
+        from ridecli.events import EventRoad
+
+        event = config.event
+        base = None if config.base is None else to_road(config.base)
+        return EventRoad(event.shape, event.height, event.length, event.start, base)
     if config.method == "file":
         return road.read_profile_csv(config.file)
     gq = config.gq_n0 if config.gq_n0 is not None else road.ISO_8608_CLASSES[config.road_class]

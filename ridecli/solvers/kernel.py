@@ -99,11 +99,17 @@ def _derivative(z, v, q, qd, linear, nonlinear, work, out_acc):
 def integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par, nl_count,
                profiles, dx, road_of, speed, start, z_start, dt, n_steps, n_skip,
                acc_row, mon_rows, mon_road, mon_scale, lift_flag,
-               acc_out, mon_sum, mon_sumsq, lift_count, status):
-    """RK4 over all systems; see :func:`ridecli.solvers.time.simulate` for the arguments."""
+               acc_out, mon_sum, mon_sumsq, lift_count, status, history):
+    """RK4 over all systems; see :func:`ridecli.solvers.time.simulate` for the arguments.
+
+    ``history`` (B, n + monitors + contacts, n_recorded) receives, when its last axis is not
+    empty, the coordinates, each monitor's deflection [m] and the road under each contact [m]
+    at every recorded step; of size 0 (the default path) it costs one test per step.
+    """
     batch, n = z_start.shape
     contacts = start.shape[1]
     monitors = mon_scale.shape[1]
+    keep = history.shape[2] > 0
     for b in numba.prange(batch):
         if status[b] != 0:  # refused before the run (step beyond RK4's stability limit)
             continue
@@ -145,6 +151,8 @@ def integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
                         value += mon_rows[b, m, c] * z[c]
                     for i in range(contacts):
                         value -= mon_road[b, m, i] * q[i]
+                    if keep:
+                        history[b, n + m, record] = value
                     value *= mon_scale[b, m]
                     mon_sum[b, m] += value
                     mon_sumsq[b, m] += value * value
@@ -152,6 +160,11 @@ def integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
                         lifted = True
                 if lifted:
                     lift_count[b] += 1
+                if keep:
+                    for c in range(n):
+                        history[b, c, record] = z[c]
+                    for i in range(contacts):
+                        history[b, n + monitors + i, record] = q[i]
             for c in range(n):
                 k1z[c] = v[c]
                 zt[c] = z[c] + 0.5 * dt * v[c]
@@ -198,7 +211,7 @@ SIGNATURE = (
     _REAL2, types.float64, _INDEX, _REAL, _REAL2, _REAL2,  # profiles, dx ... z_start
     types.float64, types.int64, types.int64,  # dt, n_steps, n_skip
     _REAL2, _REAL3, _REAL3, _REAL2, _FLAGS2,  # acc_row ... lift_flag
-    _REAL2, _REAL2, _REAL2, _INDEX, _INDEX,  # acc_out ... status
+    _REAL2, _REAL2, _REAL2, _INDEX, _INDEX, _REAL3,  # acc_out ... status, history
 )
 
 try:

@@ -142,7 +142,7 @@ def _kernel_laws(batch):
     return code, parameters, count
 
 
-def simulate(batch, profiles, dx, road_of, settings, failures="raise"):
+def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories=False):
     """Integrate every system of a batch over its road profile.
 
     Parameters
@@ -160,6 +160,10 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise"):
         :func:`ridecli.stability.check_time_step`) or whose state diverges stops the whole
         call with a SimulationError; ``report``: such systems are listed in ``failed`` and
         ``reasons`` and the others are integrated as usual (the optimisation's candidates).
+    histories : bool
+        Also record every coordinate, monitored deflection and road elevation at each
+        recorded step (``history``, see :func:`ridecli.histories.named_histories`); off by
+        default, which allocates nothing and leaves every other value unchanged.
 
     Returns
     -------
@@ -167,7 +171,9 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise"):
         ``acceleration`` (B, n_recorded) occupant acceleration after the transient [m/s^2];
         ``monitor_mean``, ``monitor_rms`` (B, n_monitors); ``lift_off`` (B,) [-];
         ``monitors``: list of (kind, name); ``sample_rate`` [Hz]; ``failed`` (B,) bool and
-        ``reasons`` (list of str or None): systems without a result (zeros in their rows).
+        ``reasons`` (list of str or None): systems without a result (zeros in their rows);
+        with ``histories`` also ``history`` (B, n + n_monitors + n_contacts, n_recorded):
+        coordinates [m] or [rad], monitor deflections [m], road under each contact [m].
     """
     if failures not in ("raise", "report"):
         raise ValueError(f"failures must be 'raise' or 'report', got {failures!r}")
@@ -216,12 +222,19 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise"):
     mon_sumsq = np.zeros(mon_scale.shape)
     lift_count = np.zeros(batch.size, dtype=np.int64)
     status = np.array([0 if reason is None else -1 for reason in reasons], dtype=np.int64)
+    channels = batch.mass.shape[1] + mon_scale.shape[1] + start.shape[1]
+    if histories:
+        budget.check_memory(
+            "the time histories", 8.0 * batch.size * channels * n_record,
+            f"{batch.size} systems x {channels} series x {n_record} samples x 8 bytes",
+            "shorten run.duration or raise run.time_step")
+    history = np.zeros((batch.size, channels, n_record) if histories else (batch.size, 0, 0))
     kernel = _kernel()
     inputs = kernel.arguments((
         rows, columns, values, nl_rows, nl_road, nl_push, code, parameters, count, profiles,
         dx, road_of, batch.speed, start, z_start, settings.time_step, settings.steps,
         settings.skipped, batch.occupant_row, mon_rows, mon_road, mon_scale, lift_flag))
-    kernel.integrate(*inputs, acceleration, mon_sum, mon_sumsq, lift_count, status)
+    kernel.integrate(*inputs, acceleration, mon_sum, mon_sumsq, lift_count, status, history)
     finite = np.all(np.isfinite(acceleration), axis=1)
     for b in np.flatnonzero((status != 0) | ~finite):
         if reasons[b] is None:
@@ -234,7 +247,10 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise"):
     mon_sum[failed] = 0.0
     mon_sumsq[failed] = 0.0
     lift_count[failed] = 0
+    history[failed] = 0.0
+    extra = {"history": history} if histories else {}
     return {
+        **extra,
         "acceleration": acceleration,
         "monitor_mean": mon_sum / n_record,
         "monitor_rms": np.sqrt(mon_sumsq / n_record),

@@ -144,6 +144,12 @@ class SimulationResult(Result):
     statlin : list of dict or None
         ``speed_kmh``, ``link``, ``c_eq`` [N s/m], ``sigma_v`` [m/s]: statlin's fixed point.
     statlin_iterations : int or None
+    shocks : list of dict or None
+        With time histories (an event road, or asked for): per speed and realisation the
+        ISO 2631-1 clause 6.3 measures, peaks and lift-off (``ridecli.studies.events``).
+    histories : HistorySet or None
+        The time histories, when asked for (:class:`ridecli.histories.HistorySet`; in the
+        document only their description, in ``--out`` the file ``histories.npz``).
     """
 
     command: ClassVar[str] = "simulate"
@@ -156,6 +162,8 @@ class SimulationResult(Result):
     equivalent_damping: list | None = None
     statlin: list | None = None
     statlin_iterations: int | None = None
+    shocks: list | None = None
+    histories: object = None
 
     def header(self):
         head = {"method": self.method, "damping": self.damping,
@@ -167,12 +175,32 @@ class SimulationResult(Result):
     def sections(self):
         return {"constraints": (self.constraints, None),
                 "equivalent_damping": (self.equivalent_damping, {"damping": "N s/m"}),
-                "statlin": (self.statlin, STATLIN_UNITS)}
+                "statlin": (self.statlin, STATLIN_UNITS),
+                "shocks": (self.shocks, shock_units(self.shocks)),
+                "history_series": (None if self.histories is None else
+                                   self.histories.descriptions(), None)}
 
     def plot(self):
         from ridecli.output import plots
 
         return plots.responses_figure(self)
+
+
+#: Units of a ``shocks`` record of ``ride simulate``; ``peak_travel_<suspension>`` is mm.
+SHOCK_UNITS = {
+    "speed_kmh": "km/h", "realisation": None, "duration": "s", "aw_seat_wk": "m/s^2",
+    "mtvv": "m/s^2", "vdv": "m/s^1.75", "mtvv_ratio": "-", "mtvv_ratio_exceeded": None,
+    "vdv_ratio": "-", "vdv_ratio_exceeded": None, "peak_seat_acceleration": "m/s^2",
+    "peak_seat_acceleration_wk": "m/s^2", "lift_off": None, "lift_off_time": "s",
+}
+
+
+def shock_units(records):
+    """The unit of every key of ``shocks`` records (None for none)."""
+    if not records:
+        return None
+    return {key: "mm" if key.startswith("peak_travel_") else SHOCK_UNITS[key]
+            for key in records[0]}
 
 
 #: Units of the records of statistical linearisation's fixed point.

@@ -10,11 +10,14 @@ import numpy as np
 from ridecli import config as configuration
 from ridecli import constraints as constraint_rules
 from ridecli.budget import check_memory
+from ridecli.errors import ConfigError
+from ridecli.events import EventRoad
 from ridecli.responses import (
     evaluate,
     road_profiles,
     time_profiles,
 )
+from ridecli.studies import events
 from ridecli.studies.records import (
     descriptions_of_keys,
     design_constraints,
@@ -29,14 +32,21 @@ from ridecli.studies.results import (
 from ridecli.vehicle import with_equivalent_damping
 
 
-def simulate(setup):
+def simulate(setup, histories=False):
     """``ride simulate``: responses of one vehicle at the run's speeds.
+
+    Parameters
+    ----------
+    setup : Setup
+    histories : bool
+        Keep the time histories (time method), ``result.histories``; an event road
+        (``road.method: event``) records them anyway for its shock measures.
 
     Returns
     -------
     SimulationResult
         ``rows`` one per speed, ``constraints``; with method statlin also the converged damper
-        coefficients.
+        coefficients; with histories ``shocks`` (ISO 2631-1 clause 6.3) per speed and road.
     """
     vehicle = configuration.to_vehicle(setup.vehicle)
     road = configuration.to_road(setup.road)
@@ -47,11 +57,21 @@ def simulate(setup):
     settings = configuration.to_run(setup.run)
     if setup.run.method == "time":
         settings = one_measured_road(setup, settings, notes)
+    if histories and setup.run.method != "time":
+        raise ConfigError(f"--save-histories: time histories are the time method's, got "
+                          f"method {setup.run.method} from {setup.source_of('run', 'method')}")
+    events.check_event_run(setup, road, vehicle, settings)
+    event = isinstance(road, EventRoad)
+    record = histories or event
+    if record:
+        events.check_history_size(vehicle, settings, "--save-histories" if histories else
+                                  f"{setup.source_of('road', 'method')}: road.method event")
     derived = None
     if setup.run.equivalent_at is not None:
         stroke = setup.run.equivalent_at
         vehicle, derived = with_equivalent_damping(vehicle, stroke.amplitude, stroke.frequency)
-    evaluation = evaluate([vehicle], road, settings, dx=setup.road.dx, length=setup.road.length)
+    evaluation = evaluate([vehicle], road, settings, dx=setup.road.dx, length=setup.road.length,
+                          histories=record)
     rows = statistics_rows(evaluation)
     realisations = evaluation.info.get("realisations", 1)
     units = {"speed_kmh": "km/h",
@@ -63,7 +83,8 @@ def simulate(setup):
     if setup.run.method == "time":  # eq. (26) sampled over the roads: with its errors
         roads = evaluation.info["realisations"]
         errors = {key[4:]: evaluation.standard_error(key)[0] for key in dtl_keys}
-        if roads == 1 and setup.road.method != "file":  # a measured road: noted above
+        deterministic = setup.road.method == "file" or (event and road.deterministic)
+        if roads == 1 and not deterministic:  # a measured road: noted above
             notes.append("one road realisation: the time-domain constraints (eq. 26) have no "
                          "standard error, their verdicts say so; use --realisations 8 or more")
     constraints = design_constraints(setup.vehicle, vehicle, dtl, speeds_kmh, errors, roads)
@@ -71,6 +92,8 @@ def simulate(setup):
         notes.append(f"uncertain: within {constraint_rules.UNCERTAIN_WITHIN:g} standard errors "
                      "of the limit over these roads; more realisations narrow the error")
     statlin = "c_eq" in evaluation.info
+    kept = events.history_set(evaluation, settings) if record else None
+    shocks = events.shock_records(evaluation, kept) if record else None
     return SimulationResult(
         config=setup.documents, seed=setup.run.seed, units=units, rows=rows, notes=notes,
         method=setup.run.method, damping=setup.run.damping, realisations=realisations,
@@ -79,6 +102,7 @@ def simulate(setup):
             {"link": link, "damping": value} for link, value in derived.items()],
         statlin=statlin_records(evaluation, speeds_kmh) if statlin else None,
         statlin_iterations=evaluation.info["iterations"] if statlin else None,
+        shocks=shocks, histories=kept if histories else None,
     )
 
 #: Memory one exported road point costs ``ride road`` (a row dict and its CSV text): 358 bytes

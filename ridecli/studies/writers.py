@@ -16,10 +16,13 @@ from ridecli.studies.results import csv_columns
 
 def write_simulate(result, out):
     """``simulate.csv`` and ``simulate.json`` of a
-    :class:`~ridecli.studies.results.SimulationResult`."""
-    directories.commit(out, "simulate", {
-        "simulate.csv": storage.csv_text(result.rows, csv_columns(result.units)),
-        "simulate.json": storage.json_text(result.to_dict())})
+    :class:`~ridecli.studies.results.SimulationResult`, with its time histories
+    ``histories.npz``."""
+    files = {"simulate.csv": storage.csv_text(result.rows, csv_columns(result.units)),
+             "simulate.json": storage.json_text(result.to_dict())}
+    if result.histories is not None:
+        files["histories.npz"] = result.histories.npz_bytes()
+    directories.commit(out, "simulate", files)
 
 
 def write_compare_damping(setup, result, out):
