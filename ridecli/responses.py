@@ -241,6 +241,11 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
     duration = settings.duration - settings.transient
     if failures not in ("raise", "report"):
         raise ValueError(f"failures must be 'raise' or 'report', got {failures!r}")
+    if isinstance(road, EventRoad) and not (settings.method == "time" and histories):
+        # an event is measured from its histories (ride simulate's shock section)
+        raise ConfigError("road: [method] a discrete event (method event) is simulated by "
+                          "ride simulate's time method only, which reports its shock "
+                          "measures; use a random or measured road (ou, spectral, file) here")
     if settings.method == "time":
         realisations = settings.realisations if profiles is None else profiles.shape[0]
         time_settings = settings.time_settings
@@ -299,10 +304,6 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
                 power.reshape(designs, realisations, speeds, -1), 1, 2)
         return Evaluation(settings.speeds, samples, info)
 
-    if isinstance(road, EventRoad):
-        raise ConfigError(f"road: [method] a discrete event (method event) is no stationary "
-                          f"random road: only the time method simulates it, got method "
-                          f"{settings.method}")
     batch = build_batch(vehicles, settings.speeds, settings.damping)
     info = {"realisations": 1}
     linear_damping = batch.damping.copy()

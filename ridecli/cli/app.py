@@ -144,8 +144,9 @@ def simulate(
             from ridecli.cli.events import shock_columns
 
             console.print()
-            render.show(console, "shocks (ISO 2631-1 6.3: MTVV over 1 s, VDV; aw "
-                        "underestimates beyond MTVV/aw 1.5, VDV/(aw T^1/4) 1.75)",
+            render.show(console, "shocks (ISO 2631-1 6.3: MTVV, the largest 1 s running "
+                        "RMS, and VDV; * beyond MTVV/aw 1.5 or VDV/(aw T^1/4) 1.75, where aw "
+                        "underestimates the shocks)",
                         shock_columns(result), result.shocks, index=2)
 
 

@@ -10,26 +10,24 @@ SHOCK_KEYS = ("speed_kmh", "realisation", "mtvv", "vdv", "mtvv_ratio", "vdv_rati
               "peak_seat_acceleration")
 
 
-def _flag(row, key, limit):
-    """A ratio, with ``> limit`` where it exceeds the clause 6.3.3 limit."""
-    text = value_text(row[key], digits=3)
-    return text + (f" > {limit:g}" if row[f"{key}_exceeded"] else "")
+def _flag(row, key):
+    """A ratio, marked ``*`` where it exceeds its clause 6.3.3 limit."""
+    return value_text(row[key], digits=3) + (" *" if row[f"{key}_exceeded"] else "")
 
 
 def shock_columns(result):
     """Speed, road, MTVV, VDV, their ratios (marked beyond 1.5 and 1.75), peaks, lift-off."""
-    from ridecli.comfort import MTVV_RATIO_LIMIT, VDV_RATIO_LIMIT
+    from ridecli.studies.results import shock_units
 
-    units = result.to_dict()["section_units"]["shocks"]
-    limits = {"mtvv_ratio": MTVV_RATIO_LIMIT, "vdv_ratio": VDV_RATIO_LIMIT}
+    units = shock_units(result.shocks)
     columns = []
     keys = [*SHOCK_KEYS, *(key for key in units if key.startswith("peak_travel_"))]
     for key in keys:
         name = {"speed_kmh": "speed", "realisation": "road",
                 "peak_seat_acceleration": "peak seat"}.get(key, key.replace("_", " "))
         header = name if units[key] is None else f"{name}\n[{units[key]}]"
-        if key in limits:
-            columns.append(Column(header, lambda row, key=key: _flag(row, key, limits[key])))
+        if key in ("mtvv_ratio", "vdv_ratio"):
+            columns.append(Column(header, lambda row, key=key: _flag(row, key)))
         elif key == "realisation":
             columns.append(Column(header, lambda row: str(row["realisation"])))
         else:

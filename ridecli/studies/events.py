@@ -40,7 +40,8 @@ def check_event_run(setup, road, vehicle, settings):
                 f"{source}: [event -> start] at {speed * 3.6:g} km/h the front wheel meets "
                 f"the event at {meets:.3g} s, inside the discarded transient "
                 f"(run.transient {settings.transient:g} s): expected a start of at least "
-                f"{settings.transient * speed:.4g} m, got {road.start:g} m")
+                f"{settings.transient * speed:.4g} m or a shorter run.transient, got "
+                f"{road.start:g} m")
         if leaves > settings.duration:
             raise ConfigError(
                 f"{source}: [event -> start] at {speed * 3.6:g} km/h the last wheel leaves "
