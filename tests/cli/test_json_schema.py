@@ -29,6 +29,8 @@ COMMANDS = {
     "simulate": ["simulate", "--method", "frequency", "--speeds", "40,80"],
     "simulate-time": ["simulate", "--speeds", "60", *SHORT],
     "simulate-statlin": ["simulate", "--method", "statlin", "--speeds", "60"],
+    "simulate-event": ["simulate", "--road", str(ROOT / "configs" / "road-bump.yaml"),
+                       "--duration", "8", "--transient", "2"],
     "compare-damping": ["compare-damping", "--speeds", "40,80", *SHORT],
     "sweep": ["sweep", "--method", "statlin", "--speeds", "40,80"],
     "optimise": ["optimise", "--algo", "pso,direct", "--budget", "40",
