@@ -14,10 +14,6 @@ import numpy as np
 
 from ridecli.comfort import weighted_history
 
-#: Bytes one sample of one series costs while the histories are made and written: the
-#: kernel's record (8), the named copy (8), the columns (8) and the archive's buffer (up to 8).
-BYTES_PER_SERIES_SAMPLE = 32
-
 #: Largest histories a run keeps, as float64 columns [bytes]: 60 s at 1 kHz of the truck is
 #: 9 MB per speed and realisation, so 8 speeds x 8 realisations fit (compressed, much less).
 HISTORY_LIMIT = 1 << 30

@@ -3,6 +3,7 @@ size of its histories, and the shock measures of ISO 2631-1:1997 clause 6.3."""
 
 from __future__ import annotations
 
+from ridecli import budget
 from ridecli.comfort import MTVV_RATIO_LIMIT, VDV_RATIO_LIMIT
 from ridecli.errors import ConfigError
 from ridecli.events import EventRoad
@@ -51,14 +52,15 @@ def check_event_run(setup, road, vehicle, settings):
                 f"run.duration, got {road.start:g} m")
 
 
-def check_history_size(vehicle, settings, why):
-    """Refuse histories beyond :data:`ridecli.histories.HISTORY_LIMIT`, before the run.
+#: Peak memory of a run that keeps its histories, in units of the histories' size: the
+#: kernel's record, the named series, the columns and the archive; 2.2 measured with
+#: tracemalloc (the truck at 8 speeds, 63 MB of histories), rounded up.
+HISTORY_COPIES = 4
 
-    Returns
-    -------
-    float
-        Their size as float64 columns [bytes].
-    """
+
+def check_history_size(vehicle, settings, why):
+    """Refuse histories (as float64 columns) beyond :data:`ridecli.histories.HISTORY_LIMIT`
+    or the memory budget, before the run; ``why`` names what asked for them."""
     batch = build_batch([vehicle], settings.speeds[:1], settings.damping)
     samples = settings.time_settings.steps - settings.time_settings.skipped
     runs = settings.speeds.size * settings.realisations
@@ -69,7 +71,10 @@ def check_history_size(vehicle, settings, why):
             f"{samples} samples x {series_count(batch)} series x 8 bytes), more than the "
             f"{HISTORY_LIMIT / 2**20:.0f} MiB limit: shorten run.duration, raise "
             f"run.time_step, or use fewer speeds or run.realisations")
-    return size
+    budget.check_memory(
+        "the time histories", HISTORY_COPIES * size,
+        f"{budget.size_text(size)} of series x {HISTORY_COPIES} while made and written",
+        "shorten run.duration, raise run.time_step, or use fewer speeds or run.realisations")
 
 
 def history_set(evaluation, settings):
