@@ -105,14 +105,14 @@ def vibration_dose_value(weighted, sample_rate):
 #: Integration time of the running RMS for the MTVV, ISO 2631-1:1997 clause 6.3.1 [s].
 RUNNING_RMS_TIME = 1.0
 
-#: Ratios above which ISO 2631-1:1997 clause 6.3.3 (eqs. 9-10) says the basic method (aw)
+#: Ratios above which ISO 2631-1:1997 clause 6.3.3 says the basic method (aw)
 #: underestimates the effect of shocks: MTVV / aw and VDV / (aw T^(1/4)) [-].
 MTVV_RATIO_LIMIT = 1.5
 VDV_RATIO_LIMIT = 1.75
 
 
 def running_rms(weighted, sample_rate, integration_time=RUNNING_RMS_TIME):
-    """Running RMS with linear integration, ISO 2631-1:1997 clause 6.3.1, eq. (7):
+    """Running RMS with linear integration, ISO 2631-1:1997 clause 6.3.1:
     ``a_w(t0) = [1/tau integral_{t0 - tau}^{t0} a_w(t)^2 dt]^(1/2)``.
 
     Evaluated at every sample ``t0`` from one full integration time on (the integral before
@@ -144,7 +144,7 @@ def running_rms(weighted, sample_rate, integration_time=RUNNING_RMS_TIME):
 
 
 def maximum_transient_vibration_value(weighted, sample_rate):
-    """MTVV, the largest 1 s running RMS, ISO 2631-1:1997 clause 6.3.1, eq. (8) [m/s^2]."""
+    """MTVV, the largest 1 s running RMS, ISO 2631-1:1997 clause 6.3.1 [m/s^2]."""
     return np.max(running_rms(weighted, sample_rate), axis=-1)
 
 

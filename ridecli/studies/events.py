@@ -95,7 +95,7 @@ def shock_records(evaluation, histories):
         Keys and units :func:`ridecli.studies.results.shock_units`.
     """
     measures = shock_measures(histories.series, histories.sample_rate)
-    duration = histories.shape[2] / histories.sample_rate  # T of eq. (10)
+    duration = histories.shape[2] / histories.sample_rate  # T of VDV / (aw T^(1/4)), clause 6.3.3
     samples = evaluation.samples
     records = []
     for s, speed in enumerate(evaluation.speeds_kmh):
@@ -103,7 +103,7 @@ def shock_records(evaluation, histories):
             aw = float(samples["aw_seat_wk"][0, s, r])
             vdv = float(samples["vdv"][0, s, r])
             mtvv = float(measures["mtvv"][s, r])
-            # clause 6.3.3, eqs. (9)-(10); undefined (null) without motion, aw = 0
+            # the ratios of clause 6.3.3; undefined (null) without motion, aw = 0
             mtvv_ratio = mtvv / aw if aw > 0 else None
             vdv_ratio = vdv / (aw * duration**0.25) if aw > 0 else None
             lifted = float(samples["lift_off"][0, s, r])
