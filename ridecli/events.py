@@ -86,10 +86,13 @@ class EventRoad:
         """Whether every realisation is the same road (no base, or a measured one)."""
         return self.base is None or isinstance(self.base, MeasuredRoad)
 
-    def placed(self, lead):
-        """The same event for a vehicle whose leading contact is ``lead`` [m] ahead of its
-        trailing one (on the profile the trailing contact starts at 0)."""
-        return replace(self, lead=float(lead))
+    def placed(self, vehicle):
+        """The same event placed for ``vehicle``: ``lead`` is the distance of its leading
+        road contact ahead of its trailing one, which starts at 0 on the profile [m]."""
+        from ridecli.vehicle import assemble
+
+        contacts = assemble(vehicle).road_x  # leading contact first
+        return replace(self, lead=float(contacts[0] - contacts[-1]))
 
     def generate(self, length, dx, rng, count=1):
         """``count`` profiles: the base road's (or zeros) plus the event.

@@ -186,7 +186,7 @@ def time_profiles(vehicles, road, settings, dx=0.01, length=None):
     batch = build_batch(list(vehicles), settings.speeds, settings.damping)
     needed = time_solver.required_length(batch, settings.time_settings)
     if isinstance(road, EventRoad):  # the leading contact starts ahead of the trailing one
-        road = road.placed(batch.road_x[0, 0] - batch.road_x[0, -1])
+        road = road.placed(vehicles[0])
     return road_profiles(road, max(needed, length or 0.0), dx, settings.seed,
                          settings.realisations)
 

@@ -30,8 +30,7 @@ def check_event_run(setup, road, vehicle, settings):
         raise ConfigError(f"{setup.source_of('run', 'realisations')}: [realisations] an event "
                           f"road without a random base is one road: expected 1, got "
                           f"{setup.run.realisations} (add road.base for random roads)")
-    batch = build_batch([vehicle], settings.speeds[:1], settings.damping)
-    lead = float(batch.road_x[0, 0] - batch.road_x[0, -1])
+    lead = road.placed(vehicle).lead
     source = setup.source_of("road", "event", "start")
     for speed in settings.speeds:
         meets = road.start / speed

@@ -122,6 +122,8 @@ def road_profile(setup):
         vehicle = configuration.to_vehicle(setup.vehicle)
         elevation = time_profiles([vehicle], road, replace(settings, realisations=1), dx)[0]
     else:
+        if isinstance(road, EventRoad):  # where ride simulate's front wheel meets it
+            road = road.placed(configuration.to_vehicle(setup.vehicle))
         elevation = road_profiles(road, setup.road.length, dx, setup.run.seed, 1)[0]
     check_memory("the road's CSV export", float(elevation.size) * ROAD_EXPORT_BYTES,
                  f"{elevation.size:.3g} points x {ROAD_EXPORT_BYTES} bytes of rows and text",

@@ -125,10 +125,15 @@ def test_event_shapes():
                        [0, 0, -0.025, -0.05, -0.075, -0.1, -0.1])
 
 
-def test_event_is_placed_ahead_of_the_trailing_contact_and_adds_to_its_base():
+def test_event_is_placed_ahead_of_the_trailing_contact_and_adds_to_its_base(truck):
     """The profile starts under the trailing contact: the front one, ``lead`` ahead, meets
     the event after ``start`` metres; a base road is added sample by sample."""
-    flat = EventRoad("cosine", 0.1, 1.0, 3.0).placed(2.0)
+    from dataclasses import replace
+
+    wheels = [link.lower.x for link in truck.links if link.lower.on_road]
+    lead = EventRoad("bump", 0.1, 1.0, 3.0).placed(truck).lead
+    assert lead == pytest.approx(max(wheels) - min(wheels))  # the wheelbase
+    flat = replace(EventRoad("cosine", 0.1, 1.0, 3.0), lead=2.0)
     profile = flat.generate(10.0, 0.5, np.random.default_rng(0))[0]
     assert np.flatnonzero(profile)[[0, -1]].tolist() == [11, 11]  # only s = 5.5 m inside
     assert profile[11] == pytest.approx(0.1)
@@ -136,7 +141,7 @@ def test_event_is_placed_ahead_of_the_trailing_contact_and_adds_to_its_base():
     from ridecli import config as configuration
 
     random = configuration.to_road(base)
-    on_base = EventRoad("cosine", 0.1, 1.0, 3.0, random).placed(2.0)
+    on_base = replace(EventRoad("cosine", 0.1, 1.0, 3.0, random), lead=2.0)
     together = on_base.generate(10.0, 0.5, np.random.default_rng(4))[0]
     alone = random.generate(10.0, 0.5, np.random.default_rng(4))[0]
     assert np.array_equal(together - alone, profile)
