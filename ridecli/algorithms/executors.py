@@ -63,6 +63,12 @@ def _evaluate(designs):
     return _PROBLEM.evaluate(designs)
 
 
+def concatenate(parts):
+    """Join the chunks' results, each a tuple of arrays (one row per design), element by
+    element, in order."""
+    return tuple(np.concatenate(pieces) for pieces in zip(*parts, strict=True))
+
+
 class SerialExecutor:
     """Evaluates a batch in this process."""
 
@@ -70,7 +76,7 @@ class SerialExecutor:
         """Objectives and constraints of a batch: ``problem.evaluate(designs)``."""
         return problem.evaluate(designs)
 
-    def close(self):
+    def close(self, abort=False):
         """Nothing to release."""
 
 
@@ -104,8 +110,7 @@ class ProcessExecutor:
         except BrokenProcessPool:
             raise RideError("a worker process of --workers died (killed, or out of memory); "
                             "the checkpoints keep every finished iteration") from None
-        return (np.concatenate([objective for objective, _ in parts]),
-                np.concatenate([constraints for _, constraints in parts]))
+        return concatenate(parts)
 
     def close(self, abort=False):
         """Stop the worker processes; ``abort``: at once, without finishing their chunks
@@ -114,3 +119,38 @@ class ProcessExecutor:
             for process in list((self.pool._processes or {}).values()):
                 process.kill()
         self.pool.shutdown(wait=True, cancel_futures=True)
+
+
+#: The executors by name (the run config's ``executor``).
+EXECUTORS = ("serial", "processes", "dask")
+
+
+def make_executor(problem, executor=None, workers=1, scheduler=None):
+    """The executor of a study.
+
+    Parameters
+    ----------
+    problem : Problem
+    executor : {"serial", "processes", "dask"}, optional
+        Default: ``dask`` with a scheduler, ``processes`` with ``workers`` > 1, else serial.
+    workers : int
+        Local processes of ``processes`` and of a local Dask cluster; 1: the machine's cores
+        (``serial`` and a scheduler's cluster ignore it).
+    scheduler : str, optional
+        A Dask scheduler's address; None with ``dask``: a cluster on this machine.
+
+    Raises
+    ------
+    ModuleNotFoundError
+        ``dask`` without ``distributed`` installed.
+    """
+    if executor is None:
+        executor = "dask" if scheduler else "processes" if workers > 1 else "serial"
+    if executor == "serial":
+        return SerialExecutor()
+    local = workers if workers > 1 else os.cpu_count() or 1
+    if executor == "processes":
+        return ProcessExecutor(problem, local)
+    from ridecli.algorithms.dask_executor import DaskExecutor  # imports distributed
+
+    return DaskExecutor(problem, scheduler, None if scheduler else local)

@@ -15,7 +15,7 @@ import typer
 
 from ridecli.cli import options
 from ridecli.cli.running import claim, interrupt_code, reports_errors
-from ridecli.studies import settings
+from ridecli.studies import execution, settings
 
 app = typer.Typer(
     name="ride",
@@ -211,6 +211,8 @@ def optimise_command(
     budget: options.BudgetOption = None,
     final_realisations: options.OptimiseFinalRealisationsOption = None,
     workers: options.WorkersOption = None,
+    executor: options.ExecutorOption = None,
+    scheduler: options.SchedulerOption = None,
     seed: options.SeedOption = None,
     set_: options.SetOption = None,
     json_output: options.JsonOption = False,
@@ -237,6 +239,7 @@ def optimise_command(
                               f"among {', '.join(ALGORITHMS)}, got {names!r:.60}")
         setup = studies.load_resolved(documents, str(resume / optimisation.MANIFEST),
                                     ("vehicle", "road", "run", "optimise"))
+        setup = execution.resumed(setup, settings.execution_overrides("optimise", arguments))
         out = resume
     else:
         try:
@@ -344,6 +347,8 @@ def reproduce(
     realisations: options.ReproduceRealisationsOption = None,
     seed: options.SeedOption = None,
     workers: options.WorkersOption = None,
+    executor: options.ExecutorOption = None,
+    scheduler: options.SchedulerOption = None,
     quick: options.QuickOption = False,
     resume: options.ReproduceResumeOption = False,
     set_: options.SetOption = None,
@@ -361,6 +366,7 @@ def reproduce(
         record = pipeline.read_manifest(out)
         setup = studies.load_resolved(record["config"], str(out / pipeline.MANIFEST),
                                     ("vehicle", "road", "run", "optimise"))
+        setup = execution.resumed(setup, settings.execution_overrides("reproduce", arguments))
     else:
         setup = pipeline.load(vehicle, road, config, set_ or (),
                               settings.overrides("reproduce", arguments), quick)
@@ -421,6 +427,8 @@ def sensitivity(
     samples: options.SensitivitySamplesOption = None,
     design: options.SensitivityDesignOption = None,
     seed: options.SeedOption = None,
+    executor: options.ExecutorOption = None,
+    scheduler: options.SchedulerOption = None,
     set_: options.SetOption = None,
     json_output: options.JsonOption = False,
     out: options.SensitivityOutOption = None,
@@ -441,6 +449,7 @@ def sensitivity(
                    and "pareto" in record["config"] else "optimise")
         setup = studies.load_resolved(record["config"], str(resume / study.MANIFEST),
                                       ("vehicle", "road", "run", section))
+        setup = execution.resumed(setup, settings.execution_overrides("sensitivity", arguments))
         method_name, samples, design = record["method"], record["samples"], record.get("design")
         if design is not None and not isinstance(design, str):
             from ridecli.errors import ConfigError
@@ -512,6 +521,8 @@ def pareto_command(
     population: options.ParetoPopulationOption = None,
     algorithm: options.ParetoAlgorithmOption = None,
     workers: options.WorkersOption = None,
+    executor: options.ExecutorOption = None,
+    scheduler: options.SchedulerOption = None,
     seed: options.SeedOption = None,
     compare: options.ParetoCompareOption = None,
     set_: options.SetOption = None,
@@ -532,6 +543,7 @@ def pareto_command(
         record = studies.check_record(resume, study.MANIFEST, "pareto",
                                       "; a finished run removes it")
         setup = studies.load_resolved(record["config"], str(resume / study.MANIFEST), sections)
+        setup = execution.resumed(setup, settings.execution_overrides("pareto", arguments))
         out = resume
     else:
         setup = studies.load_setup(vehicle, road, run, set_ or (), pareto=config,

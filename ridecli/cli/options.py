@@ -263,3 +263,22 @@ ModesSpeedOption = option(float, "--speed", "Speed of the linearisation of --dam
     "[km/h]. Default: 60.", "Run settings", "KMH")
 ModesOutOption = option(Path, "--out", "Directory for modes.csv, damped-modes.csv, "
     "mode-shapes.csv, modes.json and modes.png (the shapes on the side view).", "Output", "DIR")
+
+# --executor, --scheduler (optimise, pareto, sensitivity, reproduce, sweep, compare-damping)
+class Executor(StrEnum):
+    """Where batches of designs are evaluated."""
+
+    serial = "serial"
+    processes = "processes"
+    dask = "dask"
+
+
+ExecutorOption = option(Executor, "--executor", "serial (this process), processes (--workers "
+    "local processes) or dask (a Dask cluster: --scheduler's, else one on this machine); "
+    "the results are the same to the bit. Default: processes with --workers > 1, dask with "
+    "--scheduler, else serial.", "Run settings")
+SchedulerOption = Annotated[str | None, typer.Option(
+    "--scheduler", envvar="RIDE_SCHEDULER", show_envvar=True, show_default=False,
+    help=help_text("Address of a running Dask scheduler, e.g. tcp://head-node:8786 (implies "
+                   "--executor dask). Default: none."), rich_help_panel="Run settings",
+    metavar="ADDRESS")]

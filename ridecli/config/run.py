@@ -62,6 +62,13 @@ class RunConfig(Strict):
         None, description="equivalent damping from eq. (8) at this stroke instead of the "
         "links' damping coefficients"
     )
+    executor: Literal["serial", "processes", "dask"] | None = Field(
+        None, description="where batches of designs are evaluated: this process, local "
+        "processes (workers), or a Dask cluster; default processes with workers > 1, dask "
+        "with a scheduler, else serial. Results do not depend on it")
+    scheduler: str | None = Field(
+        None, min_length=1, pattern=r"^\S+$", description="a Dask scheduler's address, "
+        "e.g. tcp://head-node:8786 (default with executor dask: a cluster on this machine)")
 
     @field_validator("speeds", mode="before")
     @classmethod
@@ -83,6 +90,9 @@ class RunConfig(Strict):
             raise FieldsError(
                 "method 'frequency' solves the linear model: use damping 'equivalent', or "
                 "method 'statlin' or 'time' for the nonlinear dampers", ("method",), ("damping",))
+        if self.scheduler is not None and self.executor in ("serial", "processes"):
+            raise FieldsError(f"a scheduler needs executor 'dask', not {self.executor!r}",
+                              ("scheduler",), ("executor",))
         if self.equivalent_at is not None and self.damping != "equivalent":
             raise FieldsError("equivalent_at applies to damping 'equivalent' only",
                               ("equivalent_at",), ("damping",))

@@ -16,12 +16,11 @@ import numpy as np
 from ridecli import config as configuration
 from ridecli.algorithms import ALGORITHMS
 from ridecli.algorithms.base import CheckpointError, Journal, minimize
-from ridecli.algorithms.executors import ProcessExecutor, SerialExecutor
 from ridecli.errors import ConfigError, SimulationError
 from ridecli.output import storage
 from ridecli.responses import unit_of
 from ridecli.studies import active_bounds as bounds
-from ridecli.studies import conditions
+from ridecli.studies import conditions, execution
 from ridecli.studies.designs import best_design
 from ridecli.studies.optimisation_results import OptimisationResult, OptimiseResult
 from ridecli.studies.problem import SuspensionProblem
@@ -80,7 +79,7 @@ def manifest(setup, algorithms):
 
 
 def _checkpoint_stamp(record, name):
-    return storage.fingerprint({**record, "algorithm": name})
+    return storage.fingerprint({**execution.settled(record), "algorithm": name})
 
 
 def optimise(setup, algorithms, directory=None, resume=False, progress=None):
@@ -113,8 +112,7 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
     manifest_path = [Path(directory) / MANIFEST] if folder is not None and not resume else []
     problem = build_problem(setup)
     final = final_problem(setup)  # before the optimisers: a term it cannot form is refused now
-    workers = setup.optimise.workers
-    executor = ProcessExecutor(problem, workers) if workers > 1 else SerialExecutor()
+    executor = execution.executor(setup, problem, setup.optimise.workers, "optimise")
     budget = setup.optimise.budget
     results = {}
     try:
@@ -143,8 +141,7 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
             except CheckpointError as error:
                 raise CheckpointError(f"{path}: {error}") from None
     except BaseException:
-        if isinstance(executor, ProcessExecutor):
-            executor.close(abort=True)  # Ctrl-C, SIGTERM or an error: no worker outlives it
+        executor.close(abort=True)  # Ctrl-C, SIGTERM or an error: no worker outlives it
         raise
     executor.close()
     return table3(setup, problem, results, final)

@@ -18,11 +18,11 @@ import numpy as np
 
 from ridecli import config as configuration
 from ridecli.algorithms import pareto as moo
-from ridecli.algorithms.executors import ProcessExecutor, SerialExecutor
 from ridecli.constraints import base_name
 from ridecli.errors import ConfigError, SimulationError
 from ridecli.output import storage
 from ridecli.responses import unit_of
+from ridecli.studies import execution
 from ridecli.studies.designs import best_design
 from ridecli.studies.pareto_results import ParetoResult, objective_column
 from ridecli.studies.problem import SuspensionProblem
@@ -191,7 +191,8 @@ def problem_of(setup, config):
 
 
 def _stamp(setup):
-    return storage.fingerprint(storage.provenance("pareto", setup.documents, setup.run.seed))
+    return storage.fingerprint(execution.settled(
+        storage.provenance("pareto", setup.documents, setup.run.seed)))
 
 
 def compared(config, problem, vehicles):
@@ -271,15 +272,13 @@ def pareto(setup, directory=None, resume=False, progress=None, compare=()):
             front = len(moo.nondominated(run.F[run.feasible]))
             progress("pareto", len(run.X), config.budget, front, front)
 
-    executor = (ProcessExecutor(problem, config.workers) if config.workers > 1
-                else SerialExecutor())
+    executor = execution.executor(setup, problem, config.workers, "pareto")
     try:
         run = moo.search(problem, len(config.objectives), len(problem.kept), config.budget,
                          setup.run.seed, config.algorithm, config.population, executor, replay,
                          generation)
     except BaseException:
-        if isinstance(executor, ProcessExecutor):
-            executor.close(abort=True)
+        executor.close(abort=True)
         raise
     executor.close()
     result = assemble(setup, config, problem, run)

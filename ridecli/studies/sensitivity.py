@@ -24,6 +24,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from ridecli.studies import execution
 from ridecli.studies.results import Result, csv_columns
 
 #: Most designs per call of the problem: bounds the memory of one statlin batch.
@@ -210,19 +211,22 @@ def sensitivity(setup, method="sobol", samples=None, design=None, progress=None,
     values = None if design is None else active_bounds.design_values(variables, design)
     columns = active_bounds.response_columns(problem)
     reference = problem.reference  # (S, T) at the original design, SI
-
-    def responses(designs):
-        terms = problem.details(designs)["terms"]  # (n, S, T), SI
-        return np.stack([terms[:, s, i] / reference[s, i] for i, s, _, _ in columns], axis=1)
-
     record = run_record(setup, method, samples, design, values)
     done, saved = _checkpoint(record, directory, resume)
+    responses = Responses(problem, columns)
+    executor = execution.executor(setup, responses)
     try:
-        found = indices.indices(responses, problem.lower, problem.upper, method, samples,
+        found = indices.indices(lambda designs: executor.evaluate(responses, designs)[0],
+                                problem.lower, problem.upper, method, samples,
                                 setup.run.seed, chunk_size(method, samples, len(problem.lower)),
                                 progress, done, saved)
     except CheckpointError as error:
+        executor.close(abort=True)
         raise CheckpointError(f"{Path(directory) / CHECKPOINT}: {error}") from None
+    except BaseException:
+        executor.close(abort=True)  # Ctrl-C, SIGTERM or an error: no worker outlives it
+        raise
+    executor.close()
     names = list(variables)
     rows = []
     for k, (_, s, term, response) in enumerate(columns):
@@ -256,6 +260,31 @@ def sensitivity(setup, method="sobol", samples=None, design=None, progress=None,
                     "unit": unit_of(response)} for i, s, term, response in columns],
         design_file=None if design is None or isinstance(design, dict) else str(design),
         active_bounds=local)
+
+
+class Responses:
+    """The responses of a batch of designs: each column's term (see
+    :func:`ridecli.studies.active_bounds.response_columns`) over the original design's, as a
+    problem of the executors (``evaluate(designs) -> (responses (n, k),)``; it pickles).
+
+    Parameters
+    ----------
+    problem : SuspensionProblem
+    columns : list of tuple
+        ``(term index, speed index, term, response)``.
+    """
+
+    def __init__(self, problem, columns):
+        self.problem = problem
+        self.settings = problem.settings
+        self.columns = [(i, s) for i, s, _, _ in columns]
+
+    def evaluate(self, designs):
+        """The responses (n, k) of the designs (n, d), as a one-element tuple."""
+        terms = self.problem.details(designs)["terms"]  # (n, S, T), SI
+        reference = self.problem.reference  # (S, T) at the original design, SI
+        return (np.stack([terms[:, s, i] / reference[s, i] for i, s in self.columns],
+                         axis=1),)
 
 
 def _problem(setup):
@@ -303,7 +332,7 @@ def _checkpoint(record, directory, resume):
 
     if directory is None:
         return None, None
-    stamp = storage.fingerprint(record)
+    stamp = storage.fingerprint(execution.settled(record))
     path = Path(directory) / CHECKPOINT
     done = None
     if path.exists() and resume:

@@ -19,6 +19,10 @@ _RUN = {name: f"run.{name}" for name in ("speeds", "duration", "transient", "tim
                                          "seed", "realisations", "method", "damping")}
 _INPUTS = {"vehicle": RECORDED, "road": RECORDED, "config": RECORDED, "set_": RECORDED}
 
+#: Where a command's batches are evaluated (``ridecli.studies.execution``): options a
+#: ``--resume`` may change, since no result depends on them.
+EXECUTION = {"executor": "run.executor", "scheduler": "run.scheduler"}
+
 #: Command -> {parameter name: "section.dotted.path" or RECORDED}, in the order errors list them.
 #: A command without ``--resume`` lists only its options that are config fields.
 SETTINGS = {
@@ -32,22 +36,22 @@ SETTINGS = {
         "method": "optimise.objective.method",
         "realisations": "optimise.objective.realisations", "budget": "optimise.budget",
         "final_realisations": "optimise.final_realisations", "workers": "optimise.workers",
-        "seed": "run.seed", "out": RECORDED},
+        "seed": "run.seed", "out": RECORDED, **EXECUTION},
     "reproduce": {
         **_INPUTS, "budget": "optimise.budget", "realisations": "run.realisations",
-        "seed": "run.seed", "workers": "optimise.workers", "quick": RECORDED},
+        "seed": "run.seed", "workers": "optimise.workers", "quick": RECORDED, **EXECUTION},
     "pareto": {
         **_INPUTS, "run": RECORDED, "objectives": "pareto.objectives",
         "speeds": "pareto.speeds", "method": "pareto.method", "damping": "pareto.damping",
         "realisations": "pareto.realisations", "budget": "pareto.budget",
         "population": "pareto.population", "algorithm": "pareto.algorithm",
         "workers": "pareto.workers", "seed": "run.seed", "compare": RECORDED,
-        "out": RECORDED},
+        "out": RECORDED, **EXECUTION},
     "road": {"road_file": RECORDED, "set_": RECORDED, "seed": "run.seed",
              "road_class": "road.class", "dx": "road.dx", "length": "road.length",
              "method": "road.method"},
     "sensitivity": {**_INPUTS, "run": RECORDED, "method": RECORDED, "samples": RECORDED,
-                    "design": RECORDED, "seed": "run.seed", "out": RECORDED},
+                    "design": RECORDED, "seed": "run.seed", "out": RECORDED, **EXECUTION},
     "frf": {**_INPUTS, "speed": "run.speeds", "damping": "run.damping"},
     "modes": {**_INPUTS, "speed": "run.speeds", "damping": "run.damping"},
 }
@@ -104,5 +108,12 @@ def overrides(command, values):
 
 def given_settings(command, values):
     """The flags of the options given to ``command`` that a ``--resume`` takes from the run's
-    record instead (every one in :data:`SETTINGS`)."""
-    return [flag(name) for name in SETTINGS[command] if _given(values.get(name))]
+    record instead (every one in :data:`SETTINGS` but :data:`EXECUTION`'s)."""
+    return [flag(name) for name in SETTINGS[command]
+            if name not in EXECUTION and _given(values.get(name))]
+
+
+def execution_overrides(command, values):
+    """The config overrides of the :data:`EXECUTION` options given to ``command`` (those a
+    ``--resume`` applies over the run's record)."""
+    return overrides(command, {name: values.get(name) for name in EXECUTION})
