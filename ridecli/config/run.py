@@ -67,8 +67,15 @@ class RunConfig(Strict):
         "processes (workers), or a Dask cluster; default processes with workers > 1, dask "
         "with a scheduler, else serial. Results do not depend on it")
     scheduler: str | None = Field(
-        None, min_length=1, pattern=r"^\S+$", description="a Dask scheduler's address, "
+        None, description="a Dask scheduler's address, "
         "e.g. tcp://head-node:8786 (default with executor dask: a cluster on this machine)")
+
+    @field_validator("scheduler")
+    @classmethod
+    def _address(cls, value):
+        if value is not None and (not value or any(c.isspace() for c in value)):
+            raise ValueError("expected an address such as tcp://head-node:8786")
+        return value
 
     @field_validator("speeds", mode="before")
     @classmethod

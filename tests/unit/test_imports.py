@@ -23,9 +23,9 @@ from ridecli.solvers import time as time_solver
 
 ROOT = Path(__file__).resolve().parents[2]
 
-#: Modules no command may load unless it uses them: the compiled kernel's compiler and the
-#: plotting library (hundreds of milliseconds each).
-NEVER_ON_START = ("numba", "matplotlib")
+#: Modules no command may load unless it uses them: the compiled kernel's compiler, the
+#: plotting library (hundreds of milliseconds each) and Dask (only ``--executor dask``).
+NEVER_ON_START = ("numba", "matplotlib", "dask", "distributed")
 
 #: scipy submodules only some computations need (0.2-0.6 s each on import).
 SCIPY_EXTRAS = ("scipy.signal", "scipy.integrate", "scipy.stats", "scipy.optimize")
