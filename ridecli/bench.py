@@ -279,11 +279,12 @@ def main():
     parser.add_argument("--repeats", type=int, default=7, help="repetitions of our cases")
     parser.add_argument("--no-optimise", action="store_true",
                         help="skip the optimisation figures (about 40 s)")
-    parser.add_argument("--only", choices=("solvers", "startup", "optimisers"),
+    parser.add_argument("--only", choices=("solvers", "startup", "optimisers", "dask"),
                         help="one section: the solvers against solve_ivp, the commands' "
                              "start-up (about 1 min), or every optimiser on the default and "
-                             "CEC 2006 problems (ridecli.bench_optimisers; only this way); "
-                             "default the first two")
+                             "CEC 2006 problems (ridecli.bench_optimisers; only this way), "
+                             "or the Dask executor against local processes "
+                             "(ridecli.bench_dask; only this way); default the first two")
     parser.add_argument("--seeds", type=int, default=10, help="seeds of the optimiser section")
     parser.add_argument("--workers", type=int, default=1,
                         help="processes of the optimiser section")
@@ -292,6 +293,11 @@ def main():
         from ridecli.bench_optimisers import benchmark
 
         print(benchmark(seeds=arguments.seeds, workers=arguments.workers).table())
+        return
+    if arguments.only == "dask":
+        from ridecli.bench_dask import run as dask_run
+
+        dask_run()
         return
     if arguments.only != "startup":
         run(arguments.baseline_seconds, arguments.repeats, optimise=not arguments.no_optimise)
