@@ -16,6 +16,7 @@ from ridecli.responses import (
     standard_error,
     time_profiles,
 )
+from ridecli.studies import speed_tasks
 from ridecli.studies.records import (
     descriptions_of_keys,
     one_measured_road,
@@ -124,12 +125,12 @@ def compare_damping(setup, stroke=None, reference=None):
         vehicle, stroke.amplitude, stroke.frequency)
     dampers = list(eq8_coefficients)
     profiles = time_profiles([vehicle], road, settings, setup.road.dx, setup.road.length)
-    linear = evaluate([vehicle, eq8_vehicle], road, replace(settings, damping="equivalent"),
-                      profiles=profiles)
+    linear, nonlinear = speed_tasks.evaluate_all(setup, [
+        ([vehicle, eq8_vehicle], replace(settings, damping="equivalent"), {"profiles": profiles}),
+        ([vehicle], settings, {"profiles": profiles})], road)
     statlin = evaluate([vehicle], road, replace(settings, method="statlin"))
     exact = evaluate([vehicle], road, replace(settings, method="frequency",
                                               damping="equivalent"))
-    nonlinear = evaluate([vehicle], road, settings, profiles=profiles)
     samples = {
         "nonlinear": _single(nonlinear, 0),
         "equivalent": _single(linear, 0),

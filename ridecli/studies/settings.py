@@ -28,8 +28,9 @@ EXECUTION = {"executor": "run.executor", "scheduler": "run.scheduler"}
 SETTINGS = {
     "simulate": {**_INPUTS, **_RUN},
     "compare-damping": {**_INPUTS, **{name: _RUN[name] for name in (
-        "speeds", "duration", "transient", "time_step", "seed", "realisations")}},
-    "sweep": {**_INPUTS, **_RUN},
+        "speeds", "duration", "transient", "time_step", "seed", "realisations")},
+        **EXECUTION},
+    "sweep": {**_INPUTS, **_RUN, **EXECUTION},
     "optimise": {
         "algo": RECORDED, **_INPUTS, "run": RECORDED,
         "speeds": "optimise.objective.speeds", "objective": "optimise.objective.mode",

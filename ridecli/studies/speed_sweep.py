@@ -8,10 +8,10 @@ import numpy as np
 from ridecli import config as configuration
 from ridecli.errors import ConfigError
 from ridecli.responses import (
-    evaluate,
     standard_error,
     unit_of,
 )
+from ridecli.studies import speed_tasks
 from ridecli.studies.comparison import paired_ratio
 from ridecli.studies.problem import TERMS
 from ridecli.studies.records import (
@@ -106,8 +106,8 @@ def sweep(setup, design=None, psd_speed=None):
     notes = []
     if settings.method == "time":
         settings = one_measured_road(setup, settings, notes)
-    evaluation = evaluate(vehicles, road, settings, dx=setup.road.dx, length=setup.road.length,
-                          spectra=True)
+    (evaluation,) = speed_tasks.evaluate_all(setup, [(vehicles, settings, {
+        "dx": setup.road.dx, "length": setup.road.length, "spectra": True})], road)
     speeds_kmh = evaluation.speeds_kmh
     chosen = _psd_speed(speeds_kmh, psd_speed)
     realisations = evaluation.info.get("realisations", 1)

@@ -119,6 +119,17 @@ def test_pareto_and_sensitivity_on_two_workers_are_the_serial_runs_to_the_bit(cl
     assert _json(from_environment) == _json(ride(*morris))
 
 
+def test_sweep_and_compare_damping_spread_by_speed_are_the_serial_runs_to_the_bit(cluster):
+    """Every speed a task of its own (speed_tasks.py): the same roads, the same values."""
+    runs = [["sweep", *QUARTER, "--speeds", "40:100:20", "--realisations", "2", *SHORT],
+            ["compare-damping", *QUARTER, "--speeds", "40,80", "--realisations", "2", *SHORT]]
+    for arguments in runs:
+        serial = _json(ride(*arguments, "--json"))
+        assert _json(ride(*arguments, "--scheduler", cluster.address, "--json")) == serial
+    local = _json(ride(*runs[0], "--executor", "processes", "--json"))  # the same rows
+    assert local == _json(ride(*runs[0], "--json"))
+
+
 def test_a_worker_killed_mid_run_changes_no_bit(cluster):
     """SIGKILL a worker while the scheduler has tasks of the run on it: they run again on
     the other worker and the result is the serial one."""
