@@ -72,6 +72,15 @@ def _resumed(command, directory, manifest, values, fields=()):
                                 fields)
 
 
+def _with_execution(command, setup, executor, scheduler):
+    """A resumed run's setup with the executor given beside ``resume`` (which may change it:
+    no result depends on it)."""
+    from ridecli.studies import execution
+
+    return execution.resumed(setup, settings.execution_overrides(
+        command, {"executor": executor, "scheduler": scheduler}))
+
+
 def _written(directory, run, write):
     """``run(directory)``'s result, written by ``write(result, directory)`` when a directory
     is given, which is claimed (created, locked) for the run, as ``--out``."""
@@ -169,7 +178,7 @@ def simulate(vehicle=None, road=None, speeds=None, method=None, damping=None,
 
 def compare_damping(vehicle=None, road=None, speeds=None, realisations=None, seed=None,
                     duration=None, transient=None, time_step=None, equivalent_at=None,
-                    reference=None, run=None, overrides=()):
+                    reference=None, run=None, overrides=(), executor=None, scheduler=None):
     """``ride compare-damping``: nonlinear dampers against their linear equivalents.
 
     Parameters
@@ -181,6 +190,9 @@ def compare_damping(vehicle=None, road=None, speeds=None, realisations=None, see
         ``{"amplitude": 0.01, "frequency": 1.5}`` [m], [Hz].
     reference : path, optional
         CSV of measured seat aw (``speed [km/h]``, ``aw_seat [m/s^2]``).
+    executor, scheduler : str, optional
+        Where batches are evaluated (``--executor serial|processes|dask``, ``--scheduler
+        ADDRESS``); the results do not depend on it.
 
     Returns
     -------
@@ -188,7 +200,8 @@ def compare_damping(vehicle=None, road=None, speeds=None, realisations=None, see
     """
     setup = _setup("compare-damping", {"vehicle": vehicle, "road": road, "run": run},
                    dict(speeds=speeds, duration=duration, transient=transient,
-                        time_step=time_step, seed=seed, realisations=realisations),
+                        time_step=time_step, seed=seed, realisations=realisations,
+                        executor=executor, scheduler=scheduler),
                    overrides, run_defaults=studies.SWEEP_DEFAULTS)
     stroke = equivalent_at
     if isinstance(stroke, dict):
@@ -200,7 +213,7 @@ def compare_damping(vehicle=None, road=None, speeds=None, realisations=None, see
 
 def sweep(vehicle=None, road=None, design=None, speeds=None, method=None, damping=None,
           realisations=None, seed=None, duration=None, transient=None, time_step=None,
-          psd_speed=None, run=None, overrides=()):
+          psd_speed=None, run=None, overrides=(), executor=None, scheduler=None):
     """``ride sweep``: the original design, and ``design`` (a vehicle YAML) if given, at every
     speed over the same roads (Table 4).
 
@@ -210,6 +223,9 @@ def sweep(vehicle=None, road=None, design=None, speeds=None, method=None, dampin
         The compared design, e.g. a ``best-pso.yaml`` of ``ride optimise``.
     psd_speed : float, optional
         Speed of the seat PSD [km/h].
+    executor, scheduler : str, optional
+        Where batches are evaluated (``--executor serial|processes|dask``, ``--scheduler
+        ADDRESS``); the results do not depend on it.
 
     Returns
     -------
@@ -218,25 +234,28 @@ def sweep(vehicle=None, road=None, design=None, speeds=None, method=None, dampin
     setup = _setup("sweep", {"vehicle": vehicle, "road": road, "run": run},
                    dict(speeds=speeds, duration=duration, transient=transient,
                         time_step=time_step, seed=seed, realisations=realisations,
-                        method=method, damping=damping),
+                        method=method, damping=damping, executor=executor,
+                        scheduler=scheduler),
                    overrides, run_defaults=studies.SWEEP_DEFAULTS)
     return studies.sweep(setup, design, psd_speed)
 
 
 def _optimise_setup(config, vehicle, road, run, speeds=None, method=None, objective=None,
                     realisations=None, budget=None, final_realisations=None, workers=None,
-                    seed=None, overrides=()):
+                    seed=None, overrides=(), executor=None, scheduler=None):
     """The setup of ``ride optimise`` with its options as the command line labels them."""
     return _setup("optimise", {"vehicle": vehicle, "road": road, "run": run, "optimise": config},
                   dict(speeds=speeds, objective=objective, method=method,
                        realisations=realisations, budget=budget,
-                       final_realisations=final_realisations, workers=workers, seed=seed),
+                       final_realisations=final_realisations, workers=workers, seed=seed,
+                       executor=executor, scheduler=scheduler),
                   overrides)
 
 
 def optimise(algo="all", budget=None, seed=None, config=None, vehicle=None, road=None,
              run=None, speeds=None, method=None, objective=None, realisations=None,
-             final_realisations=None, workers=None, overrides=()):
+             final_realisations=None, workers=None, overrides=(), executor=None,
+             scheduler=None):
     """``ride optimise``: eq. (22) over the optimise config's variables, each algorithm at the
     same budget, then the time-domain check of every best design.
 
@@ -252,6 +271,9 @@ def optimise(algo="all", budget=None, seed=None, config=None, vehicle=None, road
     method, objective, realisations, final_realisations, workers, speeds : optional
         As ``ride optimise``'s ``--method`` (statlin or time), ``--objective`` (normalised or
         raw), ...
+    executor, scheduler : str, optional
+        Where batches are evaluated (``--executor serial|processes|dask``, ``--scheduler
+        ADDRESS``); the results do not depend on it.
 
     Returns
     -------
@@ -265,14 +287,15 @@ def optimise(algo="all", budget=None, seed=None, config=None, vehicle=None, road
     except ValueError as error:
         raise ConfigError(f"algo {algo!r:.40}: {error}") from None
     setup = _optimise_setup(config, vehicle, road, run, speeds, method, objective,
-                            realisations, budget, final_realisations, workers, seed, overrides)
+                            realisations, budget, final_realisations, workers, seed, overrides,
+                            executor, scheduler)
     return optimisation.optimise(setup, names)
 
 
 def pareto(config=None, objectives=None, budget=None, seed=None, vehicle=None, road=None,
            run=None, speeds=None, method=None, damping=None, realisations=None,
            population=None, algorithm=None, workers=None, compare=(), overrides=(),
-           out=None, resume=None):
+           out=None, resume=None, executor=None, scheduler=None):
     """``ride pareto``: the front of nondominated feasible designs by NSGA-II (NSGA-III for
     three or more objectives), with every evaluation, the knee and the extremes.
 
@@ -294,7 +317,11 @@ def pareto(config=None, objectives=None, budget=None, seed=None, vehicle=None, r
         every generation while the run lasts.
     resume : path, optional
         The directory of an interrupted run: continue it there (``--resume``); every setting
-        comes from its record, so no other argument but ``compare`` may be given.
+        comes from its record, so no other argument but ``compare`` (and ``executor``,
+        ``scheduler``) may be given.
+    executor, scheduler : str, optional
+        Where batches are evaluated (``--executor serial|processes|dask``, ``--scheduler
+        ADDRESS``); the results do not depend on it.
 
     Returns
     -------
@@ -314,9 +341,11 @@ def pareto(config=None, objectives=None, budget=None, seed=None, vehicle=None, r
             "out": out})
         setup = studies.load_resolved(record["config"], f"{resume}/{study.MANIFEST}",
                                       (*sections, "pareto"))
+        setup = _with_execution("pareto", setup, executor, scheduler)
         out = resume
     else:
-        setup = _setup("pareto", {**sections, "pareto": config}, values, overrides)
+        setup = _setup("pareto", {**sections, "pareto": config},
+                       {**values, "executor": executor, "scheduler": scheduler}, overrides)
     return _written(out, lambda directory: study.pareto(setup, directory, resume is not None,
                                                         compare=compare), study.write_outputs)
 
@@ -402,7 +431,8 @@ def suspension_problem(config=None, vehicle=None, road=None, run=None, method=No
 
 
 def sensitivity(method="sobol", samples=None, seed=None, config=None, vehicle=None, road=None,
-                run=None, design=None, overrides=(), out=None, resume=None):
+                run=None, design=None, overrides=(), out=None, resume=None, executor=None,
+                scheduler=None):
     """``ride sensitivity``: global sensitivity of the eq. (22) terms to the optimise config's
     variables over their bounds.
 
@@ -428,7 +458,11 @@ def sensitivity(method="sobol", samples=None, seed=None, config=None, vehicle=No
         after every tenth of the sample while the run lasts.
     resume : path, optional
         The directory of an interrupted run: continue it there (``--resume``); every setting
-        comes from its record, so no other argument may be given.
+        comes from its record, so no other argument (but ``executor``, ``scheduler``) may be
+        given.
+    executor, scheduler : str, optional
+        Where batches are evaluated (``--executor serial|processes|dask``, ``--scheduler
+        ADDRESS``); the results do not depend on it.
 
     Returns
     -------
@@ -446,11 +480,12 @@ def sensitivity(method="sobol", samples=None, seed=None, config=None, vehicle=No
                    and "pareto" in record["config"] else "optimise")
         setup = studies.load_resolved(record["config"], f"{resume}/{study.MANIFEST}",
                                       (*sections, section))
+        setup = _with_execution("sensitivity", setup, executor, scheduler)
         method, samples, design, out = (record["method"], record["samples"],
                                         record.get("design"), resume)
     else:
         setup = _setup("sensitivity", {**sections, configuration.study_section(config): config},
-                       dict(seed=seed), overrides)
+                       dict(seed=seed, executor=executor, scheduler=scheduler), overrides)
     return _written(out, lambda directory: study.sensitivity(
         setup, method, _integer(samples), design, directory=directory,
         resume=resume is not None), study.write_outputs)
