@@ -10,6 +10,8 @@ executor's claim is exactly that it does not change a bit of it.
 import contextlib
 import json
 import os
+import re
+import shlex
 import signal
 import socket
 import subprocess
@@ -177,6 +179,41 @@ def test_a_lost_scheduler_ends_the_run_in_one_line_and_resume_continues_here(clu
     resumed = ride("optimise", "--resume", run, "--executor", "serial", "--json")
     serial = ride("optimise", *OPTIMISE, "--budget", "4000", "--json")
     assert _json(resumed)["rows"] == _json(serial)["rows"]
+
+
+def _readme_cluster_commands():
+    """The ``ride`` lines of README's "Running on a cluster" that name its scheduler, as
+    (environment, arguments)."""
+    text = (ROOT / "README.md").read_text().split("### Running on a cluster", 1)[1]
+    block = re.search(r"^```console\n(.*?)^```$", text, flags=re.S | re.M).group(1)
+    commands = []
+    for line in block.splitlines():
+        line = line.split("#")[0].strip()
+        if EXAMPLE in line and "ride " in line:
+            words = shlex.split(line)
+            environment = dict(word.split("=", 1) for word in words[:words.index("ride")])
+            commands.append((environment, words[words.index("ride") + 1:]))
+    assert len(commands) == 2, block  # a parsing slip, not a pass
+    return commands
+
+
+#: The scheduler's address in README's examples, replaced by the test cluster's.
+EXAMPLE = "tcp://head-node:8786"
+
+#: Small budgets for README's commands, as tests/cli/test_cli.py gives its examples.
+QUICK = {"sweep": [*SHORT, "--realisations", "2", "--speeds", "40,80"],
+         "reproduce": ["--quick", "--budget", "60", "--realisations", "2"]}
+
+
+def test_readme_cluster_examples_run_on_a_scheduler(cluster, tmp_path):
+    for environment, arguments in _readme_cluster_commands():
+        environment = {key: value.replace(EXAMPLE, cluster.address)
+                       for key, value in environment.items()}
+        arguments = [word.replace(EXAMPLE, cluster.address) for word in arguments]
+        if arguments[0] == "reproduce":
+            arguments += ["--out", str(tmp_path / "paper")]
+        result = ride(*arguments, *QUICK[arguments[0]], env=environment)
+        assert result.returncode == 0, result.stderr
 
 
 def test_dask_asked_for_without_it_installed_is_one_line(monkeypatch):
