@@ -5,10 +5,11 @@ The problem is sent once to every worker, by a worker plugin (:class:`ProblemPlu
 scheduler keeps it and installs it on each worker that joins later, a replacement of a lost
 one included, which also loads the compiled kernel there before its first task. A batch is
 split into tasks of at least :data:`MINIMUM_TASK` designs (so a design's value is the serial
-run's, see :mod:`ridecli.algorithms.executors`), gathered in order. A worker lost mid-batch
-costs nothing but time: the scheduler runs its tasks again on the others. A scheduler lost
-mid-batch ends the run with a :class:`~ridecli.errors.RideError`; the study's checkpoints keep
-every finished iteration.
+run's, see :mod:`ridecli.algorithms.executors`), gathered in order; a batch of one design
+(DIRECT's single points) is evaluated in this process, as the serial run does. A worker
+lost mid-batch costs nothing but time: the scheduler runs its tasks again on the others. A
+scheduler lost mid-batch ends the run with a :class:`~ridecli.errors.RideError`; the study's
+checkpoints keep every finished iteration.
 
 Imported only when ``executor: dask`` is chosen: it imports ``distributed``.
 """
@@ -20,7 +21,7 @@ import os
 import uuid
 
 import numpy as np
-from distributed import Client, LocalCluster, WorkerPlugin
+from distributed import Client, KilledWorker, LocalCluster, WorkerPlugin
 
 from ridecli.algorithms.executors import concatenate
 from ridecli.errors import RideError
@@ -117,12 +118,19 @@ class DaskExecutor:
             self.client = Client(address, timeout=CONNECT_SECONDS, set_as_default=False)
         except (OSError, TimeoutError) as error:
             self.close()
-            raise RideError(f"--scheduler {scheduler}: no dask scheduler answers there "
-                            f"within {CONNECT_SECONDS} s ({type(error).__name__})") from None
-        self.client.register_plugin(ProblemPlugin(self.name, problem), name=self.name)
+            raise RideError(f"dask scheduler {scheduler}: no answer within {CONNECT_SECONDS} "
+                            f"s ({type(error).__name__}); start it, give another --scheduler, "
+                            "or --executor serial") from None
+        try:
+            self.client.register_plugin(ProblemPlugin(self.name, problem), name=self.name)
+        except Exception as error:  # noqa: BLE001 - any failure of a worker to take it
+            self.close()
+            raise RideError(f"the dask workers {self._where()} cannot take the problem "
+                            f"({type(error).__name__}: {error}); every worker needs ride "
+                            "installed, in the version of this run") from None
 
     def threads(self):
-        """Worker threads of the cluster now (at least one, so a batch is never empty)."""
+        """Worker threads of the cluster now (0 while it has no worker)."""
         return sum(self.client.nthreads().values())
 
     def evaluate(self, problem, designs):
@@ -136,6 +144,8 @@ class DaskExecutor:
         if problem is not self.problem:
             raise ValueError("this cluster was given another problem")
         designs = np.atleast_2d(designs)
+        if len(designs) < MINIMUM_TASK:  # DIRECT's single points: one design, here
+            return problem.evaluate(designs)
         try:
             parts = chunks(designs, self.threads())
             futures = self.client.map(evaluate_chunk, [self.name] * len(parts), parts,
@@ -143,14 +153,21 @@ class DaskExecutor:
             return concatenate(self.client.gather(futures))
         except RideError:
             raise
+        except KilledWorker:
+            raise RideError(f"a task killed each dask worker {self._where()} that ran it "
+                            "(out of memory?); with --out the checkpoints keep every finished "
+                            "iteration") from None
         except Exception as error:
             if self.client.status == "running" and not _lost(error):
                 raise
-            where = self.scheduler or "of the local cluster"
-            raise RideError(f"the dask scheduler {where} went away mid-run "
-                            f"({type(error).__name__}); the checkpoints keep every finished "
-                            "iteration: continue with --resume (another --scheduler, or "
-                            "--executor serial)") from None
+            raise RideError(f"the dask scheduler {self._where()} went away mid-run "
+                            f"({type(error).__name__}); with --out the checkpoints keep every "
+                            "finished iteration: continue with --resume and another "
+                            "--scheduler, or --executor serial") from None
+
+    def _where(self):
+        """The cluster, as messages name it."""
+        return f"at {self.scheduler}" if self.scheduler else "of the local cluster"
 
     def close(self, abort=False):
         """Forget the problem on the workers, disconnect, stop a local cluster. ``abort``

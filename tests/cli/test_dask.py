@@ -216,6 +216,18 @@ def test_readme_cluster_examples_run_on_a_scheduler(cluster, tmp_path):
         assert result.returncode == 0, result.stderr
 
 
+def test_a_scheduler_that_does_not_answer_is_one_line(monkeypatch):
+    from ridecli.algorithms import dask_executor
+
+    monkeypatch.setattr(dask_executor, "CONNECT_SECONDS", 1)  # nobody listens: no need to wait
+    address = f"tcp://127.0.0.1:{_free_port()}"
+    result = ride("pareto", *PARETO, "--scheduler", address)
+    assert result.returncode == 1
+    assert result.stderr.strip() == (
+        f"error: dask scheduler {address}: no answer within 1 s (OSError); start it, give "
+        "another --scheduler, or --executor serial")
+
+
 def test_dask_asked_for_without_it_installed_is_one_line(monkeypatch):
     monkeypatch.setitem(sys.modules, "distributed", None)  # import distributed fails
     monkeypatch.delitem(sys.modules, "ridecli.algorithms.dask_executor", raising=False)
