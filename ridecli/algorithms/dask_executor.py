@@ -170,8 +170,11 @@ class DaskExecutor:
         return f"at {self.scheduler}" if self.scheduler else "of the local cluster"
 
     def close(self, abort=False):
-        """Forget the problem on the workers, disconnect, stop a local cluster. ``abort``
-        (an interrupted run) changes nothing here: pending tasks are cancelled either way."""
+        """Forget the problem on the workers, disconnect, stop a local cluster (pending tasks
+        are cancelled). ``abort``: the run was interrupted mid-gather, whose cancelled wait
+        the client's event loop would report as a stray traceback: that report is dropped."""
+        if abort:
+            logging.getLogger("asyncio").setLevel(logging.CRITICAL)
         client = getattr(self, "client", None)
         if client is not None:
             try:

@@ -216,6 +216,19 @@ def test_readme_cluster_examples_run_on_a_scheduler(cluster, tmp_path):
         assert result.returncode == 0, result.stderr
 
 
+def test_ctrl_c_on_a_local_cluster_exits_130_in_one_line(tmp_path):
+    """Ctrl-C mid-run stops the local cluster and says how to continue, nothing else."""
+    from conftest import interrupt_when
+
+    run = tmp_path / "run"
+    code, stderr = interrupt_when(["pareto", *PARETO[:-4], "--budget", "100000", "--executor",
+                                   "dask", "--out", run], run / "pareto-checkpoint.npz")
+    assert code == 130, stderr
+    assert stderr.strip().splitlines() == [
+        f"interrupted: the checkpoint in {run} keeps every finished generation; continue "
+        f"with: ride pareto --resume {run}"]
+
+
 def test_a_scheduler_that_does_not_answer_is_one_line(monkeypatch):
     from ridecli.algorithms import dask_executor
 
