@@ -274,7 +274,8 @@ class Executor(StrEnum):
 
 
 ExecutorOption = option(Executor, "--executor", "serial (this process), processes (--workers "
-    "local processes) or dask (a Dask cluster: --scheduler's, else one on this machine); "
+    "local processes, else one per core) or dask (a Dask cluster: --scheduler's, else one on "
+    "this machine); "
     "the results are the same to the bit. Default: processes with --workers > 1, dask with "
     "--scheduler, else serial.", "Run settings")
 SchedulerOption = Annotated[str | None, typer.Option(
