@@ -298,3 +298,23 @@ DamperMaxVelocityOption = option(float, "--max-velocity", "Half-width of the vel
     "drawn [m/s]. Default: 1.", "Run settings", "M/S")
 DamperPlotOutOption = option(Path, "--out", "Directory for dampers.png, dampers.csv (the force "
     "table) and dampers.json.", "Output", "DIR")
+
+# --executor, --scheduler (optimise, pareto, sensitivity, reproduce, sweep, compare-damping)
+class Executor(StrEnum):
+    """Where batches of designs are evaluated."""
+
+    serial = "serial"
+    processes = "processes"
+    dask = "dask"
+
+
+ExecutorOption = option(Executor, "--executor", "serial (this process), processes (--workers "
+    "local processes, else one per core) or dask (a Dask cluster: --scheduler's, else one on "
+    "this machine); "
+    "the results are the same to the bit. Default: processes with --workers > 1, dask with "
+    "--scheduler, else serial.", "Run settings")
+SchedulerOption = Annotated[str | None, typer.Option(
+    "--scheduler", envvar="RIDE_SCHEDULER", show_envvar=True, show_default=False,
+    help=help_text("Address of a running Dask scheduler, e.g. tcp://head-node:8786 (implies "
+                   "--executor dask). Default: none."), rich_help_panel="Run settings",
+    metavar="ADDRESS")]
