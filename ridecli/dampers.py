@@ -155,30 +155,50 @@ class PowerLawDamper:
         ``E[p(|v|)] = (2 sigma^2)^(c3/2) Gamma((c3+1)/2, t_b)/sqrt(pi)
         + v_bleed^(c3-1) sqrt(2/pi) sigma (1 - exp(-t_b))``.
         """
-        from scipy import special
-
-        sigma = np.asarray(sigma, dtype=float)
-        c3, vb = self.c3, self.v_bleed
-        # no motion (sigma -> 0, e.g. a flat road): inside the bleed band, E[p'] = v_bleed^(c3-1)
-        # and E[p] = 0; below 1e-150 m/s 2 sigma^2 would underflow, so the limit is used there
-        still = sigma < 1e-150
-        sigma = np.where(still, 1.0, sigma) if vb > 0.0 else np.maximum(sigma, 1e-150)
-        tb = vb**2 / (2.0 * sigma**2)
-        two_var = 2.0 * sigma**2
-        slope = c3 * two_var ** ((c3 - 1.0) / 2.0) * _upper_gamma(c3 / 2.0, tb) / _SQRT_PI
-        mean_profile = two_var ** (c3 / 2.0) * _upper_gamma((c3 + 1.0) / 2.0, tb) / _SQRT_PI
-        if vb > 0.0:
-            slope = slope + vb ** (c3 - 1.0) * special.erf(np.sqrt(tb))
-            mean_profile = mean_profile + vb ** (c3 - 1.0) * np.sqrt(2.0 / np.pi) * sigma * (
-                -np.expm1(-tb)
-            )
-            slope = np.where(still, vb ** (c3 - 1.0), slope)
-            mean_profile = np.where(still, 0.0, mean_profile)
-        return self.c1 * self.c2 * slope, self.c1 * mean_profile
+        return power_law_linearisation(self.c1, self.c2, self.c3, self.v_bleed, sigma)
 
     def kernel_parameters(self):
         """Return ``(code, parameters)`` for the time-domain kernel."""
         return KERNEL_POWER, np.array([self.c1, self.c2, self.c3, self.v_bleed])
+
+
+def power_law_linearisation(c1, c2, c3, v_bleed, sigma):
+    """:meth:`PowerLawDamper.gaussian_linearisation` elementwise over arrays of laws.
+
+    Parameters
+    ----------
+    c1, c2, c3, v_bleed : float or ndarray
+        The laws' parameters (as :class:`PowerLawDamper`'s, already valid) [N/(m/s)^c3], [-],
+        [-], [m/s].
+    sigma : float or ndarray
+        RMS velocity of each law [m/s]; all five broadcast together.
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        ``E[dF/dv]`` [N s/m] and ``E[F]`` [N].
+    """
+    from scipy import special
+
+    sigma = np.asarray(sigma, dtype=float)
+    c3, vb = np.asarray(c3, dtype=float), np.asarray(v_bleed, dtype=float)
+    bleed = vb > 0.0
+    # no motion (sigma -> 0, e.g. a flat road): inside the bleed band, E[p'] = v_bleed^(c3-1)
+    # and E[p] = 0; below 1e-150 m/s 2 sigma^2 would underflow, so the limit is used there
+    still = sigma < 1e-150
+    sigma = np.where(bleed, np.where(still, 1.0, sigma), np.maximum(sigma, 1e-150))
+    tb = vb**2 / (2.0 * sigma**2)
+    two_var = 2.0 * sigma**2
+    slope = c3 * two_var ** ((c3 - 1.0) / 2.0) * _upper_gamma(c3 / 2.0, tb) / _SQRT_PI
+    mean_profile = two_var ** (c3 / 2.0) * _upper_gamma((c3 + 1.0) / 2.0, tb) / _SQRT_PI
+    with np.errstate(divide="ignore", invalid="ignore"):  # 0^(c3-1) of a law without bleed
+        band = vb ** (c3 - 1.0)
+        slope = slope + np.where(bleed, band * special.erf(np.sqrt(tb)), 0.0)
+        mean_profile = mean_profile + np.where(
+            bleed, band * np.sqrt(2.0 / np.pi) * sigma * (-np.expm1(-tb)), 0.0)
+    slope = np.where(still & bleed, band, slope)
+    mean_profile = np.where(still & bleed, 0.0, mean_profile)
+    return c1 * c2 * slope, c1 * mean_profile
 
 
 @dataclass(frozen=True)

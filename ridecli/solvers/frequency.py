@@ -222,11 +222,19 @@ def solve(batch, road, damping=None, grid=FrequencyGrid(), nodes=None, phase=del
     forcing = road_stiffness[:, None] + 1j * omega[None, :, None, None] * road_damping[:, None]
     rhs = np.einsum("bfnr,bfr->bfn", forcing, phase)
     coordinates = np.linalg.solve(dynamic, rhs[..., None])[..., 0]
-    deflection = (np.einsum("bfn,bln->bfl", coordinates, batch.geometry)
-                  - np.einsum("bfr,blr->bfl", phase, batch.road_selection))
-    occupant = -(omega**2)[None, :] * np.einsum("bfn,bn->bf", coordinates, batch.occupant_row)
     psd = temporal_psd(road, frequency[None, :], batch.speed[:, None])
-    return LinearSolution(frequency, weights, psd, coordinates, deflection, occupant, grid.f_high)
+    return linear_solution(batch, frequency, weights, coordinates, phase, psd, grid.f_high)
+
+
+def linear_solution(batch, frequency, weights, coordinates, phase, psd, f_high):
+    """The :class:`LinearSolution` of coordinates ``Z`` (B, nf, n) with the road inputs'
+    ``phase`` (B, nf, r) and the road PSD (B, nf) [m^2/Hz] on nodes ``frequency`` [Hz]."""
+    omega = 2 * np.pi * frequency
+    # matrix products of each system: einsum is 10-20 times slower on complex arrays
+    deflection = (coordinates @ batch.geometry.transpose(0, 2, 1)
+                  - phase @ batch.road_selection.transpose(0, 2, 1))
+    occupant = -(omega**2)[None, :] * (coordinates @ batch.occupant_row[:, :, None])[..., 0]
+    return LinearSolution(frequency, weights, psd, coordinates, deflection, occupant, f_high)
 
 
 def damper_velocity_std(solution, links):

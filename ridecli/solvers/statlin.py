@@ -14,8 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ridecli.dampers import PowerLawDamper, power_law_linearisation
 from ridecli.errors import SimulationError
-from ridecli.solvers import frequency
+from ridecli.solvers import frequency, low_rank
 
 #: RMS damper velocity at which the iteration starts (a typical suspension velocity) [m/s].
 START_VELOCITY = 0.1
@@ -38,8 +39,24 @@ class StatlinSettings:
     grid: frequency.FrequencyGrid = frequency.FrequencyGrid()
 
 
-def _linearise(batch, sigma):
-    """``c_eq`` and mean force of every nonlinear damper, (B, m) each: [N s/m], [N]."""
+def _power_laws(batch):
+    """The parameters ``c1, c2, c3, v_bleed`` (each (B, m)) of a batch whose nonlinear
+    dampers are all power laws, else None."""
+    if not all(isinstance(law, PowerLawDamper) for laws in batch.laws for law in laws):
+        return None
+    values = np.array([[(law.c1, law.c2, law.c3, law.v_bleed) for law in laws]
+                       for laws in batch.laws], dtype=float).reshape(batch.size, -1, 4)
+    return tuple(np.moveaxis(values, 2, 0))
+
+
+def _linearise(batch, sigma, power_laws=None):
+    """``c_eq`` and mean force of every nonlinear damper, (B, m) each: [N s/m], [N].
+
+    ``power_laws``: :func:`_power_laws` of the batch, to evaluate every law at once (the
+    same arithmetic as each law's own, elementwise).
+    """
+    if power_laws is not None:
+        return power_law_linearisation(*power_laws, sigma)
     c_eq = np.empty(sigma.shape)
     mean = np.empty(sigma.shape)
     for b, laws in enumerate(batch.laws):
@@ -70,7 +87,9 @@ def solve(batch, road, settings=StatlinSettings(), nodes=None):
     """Statistically linearised stationary solution of every system of a batch.
 
     Each system iterates until its own coefficients have converged and is then frozen, so a
-    system's result does not depend on the other systems of its batch (given ``nodes``).
+    system's result does not depend on the other systems of its batch (given ``nodes``). The
+    linear solutions of the iterations are low-rank updates of the start model's
+    (:mod:`ridecli.solvers.low_rank`).
 
     Parameters
     ----------
@@ -90,23 +109,26 @@ def solve(batch, road, settings=StatlinSettings(), nodes=None):
     """
     links = list(batch.nonlinear)
     damping = batch.damping.copy()
+    power_laws = _power_laws(batch)
     # initial guess: the coefficients at a typical suspension velocity of 0.1 m/s RMS
-    c_eq, mean_force = _linearise(batch, np.full((batch.size, len(links)), START_VELOCITY))
+    c_eq, mean_force = _linearise(batch, np.full((batch.size, len(links)), START_VELOCITY),
+                                  power_laws)
     damping[:, links] = c_eq
     if nodes is None:
         nodes = frequency.batch_quadrature(batch, damping, settings.grid)
+    if not links:
+        solution = frequency.solve(batch, road, damping, settings.grid, nodes=nodes)
+        info = {"c_eq": c_eq, "mean_force": mean_force, "sigma_v": np.zeros((batch.size, 0)),
+                "mean_deflection": static_offset(batch, mean_force), "iterations": 1}
+        return solution, info
+    solver = low_rank.solver(batch, road, damping, nodes, settings.grid.f_high)
     previous = None
-    sigma = np.zeros((batch.size, len(links)))
     active = np.ones(batch.size, dtype=bool)
     iterations = 0
     while iterations < settings.max_iterations:
         iterations += 1
-        damping[:, links] = c_eq
-        solution = frequency.solve(batch, road, damping, nodes=nodes)
-        if not links:
-            break
-        sigma = frequency.damper_velocity_std(solution, links)
-        target, mean_force = _linearise(batch, sigma)
+        sigma = solver.velocity_std(c_eq)
+        target, mean_force = _linearise(batch, sigma, power_laws)
         converged = np.max(np.abs(np.log(target / c_eq)), axis=1) < settings.tolerance
         active &= ~converged  # a converged system keeps its coefficients from now on
         if not active.any():
@@ -123,15 +145,14 @@ def solve(batch, road, settings=StatlinSettings(), nodes=None):
             f"(a damper law far from linear over the velocities it meets, or a non-finite "
             f"solution): check the damper parameters (c1, c3) or use method time"
         )
-    mean_deflection = static_offset(batch, mean_force)
     info = {
         "c_eq": c_eq,
         "mean_force": mean_force,
         "sigma_v": sigma,
-        "mean_deflection": mean_deflection,
+        "mean_deflection": static_offset(batch, mean_force),
         "iterations": iterations,
     }
-    return solution, info
+    return solver.solution(c_eq), info
 
 
 def static_offset(batch, mean_force):

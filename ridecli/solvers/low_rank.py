@@ -1,0 +1,306 @@
+"""Frequency responses of a batch whose nonlinear links' damping changes from iteration to
+iteration (statistical linearisation): the start model solved once by its modes, each change
+of the coefficients applied as a low-rank update.
+
+With the nonlinear links' coefficients at the start, ``c_0``, the dynamic matrix is
+``D_0(w) = K - w^2 M + i w C_0`` (``frequency``'s module docstring). A change ``dc`` of the
+coefficients of the m nonlinear links, whose deflections are ``U^T z`` (``U = G_nl^T``,
+n x m), gives ``D = D_0 + U W U^T`` and the road forcing ``r = r_0 + U W b`` with
+``W = i w diag(dc)`` and ``b = E_nl e(w)`` (the links' road inputs). Then
+(Sherman-Morrison-Woodbury, in the form without ``W^-1``) the links' coordinate deflections
+``X = U^T z`` solve the m x m system
+
+    (I + S W) X = a + S W b,   S = U^T D_0^-1 U,  a = U^T D_0^-1 r_0,
+
+and the coordinates are ``z = z_0 - Y W (X - b)`` with ``z_0 = D_0^-1 r_0``, ``Y = D_0^-1 U``.
+``D_0^-1`` comes from the modes of the start model's state matrix
+``A = [[0, I], [-M^-1 K, -M^-1 C_0]] = V diag(lambda) V^-1``:
+``D_0(w)^-1 = V_z diag(1 / (i w - lambda)) V^-1_v M^-1`` (``V_z`` the coordinate rows of V,
+``V^-1_v`` the velocity columns of its inverse), a sum over 2n poles per frequency instead of
+an n x n solve per frequency and iteration (``frequency.solve``, which :class:`DirectSolver`
+keeps for the systems the pole sum does not suit).
+
+The start model is damped (``ridecli.stability.check_damped``), so ``D_0`` is well
+conditioned at every real frequency; a system whose modes are (nearly) defective, which the
+pole sum would resolve poorly, is solved directly (:func:`solver`). On the shipped vehicles
+the two agree to 1e-13 relative (``tests/validation/test_low_rank.py``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ridecli import budget
+from ridecli.road import temporal_psd
+from ridecli.solvers import frequency
+
+#: Largest condition number (Frobenius) of a system's eigenvector matrix for the pole sum; the
+#: sum's relative rounding error grows with it, about ``1e-16`` times it (a system above is
+#: solved directly by ``frequency.solve``). The shipped vehicles' are 88 (quarter car), 393
+#: (truck) and 482 (tandem) at the statlin start, their pole sums within 1e-13 of the direct
+#: solve.
+MAX_CONDITION = 1e6
+
+
+def _state_matrix(mass, stiffness, damping):
+    """``A = [[0, I], [-M^-1 K, -M^-1 C]]`` of every system, (B, 2n, 2n)."""
+    size, n = mass.shape
+    state = np.zeros((size, 2 * n, 2 * n))
+    state[:, :n, n:] = np.eye(n)
+    state[:, n:, :n] = -stiffness / mass[:, :, None]
+    state[:, n:, n:] = -damping / mass[:, :, None]
+    return state
+
+
+def modes(batch, damping):
+    """Poles and the two halves of the modal expansion of ``D(w)^-1``.
+
+    Parameters
+    ----------
+    batch : SystemBatch
+    damping : ndarray (B, L)
+        Link damping [N s/m].
+
+    Returns
+    -------
+    poles : ndarray (B, 2n)
+        Eigenvalues of the state matrix [1/s].
+    right : ndarray (B, n, 2n)
+        Coordinate rows of the eigenvectors, ``V_z``.
+    left : ndarray (B, 2n, n)
+        ``V^-1_v M^-1`` [1/kg].
+    condition : ndarray (B,)
+        Frobenius condition number of each system's eigenvector matrix [-].
+    """
+    stiffness, damping_matrix = batch.matrices(damping)[:2]
+    n = batch.mass.shape[1]
+    poles, vectors = np.linalg.eig(_state_matrix(batch.mass, stiffness, damping_matrix))
+    with np.errstate(all="ignore"):  # a defective system: refused by its condition number
+        inverse = np.linalg.inv(vectors)
+    condition = (np.linalg.norm(vectors, axis=(1, 2)) * np.linalg.norm(inverse, axis=(1, 2)))
+    condition = np.where(np.isfinite(condition), condition, np.inf)
+    return poles, vectors[:, :n, :], inverse[:, :, n:] / batch.mass[:, None, :], condition
+
+
+def well_conditioned(condition):
+    """Which systems the pole sum may solve (eigenvector condition below MAX_CONDITION)."""
+    return condition < MAX_CONDITION
+
+
+def _pole_sum(resolvent, first, second):
+    """``sum_k first[i, k] resolvent[f, k] second[k, j]`` per system, (B, nf, I, J).
+
+    One matrix product per system over the frequencies (never mixing systems, so that a
+    system's values do not depend on its batch).
+    """
+    size, poles = resolvent.shape[0], resolvent.shape[2]
+    rows, columns = first.shape[1], second.shape[2]
+    outer = (first.transpose(0, 2, 1)[:, :, :, None] * second[:, :, None, :])
+    product = resolvent @ outer.reshape(size, poles, rows * columns)
+    return product.reshape(size, -1, rows, columns)
+
+
+class LowRankSolver:
+    """The start model of a batch solved on the quadrature nodes, ready for updates.
+
+    Parameters
+    ----------
+    batch : SystemBatch
+        Assembled with ``damping="nonlinear"``; every system well conditioned
+        (:func:`well_conditioned`).
+    road : road model with ``psd(n)``
+    damping : ndarray (B, L)
+        Link damping of the start model [N s/m].
+    nodes : (ndarray, ndarray)
+        Quadrature nodes [Hz] and weights.
+    f_high : float
+        Last panel edge of the quadrature, where its tail starts [Hz].
+    start_modes : tuple, optional
+        :func:`modes` of ``(batch, damping)`` when already computed.
+    """
+
+    def __init__(self, batch, road, damping, nodes, f_high, start_modes=None):
+        self.batch, self.f_high = batch, f_high
+        links = list(batch.nonlinear)
+        self.start = damping[:, links]
+        self.frequency, self.weights = nodes
+        size, n = batch.mass.shape
+        m, r = len(links), batch.delays.shape[1]
+        # the largest arrays: the (B, nf, 2n) resolvent, modal forcing and amplitudes, the
+        # (B, nf, n + L + r) solution and the (m, m, B, nf) update, 16 bytes each entry,
+        # doubled for temporaries
+        budget.check_memory(
+            "the frequency solution",
+            32.0 * size * self.frequency.size * (8 * n + batch.geometry.shape[1] + r + m * m),
+            f"{size} systems x {self.frequency.size} frequencies x {n} coordinates",
+            "use fewer speeds or designs per run")
+        poles, right, left, _ = start_modes if start_modes is not None else modes(batch, damping)
+        road_stiffness, road_damping = batch.matrices(damping)[2:]
+        self.omega = 2 * np.pi * self.frequency
+        self.phase = frequency.delay_phase(self.omega, batch.delays)  # e(w), (B, nf, r)
+        # 1 / (i w - lambda_k): the start model's poles at each frequency, (B, nf, 2n); matrix
+        # products below, never einsum (10-20 times slower on complex arrays)
+        self.resolvent = 1.0 / (1j * self.omega[None, :, None] - poles[:, None, :])
+        # modal amplitudes of z_0: resolvent x V^-1_v M^-1 (K_r e(w) + C_r i w e(w)), (B, nf, 2n)
+        rate = 1j * self.omega[None, :, None] * self.phase
+        forcing = (self.phase @ (left @ road_stiffness).transpose(0, 2, 1)
+                   + rate @ (left @ road_damping).transpose(0, 2, 1))
+        self.start_amplitudes = self.resolvent * forcing
+        links_geometry = batch.geometry[:, links, :]  # U^T, (B, m, n)
+        self.right = right
+        self.link_forcing = left @ links_geometry.transpose(0, 2, 1)  # V^-1_v M^-1 U, (B, 2n, m)
+        link_modes = links_geometry @ right  # U^T V_z, (B, m, 2n)
+        # the update's arrays unknown-first, (m, B, nf) and (m, m, B, nf): each component
+        # contiguous over the systems and frequencies
+        self.link_road = _components(self.phase @ batch.road_selection[:, links, :]
+                                     .transpose(0, 2, 1))  # b
+        self.start_deflection = _components(self.start_amplitudes
+                                            @ link_modes.transpose(0, 2, 1))  # a
+        self.compliance = np.ascontiguousarray(
+            _pole_sum(self.resolvent, link_modes, self.link_forcing).transpose(2, 3, 0, 1))
+        self.road_psd = temporal_psd(road, self.frequency[None, :], batch.speed[:, None])
+
+    def link_deflection(self, coefficients):
+        """The nonlinear links' coordinate deflections ``X`` and ``W (X - b)``, (m, B, nf).
+
+        Parameters
+        ----------
+        coefficients : ndarray (B, m)
+            The nonlinear links' damping [N s/m].
+        """
+        update = 1j * self.omega * (coefficients - self.start).T[:, :, None]  # W, (m, B, nf)
+        scaled = self.compliance * update[None]  # S W
+        rhs = self.start_deflection + np.sum(scaled * self.link_road[None], axis=1)
+        for j in range(update.shape[0]):
+            scaled[j, j] += 1.0
+        deflection = solve_components(scaled, rhs)
+        return deflection, update * (deflection - self.link_road)
+
+    def velocity_std(self, coefficients):
+        """RMS relative velocity of every nonlinear link, (B, m) [m/s]."""
+        deflection = self.link_deflection(coefficients)[0] - self.link_road
+        velocity = 1j * self.omega * deflection
+        # (B, m, nf) contiguous: each row summed alike whatever the batch
+        density = np.ascontiguousarray((np.abs(velocity) ** 2 * self.road_psd).transpose(1, 0, 2))
+        return np.sqrt(frequency.integrate_spectrum(density, self.frequency, self.weights,
+                                                    self.f_high))
+
+    def solution(self, coefficients):
+        """The full :class:`frequency.LinearSolution` with the links at ``coefficients``.
+
+        ``z = D_0^-1 (r_0 - U W (X - b))``: the start amplitudes less the correction's.
+        """
+        correction = self.link_deflection(coefficients)[1].transpose(1, 2, 0)  # (B, nf, m)
+        amplitudes = (self.start_amplitudes
+                      - self.resolvent * (correction @ self.link_forcing.transpose(0, 2, 1)))
+        coordinates = amplitudes @ self.right.transpose(0, 2, 1)
+        return frequency.linear_solution(self.batch, self.frequency, self.weights,
+                                         coordinates, self.phase, self.road_psd, self.f_high)
+
+
+def _components(values):
+    """(B, nf, m) -> contiguous (m, B, nf)."""
+    return np.ascontiguousarray(values.transpose(2, 0, 1))
+
+
+def solve_components(matrix, rhs):
+    """Solve stacked small systems stored unknown-first.
+
+    One or two unknowns (the paper's vehicles: a damper per axle) in closed form (Cramer's
+    rule, elementwise over the stack: no per-system call), more by ``np.linalg.solve``.
+
+    Parameters
+    ----------
+    matrix : ndarray (m, m, ...)
+    rhs : ndarray (m, ...)
+
+    Returns
+    -------
+    ndarray (m, ...)
+    """
+    size = rhs.shape[0]
+    if size == 1:
+        return rhs / matrix[0]
+    if size == 2:
+        determinant = matrix[0, 0] * matrix[1, 1] - matrix[0, 1] * matrix[1, 0]
+        return np.stack((rhs[0] * matrix[1, 1] - matrix[0, 1] * rhs[1],
+                         matrix[0, 0] * rhs[1] - matrix[1, 0] * rhs[0])) / determinant
+    stacked = np.moveaxis(matrix, (0, 1), (-2, -1))
+    return np.moveaxis(np.linalg.solve(stacked, np.moveaxis(rhs, 0, -1)[..., None])[..., 0],
+                       -1, 0)
+
+
+class DirectSolver:
+    """``frequency.solve`` at every coefficient (the systems the pole sum does not suit).
+
+    Parameters as :class:`LowRankSolver`'s.
+    """
+
+    def __init__(self, batch, road, damping, nodes, f_high):
+        self.batch, self.road, self.damping, self.nodes = batch, road, damping, nodes
+        self.grid = frequency.FrequencyGrid(f_high=f_high)
+        self.last = (None, None)
+
+    def solution(self, coefficients):
+        """:class:`frequency.LinearSolution` with the nonlinear links at ``coefficients``."""
+        if self.last[0] is not None and np.array_equal(self.last[0], coefficients):
+            return self.last[1]
+        damping = self.damping.copy()
+        damping[:, list(self.batch.nonlinear)] = coefficients
+        found = frequency.solve(self.batch, self.road, damping, self.grid, nodes=self.nodes)
+        self.last = (coefficients.copy(), found)
+        return found
+
+    def velocity_std(self, coefficients):
+        """RMS relative velocity of every nonlinear link, (B, m) [m/s]."""
+        return frequency.damper_velocity_std(self.solution(coefficients), self.batch.nonlinear)
+
+
+class SplitSolver:
+    """Systems of one batch shared between solvers: ``parts`` lists (indices, solver)."""
+
+    def __init__(self, size, parts):
+        self.size, self.parts = size, parts
+
+    def velocity_std(self, coefficients):
+        """RMS relative velocity of every nonlinear link, (B, m) [m/s]."""
+        found = np.empty(coefficients.shape)
+        for indices, part in self.parts:
+            found[indices] = part.velocity_std(coefficients[indices])
+        return found
+
+    def solution(self, coefficients):
+        """The parts' :class:`frequency.LinearSolution` in batch order."""
+        pieces = [(indices, part.solution(coefficients[indices]))
+                  for indices, part in self.parts]
+        first = pieces[0][1]
+        merged = {}
+        for name in ("road_psd", "coordinates", "deflection", "occupant_acceleration"):
+            shape = getattr(first, name).shape[1:]
+            merged[name] = np.empty((self.size, *shape), dtype=getattr(first, name).dtype)
+            for indices, piece in pieces:
+                merged[name][indices] = getattr(piece, name)
+        return frequency.LinearSolution(first.frequency, first.weights, f_high=first.f_high,
+                                        **merged)
+
+
+def solver(batch, road, damping, nodes, f_high):
+    """The solver of a batch's statistical linearisation: the low-rank update for the
+    systems whose modes are well conditioned, the direct solve for the others.
+
+    Parameters as :class:`LowRankSolver`'s; returns an object with ``velocity_std(c)`` and
+    ``solution(c)`` for the nonlinear links' coefficients ``c`` (B, m) [N s/m].
+    """
+    start_modes = modes(batch, damping)
+    good = well_conditioned(start_modes[3])
+    if good.all():
+        return LowRankSolver(batch, road, damping, nodes, f_high, start_modes)
+    if not good.any():
+        return DirectSolver(batch, road, damping, nodes, f_high)
+    parts = []
+    for chosen, kind in ((good, LowRankSolver), (~good, DirectSolver)):
+        indices = np.flatnonzero(chosen)
+        part = batch.subset(indices)
+        extra = (tuple(value[indices] for value in start_modes),) if chosen is good else ()
+        parts.append((indices, kind(part, road, damping[indices], nodes, f_high, *extra)))
+    return SplitSolver(batch.size, parts)
