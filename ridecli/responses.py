@@ -17,7 +17,7 @@ import numpy as np
 
 from ridecli import budget, stability
 from ridecli.errors import SimulationError
-from ridecli.solvers import frequency, statlin
+from ridecli.solvers import frequency, low_rank, statlin
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
 
@@ -198,7 +198,7 @@ PSD_SEGMENT = 8.192
 
 
 def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, nodes=None,
-             spectra=False, failures="raise"):
+             spectra=False, failures="raise", assemblies=None):
     """Evaluate designs at the run's speeds with its method and damping.
 
     Parameters
@@ -225,6 +225,9 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
         simulation diverges (SimulationError); ``report`` gives such systems NaN responses and
         lists them in ``info["failed"]`` (D, S, R) and ``info["reasons"]``. Every response
         returned otherwise is finite (SimulationError if not).
+    assemblies : sequence of Assembly, optional
+        The vehicles' assemblies with ``settings.damping``, when already made (methods
+        frequency and statlin; see :func:`ridecli.solvers.batch.build_batch`).
 
     Returns
     -------
@@ -281,20 +284,20 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
                 power.reshape(designs, realisations, speeds, -1), 1, 2)
         return Evaluation(settings.speeds, samples, info)
 
-    batch = build_batch(vehicles, settings.speeds, settings.damping)
+    batch = build_batch(vehicles, settings.speeds, settings.damping, assemblies)
     info = {"realisations": 1}
-    linear_damping = batch.damping.copy()
-    for b, laws in enumerate(batch.laws):  # nonlinear links as statlin starts them
-        for j, law in zip(batch.nonlinear, laws, strict=True):
-            linear_damping[b, j] = law.gaussian_linearisation(statlin.START_VELOCITY)[0]
-    stability.check_damped(batch, linear_damping, batch.link_names)
+    linear_damping = statlin.start_coefficients(batch)  # nonlinear links as statlin starts
+    start_modes = low_rank.modes(batch, linear_damping) if batch.nonlinear else None
+    stability.check_damped(batch, linear_damping, batch.link_names,
+                           None if start_modes is None else start_modes[:2])
     # overflow of an ill-conditioned model is reported once, by _check_finite, not as warnings
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         if not batch.nonlinear:  # the linear model: method frequency, or equivalent damping
             solution = frequency.solve(batch, road, nodes=nodes)
             values = frequency.responses(batch, solution, duration)
         else:
-            solution, details = statlin.solve(batch, road, nodes=nodes)
+            solution, details = statlin.solve(batch, road, nodes=nodes,
+                                              start_modes=start_modes)
             values = frequency.responses(batch, solution, duration,
                                          details["mean_deflection"])
             info["c_eq"] = details["c_eq"].reshape(designs, speeds, -1)

@@ -229,7 +229,7 @@ def check_time_step(batch, time_step, raise_error=True):
     return reasons
 
 
-def check_damped(batch, link_damping, link_names=()):
+def check_damped(batch, link_damping, link_names=(), modes=None):
     """Refuse a linear(ised) model with a mode whose damping ratio is below UNDAMPED_RATIO.
 
     Parameters
@@ -239,8 +239,11 @@ def check_damped(batch, link_damping, link_names=()):
         Linear damping of every link in the model to be solved [N s/m].
     link_names : sequence of str
         Names of the links, in assembly order.
+    modes : (ndarray, ndarray), optional
+        The model's eigenvalues (B, 2n) and displacement parts of its eigenvectors
+        (B, n, 2n), when already computed (``ridecli.solvers.low_rank.modes``).
     """
-    values, shapes = _modes(batch, link_damping)
+    values, shapes = _modes(batch, link_damping) if modes is None else modes
     oscillating = values.imag > 0
     magnitude = np.abs(values)
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -256,22 +256,13 @@ def assemble(vehicle, damping="nonlinear"):
     n_links = len(vehicle.links)
     geometry = np.zeros((n_links, len(masses)))
     road_selection = np.zeros((n_links, len(road_positions)))
-    stiffness = np.zeros(n_links)
-    linear_damping = np.zeros(n_links)
-    nonlinear = []
     for j, link in enumerate(vehicle.links):
         geometry[j] = _point_row(link.upper, dof_index, bodies)
         if link.lower.on_road:
             road_selection[j, road_index[link.lower.x]] = 1.0
         else:
             geometry[j] -= _point_row(link.lower, dof_index, bodies)
-        stiffness[j] = link.stiffness
-        if damping == "nonlinear" and isinstance(link.damper, LinearDamper):
-            linear_damping[j] = link.damper.c  # a linear law belongs in C, in every method
-        elif damping == "nonlinear" and link.damper is not None:
-            nonlinear.append(j)
-        else:
-            linear_damping[j] = link.damping
+    stiffness, linear_damping, nonlinear = _link_values(vehicle.links, damping)
 
     names = tuple(f"{body}.{kind}" for (body, kind) in dof_index)
     assembly = Assembly(
@@ -287,6 +278,44 @@ def assemble(vehicle, damping="nonlinear"):
     )
     _check_grounded(assembly)
     return assembly
+
+
+def _link_values(links, damping):
+    """Stiffness [N/m] and linear damping [N s/m] of each link, and the nonlinear links."""
+    stiffness = np.zeros(len(links))
+    linear_damping = np.zeros(len(links))
+    nonlinear = []
+    for j, link in enumerate(links):
+        stiffness[j] = link.stiffness
+        if damping == "nonlinear" and isinstance(link.damper, LinearDamper):
+            linear_damping[j] = link.damper.c  # a linear law belongs in C, in every method
+        elif damping == "nonlinear" and link.damper is not None:
+            nonlinear.append(j)
+        else:
+            linear_damping[j] = link.damping
+    return stiffness, linear_damping, tuple(nonlinear)
+
+
+def reassemble(assembly, vehicle, damping="nonlinear"):
+    """:func:`assemble` of ``vehicle`` from the assembly of a vehicle that differs from it in
+    its links' stiffnesses and dampers only (same bodies, points and damper kinds): the link
+    values replaced, the geometry kept.
+
+    Parameters
+    ----------
+    assembly : Assembly
+        Of the other vehicle, with the same ``damping``.
+    vehicle : Vehicle
+    damping : {"nonlinear", "equivalent"}
+
+    Returns
+    -------
+    Assembly
+    """
+    stiffness, linear_damping, nonlinear = _link_values(vehicle.links, damping)
+    if nonlinear != assembly.nonlinear:
+        raise ModelError("reassemble: the vehicles' nonlinear links differ")
+    return replace(assembly, stiffness=stiffness, damping=linear_damping)
 
 
 def _check_grounded(assembly):

@@ -115,3 +115,10 @@ class VehicleBuilder:
         """Numeric vehicle of a design."""
         return to_vehicle(self.config(values))
 
+    def patcher(self, lower, upper):
+        """:class:`~ridecli.config.patch.DesignPatcher` of this builder's designs within the
+        bounds ``lower``, ``upper`` (those :meth:`bounds` validated)."""
+        from ridecli.config.patch import DesignPatcher
+
+        return DesignPatcher(self, lower, upper)
+

@@ -105,7 +105,7 @@ class SystemBatch:
         return stiffness, damping_matrix, road_stiffness, road_damping
 
 
-def build_batch(vehicles, speeds, damping="nonlinear"):
+def build_batch(vehicles, speeds, damping="nonlinear", assemblies=None):
     """Stack every vehicle at every speed into one :class:`SystemBatch`.
 
     Parameters
@@ -115,6 +115,9 @@ def build_batch(vehicles, speeds, damping="nonlinear"):
     speeds : sequence of float
         [m/s]
     damping : {"nonlinear", "equivalent"}
+    assemblies : sequence of Assembly, optional
+        The vehicles' assemblies with ``damping``, when already made
+        (:func:`ridecli.vehicle.reassemble`).
 
     Returns
     -------
@@ -124,7 +127,8 @@ def build_batch(vehicles, speeds, damping="nonlinear"):
     speeds = np.asarray(speeds, dtype=float)
     if speeds.size == 0 or np.any(speeds <= 0):
         raise ModelError("speeds must be positive")
-    assemblies = [assemble(vehicle, damping) for vehicle in vehicles]
+    if assemblies is None:
+        assemblies = [assemble(vehicle, damping) for vehicle in vehicles]
     first = assemblies[0]
     for other in assemblies[1:]:
         if other.geometry.shape != first.geometry.shape or other.nonlinear != first.nonlinear:

@@ -33,6 +33,7 @@ import numpy as np
 from ridecli import budget
 from ridecli.road import temporal_psd
 from ridecli.solvers import frequency
+from ridecli.stability import state_matrices
 
 #: Largest condition number (Frobenius) of a system's eigenvector matrix for the pole sum; the
 #: sum's relative rounding error grows with it, about ``1e-16`` times it (a system above is
@@ -40,16 +41,6 @@ from ridecli.solvers import frequency
 #: (truck) and 482 (tandem) at the statlin start, their pole sums within 1e-13 of the direct
 #: solve.
 MAX_CONDITION = 1e6
-
-
-def _state_matrix(mass, stiffness, damping):
-    """``A = [[0, I], [-M^-1 K, -M^-1 C]]`` of every system, (B, 2n, 2n)."""
-    size, n = mass.shape
-    state = np.zeros((size, 2 * n, 2 * n))
-    state[:, :n, n:] = np.eye(n)
-    state[:, n:, :n] = -stiffness / mass[:, :, None]
-    state[:, n:, n:] = -damping / mass[:, :, None]
-    return state
 
 
 def modes(batch, damping):
@@ -74,7 +65,7 @@ def modes(batch, damping):
     """
     stiffness, damping_matrix = batch.matrices(damping)[:2]
     n = batch.mass.shape[1]
-    poles, vectors = np.linalg.eig(_state_matrix(batch.mass, stiffness, damping_matrix))
+    poles, vectors = np.linalg.eig(state_matrices(batch.mass, stiffness, damping_matrix))
     with np.errstate(all="ignore"):  # a defective system: refused by its condition number
         inverse = np.linalg.inv(vectors)
     condition = (np.linalg.norm(vectors, axis=(1, 2)) * np.linalg.norm(inverse, axis=(1, 2)))
@@ -87,17 +78,32 @@ def well_conditioned(condition):
     return condition < MAX_CONDITION
 
 
-def _pole_sum(resolvent, first, second):
-    """``sum_k first[i, k] resolvent[f, k] second[k, j]`` per system, (B, nf, I, J).
+def _pole_sums(resolvent, first, seconds):
+    """``sum_k first[i, k] resolvent[f, k] second[k, j]`` for each of ``seconds``, per system:
+    a list of (B, nf, J_s, I), the short axis ``J_s`` before ``I``.
 
-    One matrix product per system over the frequencies (never mixing systems, so that a
-    system's values do not depend on its batch).
+    One matrix product of the resolvent per system (never mixing systems, so that a system's
+    values do not depend on its batch).
     """
     size, poles = resolvent.shape[0], resolvent.shape[2]
-    rows, columns = first.shape[1], second.shape[2]
-    outer = (first.transpose(0, 2, 1)[:, :, :, None] * second[:, :, None, :])
-    product = resolvent @ outer.reshape(size, poles, rows * columns)
-    return product.reshape(size, -1, rows, columns)
+    rows = first.shape[1]
+    columns = [second.shape[2] for second in seconds]
+    # C-ordered operands: numpy's matmul leaves BLAS for its own loops (much slower) on others
+    outer = np.empty((size, poles, sum(columns), rows), dtype=complex)
+    for second, end in zip(seconds, np.cumsum(columns), strict=True):
+        outer[:, :, end - second.shape[2]:end, :] = (second[:, :, :, None]
+                                                      * first.transpose(0, 2, 1)[:, :, None, :])
+    product = (resolvent @ outer.reshape(size, poles, -1)).reshape(size, -1, sum(columns), rows)
+    return np.split(product, np.cumsum(columns)[:-1], axis=2)
+
+
+def _combine(terms, weights):
+    """``sum_c terms[:, :, c, :] weights[:, :, c]``, (B, nf, I), as a short loop over ``c``
+    (numpy's reduction over a short axis is many times slower)."""
+    total = terms[:, :, 0, :] * weights[:, :, 0, None]
+    for column in range(1, terms.shape[2]):
+        total += terms[:, :, column, :] * weights[:, :, column, None]
+    return total
 
 
 class LowRankSolver:
@@ -126,42 +132,45 @@ class LowRankSolver:
         self.frequency, self.weights = nodes
         size, n = batch.mass.shape
         m, r = len(links), batch.delays.shape[1]
-        # the largest arrays: the (B, nf, 2n) resolvent, modal forcing and amplitudes, the
-        # (B, nf, n + L + r) solution and the (m, m, B, nf) update, 16 bytes each entry,
-        # doubled for temporaries
+        # the largest arrays: the (B, nf, 2n) resolvent, the (B, nf, n, 2r + m) pole sums of
+        # the solution, its (B, nf, n + L + r) responses and the (m, m, B, nf) update, 16 bytes
+        # each entry, doubled for temporaries
         budget.check_memory(
             "the frequency solution",
-            32.0 * size * self.frequency.size * (8 * n + batch.geometry.shape[1] + r + m * m),
+            32.0 * size * self.frequency.size * (n * (3 + 2 * r + m) + batch.geometry.shape[1]
+                                                 + r + m * m),
             f"{size} systems x {self.frequency.size} frequencies x {n} coordinates",
             "use fewer speeds or designs per run")
         poles, right, left, _ = start_modes if start_modes is not None else modes(batch, damping)
         road_stiffness, road_damping = batch.matrices(damping)[2:]
         self.omega = 2 * np.pi * self.frequency
         self.phase = frequency.delay_phase(self.omega, batch.delays)  # e(w), (B, nf, r)
-        # 1 / (i w - lambda_k): the start model's poles at each frequency, (B, nf, 2n); matrix
-        # products below, never einsum (10-20 times slower on complex arrays)
+        # the road inputs' displacements and rates, (B, nf, 2r), and what they force in the
+        # modes, V^-1_v M^-1 [K_r, C_r], (B, 2n, 2r)
+        self.inputs = np.concatenate((self.phase, 1j * self.omega[None, :, None] * self.phase),
+                                     axis=-1)
+        self.modal_inputs = left @ np.concatenate((road_stiffness, road_damping), axis=-1)
+        # 1 / (i w - lambda_k): the start model's poles at each frequency, (B, nf, 2n); it is
+        # the one array of that size: every response is one matrix product of it (never
+        # einsum: 10-20 times slower on complex arrays)
         self.resolvent = 1.0 / (1j * self.omega[None, :, None] - poles[:, None, :])
-        # modal amplitudes of z_0: resolvent x V^-1_v M^-1 (K_r e(w) + C_r i w e(w)), (B, nf, 2n)
-        rate = 1j * self.omega[None, :, None] * self.phase
-        forcing = (self.phase @ (left @ road_stiffness).transpose(0, 2, 1)
-                   + rate @ (left @ road_damping).transpose(0, 2, 1))
-        self.start_amplitudes = self.resolvent * forcing
         links_geometry = batch.geometry[:, links, :]  # U^T, (B, m, n)
         self.right = right
         self.link_forcing = left @ links_geometry.transpose(0, 2, 1)  # V^-1_v M^-1 U, (B, 2n, m)
         link_modes = links_geometry @ right  # U^T V_z, (B, m, 2n)
-        # the update's arrays unknown-first, (m, B, nf) and (m, m, B, nf): each component
-        # contiguous over the systems and frequencies
+        # a = U^T z_0 and S = U^T D_0^-1 U, stored unknown-first, (m, B, nf) and
+        # (m, m, B, nf): each component contiguous over the systems and frequencies
+        through_inputs, compliance = _pole_sums(self.resolvent, link_modes,
+                                                (self.modal_inputs, self.link_forcing))
+        self.start_deflection = _components(_combine(through_inputs, self.inputs))
+        self.compliance = np.ascontiguousarray(compliance.transpose(3, 2, 0, 1))  # S[j, l]
         self.link_road = _components(self.phase @ batch.road_selection[:, links, :]
                                      .transpose(0, 2, 1))  # b
-        self.start_deflection = _components(self.start_amplitudes
-                                            @ link_modes.transpose(0, 2, 1))  # a
-        self.compliance = np.ascontiguousarray(
-            _pole_sum(self.resolvent, link_modes, self.link_forcing).transpose(2, 3, 0, 1))
         self.road_psd = temporal_psd(road, self.frequency[None, :], batch.speed[:, None])
+        self.velocity_psd = self.omega**2 * self.road_psd  # |i w|^2 G_t, (B, nf)
 
     def link_deflection(self, coefficients):
-        """The nonlinear links' coordinate deflections ``X`` and ``W (X - b)``, (m, B, nf).
+        """The nonlinear links' deflections ``X - b`` and ``W``, (m, B, nf) each.
 
         Parameters
         ----------
@@ -170,18 +179,19 @@ class LowRankSolver:
         """
         update = 1j * self.omega * (coefficients - self.start).T[:, :, None]  # W, (m, B, nf)
         scaled = self.compliance * update[None]  # S W
-        rhs = self.start_deflection + np.sum(scaled * self.link_road[None], axis=1)
+        rhs = self.start_deflection.copy()
+        for link in range(update.shape[0]):
+            rhs += scaled[:, link] * self.link_road[link]
         for j in range(update.shape[0]):
             scaled[j, j] += 1.0
-        deflection = solve_components(scaled, rhs)
-        return deflection, update * (deflection - self.link_road)
+        return solve_components(scaled, rhs) - self.link_road, update
 
     def velocity_std(self, coefficients):
         """RMS relative velocity of every nonlinear link, (B, m) [m/s]."""
-        deflection = self.link_deflection(coefficients)[0] - self.link_road
-        velocity = 1j * self.omega * deflection
+        deflection = self.link_deflection(coefficients)[0]
         # (B, m, nf) contiguous: each row summed alike whatever the batch
-        density = np.ascontiguousarray((np.abs(velocity) ** 2 * self.road_psd).transpose(1, 0, 2))
+        density = np.ascontiguousarray(
+            (np.abs(deflection) ** 2 * self.velocity_psd).transpose(1, 0, 2))
         return np.sqrt(frequency.integrate_spectrum(density, self.frequency, self.weights,
                                                     self.f_high))
 
@@ -190,10 +200,13 @@ class LowRankSolver:
 
         ``z = D_0^-1 (r_0 - U W (X - b))``: the start amplitudes less the correction's.
         """
-        correction = self.link_deflection(coefficients)[1].transpose(1, 2, 0)  # (B, nf, m)
-        amplitudes = (self.start_amplitudes
-                      - self.resolvent * (correction @ self.link_forcing.transpose(0, 2, 1)))
-        coordinates = amplitudes @ self.right.transpose(0, 2, 1)
+        deflection, update = self.link_deflection(coefficients)
+        correction = (update * deflection).transpose(1, 2, 0)  # W (X - b), (B, nf, m)
+        # modal amplitudes, then coordinates: products of at most 2n columns (OpenBLAS
+        # threads wider ones, which a loaded host pays for many times over)
+        forcing = (self.inputs @ self.modal_inputs.transpose(0, 2, 1)
+                   - correction @ self.link_forcing.transpose(0, 2, 1))
+        coordinates = (self.resolvent * forcing) @ self.right.transpose(0, 2, 1)
         return frequency.linear_solution(self.batch, self.frequency, self.weights,
                                          coordinates, self.phase, self.road_psd, self.f_high)
 
@@ -284,14 +297,14 @@ class SplitSolver:
                                         **merged)
 
 
-def solver(batch, road, damping, nodes, f_high):
+def solver(batch, road, damping, nodes, f_high, start_modes=None):
     """The solver of a batch's statistical linearisation: the low-rank update for the
     systems whose modes are well conditioned, the direct solve for the others.
 
     Parameters as :class:`LowRankSolver`'s; returns an object with ``velocity_std(c)`` and
     ``solution(c)`` for the nonlinear links' coefficients ``c`` (B, m) [N s/m].
     """
-    start_modes = modes(batch, damping)
+    start_modes = modes(batch, damping) if start_modes is None else start_modes
     good = well_conditioned(start_modes[3])
     if good.all():
         return LowRankSolver(batch, road, damping, nodes, f_high, start_modes)

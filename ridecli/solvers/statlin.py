@@ -65,6 +65,16 @@ def _linearise(batch, sigma, power_laws=None):
     return c_eq, mean
 
 
+def start_coefficients(batch):
+    """The link damping of the iteration's start, (B, L) [N s/m]: the batch's linear damping,
+    each nonlinear damper at its ``c_eq`` for an RMS velocity of :data:`START_VELOCITY`."""
+    damping = batch.damping.copy()
+    links = list(batch.nonlinear)
+    damping[:, links] = _linearise(batch, np.full((batch.size, len(links)), START_VELOCITY),
+                                   _power_laws(batch))[0]
+    return damping
+
+
 def _secant_step(previous, current):
     """Next iterate of ``x = g(x)`` (in log c), per damper: a secant step on ``g(x) - x``.
 
@@ -83,7 +93,7 @@ def _secant_step(previous, current):
     return x + (g - x) / (1.0 - slope)
 
 
-def solve(batch, road, settings=StatlinSettings(), nodes=None):
+def solve(batch, road, settings=StatlinSettings(), nodes=None, start_modes=None):
     """Statistically linearised stationary solution of every system of a batch.
 
     Each system iterates until its own coefficients have converged and is then frozen, so a
@@ -99,6 +109,9 @@ def solve(batch, road, settings=StatlinSettings(), nodes=None):
     settings : StatlinSettings
     nodes : (ndarray, ndarray), optional
         Quadrature nodes [Hz] and weights; default suited to the batch's first system.
+    start_modes : tuple, optional
+        ``low_rank.modes`` of the batch with :func:`start_coefficients`, when already
+        computed.
 
     Returns
     -------
@@ -121,7 +134,7 @@ def solve(batch, road, settings=StatlinSettings(), nodes=None):
         info = {"c_eq": c_eq, "mean_force": mean_force, "sigma_v": np.zeros((batch.size, 0)),
                 "mean_deflection": static_offset(batch, mean_force), "iterations": 1}
         return solution, info
-    solver = low_rank.solver(batch, road, damping, nodes, settings.grid.f_high)
+    solver = low_rank.solver(batch, road, damping, nodes, settings.grid.f_high, start_modes)
     previous = None
     active = np.ones(batch.size, dtype=bool)
     iterations = 0

@@ -124,6 +124,9 @@ class SuspensionProblem:
         self.source = source
         self.dx = dx
         vehicle = build(self.original)
+        # design vectors patched into the original's model where exact (a VehicleBuilder's)
+        patcher = getattr(build, "patcher", None)
+        self.patcher = None if patcher is None else patcher(self.lower, self.upper)
         if self.settings.method == "time":
             # frozen roads: every design of a run meets the same profiles (common random numbers)
             self.profiles = time_profiles([vehicle], road, self.settings, dx)
@@ -174,9 +177,13 @@ class SuspensionProblem:
             (the responses) and ``reasons`` (n,) (None for a design with a result).
         """
         designs = np.atleast_2d(designs)
-        vehicles = [self.build(design) for design in designs]
+        if self.patcher is None:
+            vehicles, assemblies = [self.build(design) for design in designs], None
+        else:
+            vehicles, assemblies = self.patcher.vehicles(designs, self.settings.damping)
         evaluation = evaluate(vehicles, self.road, self.settings, dx=self.dx,
-                              profiles=self.profiles, nodes=self.nodes, failures=failures)
+                              profiles=self.profiles, nodes=self.nodes, failures=failures,
+                              assemblies=assemblies)
         check_terms(self.terms, evaluation.keys, self.source)
         reasons = [None] * len(vehicles)
         if "failed" in evaluation.info:  # time method: the first failed system of each design
