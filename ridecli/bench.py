@@ -164,6 +164,7 @@ def run(baseline_seconds=20.0, repeats=7, baseline_repeats=3, optimise=True):
         return frequency.responses(statlin_batch, solution, 55.0, info["mean_deflection"])
 
     ours_statlin = _median_time(one_statlin, repeats * 3)
+    statlin_rows = statlin_batch_figures(designs[:STATLIN_DESIGNS], speed, road, repeats)
     reference_settings = statlin.StatlinSettings(tolerance=1e-10, grid=frequency.FINE_GRID)
     solution, info = statlin.solve(statlin_batch, road, reference_settings)
     exact = frequency.responses(statlin_batch, solution, 55.0, info["mean_deflection"])
@@ -190,15 +191,50 @@ def run(baseline_seconds=20.0, repeats=7, baseline_repeats=3, optimise=True):
     print(f"time-domain throughput: single {steps / ours_single / 1e6:.2f} M steps/s, "
           f"batch {40 * steps / ours_batch / 1e6:.2f} M system-steps/s (both cores)")
     print(f"statlin accuracy against a converged fine-grid solution: {statlin_error:.1e} "
-          f"(target 1e-3)")
+          f"(target 1e-3; issue 13: 1e-4)")
+    per_design, direct_per_design, agreement = statlin_rows
+    flag = "ok" if direct_per_design / per_design >= 8 and per_design <= 4e-4 else "BELOW"
+    print(f"statlin, {STATLIN_DESIGNS}-design batch at one speed: {per_design * 1e3:.3f} ms per "
+          f"design ({baseline / per_design:.0f}x solve_ivp); the direct solve of every "
+          f"iteration (before issue 13) {direct_per_design * 1e3:.3f} ms in this run: "
+          f"{direct_per_design / per_design:.1f}x (target >= 8x and <= 0.4 ms; issue 13's "
+          f"today: {STATLIN_TODAY * 1e3:g} ms) {flag}; the two within {agreement:.0e}")
     print(f"first simulate call in this process (compiled kernel loaded from cache): "
           f"{first_call:.2f} s")
     figures = {"baseline": baseline, "single": ours_single, "batch": ours_batch,
                "statlin": ours_statlin, "statlin_error": statlin_error,
-               "first_call": first_call}
+               "first_call": first_call, "statlin_batch": per_design,
+               "statlin_batch_direct": direct_per_design}
     if optimise:
         figures.update(optimisation_figures(baseline, repeats))
     return figures
+
+
+#: Designs of the statlin batch figure (issue 13: batches of 20 or more).
+STATLIN_DESIGNS = 20
+
+#: Issue 13's statlin figure before it, per design and speed [s], printed beside ours.
+STATLIN_TODAY = 3.4e-3
+
+
+def statlin_batch_figures(designs, speed, road, repeats):
+    """Statlin f1..f5 of a batch of designs at one speed, per design [s], by the low-rank
+    update and by the direct solve of every iteration (``StatlinSettings(direct=True)``), and
+    the largest relative difference of their f1..f5."""
+    batch = build_batch(designs, [speed], "nonlinear")
+    nodes = frequency.batch_quadrature(batch, statlin.start_coefficients(batch))
+
+    def responses(settings):
+        solution, info = statlin.solve(batch, road, settings, nodes=nodes)
+        return frequency.responses(batch, solution, 55.0, info["mean_deflection"])
+
+    fast, direct = statlin.StatlinSettings(), statlin.StatlinSettings(direct=True)
+    seconds = _median_time(lambda: responses(fast), repeats * 3) / len(designs)
+    direct_seconds = _median_time(lambda: responses(direct), repeats) / len(designs)
+    ours, theirs = responses(fast), responses(direct)
+    keys = ("aw_seat", "sws_front", "sws_rear", "dtl_front", "dtl_rear")
+    agreement = max(float(np.max(np.abs(ours[k] / theirs[k] - 1))) for k in keys)
+    return seconds, direct_seconds, agreement
 
 
 def optimisation_figures(baseline, repeats):
@@ -217,8 +253,14 @@ def optimisation_figures(baseline, repeats):
         seconds = _median_time(lambda problem=problem, designs=designs:
                                problem.evaluate(designs), repeats if method == "statlin" else 3)
         rates[method] = 20 / seconds
+        if method == "statlin":  # every design's vehicle built from its config instead
+            patcher, problem.patcher = problem.patcher, None
+            rates["statlin_built"] = 20 / _median_time(
+                lambda problem=problem, designs=designs: problem.evaluate(designs), repeats)
+            problem.patcher = patcher
     print(f"optimisation problem, 20-design batch: statlin {rates['statlin']:.0f} "
-          f"evaluations/s ({baseline * rates['statlin']:.0f}x solve_ivp), time "
+          f"evaluations/s ({baseline * rates['statlin']:.0f}x solve_ivp; "
+          f"{rates['statlin_built']:.0f} with every vehicle built from its config), time "
           f"{rates['time']:.1f} evaluations/s ({baseline * rates['time']:.0f}x)")
     start = time.perf_counter()
     run = optimisation.optimise(setup, PAPER_ALGORITHMS)
@@ -226,7 +268,8 @@ def optimisation_figures(baseline, repeats):
     flag = "ok" if wall < 60 else "ABOVE"
     print(f"ride optimise --algo all (CS, DIRECT, GA, PSO at {run.budget} evaluations "
           f"each, statlin, time-domain check included): {wall:.1f} s (target 60 s) {flag}")
-    return {"statlin_rate": rates["statlin"], "time_rate": rates["time"],
+    return {"statlin_rate": rates["statlin"], "statlin_built_rate": rates["statlin_built"],
+            "time_rate": rates["time"],
             "optimise_all": wall}
 
 

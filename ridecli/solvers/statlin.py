@@ -32,11 +32,16 @@ class StatlinSettings:
         Largest relative change of any c_eq at convergence [-].
     max_iterations : int
     grid : frequency.FrequencyGrid
+    direct : bool
+        Solve every iteration's linear model directly (``frequency.solve``, as before issue
+        13) instead of updating the start model's solution; the same results to 1e-11, for
+        comparison (``python -m ridecli.bench``).
     """
 
     tolerance: float = 1e-5
     max_iterations: int = 60
     grid: frequency.FrequencyGrid = frequency.FrequencyGrid()
+    direct: bool = False
 
 
 def _power_laws(batch):
@@ -134,7 +139,10 @@ def solve(batch, road, settings=StatlinSettings(), nodes=None, start_modes=None)
         info = {"c_eq": c_eq, "mean_force": mean_force, "sigma_v": np.zeros((batch.size, 0)),
                 "mean_deflection": static_offset(batch, mean_force), "iterations": 1}
         return solution, info
-    solver = low_rank.solver(batch, road, damping, nodes, settings.grid.f_high, start_modes)
+    if settings.direct:
+        solver = low_rank.DirectSolver(batch, road, damping, nodes, settings.grid.f_high)
+    else:
+        solver = low_rank.solver(batch, road, damping, nodes, settings.grid.f_high, start_modes)
     previous = None
     active = np.ones(batch.size, dtype=bool)
     iterations = 0

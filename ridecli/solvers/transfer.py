@@ -79,9 +79,7 @@ def frequency_responses(batch, road, grid_frequency):
     """
     if batch.size != 1:
         raise ValueError(f"frequency_responses takes one system, got {batch.size}")
-    damping = batch.damping.copy()
-    for j, law in zip(batch.nonlinear, batch.laws[0], strict=True):  # as evaluate starts them
-        damping[0, j] = law.gaussian_linearisation(statlin.START_VELOCITY)[0]
+    damping = statlin.start_coefficients(batch)  # as evaluate starts them
     stability.check_damped(batch, damping, batch.link_names)
     linearisation = None
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):

@@ -67,11 +67,10 @@ def test_update_equals_the_direct_solve(road, name, scale):
 
 
 @pytest.mark.parametrize("name", VEHICLES)
-def test_fixed_point_equals_the_direct_iteration(road, name, monkeypatch):
+def test_fixed_point_equals_the_direct_iteration(road, name):
     batch = _batch(name)
     solution, info = statlin.solve(batch, road)
-    monkeypatch.setattr(low_rank, "MAX_CONDITION", 0.0)  # every system solved directly
-    direct, direct_info = statlin.solve(batch, road)
+    direct, direct_info = statlin.solve(batch, road, statlin.StatlinSettings(direct=True))
     # the same iterates to rounding (1e-13 seen): the committed results' 1e-9 holds
     assert info["iterations"] == direct_info["iterations"]
     np.testing.assert_allclose(info["c_eq"], direct_info["c_eq"], rtol=1e-11)
