@@ -164,8 +164,10 @@ class LowRankSolver:
                                                 (self.modal_inputs, self.link_forcing))
         self.start_deflection = _components(_combine(through_inputs, self.inputs))
         self.compliance = np.ascontiguousarray(compliance.transpose(3, 2, 0, 1))  # S[j, l]
-        self.link_road = _components(self.phase @ batch.road_selection[:, links, :]
-                                     .transpose(0, 2, 1))  # b
+        # b, None when no nonlinear link meets the road (the suspensions: b = 0)
+        self.link_road = (_components(self.phase @ batch.road_selection[:, links, :]
+                                      .transpose(0, 2, 1))
+                          if np.any(batch.road_selection[:, links, :]) else None)
         self.road_psd = temporal_psd(road, self.frequency[None, :], batch.speed[:, None])
         self.velocity_psd = self.omega**2 * self.road_psd  # |i w|^2 G_t, (B, nf)
 
@@ -179,12 +181,17 @@ class LowRankSolver:
         """
         update = 1j * self.omega * (coefficients - self.start).T[:, :, None]  # W, (m, B, nf)
         scaled = self.compliance * update[None]  # S W
-        rhs = self.start_deflection.copy()
-        for link in range(update.shape[0]):
-            rhs += scaled[:, link] * self.link_road[link]
+        rhs = self.start_deflection
+        if self.link_road is not None:
+            rhs = rhs.copy()
+            for link in range(update.shape[0]):
+                rhs += scaled[:, link] * self.link_road[link]
         for j in range(update.shape[0]):
             scaled[j, j] += 1.0
-        return solve_components(scaled, rhs) - self.link_road, update
+        deflection = solve_components(scaled, rhs)
+        if self.link_road is not None:
+            deflection -= self.link_road
+        return deflection, update
 
     def velocity_std(self, coefficients):
         """RMS relative velocity of every nonlinear link, (B, m) [m/s]."""

@@ -112,3 +112,30 @@ def test_statlin_within_1e4_of_the_converged_fixed_point(road):
         # issue 13's accuracy target: the default grid and tolerance against the converged
         # fixed point on the fine grid (FINE_GRID: 1e-9 of the exact covariance)
         assert ours[key][0] == pytest.approx(reference[key][0], rel=1e-4)
+
+
+def test_a_nonlinear_damper_on_the_road_equals_the_direct_solve(road):
+    # the update's road term b = E_nl e(w): none of the shipped vehicles has a nonlinear
+    # damper meeting the road, so give the quarter car's tyre one (a 300 N s/m-ish law)
+    from dataclasses import replace
+
+    from ridecli.dampers import PowerLawDamper
+
+    vehicle = _vehicle("ridecli/configs/quarter-car.yaml")
+    links = tuple(replace(link, damper=PowerLawDamper(300.0, 1.5, 0.8))
+                  if link.role == "tyre" else link for link in vehicle.links)
+    batch = build_batch([replace(vehicle, links=links)], [50 / 3.6], "nonlinear")
+    assert np.any(batch.road_selection[:, list(batch.nonlinear), :])
+    start = statlin.start_coefficients(batch)
+    nodes = frequency.batch_quadrature(batch, start)
+    solver = low_rank.LowRankSolver(batch, road, start, nodes, 2000.0)
+    changed = start.copy()
+    changed[:, list(batch.nonlinear)] *= np.array([0.5, 2.0])
+    exact = _direct(batch, changed, nodes[0])
+    found = solver.solution(changed[:, list(batch.nonlinear)]).coordinates
+    peak = np.abs(exact).max(axis=1, keepdims=True)
+    assert np.max(np.abs(found - exact) / peak) < 1e-11  # as above
+    direct = frequency.solve(batch, road, changed, nodes=nodes)
+    np.testing.assert_allclose(
+        solver.velocity_std(changed[:, list(batch.nonlinear)]),
+        frequency.damper_velocity_std(direct, batch.nonlinear), rtol=1e-11)
