@@ -88,12 +88,12 @@ def _pole_sums(resolvent, first, seconds):
     size, poles = resolvent.shape[0], resolvent.shape[2]
     rows = first.shape[1]
     columns = [second.shape[2] for second in seconds]
+    # C-ordered operands: numpy's matmul leaves BLAS for its own loops (much slower) on others
     outer = np.empty((size, poles, sum(columns), rows), dtype=complex)
     for second, end in zip(seconds, np.cumsum(columns), strict=True):
         outer[:, :, end - second.shape[2]:end, :] = (second[:, :, :, None]
                                                       * first.transpose(0, 2, 1)[:, :, None, :])
-    product = _product(resolvent, outer.reshape(size, poles, -1)).reshape(
-        size, -1, sum(columns), rows)
+    product = (resolvent @ outer.reshape(size, poles, -1)).reshape(size, -1, sum(columns), rows)
     return np.split(product, np.cumsum(columns)[:-1], axis=2)
 
 
@@ -165,8 +165,8 @@ class LowRankSolver:
         self.start_deflection = _components(_combine(through_inputs, self.inputs))
         self.compliance = np.ascontiguousarray(compliance.transpose(3, 2, 0, 1))  # S[j, l]
         # b, None when no nonlinear link meets the road (the suspensions: b = 0)
-        self.link_road = (_components(_product(self.phase, batch.road_selection[:, links, :]
-                                               .transpose(0, 2, 1)))
+        self.link_road = (_components(self.phase @ batch.road_selection[:, links, :]
+                                      .transpose(0, 2, 1))
                           if np.any(batch.road_selection[:, links, :]) else None)
         self.road_psd = temporal_psd(road, self.frequency[None, :], batch.speed[:, None])
         self.velocity_psd = self.omega**2 * self.road_psd  # |i w|^2 G_t, (B, nf)
@@ -208,42 +208,14 @@ class LowRankSolver:
         ``z = D_0^-1 (r_0 - U W (X - b))``: the start amplitudes less the correction's.
         """
         deflection, update = self.link_deflection(coefficients)
-        batch = self.batch
-        # the modal forcing: [e, i w e, -W (X - b)] times [V^-1_v M^-1 [K_r, C_r], V^-1_v M^-1 U]
-        drive = np.concatenate((self.inputs, -(update * deflection).transpose(1, 2, 0)), -1)
-        modal = np.concatenate((self.modal_inputs, self.link_forcing), -1).transpose(0, 2, 1)
-        amplitudes = self.resolvent * _product(drive, modal)
-        # coordinates, link deflections G z and the occupant's displacement from the modal
-        # amplitudes in one product
-        n, links = batch.mass.shape[1], batch.geometry.shape[1]
-        rows = np.concatenate((np.broadcast_to(np.eye(n), (batch.size, n, n)), batch.geometry,
-                               batch.occupant_row[:, None, :]), axis=1)
-        found = _product(amplitudes, (rows @ self.right).transpose(0, 2, 1))
-        deflection = (found[..., n:n + links]
-                      - _product(self.phase, batch.road_selection.transpose(0, 2, 1)))
-        occupant = -(self.omega**2)[None, :] * found[..., -1]
-        return frequency.LinearSolution(self.frequency, self.weights, self.road_psd,
-                                        found[..., :n], deflection, occupant, self.f_high)
-
-
-#: Most multiply-adds (rows x inner x columns) of one matrix product per system: OpenBLAS
-#: runs a larger one on several threads, and on a loaded host a thread waiting for a core
-#: costs tens of milliseconds (measured: 352 x 14 x 13 took 0.3 ms, 352 x 14 x 14 7.7 ms).
-MAX_PRODUCT = 65536
-
-
-def _product(left, right):
-    """``left @ right`` per system, (B, R, K) @ (B, K, C), in column blocks small enough for
-    one thread (:data:`MAX_PRODUCT`), of C-ordered complex operands (numpy's matmul leaves
-    BLAS for its own, much slower, loops on any other layout)."""
-    left = np.ascontiguousarray(left, dtype=complex)
-    rows, inner = left.shape[1], left.shape[2]
-    step = max(1, MAX_PRODUCT // max(rows * inner, 1))
-    if right.shape[2] <= step:
-        return left @ np.ascontiguousarray(right, dtype=complex)
-    return np.concatenate([left @ np.ascontiguousarray(right[:, :, start:start + step],
-                                                       dtype=complex)
-                           for start in range(0, right.shape[2], step)], axis=-1)
+        correction = (update * deflection).transpose(1, 2, 0)  # W (X - b), (B, nf, m)
+        # modal amplitudes, then coordinates: products of at most 2n columns (OpenBLAS
+        # threads wider ones, which a loaded host pays for many times over)
+        forcing = (self.inputs @ self.modal_inputs.transpose(0, 2, 1)
+                   - correction @ self.link_forcing.transpose(0, 2, 1))
+        coordinates = (self.resolvent * forcing) @ self.right.transpose(0, 2, 1)
+        return frequency.linear_solution(self.batch, self.frequency, self.weights,
+                                         coordinates, self.phase, self.road_psd, self.f_high)
 
 
 def _components(values):
