@@ -20,7 +20,7 @@ from dataclasses import replace
 import numpy as np
 
 from ridecli.config.convert import to_vehicle
-from ridecli.errors import ModelError
+from ridecli.errors import ConfigError, ModelError
 
 #: Config groups of links (``seat`` is one link, the others are named maps of links).
 LINK_GROUPS = ("seat", "cab_mount", "suspension", "tyre")
@@ -59,7 +59,7 @@ class DesignPatcher:
     ----------
     builder : VehicleBuilder
     lower, upper : sequence of float
-        The variables' bounds, validated by ``builder.bounds``.
+        The variables' bounds (designs are patched only when both corners validate).
 
     Attributes
     ----------
@@ -75,8 +75,18 @@ class DesignPatcher:
         self.vehicle = to_vehicle(self.config)
         self.links = list(self.config.named_links())
         self.targets = [_target(path, self.links) for path in builder.paths]
-        self.patchable = all(target is not None for target in self.targets)
+        self.patchable = all(target is not None for target in self.targets) and self._valid_box()
         self._assemblies = {}
+
+    def _valid_box(self):
+        """Whether both corners of the bounds build valid vehicles (what makes every design
+        inside valid; ``VehicleBuilder.bounds`` checked them too, with its messages)."""
+        try:
+            for corner in (self.lower, self.upper):
+                self.builder.config(corner)
+        except ConfigError:
+            return False
+        return True
 
     def _patched(self, design):
         """The vehicle of a design inside the bounds; None where a law refuses it."""

@@ -65,3 +65,13 @@ def test_a_variable_of_the_bodies_is_not_patched(setup):
     vehicles, assemblies = patcher.vehicles(design[None])
     assert vehicles[0] == builder(design)
     _same_assembly(assemblies[0], assemble(builder(design), "nonlinear"))
+
+
+def test_bounds_whose_corner_is_invalid_patch_nothing(setup):
+    builder = VehicleBuilder(setup.documents["vehicle"], setup.optimise.variables)
+    lower = np.array(builder.original) * 0.9
+    lower[3] = 0.5  # cf2 below 1 at the lower corner: designs near it are invalid
+    patcher = builder.patcher(lower, np.array(builder.original) * 1.1)
+    assert not patcher.patchable
+    with pytest.raises(ConfigError, match="c2"):  # built, so refused with the field named
+        patcher.vehicles(np.where(np.arange(8) == 3, 0.95, builder.original)[None])
