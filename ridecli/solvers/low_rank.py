@@ -66,11 +66,26 @@ def modes(batch, damping):
     stiffness, damping_matrix = batch.matrices(damping)[:2]
     n = batch.mass.shape[1]
     poles, vectors = np.linalg.eig(state_matrices(batch.mass, stiffness, damping_matrix))
-    with np.errstate(all="ignore"):  # a defective system: refused by its condition number
-        inverse = np.linalg.inv(vectors)
+    inverse = inverse_or_nan(vectors)
     condition = (np.linalg.norm(vectors, axis=(1, 2)) * np.linalg.norm(inverse, axis=(1, 2)))
     condition = np.where(np.isfinite(condition), condition, np.inf)
     return poles, vectors[:, :n, :], inverse[:, :, n:] / batch.mass[:, None, :], condition
+
+
+def inverse_or_nan(matrices):
+    """Inverse of each matrix of a stack, NaN for a singular one (a defective system's
+    eigenvectors: its condition is then infinite and the direct solve takes it)."""
+    with np.errstate(all="ignore"):
+        try:
+            return np.linalg.inv(matrices)
+        except np.linalg.LinAlgError:
+            found = np.full(matrices.shape, np.nan, dtype=matrices.dtype)
+            for index, matrix in enumerate(matrices):
+                try:
+                    found[index] = np.linalg.inv(matrix)
+                except np.linalg.LinAlgError:
+                    pass  # stays NaN
+            return found
 
 
 def well_conditioned(condition):

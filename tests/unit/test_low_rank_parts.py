@@ -35,3 +35,17 @@ def test_batch_linearisation_is_each_laws_own():
             assert slope[row, column] == pytest.approx(expected[0], rel=1e-15, abs=0)
             assert mean[row, column] == pytest.approx(expected[1], rel=1e-15, abs=0)
     assert np.all(np.isfinite(slope)) and np.all(np.isfinite(mean))
+
+
+def test_a_singular_eigenvector_matrix_gets_an_infinite_condition():
+    from ridecli.solvers.low_rank import inverse_or_nan, well_conditioned
+
+    regular = np.array([[2.0, 1.0], [1.0, 1.0]], dtype=complex)
+    singular = np.array([[1.0, 1.0], [1.0, 1.0]], dtype=complex)  # a defective mode pair
+    found = inverse_or_nan(np.stack([regular, singular, regular]))
+    np.testing.assert_allclose(found[0], np.linalg.inv(regular), rtol=1e-15)
+    np.testing.assert_array_equal(found[0], found[2])
+    assert np.all(np.isnan(found[1]))
+    condition = np.linalg.norm(found, axis=(1, 2))  # NaN -> refused by well_conditioned
+    assert list(well_conditioned(np.where(np.isfinite(condition), condition, np.inf))) == [
+        True, False, True]
