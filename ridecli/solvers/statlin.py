@@ -14,8 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ridecli.dampers import PowerLawDamper, power_law_linearisation
 from ridecli.errors import SimulationError
-from ridecli.solvers import frequency
+from ridecli.solvers import frequency, low_rank
 
 #: RMS damper velocity at which the iteration starts (a typical suspension velocity) [m/s].
 START_VELOCITY = 0.1
@@ -31,21 +32,52 @@ class StatlinSettings:
         Largest relative change of any c_eq at convergence [-].
     max_iterations : int
     grid : frequency.FrequencyGrid
+    direct : bool
+        Solve every iteration's linear model directly (``frequency.solve``, as before issue
+        13) instead of updating the start model's solution; the same results to 1e-11, for
+        comparison (``python -m ridecli.bench``).
     """
 
     tolerance: float = 1e-5
     max_iterations: int = 60
     grid: frequency.FrequencyGrid = frequency.FrequencyGrid()
+    direct: bool = False
 
 
-def _linearise(batch, sigma):
-    """``c_eq`` and mean force of every nonlinear damper, (B, m) each: [N s/m], [N]."""
+def _power_laws(batch):
+    """The parameters ``c1, c2, c3, v_bleed`` (each (B, m)) of a batch whose nonlinear
+    dampers are all power laws, else None."""
+    if not all(isinstance(law, PowerLawDamper) for laws in batch.laws for law in laws):
+        return None
+    values = np.array([[(law.c1, law.c2, law.c3, law.v_bleed) for law in laws]
+                       for laws in batch.laws], dtype=float).reshape(batch.size, -1, 4)
+    return tuple(np.moveaxis(values, 2, 0))
+
+
+def _linearise(batch, sigma, power_laws=None):
+    """``c_eq`` and mean force of every nonlinear damper, (B, m) each: [N s/m], [N].
+
+    ``power_laws``: :func:`_power_laws` of the batch, to evaluate every law at once (the
+    same arithmetic as each law's own, elementwise).
+    """
+    if power_laws is not None:
+        return power_law_linearisation(*power_laws, sigma)
     c_eq = np.empty(sigma.shape)
     mean = np.empty(sigma.shape)
     for b, laws in enumerate(batch.laws):
         for j, law in enumerate(laws):
             c_eq[b, j], mean[b, j] = law.gaussian_linearisation(sigma[b, j])
     return c_eq, mean
+
+
+def start_coefficients(batch):
+    """The link damping of the iteration's start, (B, L) [N s/m]: the batch's linear damping,
+    each nonlinear damper at its ``c_eq`` for an RMS velocity of :data:`START_VELOCITY`."""
+    damping = batch.damping.copy()
+    links = list(batch.nonlinear)
+    damping[:, links] = _linearise(batch, np.full((batch.size, len(links)), START_VELOCITY),
+                                   _power_laws(batch))[0]
+    return damping
 
 
 def _secant_step(previous, current):
@@ -66,11 +98,13 @@ def _secant_step(previous, current):
     return x + (g - x) / (1.0 - slope)
 
 
-def solve(batch, road, settings=StatlinSettings(), nodes=None):
+def solve(batch, road, settings=StatlinSettings(), nodes=None, start_modes=None):
     """Statistically linearised stationary solution of every system of a batch.
 
     Each system iterates until its own coefficients have converged and is then frozen, so a
-    system's result does not depend on the other systems of its batch (given ``nodes``).
+    system's result does not depend on the other systems of its batch (given ``nodes``). The
+    linear solutions of the iterations are low-rank updates of the start model's
+    (:mod:`ridecli.solvers.low_rank`).
 
     Parameters
     ----------
@@ -80,6 +114,9 @@ def solve(batch, road, settings=StatlinSettings(), nodes=None):
     settings : StatlinSettings
     nodes : (ndarray, ndarray), optional
         Quadrature nodes [Hz] and weights; default suited to the batch's first system.
+    start_modes : tuple, optional
+        ``low_rank.modes`` of the batch with :func:`start_coefficients`, when already
+        computed.
 
     Returns
     -------
@@ -90,23 +127,29 @@ def solve(batch, road, settings=StatlinSettings(), nodes=None):
     """
     links = list(batch.nonlinear)
     damping = batch.damping.copy()
+    power_laws = _power_laws(batch)
     # initial guess: the coefficients at a typical suspension velocity of 0.1 m/s RMS
-    c_eq, mean_force = _linearise(batch, np.full((batch.size, len(links)), START_VELOCITY))
+    c_eq, mean_force = _linearise(batch, np.full((batch.size, len(links)), START_VELOCITY),
+                                  power_laws)
     damping[:, links] = c_eq
     if nodes is None:
         nodes = frequency.batch_quadrature(batch, damping, settings.grid)
+    if not links:
+        solution = frequency.solve(batch, road, damping, settings.grid, nodes=nodes)
+        info = {"c_eq": c_eq, "mean_force": mean_force, "sigma_v": np.zeros((batch.size, 0)),
+                "mean_deflection": static_offset(batch, mean_force), "iterations": 1}
+        return solution, info
+    if settings.direct:
+        solver = low_rank.DirectSolver(batch, road, damping, nodes, settings.grid.f_high)
+    else:
+        solver = low_rank.solver(batch, road, damping, nodes, settings.grid.f_high, start_modes)
     previous = None
-    sigma = np.zeros((batch.size, len(links)))
     active = np.ones(batch.size, dtype=bool)
     iterations = 0
     while iterations < settings.max_iterations:
         iterations += 1
-        damping[:, links] = c_eq
-        solution = frequency.solve(batch, road, damping, nodes=nodes)
-        if not links:
-            break
-        sigma = frequency.damper_velocity_std(solution, links)
-        target, mean_force = _linearise(batch, sigma)
+        sigma = solver.velocity_std(c_eq)
+        target, mean_force = _linearise(batch, sigma, power_laws)
         converged = np.max(np.abs(np.log(target / c_eq)), axis=1) < settings.tolerance
         active &= ~converged  # a converged system keeps its coefficients from now on
         if not active.any():
@@ -123,15 +166,14 @@ def solve(batch, road, settings=StatlinSettings(), nodes=None):
             f"(a damper law far from linear over the velocities it meets, or a non-finite "
             f"solution): check the damper parameters (c1, c3) or use method time"
         )
-    mean_deflection = static_offset(batch, mean_force)
     info = {
         "c_eq": c_eq,
         "mean_force": mean_force,
         "sigma_v": sigma,
-        "mean_deflection": mean_deflection,
+        "mean_deflection": static_offset(batch, mean_force),
         "iterations": iterations,
     }
-    return solution, info
+    return solver.solution(c_eq), info
 
 
 def static_offset(batch, mean_force):
