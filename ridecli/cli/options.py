@@ -252,7 +252,7 @@ FrfDampingOption = option(Damping, "--damping", "equivalent (the links' linear c
     "Table 1) or nonlinear (eq. 5 dampers linearised by statlin at --speed on the road). "
     "Default: equivalent.", "Run settings")
 FrfDesignOption = option(list[Path], "--design", "Vehicle YAML of a design to overlay on the "
-    "original, e.g. results/optimise/best-pso.yaml, labelled by its file name. Repeatable.",
+    "original, e.g. results/optimise/best-pso.yaml, labelled by its file's stem. Repeatable.",
     "Inputs", "PATH")
 FrfFrequenciesOption = option(str, "--frequencies", "Log-spaced grid LOW:HIGH:POINTS [Hz]. "
     "Default: 0.1:80:200.", "Run settings", "GRID")

@@ -4,7 +4,12 @@ equivalent linear coefficient kept consistent with its law."""
 
 from __future__ import annotations
 
+import os
+import re
+from pathlib import Path
+
 from ridecli import config as configuration
+from ridecli.studies.results import snake
 
 
 def _link_node(document, group, name):
@@ -44,3 +49,15 @@ def best_design(builder, values, produced_by):
     document["name"] = ", ".join(part for part in (builder.document.get("name"), produced_by)
                                  if part)
     return document
+
+
+def design_labels(sources, reserved=()):
+    """Labels of compared designs: their files' stems when those give distinct snake_case
+    keys outside ``reserved`` (e.g. ``best-pso``, ``best-ga``), else ``Design 1``,
+    ``Design 2``, ... (the same file twice, a mapping, stems that clash)."""
+    stems = [Path(source).stem if isinstance(source, str | os.PathLike) else "" for source in
+             sources]
+    keys = [snake(stem) for stem in stems]
+    usable = (all(re.fullmatch(r"[a-z][a-z0-9_]*", key) for key in keys)
+              and len(set(keys)) == len(keys) and not set(keys) & set(reserved))
+    return stems if usable else [f"Design {k}" for k in range(1, len(sources) + 1)]

@@ -20,6 +20,7 @@ import numpy as np
 
 from ridecli import config as configuration
 from ridecli.errors import ConfigError
+from ridecli.studies.designs import design_labels
 from ridecli.studies.results import STATLIN_UNITS, Result
 
 #: The built-in run config of ``ride frf``: the equivalent linear dampers (Table 1).
@@ -88,14 +89,6 @@ def parse_frequencies(text, label="--frequencies"):
     return low, high, points
 
 
-def _labels(designs):
-    """Each compared design's label: its file's stem, or its path when two stems agree."""
-    stems = [Path(d).stem if isinstance(d, str | Path) else f"design {i + 1}"
-             for i, d in enumerate(designs)]
-    return [str(d) if stems.count(stem) > 1 or stem == ORIGINAL else stem
-            for d, stem in zip(designs, stems, strict=True)]
-
-
 @dataclass
 class FrequencyResponseResult(Result):
     """``ride frf``: a row per design and frequency with each response's gain, phase and PSD.
@@ -157,7 +150,7 @@ def _vehicles(setup, designs):
     """The original and each compared design as numeric vehicles, with their documents."""
     original = configuration.to_vehicle(setup.vehicle)
     vehicles, documents = [original], {}
-    for label, design in zip(_labels(designs), designs, strict=True):
+    for label, design in zip(design_labels(designs, (ORIGINAL.lower(),)), designs, strict=True):
         compared, document = configuration.load("vehicle", design)
         vehicle = configuration.to_vehicle(compared)
         if vehicle.topology != original.topology:
@@ -203,7 +196,7 @@ def frequency_response(setup, designs=(), frequencies=None):
                           f"(ride frf is at one speed), got {len(setup.run.speeds)}")
     low, high, points = frequencies or DEFAULT_FREQUENCIES
     grid = np.geomspace(low, high, points)
-    labels = [ORIGINAL, *_labels(designs)]
+    labels = [ORIGINAL, *design_labels(designs, (ORIGINAL.lower(),))]
     vehicles, documents = _vehicles(setup, list(designs))
     road = configuration.to_road(setup.road)
     speed_kmh = float(setup.run.speeds[0])

@@ -55,16 +55,24 @@ def labeller(source):
 
 
 def check_terms(terms, available, source="optimise config"):
-    """Every term's response among the vehicle's (``available``), else a ConfigError naming
-    the config field, the missing response and the responses the vehicle has.
+    """Every term's response among the vehicle's (``available``) and one to minimise (not a
+    signed mean offset, ``sws_front_mean``), else a ConfigError naming the config field, the
+    response and the responses the vehicle has.
 
     ``source``: how errors name the config (see :func:`labeller`)."""
     label = labeller(source)
+    minimised = [key for key in available if not key.endswith("_mean")]
     for name, (key, _) in terms.items():
+        if key in available and key.endswith("_mean"):  # sws_front_mean: a signed offset
+            raise ConfigError(
+                f"{label('objective', 'terms', name)}: [objective -> terms -> {name}] "
+                f"expected a response to minimise, got {key!r}, a signed mean offset "
+                f"(extension positive: a smaller one is not a better one); its RMS is "
+                f"{key.removesuffix('_mean')}")
         if key not in available:
             raise ConfigError(
                 f"{label('objective', 'terms', name)}: [objective -> terms -> {name}] "
-                f"expected a response of the vehicle ({', '.join(available)}), got {key!r}")
+                f"expected a response of the vehicle ({', '.join(minimised)}), got {key!r}")
 
 
 class SuspensionProblem:

@@ -4,13 +4,11 @@ the original, each checked to be a design of the original's vehicle and given a 
 from __future__ import annotations
 
 import os
-import re
 from dataclasses import dataclass
-from pathlib import Path
 
 from ridecli import config as configuration
 from ridecli.errors import ConfigError
-from ridecli.studies.results import snake
+from ridecli.studies.designs import design_labels
 
 #: The label of the one compared design (the paper's Table 4 row).
 OPTIMIZED = "Optimized"
@@ -52,16 +50,8 @@ def as_list(design):
 
 
 def _labels(sources):
-    """Row labels: ``Optimized`` for one design; for several their file stems when those give
-    distinct snake_case keys (the PSD's keys), else ``Design 1``, ``Design 2``, ..."""
-    if len(sources) == 1:
-        return [OPTIMIZED]
-    stems = [Path(source).stem if isinstance(source, str | os.PathLike) else "" for source in
-             sources]
-    keys = [snake(stem) for stem in stems]
-    usable = (all(re.fullmatch(r"[a-z][a-z0-9_]*", key) for key in keys)
-              and len(set(keys)) == len(keys) and not set(keys) & set(RESERVED_KEYS))
-    return stems if usable else [f"Design {k}" for k in range(1, len(sources) + 1)]
+    """Row labels: ``Optimized`` for one design (the paper's), else :func:`design_labels`."""
+    return [OPTIMIZED] if len(sources) == 1 else design_labels(sources, RESERVED_KEYS)
 
 
 def compared_designs(original, design):

@@ -71,13 +71,20 @@ def test_out_writes_csv_json_and_png_with_two_designs_overlaid(tmp_path):
                                                          rel=1e-3)
 
 
-def test_the_same_stem_twice_is_labelled_by_its_path(tmp_path):
+@pytest.mark.parametrize("same_file", [False, True])
+def test_clashing_stems_are_labelled_design_k_as_sweep_labels_them(tmp_path, same_file):
+    """Two files of one stem, or one file twice: ``Design 1``, ``Design 2`` (as ``ride sweep``
+    labels them), each with its rows and its document; ``design_files`` says which is which."""
     design = ROOT / "results" / "optimise" / "best-pso.yaml"
-    other = tmp_path / "best-pso.yaml"
-    other.write_text(design.read_text())
+    other = design if same_file else tmp_path / "best-pso.yaml"
+    if not same_file:
+        other.write_text(design.read_text())
     document = json.loads(_ok(ride("frf", "--design", design, "--design", other, *GRID,
                                    "--json")).stdout)
-    assert document["designs"] == ["Original", str(design), str(other)]
+    assert document["designs"] == ["Original", "Design 1", "Design 2"]
+    assert document["design_files"] == [str(design), str(other)]
+    assert set(document["config"]["designs"]) == {"Design 1", "Design 2"}
+    assert {row["design"] for row in document["rows"]} == set(document["designs"])
 
 
 @pytest.mark.parametrize("arguments, message", [
