@@ -34,6 +34,11 @@ HEAVE_WORDS = (("tyre", "hop"), ("suspension", "bounce"))
 #: eigenvalue; 1e-9 is far above that and far below any damping ratio short of 1 - 1e-18.
 REAL_TOLERANCE = 1e-9
 
+#: Real part below which an oscillating mode is undamped (zeta and decay rate 0), relative to
+#: |lambda|: eig leaves ~1e-16 |lambda| of rounding there (a negative zeta of -2e-17 would read
+#: as an unstable mode); no physical damper gives a damping ratio below 1e-9.
+UNDAMPED_TOLERANCE = 1e-9
+
 
 @dataclass(frozen=True)
 class Mode:
@@ -75,11 +80,14 @@ class Mode:
         """``zeta = -Re(lambda) / |lambda|`` of an oscillating mode, else None [-]."""
         if not self.oscillating:
             return None
-        return -self.eigenvalue.real / abs(self.eigenvalue)
+        return self.decay_rate / abs(self.eigenvalue)
 
     @property
     def decay_rate(self):
-        """``-Re(lambda)``: the rate the mode's amplitude decays at [1/s]."""
+        """``-Re(lambda)``: the rate the mode's amplitude decays at, 0 for an undamped mode
+        (:data:`UNDAMPED_TOLERANCE`) [1/s]."""
+        if abs(self.eigenvalue.real) <= UNDAMPED_TOLERANCE * abs(self.eigenvalue):
+            return 0.0
         return -self.eigenvalue.real
 
     @property

@@ -33,7 +33,8 @@ _KINDS = {stat.S_IFDIR: "a directory", stat.S_IFIFO: "a named pipe",
 
 
 def read_text(path, what="file", limit=TEXT_LIMIT):
-    """The text of a regular UTF-8 file of at most ``limit`` bytes.
+    """The text of a regular UTF-8 file of at most ``limit`` bytes, without a leading byte
+    order mark.
 
     The file is opened without blocking (a FIFO opens at once and is then refused) and is read
     at most ``limit + 1`` bytes far, so that files whose reported size is wrong (``/proc``) are
@@ -57,8 +58,8 @@ def read_text(path, what="file", limit=TEXT_LIMIT):
         ``path: cannot read <what> (reason)``.
     """
     data = read_bytes(path, what, limit)
-    try:
-        return data.decode("utf-8")
+    try:  # utf-8-sig: a leading byte order mark (spreadsheets' "CSV UTF-8") is not text
+        return data.decode("utf-8-sig")
     except UnicodeDecodeError as error:
         line = data.count(b"\n", 0, error.start) + 1
         raise ConfigError(f"{path}: cannot read {what} (not UTF-8 text: byte "

@@ -132,7 +132,7 @@ def test_a_bench_csv_saved_by_a_spreadsheet_with_a_byte_order_mark_is_read(tmp_p
     force = 36.54 * (1.0 + 1.487 * np.sign(velocity)) * np.where(
         np.abs(velocity) < 1.0, np.abs(velocity), np.abs(velocity) ** 0.5996)
     rows = zip(velocity, force, strict=True)
-    lines = ["velocity [mm/s],force [N]"] + [f"{v!r},{f!r}" for v, f in rows]
+    lines = ["velocity [mm/s],force [N]"] + [f"{float(v)!r},{float(f)!r}" for v, f in rows]
     bench = tmp_path / "bench.csv"
     bench.write_text("\n".join(lines) + "\n", encoding="utf-8-sig")
     done = ride("damper", "fit", bench, "--law", "power")
