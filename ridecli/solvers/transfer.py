@@ -73,6 +73,9 @@ def frequency_responses(batch, road, grid_frequency):
         Response name -> its RMS over all frequencies, the integral of ``|H|^2 G`` by the
         frequency method's quadrature and tail (the dynamic part: without statlin's mean
         offset) [unit of H times m].
+    band_rms : dict
+        Response name -> the part of that RMS within the grid's band (the quadrature's nodes
+        from its first to its last frequency), never above ``rms`` [unit of H times m].
     linearisation : dict or None
         Statlin's ``c_eq`` [N s/m] and ``sigma_v`` [m/s] per nonlinear link (m,), None
         without nonlinear links.
@@ -92,14 +95,21 @@ def frequency_responses(batch, road, grid_frequency):
         # the grid's weights are unused: only the quadrature solution is integrated
         grid = frequency.solve(batch, road, damping,
                                nodes=(grid_frequency, np.zeros_like(grid_frequency)))
+        at_nodes = response_transfers(batch, solution)
         rms = {name: float(np.sqrt(solution.variance(transfer))[0])
-               for name, transfer in response_transfers(batch, solution).items()}
+               for name, transfer in at_nodes.items()}
+        # the quadrature's nodes within the grid's band: what the band holds of each variance
+        band = (solution.frequency >= grid_frequency[0]) & (solution.frequency
+                                                             <= grid_frequency[-1])
+        band_rms = {name: float(np.sqrt(np.sum((solution.weights * np.abs(transfer[0]) ** 2
+                                                * solution.road_psd[0])[band])))
+                    for name, transfer in at_nodes.items()}
         transfers = {name: transfer[0]
                      for name, transfer in response_transfers(batch, grid).items()}
-    values = [*rms.values(), *(np.abs(t) for t in transfers.values())]
+    values = [*rms.values(), *band_rms.values(), *(np.abs(t) for t in transfers.values())]
     if not all(np.all(np.isfinite(value)) for value in values):
         raise SimulationError(
             f"the frequency response at {batch.speed[0] * 3.6:g} km/h is not finite: the "
             "linear model is ill-conditioned (stiffness, mass or damping values many decades "
             "apart); no result was written")
-    return transfers, grid.road_psd[0], rms, linearisation
+    return transfers, grid.road_psd[0], rms, band_rms, linearisation

@@ -108,8 +108,8 @@ class FrequencyResponseResult(Result):
         Key -> what it is.
     summary : list of dict
         Per design and response: ``design``, ``response``, ``rms`` (over all frequencies, the
-        method's integral) and ``rms_in_grid`` (over the grid) in ``unit``, ``peak_gain`` in
-        ``gain_unit`` and ``peak_frequency`` [Hz].
+        method's integral) and ``rms_in_grid`` (the part within the grid's band, by the same
+        quadrature) in ``unit``, ``peak_gain`` in ``gain_unit`` and ``peak_frequency`` [Hz].
     statlin : list of dict or None
         ``design``, ``link``, ``c_eq`` [N s/m], ``sigma_v`` [m/s] (damping nonlinear).
     """
@@ -207,7 +207,8 @@ def frequency_response(setup, designs=(), frequencies=None):
     omega = 2 * np.pi * grid
     for label, vehicle in zip(labels, vehicles, strict=True):
         batch = build_batch([vehicle], [speed_kmh / 3.6], setup.run.damping)
-        transfers, road_psd, rms, linearisation = frequency_responses(batch, road, grid)
+        transfers, road_psd, rms, band_rms, linearisation = frequency_responses(batch, road,
+                                                                               grid)
         columns = {"road_psd": road_psd}
         for name, transfer in transfers.items():
             gain_unit, psd_unit, rms_unit = units_of(name)
@@ -227,8 +228,7 @@ def frequency_response(setup, designs=(), frequencies=None):
                     "seat over road displacement)")
             peak = int(np.argmax(gain))
             summary.append({"design": label, "response": name, "unit": rms_unit,
-                            "rms": rms[name], "rms_in_grid": float(np.sqrt(
-                                np.trapezoid(psd, grid))),
+                            "rms": rms[name], "rms_in_grid": band_rms[name],
                             "gain_unit": gain_unit, "peak_gain": float(gain[peak]),
                             "peak_frequency": float(grid[peak])})
         rows += [{"design": label, "frequency": float(f),

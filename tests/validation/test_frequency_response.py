@@ -155,3 +155,18 @@ def test_truck_with_rear_delay_matches_a_state_space_solve(name, damping, reques
     undelayed = _state_space_transfer(vehicle, coefficients, 50 / 3.6, frequency, False)
     difference = np.abs(undelayed["seat_acceleration"] / expected["seat_acceleration"] - 1)
     assert difference.max() > 0.1
+
+
+def test_the_band_rms_is_the_part_of_the_rms_within_the_grid():
+    """``rms_in_grid`` is the method's quadrature restricted to the grid's band (review of
+    issue 12: a trapezoid over the 200 display points exceeded the whole RMS at the rear's
+    sharp peaks). Never above the RMS; over 1e-3-1e4 Hz within 1e-3 of it, the share above
+    1e4 Hz (only the tyre loads' f^-2 tail reaches there: below 1e-3 of their variance)."""
+    import ridecli
+
+    narrow = ridecli.frf(damping="nonlinear")
+    wide = ridecli.frf(frequencies=(1e-3, 1e4, 50))
+    for record in narrow.summary:
+        assert 0 < record["rms_in_grid"] <= record["rms"], record
+    for record in wide.summary:
+        assert record["rms_in_grid"] == pytest.approx(record["rms"], rel=1e-3), record
