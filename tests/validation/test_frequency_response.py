@@ -162,8 +162,6 @@ def test_the_band_rms_is_the_part_of_the_rms_within_the_grid():
     issue 12: a trapezoid over the 200 display points exceeded the whole RMS at the rear's
     sharp peaks). Never above the RMS; over 1e-3-1e4 Hz within 1e-3 of it, the share above
     1e4 Hz (only the tyre loads' f^-2 tail reaches there: below 1e-3 of their variance)."""
-    import ridecli
-
     narrow = ridecli.frf(damping="nonlinear")
     wide = ridecli.frf(frequencies=(1e-3, 1e4, 50))
     for record in narrow.summary:
