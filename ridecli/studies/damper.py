@@ -87,6 +87,14 @@ def damper_fit(bench, law="power", velocity_unit="mm/s", v_bleed=None, confidenc
     if not 0 < confidence < 1:
         raise ConfigError(f"confidence {confidence}: expected a level between 0 and 1")
     velocity, force = read_force_velocity(bench)
+    if law != "linear":  # the power laws are fitted to the points outside the bleed region
+        outside = [int(np.sum(velocity * sign > bleed_in_unit / scale)) for sign in (1, -1)]
+        sides = [int(np.sum(velocity * sign > 0)) for sign in (1, -1)]
+        if min(outside) < 2 and min(sides) > 0:  # a missing side is fit_law's to name
+            raise ConfigError(f"--v-bleed {bleed_in_unit:g} {velocity_unit}: expected a bleed "
+                              f"velocity below {bench}'s data (the law is linear inside it), "
+                              f"got {outside[0]} rebound and {outside[1]} compression points "
+                              "above it; at least 2 each")
     fit = fit_law(velocity, force, law, scale, bleed_in_unit / scale, confidence,
                   source=str(bench))
     entry = _fragment(fit, velocity_unit, float(bleed_in_unit))

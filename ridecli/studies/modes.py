@@ -174,6 +174,11 @@ def modes(setup):
              for override in setup.overrides):
         notes.append("the speed applies to damping nonlinear only (statistical "
                      "linearisation); the equivalent model's modes do not depend on it")
+    if setup.run.damping != "nonlinear" and (
+            setup.sources.get("road", "built-in road config") != "built-in road config"
+            or any(override.section == "road" for override in setup.overrides)):
+        notes.append("the road applies to damping nonlinear only (statistical "
+                     "linearisation); the equivalent model's modes do not depend on it")
     if setup.run.damping == "equivalent" and setup.run.equivalent_at is not None:
         stroke = setup.run.equivalent_at
         vehicle, derived = with_equivalent_damping(vehicle, stroke.amplitude, stroke.frequency)

@@ -112,3 +112,14 @@ def test_a_symmetric_damper_is_refused_by_eq_5_and_fitted_by_the_textbook_law(tm
     textbook = ride("damper", "fit", str(path), "--law", "textbook")
     assert textbook.returncode == 0, textbook.stderr
     assert "eta ended on a bound" in textbook.stderr
+
+
+def test_a_bleed_velocity_above_the_data_is_refused_naming_the_option():
+    """Review of issue 12: --v-bleed above every bench velocity was blamed on a symmetric
+    curve."""
+    done = ride("damper", "fit", "configs/damper-bench.csv", "--v-bleed", "2000")
+    assert done.returncode == 1 and "Traceback" not in done.stderr
+    assert done.stderr.strip().splitlines() == [
+        "error: --v-bleed 2000 mm/s: expected a bleed velocity below "
+        "configs/damper-bench.csv's data (the law is linear inside it), got 0 rebound and 0 "
+        "compression points above it; at least 2 each"]

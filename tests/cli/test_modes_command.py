@@ -113,3 +113,12 @@ def test_bad_input_is_one_line_with_the_field_path(arguments, expected):
 def test_bad_usage_exits_2():
     result = ride("modes", "--damping", "linear")
     assert result.returncode == 2 and "Traceback" not in result.stderr
+
+
+def test_a_road_given_with_equivalent_damping_is_noted():
+    """The road matters to --damping nonlinear only; given with equivalent damping it is
+    noted, as --speed is (review of issue 12: it was ignored silently)."""
+    done = ride("modes", "--vehicle", "configs/quarter-car.yaml", "--road",
+                "configs/road-class-d.yaml")
+    assert done.returncode == 0, done.stderr
+    assert "note: the road applies to damping nonlinear only" in done.stderr
