@@ -76,7 +76,7 @@ def response_columns(problem):
             for s in range(len(problem.speeds_kmh))]
 
 
-def active_bounds(problem, values, names, columns):
+def active_bounds(problem, values, names, columns, weighted=True):
     """The ``active_bounds`` records at a design.
 
     Parameters
@@ -88,11 +88,15 @@ def active_bounds(problem, values, names, columns):
         The variables' names.
     columns : list of (term index, speed index, term, response)
         The responses (as :func:`ridecli.studies.sensitivity.sensitivity` forms them).
+    weighted : bool
+        Whether the problem's objective is eq. (22)'s weighted sum (an optimise config's), so
+        that it is reported too; a pareto config's responses have no such sum.
 
     Returns
     -------
     list of dict
-        Per variable and response (each term at each speed, then ``objective``, eq. 22):
+        Per variable and response (each term at each speed, then, if ``weighted``,
+        ``objective``, eq. 22):
         ``variable``, ``active`` (``lower``, ``upper`` or ``no``), ``position`` (0 at the lower
         bound, 1 at the upper), ``term``, ``response``, ``elasticity`` ((x / f) df/dx) and, at
         an active bound, ``gain_per_percent_range``: the decrease of the response, in % of its
@@ -102,9 +106,9 @@ def active_bounds(problem, values, names, columns):
     designs = _points(values, lower, upper)
     found = problem.details(designs)
     responses = np.column_stack([found["terms"][:, s, i] for i, s, _, _ in columns]
-                                + [found["objective"]])
-    labels = [(term, response) for _, _, term, response in columns] + [("objective",
-                                                                        "eq. (22)")]
+                                + ([found["objective"]] if weighted else []))
+    labels = [(term, response) for _, _, term, response in columns] + (
+        [("objective", "eq. (22)")] if weighted else [])
     centre = responses[0]
     records = []
     for j, name in enumerate(names):

@@ -236,8 +236,8 @@ def sensitivity(setup, method="sobol", samples=None, design=None, progress=None,
             row.update({key: float(value[v, k]) for key, value in found.values.items()})
             rows.append(row)
     units = problem.build.units(variables)
-    local = None if values is None else active_bounds.active_bounds(problem, values, names,
-                                                                     columns)
+    local = None if values is None else active_bounds.active_bounds(
+        problem, values, names, columns, weighted=setup.optimise is not None)
     factors = {name: factor for name, (_, factor) in problem.terms.items()}
     notes = []
     if method == "sobol" and samples & (samples - 1):

@@ -149,3 +149,14 @@ def test_a_pareto_config_with_operating_conditions_is_refused_in_one_line():
     assert done.returncode == 1 and "Traceback" not in done.stderr
     assert done.stderr.strip().splitlines() == [done.stderr.strip()]
     assert "pareto-robust-quarter-car.yaml: [conditions]" in done.stderr
+
+
+def test_active_bounds_under_a_pareto_config_report_no_weighted_sum():
+    """A pareto config has no eq. (22): its active bounds list its responses only (review
+    of issue 12: a row labelled eq. (22) was reported for the sum of its raw responses)."""
+    done = ride("sensitivity", "--config", str(CONFIGS / "pareto-wide.yaml"), "--method",
+                "morris", "--samples", "2", "--design", "results/optimise/best-pso.yaml",
+                "--json")
+    assert done.returncode == 0, done.stderr
+    terms = {record["term"] for record in json.loads(done.stdout)["active_bounds"]}
+    assert terms == {"aw_seat", "sws_front", "sws_rear", "dtl_front", "dtl_rear"}
