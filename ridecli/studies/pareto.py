@@ -86,6 +86,7 @@ class ParetoProblem:
         vehicle = configuration.to_vehicle(model)
         suspension = copy.copy(self.suspension)
         suspension.build = lambda _design, vehicle=vehicle: vehicle
+        suspension.patcher = None  # it would patch the design into the original's vehicle
         other = copy.copy(self)
         other.suspension = suspension
         return other.evaluate(suspension.original[None])
