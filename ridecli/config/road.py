@@ -18,6 +18,14 @@ from ridecli.config.fields import (
 EVENT_HEIGHT_LIMIT = 1.0
 #: Largest length and start of a road event [m].
 EVENT_DISTANCE_LIMIT = 1e5
+#: Fewest profile samples of ``dx`` over an event's length: the quarter car over a half-sine
+#: bump (5 and 20 cm, 120 km/h) against solve_ivp, peak travel and peak seat acceleration
+#: 22 % low at 2 samples, 3.4 % at 5, 0.85 % at 10, 0.21 % at 20 (the linear interpolant
+#: cuts the sine's crest).
+EVENT_SAMPLES = 10
+#: Distance the front wheel drives before it meets an event by default [m]: after the default
+#: 5 s transient up to 144 km/h, and inside the default 60 s run down to 20 km/h.
+EVENT_START = 200.0
 
 
 class EventConfig(Strict):
@@ -31,7 +39,7 @@ class EventConfig(Strict):
                            "negative: down), depth of a pothole [m]")
     length: PositiveFinite = Field(le=EVENT_DISTANCE_LIMIT,
                                    description="along the road (a step's ramp) [m]")
-    start: NonNegativeFinite = Field(100.0, le=EVENT_DISTANCE_LIMIT,
+    start: NonNegativeFinite = Field(EVENT_START, le=EVENT_DISTANCE_LIMIT,
                                      description="distance the front wheel drives before "
                                      "it meets the event [m]")
 
@@ -102,10 +110,11 @@ class RoadConfig(Strict):
                 raise FieldsError(f"method 'event': the random road under the event goes in "
                                   f"base (e.g. base: {{{key}: ...}}), not {key}", (key,))
         self.road_class = None
-        if self.event.length < 2.0 * self.dx:
+        if self.event.length < EVENT_SAMPLES * self.dx:
             raise FieldsError(f"the event's length ({self.event.length:g} m) must span at "
-                              f"least two profile samples of dx = {self.dx:g} m",
-                              ("event", "length"), ("dx",))
+                              f"least {EVENT_SAMPLES} profile samples (docs/model.md): "
+                              f"expected a dx of at most {self.event.length / EVENT_SAMPLES:g} "
+                              f"m, got dx = {self.dx:g} m", ("event", "length"), ("dx",))
         base = self.base
         if base is not None:
             if base.method == "event":

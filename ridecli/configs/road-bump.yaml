@@ -5,5 +5,5 @@ event:
   shape: bump              # bump (half sine) | cosine ((1 - cos)/2) | pothole | step
   height: 0.05             # [m]; a pothole's depth; a step may be negative (down)
   length: 0.5              # along the road [m]; a step's ramp
-  start: 100               # the front wheel meets it after driving this far [m]
+  start: 200               # the front wheel meets it after driving this far [m]
 dx: 0.01                   # profile sample spacing [m]

@@ -17,6 +17,7 @@ from ridecli.responses import (
     time_profiles,
 )
 from ridecli.studies import speed_tasks
+from ridecli.studies.events import stationary_road
 from ridecli.studies.records import (
     descriptions_of_keys,
     one_measured_road,
@@ -113,7 +114,7 @@ def compare_damping(setup, stroke=None, reference=None):
         RMS deviation.
     """
     vehicle = configuration.to_vehicle(setup.vehicle)
-    road = configuration.to_road(setup.road)
+    road = stationary_road(setup)
     settings = replace(configuration.to_run(setup.run), method="time", damping="nonlinear")
     road_notes = []
     settings = one_measured_road(setup, settings, road_notes)

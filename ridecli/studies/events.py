@@ -3,8 +3,11 @@ size of its histories, and the shock measures of ISO 2631-1:1997 clause 6.3."""
 
 from __future__ import annotations
 
+import numpy as np
+
 from ridecli import budget
-from ridecli.comfort import MTVV_RATIO_LIMIT, VDV_RATIO_LIMIT
+from ridecli import config as configuration
+from ridecli.comfort import MTVV_RATIO_LIMIT, RUNNING_RMS_TIME, VDV_RATIO_LIMIT
 from ridecli.errors import ConfigError
 from ridecli.events import EventRoad
 from ridecli.histories import (
@@ -15,10 +18,47 @@ from ridecli.histories import (
 )
 from ridecli.solvers.batch import build_batch
 
+#: Fewest RK4 steps of ``run.time_step`` in the time a wheel takes to cross an event: the
+#: quarter car over a 10 cm half-sine bump at 120 km/h, met at 8 places within one step,
+#: against solve_ivp: peak travel and peak seat acceleration within 1.1 % at 6 steps, 0.38 %
+#: at 10, 0.05 % at 20; 9.5 % low at 1.5 steps (the shipped bump at 120 km/h has 15 steps).
+EVENT_STEPS = 10
+
+
+def settling_time(vehicle):
+    """Time the response needs after the last wheel leaves an event before the run may end:
+    the 1 s window of MTVV (ISO 2631-1:1997 clause 6.3.1), or two periods of the vehicle's
+    lowest undamped mode if longer [s].
+
+    Measured over the shipped bump at 60 km/h against a 20 s run: with 1 s after the event
+    the quarter car's MTVV and VDV agree to 1e-4 but the truck's VDV is 6 % low (its lowest
+    mode, 0.84 Hz, still rings); with 2 s it is 0.5 % low, with 2.5 s 0.09 %.
+    """
+    from ridecli.modal import undamped_modes
+    from ridecli.vehicle import assemble
+
+    lowest = min(abs(mode.eigenvalue) for mode in undamped_modes(assemble(vehicle)))
+    return max(RUNNING_RMS_TIME, 2.0 * 2.0 * np.pi / lowest)
+
+
+def stationary_road(setup):
+    """The road model of ``setup`` for a command that needs a stationary random or measured
+    road (every command but ``ride simulate`` and ``ride road``): an event road refused in one
+    line naming where ``road.method`` was set."""
+    road = configuration.to_road(setup.road)
+    if isinstance(road, EventRoad):
+        raise ConfigError(f"{setup.source_of('road', 'method')}: [method] a discrete road "
+                          f"event (road.method event) is driven by ride simulate only, whose "
+                          f"time method measures its shocks; this command needs a stationary "
+                          f"random or measured road (method ou, spectral or file), got method "
+                          f"event")
+    return road
+
 
 def check_event_run(setup, road, vehicle, settings):
     """Refuse what an event road cannot be simulated with: a frequency method, several
-    realisations of a deterministic road, an event outside the recorded time at a speed."""
+    realisations of a deterministic road, an event outside the recorded time at a speed or
+    crossed in fewer than :data:`EVENT_STEPS` time steps."""
     if not isinstance(road, EventRoad):
         return
     if setup.run.method != "time":
@@ -30,9 +70,40 @@ def check_event_run(setup, road, vehicle, settings):
         raise ConfigError(f"{setup.source_of('run', 'realisations')}: [realisations] an event "
                           f"road without a random base is one road: expected 1, got "
                           f"{setup.run.realisations} (add road.base for random roads)")
+    fastest = float(np.max(settings.speeds))
+    passage = road.length / fastest  # [s]
+    if passage / settings.time_step < EVENT_STEPS * (1.0 - 1e-9):  # rounding of a time step
+        largest = float(f"{passage / EVENT_STEPS:.3e}")  # 4 digits, rounded down to work
+        largest = largest if largest <= passage / EVENT_STEPS else float(
+            f"{largest - 10.0 ** (np.floor(np.log10(largest)) - 2):.3e}")
+        raise ConfigError(
+            f"{setup.source_of('run', 'time_step')}: [time_step] at {fastest * 3.6:g} km/h "
+            f"the event ({road.length:g} m) passes a wheel in {passage:.3g} s, "
+            f"{passage / settings.time_step:.3g} steps of {settings.time_step:g} s: expected "
+            f"at least {EVENT_STEPS} (docs/model.md), a run.time_step of at most {largest:g} "
+            f"s (or a longer event)")
+    _check_event_times(setup, road, vehicle, settings)
+
+
+def _check_event_times(setup, road, vehicle, settings):
+    """The front wheel meets the event after the transient, and the last wheel leaves it
+    :func:`settling_time` before the run ends, at every speed."""
     lead = road.placed(vehicle).lead
+    settle = settling_time(vehicle)
     source = setup.source_of("road", "event", "start")
+    window = settings.duration - settings.transient - settle  # the event's time at most
     for speed in settings.speeds:
+        crossing = (road.length + lead) / speed
+        if crossing > window:
+            raise ConfigError(
+                f"{setup.source_of('road', 'event', 'length')}: [event -> length] at "
+                f"{speed * 3.6:g} km/h the wheels take {crossing:.3g} s over the event "
+                f"({road.length:g} m, {lead:g} m between the first and last wheel) and the "
+                f"response {settle:.3g} s to settle, more than the "
+                f"{settings.duration - settings.transient:g} s recorded after the transient: "
+                f"expected a run.duration of at least "
+                f"{settings.transient + crossing + settle:.4g} s or a shorter event, got "
+                f"{road.length:g} m")
         meets = road.start / speed
         leaves = (road.end() + lead) / speed
         if meets < settings.transient:
@@ -42,13 +113,31 @@ def check_event_run(setup, road, vehicle, settings):
                 f"(run.transient {settings.transient:g} s): expected a start of at least "
                 f"{settings.transient * speed:.4g} m or a shorter run.transient, got "
                 f"{road.start:g} m")
-        if leaves > settings.duration:
+        if leaves + settle > settings.duration:
             raise ConfigError(
                 f"{source}: [event -> start] at {speed * 3.6:g} km/h the last wheel leaves "
-                f"the event at {leaves:.3g} s, after the run ends (run.duration "
-                f"{settings.duration:g} s): expected a start of at most "
-                f"{settings.duration * speed - road.length - lead:.4g} m or a longer "
-                f"run.duration, got {road.start:g} m")
+                f"the event at {leaves:.3g} s, and its response needs {settle:.3g} s more "
+                f"(the 1 s MTVV window, two periods of the lowest mode) before the run ends "
+                f"(run.duration {settings.duration:g} s): expected a start of at most "
+                f"{(settings.duration - settle) * speed - road.length - lead:.4g} m or a "
+                f"run.duration of at least {leaves + settle:.4g} s, got {road.start:g} m")
+
+
+def check_event_export(setup, road, length):
+    """Refuse a ``ride road`` profile of ``length`` [m] that does not hold the whole event of
+    the placed ``road`` (from the trailing contact's origin to the event's end) and one
+    sample of level road after it: a rig would be driven without its event or over half of
+    it."""
+    if not isinstance(road, EventRoad):
+        return
+    needed = road.lead + road.end() + setup.road.dx
+    if length < needed:
+        raise ConfigError(
+            f"{setup.source_of('road', 'length')}: [length] the event lies "
+            f"{road.lead + road.start:.4g}-{road.lead + road.end():.4g} m along the exported "
+            f"profile (its start {road.start:g} m plus {road.lead:g} m from the rear to the "
+            f"front wheel): expected a length (--length) of at least {needed:.6g} m, got "
+            f"{length:.6g} m")
 
 
 #: Peak memory of a run that keeps its histories, in units of the histories' size: the

@@ -20,6 +20,7 @@ import numpy as np
 
 from ridecli import config as configuration
 from ridecli.errors import ConfigError
+from ridecli.studies.events import stationary_road
 from ridecli.studies.results import STATLIN_UNITS, Result
 
 #: The built-in run config of ``ride frf``: the equivalent linear dampers (Table 1).
@@ -205,7 +206,7 @@ def frequency_response(setup, designs=(), frequencies=None):
     grid = np.geomspace(low, high, points)
     labels = [ORIGINAL, *_labels(designs)]
     vehicles, documents = _vehicles(setup, list(designs))
-    road = configuration.to_road(setup.road)
+    road = stationary_road(setup)
     speed_kmh = float(setup.run.speeds[0])
     rows, summary, linearised = [], [], []
     units = {"design": None, "frequency": "Hz", "road_psd": "m^2/Hz"}

@@ -24,6 +24,7 @@ from ridecli import config as configuration
 from ridecli import modal as analysis
 from ridecli.errors import ConfigError
 from ridecli.responses import evaluate
+from ridecli.studies.events import stationary_road
 from ridecli.studies.records import statlin_records
 from ridecli.studies.results import STATLIN_UNITS, Result, csv_columns, snake
 from ridecli.vehicle import assemble, with_equivalent_damping
@@ -134,7 +135,7 @@ def _linearised(setup, vehicle, notes):
                           f"(damping nonlinear linearises the dampers at one), got "
                           f"{len(speeds)}")
     settings = replace(configuration.to_run(setup.run), method="statlin", realisations=1)
-    evaluation = evaluate([vehicle], configuration.to_road(setup.road), settings)
+    evaluation = evaluate([vehicle], stationary_road(setup), settings)
     if "c_eq" not in evaluation.info:
         notes.append("damping nonlinear: the vehicle has no nonlinear damper; the links' "
                      "damping coefficients are used")

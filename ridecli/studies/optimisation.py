@@ -22,6 +22,7 @@ from ridecli.responses import unit_of
 from ridecli.studies import active_bounds as bounds
 from ridecli.studies import conditions, execution
 from ridecli.studies.designs import best_design
+from ridecli.studies.events import stationary_road
 from ridecli.studies.optimisation_results import OptimisationResult, OptimiseResult
 from ridecli.studies.problem import SuspensionProblem
 from ridecli.studies.results import snake
@@ -58,7 +59,7 @@ def build_problem(setup, method=None, realisations=None):
               *(("objective", "weights", name) for name in objective.weights)]
     labels = {(): source("objective"), **{path: source(*path) for path in fields}}
     return SuspensionProblem(builder, lower, upper, builder.original,
-                             configuration.to_road(setup.road), settings,
+                             stationary_road(setup), settings,
                              setup.vehicle.constraints, objective.mode, objective.weights,
                              dx=setup.road.dx, terms=objective.terms, source=labels)
 

@@ -24,6 +24,7 @@ from ridecli.output import storage
 from ridecli.responses import unit_of
 from ridecli.studies import execution
 from ridecli.studies.designs import best_design
+from ridecli.studies.events import stationary_road
 from ridecli.studies.pareto_results import ParetoResult, objective_column
 from ridecli.studies.problem import SuspensionProblem
 
@@ -155,7 +156,7 @@ def build_problem(setup, config):
               **{("objective", "terms", key): source("objectives") for key in keys}}
     try:
         suspension = SuspensionProblem(builder, lower, upper, builder.original,
-                                       configuration.to_road(setup.road), settings,
+                                       stationary_road(setup), settings,
                                        setup.vehicle.constraints, "raw", dx=setup.road.dx,
                                        terms={key: key for key in keys}, source=labels,
                                        damping=config.damping)

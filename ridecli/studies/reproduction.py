@@ -21,12 +21,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ridecli import config as configuration
 from ridecli import studies
 from ridecli.algorithms import ALGORITHMS, PAPER_ALGORITHMS
 from ridecli.errors import ConfigError
 from ridecli.output import directories, plots, storage
 from ridecli.studies import optimisation, optimisation_outputs, report, writers
+from ridecli.studies.events import stationary_road
 from ridecli.studies.optimisation_results import OptimiseResult
 from ridecli.studies.results import SCHEMA_VERSION
 
@@ -98,12 +98,12 @@ def _road_stage(setup, folder):
     """Profile and spatial PSD of realisation 0 against the ISO 8608 line (Figure 4)."""
     from scipy import signal
 
+    road = stationary_road(setup)
     distance, elevation = studies.road_profile(setup)
     dx = setup.road.dx
     wavenumber, measured = signal.welch(elevation, fs=1.0 / dx,
                                         nperseg=min(elevation.size, int(PSD_SEGMENT / dx)))
     wavenumber, measured = _bands(wavenumber, measured)
-    road = configuration.to_road(setup.road)
     spectrum = road.spectrum
     line = spectrum.iso(wavenumber)
     model = road.psd(wavenumber)

@@ -118,13 +118,15 @@ def road_profile(setup):
     road = configuration.to_road(setup.road)
     settings = configuration.to_run(setup.run)
     dx = setup.road.dx
+    if isinstance(road, EventRoad):  # where ride simulate's front wheel meets it
+        road = road.placed(configuration.to_vehicle(setup.vehicle))
     if setup.road.length is None:
         vehicle = configuration.to_vehicle(setup.vehicle)
         elevation = time_profiles([vehicle], road, replace(settings, realisations=1), dx)[0]
     else:
-        if isinstance(road, EventRoad):  # where ride simulate's front wheel meets it
-            road = road.placed(configuration.to_vehicle(setup.vehicle))
+        events.check_event_export(setup, road, setup.road.length)
         elevation = road_profiles(road, setup.road.length, dx, setup.run.seed, 1)[0]
+    events.check_event_export(setup, road, (elevation.size - 1) * dx)
     check_memory("the road's CSV export", float(elevation.size) * ROAD_EXPORT_BYTES,
                  f"{elevation.size:.3g} points x {ROAD_EXPORT_BYTES} bytes of rows and text",
                  "export a shorter road (--length) or a coarser one (--dx)")

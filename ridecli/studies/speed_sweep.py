@@ -13,6 +13,7 @@ from ridecli.responses import (
 )
 from ridecli.studies import speed_tasks
 from ridecli.studies.comparison import paired_ratio
+from ridecli.studies.events import stationary_road
 from ridecli.studies.problem import TERMS
 from ridecli.studies.records import (
     descriptions_of_keys,
@@ -96,7 +97,7 @@ def sweep(setup, design=None, psd_speed=None):
     compared = compared_designs(original, design)
     vehicles = [original, *(entry.vehicle for entry in compared)]
     labels = ["Original", *(entry.label for entry in compared)]
-    road = configuration.to_road(setup.road)
+    road = stationary_road(setup)
     settings = configuration.to_run(setup.run)
     notes = []
     if settings.method == "time":

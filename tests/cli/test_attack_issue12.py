@@ -93,21 +93,24 @@ def test_a_short_bump_at_speed_is_resolved_or_refused():
     # 0.479 mm and peak seat acceleration 0.108 m/s^2 where solve_ivp gives 0.841 mm and
     # 0.168 m/s^2 (-43 %, -36 %): silently wrong. Either the run resolves the event (sub-steps,
     # or a time step fitted to it) or it is refused in one line naming run.time_step.
+    # (Fixed: refused below 10 steps per event, docs/model.md; the profile is given 10 samples
+    # over the bump, road.dx 2 mm, as the default 1 cm, 2 samples, is itself refused: its
+    # linear interpolant cuts the crest, peaks measured 22 % low.)
     speed, height, length, start = 120.0, 0.05, 0.02, 60.0
-    done = ride("simulate", "--vehicle", "configs/quarter-car.yaml", "--road",
-                "configs/road-bump.yaml", "--speeds", str(speed), "--duration", "4",
-                "--transient", "1", "--set", f"road.event.length={length}",
-                "--set", f"road.event.start={start}", "--json")
-    assert "Traceback" not in done.stderr, done.stderr[-2000:]
-    if done.returncode == 1:
-        assert "time_step" in done.stderr, done.stderr
-        return
+    run = ["simulate", "--vehicle", "configs/quarter-car.yaml", "--road",
+           "configs/road-bump.yaml", "--speeds", str(speed), "--duration", "4",
+           "--transient", "1", "--set", f"road.event.length={length}",
+           "--set", f"road.event.start={start}", "--set", "road.dx=0.002", "--json"]
+    done = ride(*run)
+    _assert_clean_refusal(done, "time_step")
+    advised = float(done.stderr.split("a run.time_step of at most ")[1].split(" s")[0])
+    done = ride(*run, "--time-step", str(advised))
     assert done.returncode == 0, done.stderr
     shock = json.loads(done.stdout)["shocks"][0]
     travel, acceleration = _quarter_car_over_short_bump(speed, height, length, start)
     # 3 %: an integration resolving the bump agrees with solve_ivp to well under 1 % (the
-    # shipped 0.5 m bump at 60 km/h agrees to 0.1 %); the rest is the 1 ms sampling of peaks
-    # of responses at 1.5 and 9.6 Hz.
+    # shipped 0.5 m bump at 60 km/h agrees to 0.1 %; 10 steps per event within 0.4 %, 10
+    # samples over it within 0.9 %, docs/model.md); the rest is the sampling of peaks.
     assert shock["peak_travel_front"] == pytest.approx(travel, rel=0.03)
     assert shock["peak_seat_acceleration"] == pytest.approx(acceleration, rel=0.03)
 
