@@ -212,3 +212,27 @@ def shock_records(evaluation, histories):
             record["lift_off_time"] = lifted * duration
             records.append(record)
     return records
+
+
+def lift_off_note(records, histories):
+    """The note of a run whose tyre lifts off (its force below zero, ``records`` of
+    :func:`shock_records`), with how long and how far; None if no tyre does."""
+    lifted = [record for record in records if record["lift_off"]]
+    if not lifted:
+        return None
+    prefix = "tyre_force_"
+    least = {}  # tyre -> (force [N], speed index)
+    for key, values in histories.series.items():
+        if key.startswith(prefix):
+            speed = int(np.argmin(values.min(axis=(1, 2))))
+            least[key[len(prefix):]] = (float(values[speed].min()), speed)
+    tyre = min(least, key=lambda name: least[name][0])
+    force, speed = least[tyre]
+    longest = max(lifted, key=lambda record: record["lift_off_time"])
+    return (f"a tyre lifts off (its force below zero) in {len(lifted)} of {len(records)} "
+            f"runs, for up to {longest['lift_off_time']:.3g} s (at "
+            f"{longest['speed_kmh']:g} km/h); the least tyre force is {force:.4g} N (tyre "
+            f"{tyre}, {histories.speeds_kmh[speed]:g} km/h): the linear point-contact tyre "
+            f"(the spec's model) then pulls the wheel to the road in tension instead of "
+            f"leaving it, so the peaks, MTVV and VDV after lift-off are those of a tyre that "
+            f"cannot leave the road")

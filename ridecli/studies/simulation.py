@@ -94,6 +94,9 @@ def simulate(setup, histories=False):
     statlin = "c_eq" in evaluation.info
     kept = events.history_set(evaluation, settings) if record else None
     shocks = events.shock_records(evaluation, kept) if record else None
+    lifted = events.lift_off_note(shocks, kept) if record else None
+    if lifted is not None:
+        notes.append(lifted)
     return SimulationResult(
         config=setup.documents, seed=setup.run.seed, units=units, rows=rows, notes=notes,
         method=setup.run.method, damping=setup.run.damping, realisations=realisations,

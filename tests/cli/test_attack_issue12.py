@@ -221,9 +221,10 @@ def test_a_run_whose_tyre_lifts_off_says_that_its_numbers_assume_a_pulling_tyre(
     # quarter car's tyre leaves the road for 0.053 s (the tandem's rear tyres reach -149 kN,
     # 2.5 times their static load in tension), yet the peaks, MTVV and VDV are printed with no
     # word that they rest on a tyre holding the road. The run should say so (a note: the
-    # terminal's note: lines, the JSON's notes).
+    # terminal's note: lines, the JSON's notes). (Fixed: the shipped bump now lies 200 m
+    # ahead, met at 12 s at 60 km/h, so the run is 15 s.)
     done = ride("simulate", "--vehicle", "configs/quarter-car.yaml", "--road",
-                "configs/road-bump.yaml", "--speeds", "60", "--duration", "10", "--json")
+                "configs/road-bump.yaml", "--speeds", "60", "--duration", "15", "--json")
     assert done.returncode == 0, done.stderr
     document = json.loads(done.stdout)
     assert document["shocks"][0]["lift_off"] is True

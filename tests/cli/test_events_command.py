@@ -15,8 +15,10 @@ from conftest import CONFIGS, VALIDATOR, check_document, ride
 VEHICLES = sorted(path.name for path in CONFIGS.glob("*.yaml")
                   if "bodies" in (yaml.safe_load(path.read_text()) or {}))
 BUMP = ["--road", str(CONFIGS / "road-bump.yaml")]
-#: The bump (start 100 m) is met at 6 s at 60 km/h: 2 s of transient, 8 s in all.
-EVENT_RUN = ["--set", "run.duration=8", "--set", "run.transient=2"]
+#: The bump placed 60 m ahead is met at 3.6 s at 60 km/h: 2 s of transient, 8 s in all, so
+#: that the truck's rear wheels leave it 2.4 s (its settling time) before the end.
+EVENT_RUN = ["--set", "run.duration=8", "--set", "run.transient=2", "--set",
+             "road.event.start=60"]
 
 
 def _ok(result):
@@ -36,7 +38,7 @@ def test_every_shipped_vehicle_over_the_bump(vehicle):
     assert sorted(key[12:] for key in shock if key.startswith("peak_travel_")) == sorted(
         suspensions)
     assert shock["mtvv"] > 0 and shock["vdv"] > 0 and isinstance(shock["lift_off"], bool)
-    # a bump in 6 s of rest: the 1 s running RMS far above the RMS over the whole record
+    # a bump in 6 s of record: the 1 s running RMS far above the RMS over the whole record
     assert shock["mtvv_ratio"] > 1.5 and shock["mtvv_ratio_exceeded"] is True
     assert document["section_units"]["shocks"]["peak_travel_" + suspensions[0]] == "mm"
     assert "history_series" not in document  # histories only when asked for
@@ -114,8 +116,8 @@ def test_event_road_needs_its_fields_and_only_simulate_takes_it():
     assert "[event -> height] required field is missing" in result.stderr
     result = ride("sweep", *BUMP, "--method", "time")
     assert result.returncode == 1 and "Traceback" not in result.stderr
-    assert "road: [method] a discrete event (method event) is simulated by ride simulate's" \
-           in result.stderr
+    assert "road-bump.yaml: [method] a discrete road event (road.method event) is driven by " \
+           "ride simulate only" in result.stderr
 
 
 def test_save_histories_needs_out_and_the_time_method(tmp_path):

@@ -30,7 +30,7 @@ COMMANDS = {
     "simulate-time": ["simulate", "--speeds", "60", *SHORT],
     "simulate-statlin": ["simulate", "--method", "statlin", "--speeds", "60"],
     "simulate-event": ["simulate", "--road", str(ROOT / "configs" / "road-bump.yaml"),
-                       "--duration", "8", "--transient", "2"],
+                       "--duration", "8", "--transient", "2", "--set", "road.event.start=60"],
     "compare-damping": ["compare-damping", "--speeds", "40,80", *SHORT],
     "sweep": ["sweep", "--method", "statlin", "--speeds", "40,80"],
     "sweep-designs": ["sweep", "--method", "statlin", "--speeds", "40,80", "--design",

@@ -15,11 +15,11 @@ def test_resolved_event_road_validates_to_the_same_config():
     assert "class" not in document  # the road's own default class is no part of an event
     assert document["base"]["dx"] == 0.02 and document["base"]["class"] == "D"
     assert document["event"] == {"shape": "step", "height": -0.08, "length": 0.3,
-                                 "start": 100.0}
+                                 "start": 200.0}
     again, same = config.load("road", document)
     assert again == loaded and same == document
     road = config.to_road(loaded)
-    assert (road.shape, road.height, road.length, road.start) == ("step", -0.08, 0.3, 100.0)
+    assert (road.shape, road.height, road.length, road.start) == ("step", -0.08, 0.3, 200.0)
     assert not road.deterministic  # a random base: realisations differ
 
 
