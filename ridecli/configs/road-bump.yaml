@@ -5,5 +5,6 @@ event:
   shape: bump              # bump (half sine) | cosine ((1 - cos)/2) | pothole | step
   height: 0.05             # [m]; a pothole's depth; a step may be negative (down)
   length: 0.5              # along the road [m]; a step's ramp
-  start: 200               # the front wheel meets it after driving this far [m]
+  start: 200               # the front wheel meets it after driving this far [m]: after the
+                           # default 5 s transient up to 144 km/h
 dx: 0.01                   # profile sample spacing [m]

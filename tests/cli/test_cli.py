@@ -18,6 +18,11 @@ def fenced_blocks(text, languages=("bash", "sh", "shell", "")):
     return [body for language, body in blocks if language in languages]
 
 
+#: An event 60 m ahead, met at 3.6 s at 60 km/h inside SHORT's 8 s (the default 200 m is met
+#: at 12 s): the trucks' rear wheels leave it their 2.4 s settling time before the end.
+EVENT_SHORT = ["--set", "road.event.start=60"]
+
+
 def readme_commands():
     """The `ride ...` lines of README.md's shell blocks."""
     blocks = fenced_blocks((ROOT / "README.md").read_text())
@@ -43,6 +48,8 @@ def test_readme_command_runs(command, tmp_path):
     name = next(a for a in arguments if not a.startswith("-"))  # after ride's own -q, -v
     if name in ("simulate", "compare-damping", "sweep"):
         arguments += SHORT
+    if name == "simulate" and ("road-bump" in command or "road.method=event" in command):
+        arguments += EVENT_SHORT
     if name == "reproduce":  # never into the committed results; small budgets
         arguments += ["--quick", "--budget", "100", "--realisations", "2", "--out",
                       str(tmp_path / "paper")]
@@ -74,7 +81,8 @@ def test_every_vehicle_config_runs(vehicle, method):
 
 @pytest.mark.parametrize("road", sorted(p.name for p in CONFIGS.glob("road*.yaml")))
 def test_every_road_config_runs(road):
-    result = ride("simulate", "--road", str(CONFIGS / road), *SHORT)
+    event = EVENT_SHORT if road == "road-bump.yaml" else []
+    result = ride("simulate", "--road", str(CONFIGS / road), *SHORT, *event)
     assert result.returncode == 0, result.stderr
 
 
