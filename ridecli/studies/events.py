@@ -73,15 +73,12 @@ def check_event_run(setup, road, vehicle, settings):
     fastest = float(np.max(settings.speeds))
     passage = road.length / fastest  # [s]
     if passage / settings.time_step < EVENT_STEPS * (1.0 - 1e-9):  # rounding of a time step
-        largest = float(f"{passage / EVENT_STEPS:.3e}")  # 4 digits, rounded down to work
-        largest = largest if largest <= passage / EVENT_STEPS else float(
-            f"{largest - 10.0 ** (np.floor(np.log10(largest)) - 2):.3e}")
         raise ConfigError(
             f"{setup.source_of('run', 'time_step')}: [time_step] at {fastest * 3.6:g} km/h "
             f"the event ({road.length:g} m) passes a wheel in {passage:.3g} s, "
             f"{passage / settings.time_step:.3g} steps of {settings.time_step:g} s: expected "
-            f"at least {EVENT_STEPS} (docs/model.md), a run.time_step of at most {largest:g} "
-            f"s (or a longer event)")
+            f"at least {EVENT_STEPS} (docs/model.md), a run.time_step of at most "
+            f"{_advised(passage / EVENT_STEPS, np.floor):g} s (or a longer event)")
     _check_event_times(setup, road, vehicle, settings)
 
 
@@ -102,8 +99,8 @@ def _check_event_times(setup, road, vehicle, settings):
                 f"response {settle:.3g} s to settle, more than the "
                 f"{settings.duration - settings.transient:g} s recorded after the transient: "
                 f"expected a run.duration of at least "
-                f"{settings.transient + crossing + settle:.4g} s or a shorter event, got "
-                f"{road.length:g} m")
+                f"{_advised(settings.transient + crossing + settle, np.ceil):g} s or a "
+                f"shorter event, got {road.length:g} m")
         meets = road.start / speed
         leaves = (road.end() + lead) / speed
         if meets < settings.transient:
@@ -111,16 +108,24 @@ def _check_event_times(setup, road, vehicle, settings):
                 f"{source}: [event -> start] at {speed * 3.6:g} km/h the front wheel meets "
                 f"the event at {meets:.3g} s, inside the discarded transient "
                 f"(run.transient {settings.transient:g} s): expected a start of at least "
-                f"{settings.transient * speed:.4g} m or a shorter run.transient, got "
-                f"{road.start:g} m")
+                f"{_advised(settings.transient * speed, np.ceil):g} m or a shorter "
+                f"run.transient, got {road.start:g} m")
         if leaves + settle > settings.duration:
+            latest = (settings.duration - settle) * speed - road.length - lead  # [m]
             raise ConfigError(
                 f"{source}: [event -> start] at {speed * 3.6:g} km/h the last wheel leaves "
                 f"the event at {leaves:.3g} s, and its response needs {settle:.3g} s more "
                 f"(the 1 s MTVV window, two periods of the lowest mode) before the run ends "
                 f"(run.duration {settings.duration:g} s): expected a start of at most "
-                f"{(settings.duration - settle) * speed - road.length - lead:.4g} m or a "
-                f"run.duration of at least {leaves + settle:.4g} s, got {road.start:g} m")
+                f"{_advised(latest, np.floor):g} m or a run.duration of at least "
+                f"{_advised(leaves + settle, np.ceil):g} s, got {road.start:g} m")
+
+
+def _advised(value, rounding):
+    """``value`` to 4 significant digits, rounded by ``rounding`` (numpy.floor or numpy.ceil)
+    so that the advice of a message passes the check it comes from."""
+    scale = 10.0 ** (np.floor(np.log10(abs(value))) - 3) if value != 0.0 else 1.0
+    return float(f"{rounding(value / scale) * scale:.4g}")
 
 
 def check_event_export(setup, road, length):
