@@ -127,9 +127,8 @@ def road_profile(setup):
         vehicle = configuration.to_vehicle(setup.vehicle)
         elevation = time_profiles([vehicle], road, replace(settings, realisations=1), dx)[0]
     else:
-        events.check_event_export(setup, road, setup.road.length)
         elevation = road_profiles(road, setup.road.length, dx, setup.run.seed, 1)[0]
-    events.check_event_export(setup, road, (elevation.size - 1) * dx)
+    events.check_event_export(setup, road, (elevation.size - 1) * dx)  # the whole event
     check_memory("the road's CSV export", float(elevation.size) * ROAD_EXPORT_BYTES,
                  f"{elevation.size:.3g} points x {ROAD_EXPORT_BYTES} bytes of rows and text",
                  "export a shorter road (--length) or a coarser one (--dx)")
