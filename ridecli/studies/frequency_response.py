@@ -21,6 +21,7 @@ import numpy as np
 from ridecli import config as configuration
 from ridecli.errors import ConfigError
 from ridecli.studies.designs import design_labels
+from ridecli.studies.events import stationary_road
 from ridecli.studies.results import STATLIN_UNITS, Result
 
 #: The built-in run config of ``ride frf``: the equivalent linear dampers (Table 1).
@@ -198,7 +199,7 @@ def frequency_response(setup, designs=(), frequencies=None):
     grid = np.geomspace(low, high, points)
     labels = [ORIGINAL, *design_labels(designs, (ORIGINAL.lower(),))]
     vehicles, documents = _vehicles(setup, list(designs))
-    road = configuration.to_road(setup.road)
+    road = stationary_road(setup)
     speed_kmh = float(setup.run.speeds[0])
     rows, summary, linearised = [], [], []
     units = {"design": None, "frequency": "Hz", "road_psd": "m^2/Hz"}

@@ -94,6 +94,9 @@ def simulate(setup, histories=False):
     statlin = "c_eq" in evaluation.info
     kept = events.history_set(evaluation, settings) if record else None
     shocks = events.shock_records(evaluation, kept) if record else None
+    lifted = events.lift_off_note(shocks, kept) if record else None
+    if lifted is not None:
+        notes.append(lifted)
     return SimulationResult(
         config=setup.documents, seed=setup.run.seed, units=units, rows=rows, notes=notes,
         method=setup.run.method, damping=setup.run.damping, realisations=realisations,
@@ -118,13 +121,14 @@ def road_profile(setup):
     road = configuration.to_road(setup.road)
     settings = configuration.to_run(setup.run)
     dx = setup.road.dx
+    if isinstance(road, EventRoad):  # where ride simulate's front wheel meets it
+        road = road.placed(configuration.to_vehicle(setup.vehicle))
     if setup.road.length is None:
         vehicle = configuration.to_vehicle(setup.vehicle)
         elevation = time_profiles([vehicle], road, replace(settings, realisations=1), dx)[0]
     else:
-        if isinstance(road, EventRoad):  # where ride simulate's front wheel meets it
-            road = road.placed(configuration.to_vehicle(setup.vehicle))
         elevation = road_profiles(road, setup.road.length, dx, setup.run.seed, 1)[0]
+    events.check_event_export(setup, road, (elevation.size - 1) * dx)  # the whole event
     check_memory("the road's CSV export", float(elevation.size) * ROAD_EXPORT_BYTES,
                  f"{elevation.size:.3g} points x {ROAD_EXPORT_BYTES} bytes of rows and text",
                  "export a shorter road (--length) or a coarser one (--dx)")
