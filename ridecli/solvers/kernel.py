@@ -17,184 +17,335 @@ from numba import types
 from numba.core import event
 
 from ridecli.dampers import KERNEL_POWER
+from ridecli.solvers.power import power
 
 #: A state component beyond this magnitude counts as divergence [m] or [rad] or [m/s].
 DIVERGENCE_LIMIT = 1e3
 
 
-# Inlining: _road and _derivative into the kernel's loop (as numba IR: passing their tuples of
-# arrays in calls made each 60 s run 1.5x slower); _damper_force left to LLVM, which inlines it
-# as well (no run time lost) while numba's compilation drops from 19 s to 13 s of CPU.
-@numba.njit
-def _damper_force(code, parameters, count, v):
-    """Force of a nonlinear damper law at relative velocity v [m/s] (see ``dampers.py``)."""
-    if code == KERNEL_POWER:
-        c1, c2, c3, bleed = parameters[0], parameters[1], parameters[2], parameters[3]
-        sign = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
-        speed = abs(v)
-        if speed >= bleed:
-            return c1 * (1.0 + c2 * sign) * speed**c3
-        return c1 * (1.0 + c2 * sign) * bleed ** (c3 - 1.0) * speed
-    # tabulated: parameters[:count] velocities, parameters[count:2 count] forces; evaluated
-    # from the segment end nearer to v = 0 so that F v >= 0 holds in floating point
-    k = 0
-    while k < count - 2 and v > parameters[k + 1]:
-        k += 1
-    rise = parameters[count + k + 1] - parameters[count + k]
-    slope = rise / (parameters[k + 1] - parameters[k])
-    anchor = k if parameters[k] >= 0.0 else k + 1
-    return parameters[count + anchor] + slope * (v - parameters[anchor])
+#: Most systems advanced together by one thread. The systems of a group are its lanes: every
+#: per-system array below is laid out (..., lanes), lanes innermost and contiguous, and every
+#: loop over the lanes is innermost, so that LLVM's loop vectoriser turns it into vector
+#: instructions (from about 8 lanes; fewer run as scalar code). A lane computes exactly the
+#: operations a system alone would: no operation mixes lanes, and no library call differs
+#: between the vector and the scalar code (:mod:`ridecli.solvers.power`; LLVM does not fuse
+#: multiply-adds here), so a system's results do not depend on the others of its group.
+MAX_LANES = 32
+
+#: Smallest positive normal double: the argument of :func:`power` is kept at or above it.
+_TINY = 2.2250738585072014e-308
+
+#: Stage times of RK4 as fractions of the step, and the weight of each stage's slope in the
+#: next stage's state (the last stage's is unused).
+_STAGE_TIME = (0.0, 0.5, 0.5, 1.0)
+_STAGE_STEP = (0.5, 0.5, 1.0, 0.0)
 
 
 @numba.njit(inline="always")
-def _road(profile, dx, position, speed, out_q, out_qd):
-    """Elevation [m] and its rate [m/s] under each contact, linear interpolation."""
-    last = profile.size - 2
-    for i in range(position.size):
-        scaled = position[i] / dx
-        index = int(scaled)
-        if index > last:
-            index = last
-        if index < 0:
-            index = 0
-        fraction = scaled - index
-        rise = profile[index + 1] - profile[index]
-        out_q[i] = profile[index] + fraction * rise
-        out_qd[i] = speed * rise / dx
+def _power_force(rate, gain_extension, gain_compression, exponent, bleed, inverse_bleed):
+    """Eq. (5) with its bleed band (``dampers.PowerLawDamper``) at relative velocity
+    ``rate`` [m/s]; [N]. ``gain_*`` are ``c1 (1 +- c2)``; below the bleed velocity
+    ``bleed^c3 * speed / bleed = bleed^(c3 - 1) speed``, the linear part."""
+    speed = abs(rate)
+    profile = power(max(speed, bleed, _TINY), exponent)
+    if speed < bleed:
+        profile *= speed * inverse_bleed
+    gain = gain_extension if rate > 0.0 else gain_compression
+    return gain * profile if speed > 0.0 else 0.0
 
 
 @numba.njit(inline="always")
-def _derivative(z, v, q, qd, linear, nonlinear, work, out_acc):
-    """Acceleration of every coordinate: M^-1 (-K z - C v + K_r q + C_r q' - G_nl^T F_nl).
+def _table_force(parameters, b, j, count, v):
+    """Force of the tabulated law ``j`` of system ``b`` at relative velocity v [m/s]
+    (``dampers.TableDamper``): [N].
 
-    ``linear``: the matrix over ``[z, v, q, q']`` as (row, column, value) triplets, since the
-    truck's 2 x 7 x 7 + 2 x 7 x 2 dense entries hold only 54 nonzeros; ``nonlinear``: rows of
-    G and E, M^-1 G^T and the law of each nonlinear damper.
+    ``parameters[b, j, :count]`` velocities, ``parameters[b, j, count:2 count]`` forces;
+    evaluated from the segment end nearer to v = 0 so that F v >= 0 holds in floating point.
     """
-    rows, columns, values = linear
-    nl_rows, nl_road, nl_push, nl_code, nl_par, nl_count = nonlinear
-    n = z.size
-    r = q.size
-    for c in range(n):
-        work[c] = z[c]
-        work[n + c] = v[c]
-        out_acc[c] = 0.0
-    for i in range(r):
-        work[2 * n + i] = q[i]
-        work[2 * n + r + i] = qd[i]
-    for t in range(values.size):
-        out_acc[rows[t]] += values[t] * work[columns[t]]
-    for j in range(nl_code.size):
-        rate = 0.0
+    k = 0
+    while k < count - 2 and v > parameters[b, j, k + 1]:
+        k += 1
+    rise = parameters[b, j, count + k + 1] - parameters[b, j, count + k]
+    slope = rise / (parameters[b, j, k + 1] - parameters[b, j, k])
+    anchor = k if parameters[b, j, k] >= 0.0 else k + 1
+    return parameters[b, j, count + anchor] + slope * (v - parameters[b, j, anchor])
+
+
+@numba.njit(inline="always")
+def _road(profiles, dx, road, start, speed, time, n, work):
+    """Elevation [m] and its rate [m/s] under each contact of each lane (linear interpolation
+    of the lane's profile) into rows ``2n ..`` and ``2n + contacts ..`` of ``work``."""
+    last = profiles.shape[1] - 2
+    contacts = start.shape[0]
+    for i in range(contacts):
+        for lane in range(speed.size):
+            scaled = (start[i, lane] + speed[lane] * time) / dx
+            index = min(max(int(scaled), 0), last)
+            fraction = scaled - index
+            low = profiles[road[lane], index]
+            rise = profiles[road[lane], index + 1] - low
+            work[2 * n + i, lane] = low + fraction * rise
+            work[2 * n + contacts + i, lane] = speed[lane] * rise / dx
+
+
+@numba.njit(inline="always")
+def _acceleration(work, n, rows, columns, values, nl_rows, nl_road, nl_push, uniform,
+                  gain_extension, gain_compression, exponent, bleed, inverse_bleed, code,
+                  parameters, count, system, rate, force, out, stage):
+    """Acceleration of every coordinate of every lane from the state in ``work``:
+    M^-1 (-K z - C v + K_r q + C_r q' - G_nl^T F_nl), into ``out[stage]`` (n, lanes).
+
+    ``work`` (2n + 2 contacts, lanes) holds ``[z, v, q, q']``; ``rows``, ``columns``,
+    ``values``: the matrix over them as triplets, since the truck's 2 x 7 x 7 + 2 x 7 x 2
+    dense entries hold only 54 nonzeros; ``nl_rows``, ``nl_road``, ``nl_push``: rows of G and
+    E and M^-1 G^T of each nonlinear damper; then each damper's eq. (5) parameters per lane,
+    ``uniform[j]`` when every lane has that law (evaluated on all lanes at once), the law
+    code of each lane, and the tabulated laws of the systems ``system`` of the lanes.
+    """
+    width = system.size
+    contacts = nl_road.shape[1]
+    for a in range(n):
+        for lane in range(width):
+            out[stage, a, lane] = 0.0
+    for t in range(rows.size):
+        row = rows[t]
+        column = columns[t]
+        for lane in range(width):
+            out[stage, row, lane] += values[t, lane] * work[column, lane]
+    for j in range(uniform.size):
+        for lane in range(width):
+            rate[lane] = 0.0
         for c in range(n):
-            rate += nl_rows[j, c] * v[c]
-        for i in range(q.size):
-            rate -= nl_road[j, i] * qd[i]
-        force = _damper_force(nl_code[j], nl_par[j], nl_count[j], rate)
+            for lane in range(width):
+                rate[lane] += nl_rows[j, c, lane] * work[n + c, lane]
+        for i in range(contacts):
+            for lane in range(width):
+                rate[lane] -= nl_road[j, i, lane] * work[2 * n + contacts + i, lane]
+        if uniform[j]:
+            for lane in range(width):
+                force[lane] = _power_force(rate[lane], gain_extension[j, lane],
+                                           gain_compression[j, lane], exponent[j, lane],
+                                           bleed[j, lane], inverse_bleed[j, lane])
+        else:
+            for lane in range(width):
+                b = system[lane]
+                if code[j, lane] == KERNEL_POWER:
+                    force[lane] = _power_force(rate[lane], gain_extension[j, lane],
+                                               gain_compression[j, lane], exponent[j, lane],
+                                               bleed[j, lane], inverse_bleed[j, lane])
+                else:
+                    force[lane] = _table_force(parameters, b, j, count[b, j], rate[lane])
         for a in range(n):
-            out_acc[a] -= nl_push[j, a] * force
+            for lane in range(width):
+                out[stage, a, lane] -= nl_push[j, a, lane] * force[lane]
+
+
+@numba.njit
+def _lanes(array, system):
+    """``array`` (B, ...) gathered for the systems of a group: (product of ..., lanes)."""
+    flat = array.reshape(array.shape[0], -1)
+    out = np.empty((flat.shape[1], system.size), dtype=array.dtype)
+    for lane in range(system.size):
+        for k in range(flat.shape[1]):
+            out[k, lane] = flat[system[lane], k]
+    return out
+
+
+@numba.njit
+def _power_parameters(nl_code, nl_par, system):
+    """Per damper and lane: whether every lane has eq. (5) (``uniform``, (m,)), and its
+    ``c1 (1 + c2)``, ``c1 (1 - c2)``, ``c3``, bleed velocity and its inverse, (m, lanes)."""
+    m = nl_code.shape[1]
+    width = system.size
+    uniform = np.ones(m, dtype=np.bool_)
+    gain_extension = np.zeros((m, width))
+    gain_compression = np.zeros((m, width))
+    exponent = np.ones((m, width))
+    bleed = np.zeros((m, width))
+    inverse_bleed = np.zeros((m, width))
+    for j in range(m):
+        for lane in range(width):
+            b = system[lane]
+            if nl_code[b, j] != KERNEL_POWER:
+                uniform[j] = False
+                continue
+            c1, c2, velocity = nl_par[b, j, 0], nl_par[b, j, 1], nl_par[b, j, 3]
+            gain_extension[j, lane] = c1 * (1.0 + c2)
+            gain_compression[j, lane] = c1 * (1.0 - c2)
+            exponent[j, lane] = nl_par[b, j, 2]
+            bleed[j, lane] = velocity
+            inverse_bleed[j, lane] = 1.0 / velocity if velocity > 0.0 else 0.0
+    return uniform, gain_extension, gain_compression, exponent, bleed, inverse_bleed
+
+
+@numba.njit(error_model="numpy")
+def _advance(first, width, rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
+             nl_count, profiles, dx, road_of, speed, start, z_start, dt, n_steps, n_skip,
+             acc_row, mon_rows, mon_road, mon_scale, lift_flag,
+             acc_out, mon_sum, mon_sumsq, lift_count, status, history):
+    """RK4 over the ``width`` systems from ``first`` on, as lanes; arguments as
+    :func:`integrate`."""
+    batch, n = z_start.shape
+    contacts = start.shape[1]
+    monitors = mon_scale.shape[1]
+    m = nl_code.shape[1]
+    keep = history.shape[2] > 0
+    system = np.arange(first, first + width)
+    alive = np.empty(width, dtype=np.bool_)
+    for lane in range(width):
+        alive[lane] = status[system[lane]] == 0  # not refused before the run
+    lane_values = _lanes(values, system)
+    lane_nl_rows = _lanes(nl_rows, system).reshape(m, n, width)
+    lane_nl_road = _lanes(nl_road, system).reshape(m, contacts, width)
+    lane_nl_push = _lanes(nl_push, system).reshape(m, n, width)
+    uniform, gain_extension, gain_compression, exponent, bleed, inverse_bleed = (
+        _power_parameters(nl_code, nl_par, system))
+    code = _lanes(nl_code, system)
+    road = _lanes(road_of.reshape(batch, 1), system)[0]
+    lane_speed = _lanes(speed.reshape(batch, 1), system)[0]
+    lane_start = _lanes(start, system)
+    occupant = _lanes(acc_row, system)
+    monitor_rows = _lanes(mon_rows, system).reshape(monitors, n, width)
+    monitor_road = _lanes(mon_road, system).reshape(monitors, contacts, width)
+    scale = _lanes(mon_scale, system)
+    lift = _lanes(lift_flag, system)
+    z = _lanes(z_start, system)
+    v = np.zeros((n, width))
+    work = np.empty((2 * n + 2 * contacts, width))
+    slope = np.empty((4, n, width))  # the accelerations of the four stages
+    rate_slope = np.empty((4, n, width))  # and their velocities
+    rate = np.empty(width)
+    force = np.empty(width)
+    total = np.zeros((monitors, width))
+    total_square = np.zeros((monitors, width))
+    lifts = np.zeros(width, dtype=np.int64)
+    lifted = np.empty(width, dtype=np.bool_)
+    bad = np.empty(width, dtype=np.bool_)
+    for step in range(n_steps):
+        t = step * dt
+        for c in range(n):
+            for lane in range(width):
+                work[c, lane] = z[c, lane]
+                work[n + c, lane] = v[c, lane]
+        for stage in range(4):
+            if stage != 2:  # stages 2 and 3 share the road at t + dt / 2
+                _road(profiles, dx, road, lane_start, lane_speed, t + _STAGE_TIME[stage] * dt,
+                      n, work)
+            _acceleration(work, n, rows, columns, lane_values, lane_nl_rows, lane_nl_road,
+                          lane_nl_push, uniform, gain_extension, gain_compression, exponent,
+                          bleed, inverse_bleed, code, nl_par, nl_count, system, rate, force,
+                          slope, stage)
+            if stage == 0 and step >= n_skip:
+                _record(step - n_skip, work, n, slope, occupant, monitor_rows, monitor_road,
+                        scale, lift, system, alive, keep, total, total_square, lifted, lifts,
+                        acc_out, history)
+            ahead = _STAGE_STEP[stage] * dt
+            for c in range(n):
+                for lane in range(width):
+                    rate_slope[stage, c, lane] = work[n + c, lane]
+                    work[c, lane] = z[c, lane] + ahead * work[n + c, lane]
+                    work[n + c, lane] = v[c, lane] + ahead * slope[stage, c, lane]
+        sixth = dt / 6.0
+        for lane in range(width):
+            bad[lane] = False
+        for c in range(n):
+            for lane in range(width):
+                z[c, lane] += sixth * (rate_slope[0, c, lane] + 2.0 * rate_slope[1, c, lane]
+                                       + 2.0 * rate_slope[2, c, lane] + rate_slope[3, c, lane])
+                v[c, lane] += sixth * (slope[0, c, lane] + 2.0 * slope[1, c, lane]
+                                       + 2.0 * slope[2, c, lane] + slope[3, c, lane])
+                within = (abs(z[c, lane]) < DIVERGENCE_LIMIT
+                          and abs(v[c, lane]) < DIVERGENCE_LIMIT)
+                bad[lane] |= not within
+        if _stop_diverged(step, bad, alive, system, status, z, v):
+            break
+    for lane in range(width):
+        if alive[lane]:
+            b = system[lane]
+            lift_count[b] += lifts[lane]
+            for k in range(monitors):
+                mon_sum[b, k] += total[k, lane]
+                mon_sumsq[b, k] += total_square[k, lane]
+
+
+@numba.njit(inline="always")
+def _stop_diverged(step, bad, alive, system, status, z, v):
+    """Lanes whose state left the bounds: status = the step after which it did, state reset to
+    rest (so that the other lanes go on); True when no lane is alive any more."""
+    any_alive = False
+    for lane in range(system.size):
+        if bad[lane]:
+            if alive[lane]:
+                status[system[lane]] = step + 1
+                alive[lane] = False
+            for c in range(z.shape[0]):
+                z[c, lane] = 0.0
+                v[c, lane] = 0.0
+        any_alive |= alive[lane]
+    return not any_alive
+
+
+@numba.njit(inline="always")
+def _record(record, work, n, slope, occupant, monitor_rows, monitor_road, scale, lift,
+            system, alive, keep, total, total_square, lifted, lifts, acc_out, history):
+    """The occupant's acceleration, the monitors' sums and, if kept, the history of step
+    ``record`` (after the transient) of each lane, from the step's first stage."""
+    width = system.size
+    contacts = monitor_road.shape[1]
+    monitors = scale.shape[0]
+    for lane in range(width):
+        value = 0.0
+        for c in range(n):
+            value += occupant[c, lane] * slope[0, c, lane]
+        if alive[lane]:
+            acc_out[system[lane], record] = value
+        lifted[lane] = False
+    for k in range(monitors):
+        for lane in range(width):
+            value = 0.0
+            for c in range(n):
+                value += monitor_rows[k, c, lane] * work[c, lane]
+            for i in range(contacts):
+                value -= monitor_road[k, i, lane] * work[2 * n + i, lane]
+            if keep and alive[lane]:
+                history[system[lane], n + k, record] = value
+            value *= scale[k, lane]
+            total[k, lane] += value
+            total_square[k, lane] += value * value
+            if lift[k, lane] and value > 1.0:
+                lifted[lane] = True
+    for lane in range(width):
+        if lifted[lane]:
+            lifts[lane] += 1
+        if keep and alive[lane]:
+            b = system[lane]
+            for c in range(n):
+                history[b, c, record] = work[c, lane]
+            for i in range(contacts):
+                history[b, n + monitors + i, record] = work[2 * n + i, lane]
 
 
 @numba.njit(parallel=True)
 def integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par, nl_count,
-               profiles, dx, road_of, speed, start, z_start, dt, n_steps, n_skip,
-               acc_row, mon_rows, mon_road, mon_scale, lift_flag,
-               acc_out, mon_sum, mon_sumsq, lift_count, status, history):
-    """RK4 over all systems; see :func:`ridecli.solvers.time.simulate` for the arguments.
+              profiles, dx, road_of, speed, start, z_start, dt, n_steps, n_skip,
+              acc_row, mon_rows, mon_road, mon_scale, lift_flag, groups,
+              acc_out, mon_sum, mon_sumsq, lift_count, status, history):
+    """RK4 over all systems, in ``groups`` groups of consecutive systems advanced in
+    parallel (:func:`group_count`); see :func:`ridecli.solvers.time.simulate` for the other
+    arguments.
 
     ``history`` (B, n + monitors + contacts, n_recorded) receives, when its last axis is not
     empty, the coordinates, each monitor's deflection [m] and the road under each contact [m]
     at every recorded step; of size 0 (the default path) it costs one test per step.
     """
-    batch, n = z_start.shape
-    contacts = start.shape[1]
-    monitors = mon_scale.shape[1]
-    keep = history.shape[2] > 0
-    for b in numba.prange(batch):
-        if status[b] != 0:  # refused before the run (step beyond RK4's stability limit)
-            continue
-        profile = profiles[road_of[b]]
-        u = speed[b]
-        z = z_start[b].copy()
-        v = np.zeros(n)
-        zt = np.empty(n)
-        vt = np.empty(n)
-        k1z = np.empty(n)
-        k2z = np.empty(n)
-        k3z = np.empty(n)
-        k1v = np.empty(n)
-        k2v = np.empty(n)
-        k3v = np.empty(n)
-        k4v = np.empty(n)
-        q = np.empty(contacts)
-        qd = np.empty(contacts)
-        position = np.empty(contacts)
-        linear = (rows, columns, values[b])
-        work = np.empty(2 * n + 2 * contacts)
-        nonlinear = (nl_rows[b], nl_road[b], nl_push[b], nl_code[b], nl_par[b], nl_count[b])
-        for step in range(n_steps):
-            t = step * dt
-            for i in range(contacts):
-                position[i] = start[b, i] + u * t
-            _road(profile, dx, position, u, q, qd)
-            _derivative(z, v, q, qd, linear, nonlinear, work, k1v)
-            if step >= n_skip:
-                record = step - n_skip
-                acc = 0.0
-                for c in range(n):
-                    acc += acc_row[b, c] * k1v[c]
-                acc_out[b, record] = acc
-                lifted = False
-                for m in range(monitors):
-                    value = 0.0
-                    for c in range(n):
-                        value += mon_rows[b, m, c] * z[c]
-                    for i in range(contacts):
-                        value -= mon_road[b, m, i] * q[i]
-                    if keep:
-                        history[b, n + m, record] = value
-                    value *= mon_scale[b, m]
-                    mon_sum[b, m] += value
-                    mon_sumsq[b, m] += value * value
-                    if lift_flag[b, m] and value > 1.0:
-                        lifted = True
-                if lifted:
-                    lift_count[b] += 1
-                if keep:
-                    for c in range(n):
-                        history[b, c, record] = z[c]
-                    for i in range(contacts):
-                        history[b, n + monitors + i, record] = q[i]
-            for c in range(n):
-                k1z[c] = v[c]
-                zt[c] = z[c] + 0.5 * dt * v[c]
-                vt[c] = v[c] + 0.5 * dt * k1v[c]
-            for i in range(contacts):
-                position[i] = start[b, i] + u * (t + 0.5 * dt)
-            _road(profile, dx, position, u, q, qd)
-            _derivative(zt, vt, q, qd, linear, nonlinear, work, k2v)
-            for c in range(n):
-                k2z[c] = vt[c]
-                zt[c] = z[c] + 0.5 * dt * vt[c]
-                vt[c] = v[c] + 0.5 * dt * k2v[c]
-            _derivative(zt, vt, q, qd, linear, nonlinear, work, k3v)
-            for c in range(n):
-                k3z[c] = vt[c]
-                zt[c] = z[c] + dt * vt[c]
-                vt[c] = v[c] + dt * k3v[c]
-            for i in range(contacts):
-                position[i] = start[b, i] + u * (t + dt)
-            _road(profile, dx, position, u, q, qd)
-            _derivative(zt, vt, q, qd, linear, nonlinear, work, k4v)
-            finite = True
-            for c in range(n):
-                z[c] += dt / 6.0 * (k1z[c] + 2.0 * k2z[c] + 2.0 * k3z[c] + vt[c])
-                v[c] += dt / 6.0 * (k1v[c] + 2.0 * k2v[c] + 2.0 * k3v[c] + k4v[c])
-                if not (abs(z[c]) < DIVERGENCE_LIMIT and abs(v[c]) < DIVERGENCE_LIMIT):
-                    finite = False
-            if not finite:
-                status[b] = step + 1  # the step after which the state left the bounds
-                break
+    batch = z_start.shape[0]
+    for group in numba.prange(groups):
+        first = group * batch // groups
+        width = (group + 1) * batch // groups - first
+        _advance(first, width, rows, columns, values, nl_rows, nl_road, nl_push, nl_code,
+                 nl_par, nl_count, profiles, dx, road_of, speed, start, z_start, dt, n_steps,
+                 n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag,
+                 acc_out, mon_sum, mon_sumsq, lift_count, status, history)
 
 
 _INDEX = types.int64[::1]
@@ -210,7 +361,7 @@ SIGNATURE = (
     _REAL3, _REAL3, _REAL3, _INDEX2, _REAL3, _INDEX2,  # nl_rows ... nl_count
     _REAL2, types.float64, _INDEX, _REAL, _REAL2, _REAL2,  # profiles, dx ... z_start
     types.float64, types.int64, types.int64,  # dt, n_steps, n_skip
-    _REAL2, _REAL3, _REAL3, _REAL2, _FLAGS2,  # acc_row ... lift_flag
+    _REAL2, _REAL3, _REAL3, _REAL2, _FLAGS2, types.int64,  # acc_row ... lift_flag, groups
     _REAL2, _REAL2, _REAL2, _INDEX, _INDEX, _REAL3,  # acc_out ... status, history
 )
 
@@ -223,7 +374,13 @@ except RuntimeError:  # numba found no writable cache directory, not even the us
 _state = {"loaded": False}
 
 #: Number of leading arguments of :data:`SIGNATURE` that are inputs; the outputs follow.
-INPUTS = 23
+INPUTS = 24
+
+
+def group_count(batch):
+    """Groups :func:`integrate` splits ``batch`` systems into: one per thread at least (numba's
+    thread count), at most :data:`MAX_LANES` systems each, never an empty one."""
+    return min(batch, max(numba.get_num_threads(), -(-batch // MAX_LANES)))
 
 
 def arguments(values):

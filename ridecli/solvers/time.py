@@ -233,7 +233,8 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
     inputs = kernel.arguments((
         rows, columns, values, nl_rows, nl_road, nl_push, code, parameters, count, profiles,
         dx, road_of, batch.speed, start, z_start, settings.time_step, settings.steps,
-        settings.skipped, batch.occupant_row, mon_rows, mon_road, mon_scale, lift_flag))
+        settings.skipped, batch.occupant_row, mon_rows, mon_road, mon_scale, lift_flag,
+        kernel.group_count(batch.size)))
     kernel.integrate(*inputs, acceleration, mon_sum, mon_sumsq, lift_count, status, history)
     finite = np.all(np.isfinite(acceleration), axis=1)
     for b in np.flatnonzero((status != 0) | ~finite):
