@@ -32,6 +32,10 @@ DIVERGENCE_LIMIT = 1e3
 #: multiply-adds here), so a system's results do not depend on the others of its group.
 MAX_LANES = 32
 
+#: Lanes of one iteration of LLVM's vector loops (2 x 4 doubles on AVX2 and AVX-512 hosts):
+#: a group is padded to a multiple of it, since its remainder would run as scalar code.
+VECTOR_LANES = 8
+
 #: Smallest positive normal double: the argument of :func:`power` is kept at or above it.
 _TINY = 2.2250738585072014e-308
 
@@ -179,21 +183,30 @@ def _power_parameters(nl_code, nl_par, system):
 
 
 @numba.njit(error_model="numpy")
-def _advance(first, width, rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
+def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
              nl_count, profiles, dx, road_of, speed, start, z_start, dt, n_steps, n_skip,
              acc_row, mon_rows, mon_road, mon_scale, lift_flag,
              acc_out, mon_sum, mon_sumsq, lift_count, status, history):
-    """RK4 over the ``width`` systems from ``first`` on, as lanes; arguments as
-    :func:`integrate`."""
+    """RK4 over the systems ``first`` to ``last``, as lanes; arguments as :func:`integrate`.
+
+    ``single`` (a compile-time constant, so compiled twice): 1 when ``first == last``, where
+    every loop over the lanes has one iteration known to the compiler, which then removes
+    them (a run-time width of 1 made a single system 2.6 times slower than scalar code).
+    """
+    numba.literally(single)
     batch, n = z_start.shape
     contacts = start.shape[1]
     monitors = mon_scale.shape[1]
     m = nl_code.shape[1]
     keep = history.shape[2] > 0
-    system = np.arange(first, first + width)
+    # the group padded to whole vector iterations with copies of its last system, which
+    # write nothing
+    width = 1 if single == 1 else -(-(last + 1 - first) // VECTOR_LANES) * VECTOR_LANES
+    system = np.empty(width, dtype=np.int64)
     alive = np.empty(width, dtype=np.bool_)
     for lane in range(width):
-        alive[lane] = status[system[lane]] == 0  # not refused before the run
+        system[lane] = min(first + lane, last)
+        alive[lane] = first + lane <= last and status[system[lane]] == 0  # refused: not run
     lane_values = _lanes(values, system)
     lane_nl_rows = _lanes(nl_rows, system).reshape(m, n, width)
     lane_nl_road = _lanes(nl_road, system).reshape(m, contacts, width)
@@ -341,11 +354,17 @@ def integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
     batch = z_start.shape[0]
     for group in numba.prange(groups):
         first = group * batch // groups
-        width = (group + 1) * batch // groups - first
-        _advance(first, width, rows, columns, values, nl_rows, nl_road, nl_push, nl_code,
-                 nl_par, nl_count, profiles, dx, road_of, speed, start, z_start, dt, n_steps,
-                 n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag,
-                 acc_out, mon_sum, mon_sumsq, lift_count, status, history)
+        last = (group + 1) * batch // groups - 1
+        if first == last:
+            _advance(1, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code,
+                     nl_par, nl_count, profiles, dx, road_of, speed, start, z_start, dt,
+                     n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag,
+                     acc_out, mon_sum, mon_sumsq, lift_count, status, history)
+        else:
+            _advance(0, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code,
+                     nl_par, nl_count, profiles, dx, road_of, speed, start, z_start, dt,
+                     n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag,
+                     acc_out, mon_sum, mon_sumsq, lift_count, status, history)
 
 
 _INDEX = types.int64[::1]
@@ -378,9 +397,14 @@ INPUTS = 24
 
 
 def group_count(batch):
-    """Groups :func:`integrate` splits ``batch`` systems into: one per thread at least (numba's
-    thread count), at most :data:`MAX_LANES` systems each, never an empty one."""
-    return min(batch, max(numba.get_num_threads(), -(-batch // MAX_LANES)))
+    """Groups :func:`integrate` splits ``batch`` systems into: one per system when there are at
+    most 4 per thread (numba's thread count; one system alone runs as scalar code, as fast as
+    4 padded to a vector group), otherwise one per thread at least and at most
+    :data:`MAX_LANES` systems each."""
+    threads = numba.get_num_threads()
+    if batch <= 4 * threads:
+        return batch
+    return max(threads, -(-batch // MAX_LANES))
 
 
 def arguments(values):
