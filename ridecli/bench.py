@@ -178,7 +178,7 @@ def run(baseline_seconds=20.0, repeats=7, baseline_repeats=3, optimise=True):
     steps = settings.steps
     rows = [
         ("one 60 s nonlinear simulation", ours_single, baseline / ours_single, 1000),
-        ("40-design batch, per design", ours_batch / 40, baseline / (ours_batch / 40), 2000),
+        ("40-design batch, per design", ours_batch / 40, baseline / (ours_batch / 40), 8000),
         ("statlin f1..f5 at one speed", ours_statlin, baseline / ours_statlin, 5000),
     ]
     print(f"baseline solve_ivp RK45 rtol 1e-6: {baseline:.1f} s per 60 s of driving "
@@ -196,6 +196,9 @@ def run(baseline_seconds=20.0, repeats=7, baseline_repeats=3, optimise=True):
     figures = {"baseline": baseline, "single": ours_single, "batch": ours_batch,
                "statlin": ours_statlin, "statlin_error": statlin_error,
                "first_call": first_call}
+    from ridecli import bench_kernel
+
+    figures.update(bench_kernel.run(vehicle, road, dx, baseline))
     if optimise:
         figures.update(optimisation_figures(baseline, repeats))
     return figures

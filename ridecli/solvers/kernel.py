@@ -251,7 +251,7 @@ def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_pu
             if stage == 0 and step >= n_skip:
                 _record(step - n_skip, work, n, slope, occupant, monitor_rows, monitor_road,
                         scale, lift, system, alive, keep, total, total_square, lifted, lifts,
-                        acc_out, history)
+                        rate, acc_out, history)
             ahead = _STAGE_STEP[stage] * dt
             for c in range(n):
                 for lane in range(width):
@@ -300,42 +300,51 @@ def _stop_diverged(step, bad, alive, system, status, z, v):
 
 @numba.njit(inline="always")
 def _record(record, work, n, slope, occupant, monitor_rows, monitor_road, scale, lift,
-            system, alive, keep, total, total_square, lifted, lifts, acc_out, history):
+            system, alive, keep, total, total_square, lifted, lifts, value, acc_out, history):
     """The occupant's acceleration, the monitors' sums and, if kept, the history of step
-    ``record`` (after the transient) of each lane, from the step's first stage."""
+    ``record`` (after the transient) of each lane, from the step's first stage; ``value``
+    (lanes,) is scratch."""
     width = system.size
     contacts = monitor_road.shape[1]
     monitors = scale.shape[0]
     for lane in range(width):
-        value = 0.0
-        for c in range(n):
-            value += occupant[c, lane] * slope[0, c, lane]
-        if alive[lane]:
-            acc_out[system[lane], record] = value
+        value[lane] = 0.0
         lifted[lane] = False
+    for c in range(n):
+        for lane in range(width):
+            value[lane] += occupant[c, lane] * slope[0, c, lane]
+    for lane in range(width):
+        if alive[lane]:
+            acc_out[system[lane], record] = value[lane]
     for k in range(monitors):
         for lane in range(width):
-            value = 0.0
-            for c in range(n):
-                value += monitor_rows[k, c, lane] * work[c, lane]
-            for i in range(contacts):
-                value -= monitor_road[k, i, lane] * work[2 * n + i, lane]
-            if keep and alive[lane]:
-                history[system[lane], n + k, record] = value
-            value *= scale[k, lane]
-            total[k, lane] += value
-            total_square[k, lane] += value * value
-            if lift[k, lane] and value > 1.0:
-                lifted[lane] = True
+            value[lane] = 0.0
+        for c in range(n):
+            for lane in range(width):
+                value[lane] += monitor_rows[k, c, lane] * work[c, lane]
+        for i in range(contacts):
+            for lane in range(width):
+                value[lane] -= monitor_road[k, i, lane] * work[2 * n + i, lane]
+        if keep:
+            for lane in range(width):
+                if alive[lane]:
+                    history[system[lane], n + k, record] = value[lane]
+        for lane in range(width):
+            scaled = value[lane] * scale[k, lane]
+            total[k, lane] += scaled
+            total_square[k, lane] += scaled * scaled
+            lifted[lane] |= lift[k, lane] and scaled > 1.0
     for lane in range(width):
         if lifted[lane]:
             lifts[lane] += 1
-        if keep and alive[lane]:
-            b = system[lane]
-            for c in range(n):
-                history[b, c, record] = work[c, lane]
-            for i in range(contacts):
-                history[b, n + monitors + i, record] = work[2 * n + i, lane]
+    if keep:
+        for lane in range(width):
+            if alive[lane]:
+                b = system[lane]
+                for c in range(n):
+                    history[b, c, record] = work[c, lane]
+                for i in range(contacts):
+                    history[b, n + monitors + i, record] = work[2 * n + i, lane]
 
 
 @numba.njit(parallel=True)
@@ -344,17 +353,19 @@ def integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
               acc_row, mon_rows, mon_road, mon_scale, lift_flag, groups,
               acc_out, mon_sum, mon_sumsq, lift_count, status, history):
     """RK4 over all systems, in ``groups`` groups of consecutive systems advanced in
-    parallel (:func:`group_count`); see :func:`ridecli.solvers.time.simulate` for the other
-    arguments.
+    parallel (:func:`group_count`): single systems, or groups of a multiple of
+    :data:`VECTOR_LANES` systems but the last; see :func:`ridecli.solvers.time.simulate` for
+    the other arguments.
 
     ``history`` (B, n + monitors + contacts, n_recorded) receives, when its last axis is not
     empty, the coordinates, each monitor's deflection [m] and the road under each contact [m]
     at every recorded step; of size 0 (the default path) it costs one test per step.
     """
     batch = z_start.shape[0]
+    size = batch if groups == batch else -(-batch // (groups * VECTOR_LANES)) * VECTOR_LANES
     for group in numba.prange(groups):
-        first = group * batch // groups
-        last = (group + 1) * batch // groups - 1
+        first = group * size
+        last = min(first + size, batch) - 1
         if first == last:
             _advance(1, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code,
                      nl_par, nl_count, profiles, dx, road_of, speed, start, z_start, dt,
@@ -399,12 +410,13 @@ INPUTS = 24
 def group_count(batch):
     """Groups :func:`integrate` splits ``batch`` systems into: one per system when there are at
     most 4 per thread (numba's thread count; one system alone runs as scalar code, as fast as
-    4 padded to a vector group), otherwise one per thread at least and at most
-    :data:`MAX_LANES` systems each."""
+    4 padded to a vector group), otherwise as many groups for each thread, of at most
+    :data:`MAX_LANES` systems, each a multiple of :data:`VECTOR_LANES` but the last."""
     threads = numba.get_num_threads()
     if batch <= 4 * threads:
         return batch
-    return max(threads, -(-batch // MAX_LANES))
+    groups = threads * -(-batch // (threads * MAX_LANES))  # as many for each thread
+    return -(-batch // (-(-batch // (groups * VECTOR_LANES)) * VECTOR_LANES))  # none empty
 
 
 def arguments(values):

@@ -5,7 +5,8 @@ library's ``pow``, one lane at a time (no vector ``pow`` without Intel's SVML). 
 ``exp(y log x)`` written out: the logarithm by fdlibm's reduction and polynomial
 (``e_log.c``: ``x = 2^k m``, ``m`` in ``[sqrt(1/2), sqrt(2))``, ``log m = 2 atanh(s)``,
 ``s = (m - 1) / (m + 1)``), the exponential by ``exp(t) = 2^j exp(r)``, ``|r| <= ln(2) / 2``,
-with exp(r) as its Taylor polynomial of degree 13 (remainder below 6e-18 relative), and
+with exp(r) as its Taylor polynomial of degree 13 (remainder below 6e-18 relative; by
+Estrin's scheme, whose short dependency chains let the lanes' vectors overlap), and
 ``2^k``, ``m`` and ``2^j`` read and written as the bits of the float. Only additions,
 multiplications, one division, rounding and integer operations: every lane of a vector gives
 the bits the scalar code gives.
@@ -89,20 +90,12 @@ def exponential(t):
     t = min(max(t, -_EXPONENT_LIMIT), _EXPONENT_LIMIT)
     j = math.floor(t * _INVERSE_LN2 + 0.5)
     r = (t - j * _LN2_HIGH) - j * _LN2_LOW
-    c = _TAYLOR
-    series = c[11]
-    series = c[10] + r * series
-    series = c[9] + r * series
-    series = c[8] + r * series
-    series = c[7] + r * series
-    series = c[6] + r * series
-    series = c[5] + r * series
-    series = c[4] + r * series
-    series = c[3] + r * series
-    series = c[2] + r * series
-    series = c[1] + r * series
-    series = c[0] + r * series
-    series = 1.0 + r * (1.0 + r * series)
+    c = _TAYLOR  # 1/2!, 1/3!, ...: Estrin's scheme, a chain of 8 operations instead of 26
+    r2 = r * r
+    r4 = r2 * r2
+    low = ((1.0 + r) + r2 * (c[0] + r * c[1])) + r4 * ((c[2] + r * c[3]) + r2 * (c[4] + r * c[5]))
+    high = ((c[6] + r * c[7]) + r2 * (c[8] + r * c[9])) + r4 * (c[10] + r * c[11])
+    series = low + (r4 * r4) * high
     return series * _float((int(j) + 1023) << 52)
 
 
