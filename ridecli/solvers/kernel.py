@@ -7,6 +7,12 @@ a C-contiguous, writeable array or a scalar), and cached on disk: beside this mo
 directory (``$XDG_CACHE_HOME/numba``, default ``~/.cache/numba``), which numba falls back to
 by itself, or in ``NUMBA_CACHE_DIR`` when the user set it. No writable directory at all: the
 kernel still runs, compiled in every process.
+
+Layout (issue 13): the systems of a batch are split into groups, one thread each; a group's
+systems are the lanes of vectors (structure of arrays, :data:`MAX_LANES`), so that each
+operation of the model is one vector instruction for 4 systems; the damper law's power is
+written out in vectorisable arithmetic (:mod:`ridecli.solvers.power`, its error bound stated
+and tested), and nothing is allocated inside the time loop.
 """
 
 from __future__ import annotations
@@ -102,9 +108,10 @@ def _acceleration(work, n, rows, columns, values, nl_rows, nl_road, nl_push, uni
     ``work`` (2n + 2 contacts, lanes) holds ``[z, v, q, q']``; ``rows``, ``columns``,
     ``values``: the matrix over them as triplets, since the truck's 2 x 7 x 7 + 2 x 7 x 2
     dense entries hold only 54 nonzeros; ``nl_rows``, ``nl_road``, ``nl_push``: rows of G and
-    E and M^-1 G^T of each nonlinear damper; then each damper's eq. (5) parameters per lane,
-    ``uniform[j]`` when every lane has that law (evaluated on all lanes at once), the law
-    code of each lane, and the tabulated laws of the systems ``system`` of the lanes.
+    E and M^-1 G^T of each nonlinear damper; then each damper's eq. (5) parameters per lane
+    (evaluated on all lanes at once), ``uniform[j]`` when every lane has that law (otherwise
+    the lanes of another law are evaluated again, one by one), the law code of each lane, and
+    the tabulated laws of the systems ``system`` of the lanes.
     """
     width = system.size
     contacts = nl_road.shape[1]
@@ -125,20 +132,15 @@ def _acceleration(work, n, rows, columns, values, nl_rows, nl_road, nl_push, uni
         for i in range(contacts):
             for lane in range(width):
                 rate[lane] -= nl_road[j, i, lane] * work[2 * n + contacts + i, lane]
-        if uniform[j]:
+        for lane in range(width):  # a tabulated law's lane has zero gains here
+            force[lane] = _power_force(rate[lane], gain_extension[j, lane],
+                                       gain_compression[j, lane], exponent[j, lane],
+                                       bleed[j, lane], inverse_bleed[j, lane])
+        if not uniform[j]:
             for lane in range(width):
-                force[lane] = _power_force(rate[lane], gain_extension[j, lane],
-                                           gain_compression[j, lane], exponent[j, lane],
-                                           bleed[j, lane], inverse_bleed[j, lane])
-        else:
-            for lane in range(width):
-                b = system[lane]
-                if code[j, lane] == KERNEL_POWER:
-                    force[lane] = _power_force(rate[lane], gain_extension[j, lane],
-                                               gain_compression[j, lane], exponent[j, lane],
-                                               bleed[j, lane], inverse_bleed[j, lane])
-                else:
-                    force[lane] = _table_force(parameters, b, j, count[b, j], rate[lane])
+                if code[j, lane] != KERNEL_POWER:
+                    force[lane] = _table_force(parameters, system[lane], j,
+                                               count[system[lane], j], rate[lane])
         for a in range(n):
             for lane in range(width):
                 out[stage, a, lane] -= nl_push[j, a, lane] * force[lane]
@@ -183,15 +185,16 @@ def _power_parameters(nl_code, nl_par, system):
 
 
 @numba.njit(error_model="numpy")
-def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
-             nl_count, profiles, dx, road_of, speed, start, z_start, dt, n_steps, n_skip,
+def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code,
+             nl_par, nl_count, profiles, dx, road_of, speed, start, z_start, dt, n_steps, n_skip,
              acc_row, mon_rows, mon_road, mon_scale, lift_flag,
              acc_out, mon_sum, mon_sumsq, lift_count, status, history):
     """RK4 over the systems ``first`` to ``last``, as lanes; arguments as :func:`integrate`.
 
     ``single`` (a compile-time constant, so compiled twice): 1 when ``first == last``, where
     every loop over the lanes has one iteration known to the compiler, which then removes
-    them (a run-time width of 1 made a single system 2.6 times slower than scalar code).
+    them (a run-time width of 1 made a single system 2.6 times slower than scalar code; the
+    second compilation costs about 6 s of CPU once).
     """
     numba.literally(single)
     batch, n = z_start.shape
@@ -201,7 +204,10 @@ def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_pu
     keep = history.shape[2] > 0
     # the group padded to whole vector iterations with copies of its last system, which
     # write nothing
-    width = 1 if single == 1 else -(-(last + 1 - first) // VECTOR_LANES) * VECTOR_LANES
+    if single == 1:
+        width = 1
+    else:
+        width = -(-(last + 1 - first) // VECTOR_LANES) * VECTOR_LANES
     system = np.empty(width, dtype=np.int64)
     alive = np.empty(width, dtype=np.bool_)
     for lane in range(width):

@@ -36,11 +36,11 @@ from ridecli.errors import SimulationError
 #: with tracemalloc (truck, 55 s at 1 kHz); 96 leaves room for the Welch spectra.
 BYTES_PER_SAMPLE = 96
 
-#: Seconds the kernel takes to compile on a cache miss, for the announcement: the first
-#: ``ride simulate`` after clearing the cache took 10.1 s of CPU (13.6 s of wall time on a
-#: loaded 2-core host, 2026-12-16) more than the second; slower hosts take several times
-#: this [s].
-COMPILE_SECONDS = 12
+#: Seconds the kernel takes to compile on a cache miss, for the announcement: loading it
+#: with the cache cleared took 20.3 s of CPU against 0.7 s from the cache (2-core host,
+#: 2026-12-16; 11.0 s before the kernel advanced systems as vector lanes and compiled the
+#: single-system case apart); slower hosts take several times this [s].
+COMPILE_SECONDS = 20
 
 
 def _print_to_stderr(message):
