@@ -368,7 +368,7 @@ def integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
     at every recorded step; of size 0 (the default path) it costs one test per step.
     """
     batch = z_start.shape[0]
-    size = batch if groups == batch else -(-batch // (groups * VECTOR_LANES)) * VECTOR_LANES
+    size = 1 if groups == batch else -(-batch // (groups * VECTOR_LANES)) * VECTOR_LANES
     for group in numba.prange(groups):
         first = group * size
         last = min(first + size, batch) - 1

@@ -66,6 +66,16 @@ def test_a_system_in_a_vector_group_equals_it_alone(truck, class_c_road):
     _assert_alone_equal(designs, class_c_road)
 
 
+def test_a_few_systems_each_alone_cover_the_batch(truck, class_c_road):
+    """Up to 4 systems per thread run one per group (the scalar path): each exactly once,
+    up to the largest such batch (a wrong group size left systems out or failed there)."""
+    most = 4 * kernel.numba.get_num_threads()
+    for count in sorted({2, 3, most - 1, most}):
+        assert kernel.group_count(count) == count
+        designs = _designs(truck, count)
+        _assert_alone_equal(designs, class_c_road)
+
+
 def test_a_tabulated_damper_beside_power_laws_changes_no_lane(truck, class_c_road):
     designs = _designs(truck, _lanes_count())
     front = next(i for i, link in enumerate(truck.links) if link.role == "suspension")
