@@ -7,8 +7,8 @@ thread, so that a loaded, shared host changes it little: it is the cost on one c
 - throughput: system-steps per second of the 40-design batch (truck, 60 s);
 - against simulated duration: seconds per simulated second at 15, 30 and 60 s (linear when
   they are equal);
-- against the number of designs: 1 to 80 designs of 30 s, fitted as ``a + b N`` (``a`` the
-  per-call overhead, ``b`` the cost of one design);
+- against the number of designs: 1 to 80 designs of 30 s, fitted as ``a + b N`` (``b`` the
+  cost of one design), and the per-call overhead: 40 designs over 20 steps;
 - against model size: quarter car (2 DOF), truck (7), tandem (8), 40 designs each;
 - peak memory against duration: tracemalloc's peak of one design's simulation and responses
   at 30, 60 and 120 s, in bytes per simulated second (bounded when it falls with duration).
@@ -46,14 +46,14 @@ def _vehicle(file_name):
 class _Case:
     """A batch of designs at 60 km/h on one road, ready to simulate."""
 
-    def __init__(self, vehicle, count, road, dx, duration):
+    def __init__(self, vehicle, count, road, dx, duration, transient=5.0):
         from ridecli.bench import _designs
         from ridecli.responses import road_profiles
         from ridecli.solvers import time as time_solver
         from ridecli.solvers.batch import build_batch
 
         self.solver = time_solver
-        self.settings = time_solver.TimeSettings(duration, 5.0, 1e-3)
+        self.settings = time_solver.TimeSettings(duration, transient, 1e-3)
         self.batch = build_batch(_designs(vehicle, count, np.random.default_rng(0)),
                                  [60.0 / 3.6], "nonlinear")
         self.profiles = road_profiles(
@@ -135,11 +135,14 @@ def _measure(vehicle, road, dx, baseline, repeats):
                      for count in counts])
     slope, overhead = np.polyfit(counts, cost, 1)
     worst = np.max(np.abs(overhead + slope * counts - cost) / cost)
+    call = _Case(vehicle, 40, road, dx, 0.02, 0.0).cpu_seconds(repeats)  # 20 steps
     print("  against designs (30 s each): "
           + ", ".join(f"{c}: {s * 1e3:.0f} ms" for c, s in zip(counts, cost, strict=True))
-          + f"; fit {overhead * 1e3:.1f} ms per call + {slope * 1e3:.2f} ms per design "
-          f"(worst deviation {worst:.0%})")
-    figures["per_call"] = overhead
+          + f"; fit {overhead * 1e3:.1f} ms + {slope * 1e3:.2f} ms per design (worst "
+          f"deviation {worst:.0%}: groups are padded to whole vectors of 8 systems, one "
+          f"system alone runs as scalar code); per-call overhead measured with 20 steps of "
+          f"40 designs: {call * 1e3:.1f} ms")
+    figures["per_call"] = call
     figures["per_design"] = slope
 
     sizes = []
