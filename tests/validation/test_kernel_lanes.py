@@ -39,17 +39,18 @@ def _designs(vehicle, count):
     return designs
 
 
-def _run(designs, road):
+def _run(designs, road, histories=False):
     batch = build_batch(designs, [60 / 3.6], "nonlinear")
     profiles = road_profiles(road, time_solver.required_length(batch, SETTINGS), 0.01, 3, 1)
-    return time_solver.simulate(batch, profiles, 0.01, np.zeros(batch.size, int), SETTINGS)
+    return time_solver.simulate(batch, profiles, 0.01, np.zeros(batch.size, int), SETTINGS,
+                                histories=histories)
 
 
-def _assert_alone_equal(designs, road):
-    together = _run(designs, road)
+def _assert_alone_equal(designs, road, keys=KEYS, histories=False):
+    together = _run(designs, road, histories)
     for index, design in enumerate(designs):
-        alone = _run([design], road)
-        for key in KEYS:
+        alone = _run([design], road, histories)
+        for key in keys:
             assert np.array_equal(together[key][index], alone[key][0]), (index, key)
 
 
@@ -64,6 +65,11 @@ def test_a_system_in_a_vector_group_equals_it_alone(truck, class_c_road):
     designs = _designs(truck, _lanes_count())
     assert kernel.group_count(len(designs)) < len(designs)  # vector groups, not single lanes
     _assert_alone_equal(designs, class_c_road)
+
+
+def test_histories_of_a_vector_group_equal_each_system_alone(truck, class_c_road):
+    designs = _designs(truck, _lanes_count())
+    _assert_alone_equal(designs, class_c_road, KEYS + ("history",), histories=True)
 
 
 def test_a_few_systems_each_alone_cover_the_batch(truck, class_c_road):
