@@ -104,7 +104,7 @@ def reference_simulation(vehicle, profile, dx, speed, duration, sample_step=1e-3
     return solution.t, solution.y
 
 
-def _median_time(function, repeats):
+def median_time(function, repeats):
     """Median wall time of ``repeats`` calls [s]."""
     times = []
     for _ in range(repeats):
@@ -148,13 +148,13 @@ def run(baseline_seconds=20.0, repeats=7, baseline_repeats=3, optimise=True):
     start = time.perf_counter()
     time_solver.simulate(single, profile, dx, road_of, settings)
     first_call = time.perf_counter() - start
-    ours_single = _median_time(
+    ours_single = median_time(
         lambda: time_solver.simulate(single, profile, dx, road_of, settings), repeats)
 
     designs = _designs(vehicle, 40, np.random.default_rng(0))
     batch = build_batch(designs, [speed], "nonlinear")
     road_of_batch = np.zeros(batch.size, dtype=int)
-    ours_batch = _median_time(
+    ours_batch = median_time(
         lambda: time_solver.simulate(batch, profile, dx, road_of_batch, settings), 3)
 
     statlin_batch = build_batch([vehicle], [speed], "nonlinear")
@@ -163,7 +163,7 @@ def run(baseline_seconds=20.0, repeats=7, baseline_repeats=3, optimise=True):
         solution, info = statlin.solve(statlin_batch, road)
         return frequency.responses(statlin_batch, solution, 55.0, info["mean_deflection"])
 
-    ours_statlin = _median_time(one_statlin, repeats * 3)
+    ours_statlin = median_time(one_statlin, repeats * 3)
     statlin_rows = statlin_batch_figures(designs[:STATLIN_DESIGNS], speed, road, repeats)
     reference_settings = statlin.StatlinSettings(tolerance=1e-10, grid=frequency.FINE_GRID)
     solution, info = statlin.solve(statlin_batch, road, reference_settings)
@@ -172,7 +172,7 @@ def run(baseline_seconds=20.0, repeats=7, baseline_repeats=3, optimise=True):
     keys = ("aw_seat", "sws_front", "sws_rear", "dtl_front", "dtl_rear")
     statlin_error = max(abs(fast[k][0] / exact[k][0] - 1) for k in keys)
 
-    baseline = _median_time(
+    baseline = median_time(
         lambda: reference_simulation(vehicle, profile[0], dx, speed, baseline_seconds),
         baseline_repeats) * (60.0 / baseline_seconds)
 
@@ -232,8 +232,8 @@ def statlin_batch_figures(designs, speed, road, repeats):
         return frequency.responses(batch, solution, 55.0, info["mean_deflection"])
 
     fast, direct = statlin.StatlinSettings(), statlin.StatlinSettings(direct=True)
-    seconds = _median_time(lambda: responses(fast), repeats * 3) / len(designs)
-    direct_seconds = _median_time(lambda: responses(direct), repeats) / len(designs)
+    seconds = median_time(lambda: responses(fast), repeats * 3) / len(designs)
+    direct_seconds = median_time(lambda: responses(direct), repeats) / len(designs)
     ours, theirs = responses(fast), responses(direct)
     keys = ("aw_seat", "sws_front", "sws_rear", "dtl_front", "dtl_rear")
     agreement = max(float(np.max(np.abs(ours[k] / theirs[k] - 1))) for k in keys)
@@ -253,12 +253,12 @@ def optimisation_figures(baseline, repeats):
     for method in ("statlin", "time"):
         problem = optimisation.build_problem(setup, method=method)
         designs = np.random.default_rng(1).uniform(problem.lower, problem.upper, (20, 8))
-        seconds = _median_time(lambda problem=problem, designs=designs:
+        seconds = median_time(lambda problem=problem, designs=designs:
                                problem.evaluate(designs), repeats if method == "statlin" else 3)
         rates[method] = 20 / seconds
         if method == "statlin":  # every design's vehicle built from its config instead
             patcher, problem.patcher = problem.patcher, None
-            rates["statlin_built"] = 20 / _median_time(
+            rates["statlin_built"] = 20 / median_time(
                 lambda problem=problem, designs=designs: problem.evaluate(designs), repeats)
             problem.patcher = patcher
     print(f"optimisation problem, 20-design batch: statlin {rates['statlin']:.0f} "

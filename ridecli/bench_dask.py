@@ -10,9 +10,9 @@ feed docs/scaling.md's predictions.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
+
+from ridecli.bench import median_time
 
 #: Designs per measured batch, by method: a population of ``ride optimise`` (40) and a
 #: batch of the time method long enough (about 2 s serial) for the per-batch overhead to show.
@@ -29,15 +29,6 @@ class NullProblem:
     def evaluate(self, designs):
         """One zero per design."""
         return (np.zeros(len(designs)),)
-
-
-def _median(function, repeats=REPEATS):
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return float(np.median(times))
 
 
 def task_overhead(executor):
@@ -58,7 +49,8 @@ def task_overhead(executor):
             client.submit(evaluate_chunk, name, chunk, pure=False).result()
 
     pipelined()  # the first tasks import the task's module on the worker
-    return _median(pipelined) / OVERHEAD_TASKS, _median(round_trips) / 20
+    return (median_time(pipelined, REPEATS) / OVERHEAD_TASKS,
+            median_time(round_trips, REPEATS) / 20)
 
 
 def throughput(problem, designs, workers):
@@ -69,15 +61,15 @@ def throughput(problem, designs, workers):
 
     serial = SerialExecutor()
     serial.evaluate(problem, designs)  # the kernel compiled or loaded, in this process
-    seconds = {"serial": _median(lambda: serial.evaluate(problem, designs))}
+    seconds = {"serial": median_time(lambda: serial.evaluate(problem, designs), REPEATS)}
     for kind in ("processes", "dask"):
         for count in workers:
             executor = (make_executor(problem, "processes", count) if kind == "processes"
                         else make_executor(problem, "dask", count))
             try:
                 executor.evaluate(problem, designs)
-                seconds[f"{kind} {count}"] = _median(
-                    lambda executor=executor: executor.evaluate(problem, designs))
+                seconds[f"{kind} {count}"] = median_time(
+                    lambda executor=executor: executor.evaluate(problem, designs), REPEATS)
             finally:
                 executor.close()
     return seconds

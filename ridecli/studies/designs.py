@@ -9,6 +9,7 @@ import re
 from pathlib import Path
 
 from ridecli import config as configuration
+from ridecli.errors import ConfigError
 from ridecli.studies.results import snake
 
 
@@ -61,3 +62,24 @@ def design_labels(sources, reserved=()):
     usable = (all(re.fullmatch(r"[a-z][a-z0-9_]*", key) for key in keys)
               and len(set(keys)) == len(keys) and not set(keys) & set(reserved))
     return stems if usable else [f"Design {k}" for k in range(1, len(sources) + 1)]
+
+
+def compared_vehicle(original, source, purpose):
+    """A compared design's numeric vehicle and its document, refused unless it has the
+    original's bodies and links (:attr:`ridecli.vehicle.Vehicle.topology`).
+
+    Parameters
+    ----------
+    original : Vehicle
+    source : path, mapping or config
+        The design (e.g. ``best-pso.yaml``).
+    purpose : str
+        What the command compares, for the message (``"ride frf overlays designs of one
+        vehicle"``).
+    """
+    loaded, document = configuration.load("vehicle", source)
+    vehicle = configuration.to_vehicle(loaded)
+    if vehicle.topology != original.topology:
+        raise ConfigError(f"{configuration.source_name('vehicle', source)}: the design's "
+                          f"bodies and links differ from the original's; {purpose}")
+    return vehicle, document

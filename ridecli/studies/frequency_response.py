@@ -20,7 +20,7 @@ import numpy as np
 
 from ridecli import config as configuration
 from ridecli.errors import ConfigError
-from ridecli.studies.designs import design_labels
+from ridecli.studies.designs import compared_vehicle, design_labels
 from ridecli.studies.events import stationary_road
 from ridecli.studies.results import STATLIN_UNITS, Result
 
@@ -152,12 +152,8 @@ def _vehicles(setup, designs):
     original = configuration.to_vehicle(setup.vehicle)
     vehicles, documents = [original], {}
     for label, design in zip(design_labels(designs, (ORIGINAL.lower(),)), designs, strict=True):
-        compared, document = configuration.load("vehicle", design)
-        vehicle = configuration.to_vehicle(compared)
-        if vehicle.topology != original.topology:
-            raise ConfigError(f"{configuration.source_name('vehicle', design)}: the design's "
-                              "bodies and links differ from the original's; ride frf overlays "
-                              "designs of one vehicle")
+        vehicle, document = compared_vehicle(original, design,
+                                             "ride frf overlays designs of one vehicle")
         vehicles.append(vehicle)
         documents[label] = document
     if setup.run.equivalent_at is not None:

@@ -6,9 +6,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
-from ridecli import config as configuration
-from ridecli.errors import ConfigError
-from ridecli.studies.designs import design_labels
+from ridecli.studies.designs import compared_vehicle, design_labels
 
 #: The label of the one compared design (the paper's Table 4 row).
 OPTIMIZED = "Optimized"
@@ -76,12 +74,8 @@ def compared_designs(original, design):
     sources = as_list(design)
     found = []
     for label, source in zip(_labels(sources), sources, strict=True):
-        loaded, document = configuration.load("vehicle", source)
-        vehicle = configuration.to_vehicle(loaded)
-        if vehicle.topology != original.topology:
-            raise ConfigError(f"{configuration.source_name('vehicle', source)}: the design's "
-                              "bodies and links differ from the original's; Table 4 compares "
-                              "designs of one vehicle")
+        vehicle, document = compared_vehicle(original, source,
+                                             "Table 4 compares designs of one vehicle")
         file = str(source) if isinstance(source, str | os.PathLike) else None
         found.append(ComparedDesign(label, vehicle, document, file))
     return found
