@@ -314,7 +314,8 @@ ExecutorOption = option(Executor, "--executor", "serial (this process), processe
     "the results are the same to the bit. Default: processes with --workers > 1, dask with "
     "--scheduler, else serial.", "Run settings")
 SchedulerOption = Annotated[str | None, typer.Option(
-    "--scheduler", envvar="RIDE_SCHEDULER", show_envvar=True, show_default=False,
+    "--scheduler", show_default=False,
     help=help_text("Address of a running Dask scheduler, e.g. tcp://head-node:8786 (implies "
-                   "--executor dask). Default: none."), rich_help_panel="Run settings",
-    metavar="ADDRESS")]
+                   "--executor dask). Default: the environment's RIDE_SCHEDULER, unless "
+                   "--executor serial or processes is given; else none."),
+    rich_help_panel="Run settings", metavar="ADDRESS")]

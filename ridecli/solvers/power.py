@@ -11,10 +11,13 @@ Estrin's scheme, whose short dependency chains let the lanes' vectors overlap), 
 multiplications, one division, rounding and integer operations: every lane of a vector gives
 the bits the scalar code gives.
 
-Error bound: relative error at most ``(|y ln x| + 4) * 2^-52`` against the exact ``x ** y``
-for ``x`` a positive normal float and ``|y ln x| <= 708`` (the logarithm's absolute error,
-below one unit in the last place of ``ln x``, is multiplied by ``y``; the rounding of the
-product and of the exponential add up to 4 units of ``2^-53`` each); outside, ``t = y ln x``
+Error bound: relative error at most ``(1.5 |y ln x| + 4) * 2^-52`` against the exact
+``x ** y`` for ``x`` a positive normal float and ``|y ln x| <= 708``. An absolute error d of
+``t = y ln x`` is a relative error d of ``exp(t)``: the logarithm's error, below one unit in
+the last place of ``ln x``, multiplied by ``y``, gives ``|t| 2^-52``, and the rounding of the
+product half a unit of ``t``, ``|t| 2^-53``; the exponential's reduction and polynomial add
+at most 4 units of ``2^-52``. (The first statement, ``(|y ln x| + 4) 2^-52``, left out the
+product's rounding: a review found 1.07 times it at ``|t| = 546``.) Outside, ``t = y ln x``
 is clamped to ``+-708``. Tested in tests/validation/test_kernel_power.py against numpy's
 ``**`` (correctly rounded within 1 ulp) over the velocities and exponents of the dampers.
 """
@@ -101,5 +104,5 @@ def exponential(t):
 
 @numba.njit(inline="always")
 def power(x, y):
-    """``x ** y`` for a positive normal ``x``, relative error below ``(|y ln x| + 4) 2^-52``."""
+    """``x ** y`` for a positive normal ``x``, relative error below ``(1.5 |y ln x| + 4) 2^-52``."""
     return exponential(y * logarithm(x))

@@ -30,17 +30,23 @@ def executor(setup, problem, workers=1, section=None):
     section : str, optional
         The config holding ``workers`` (for errors); None: the study has no such field.
 
+    With a scheduler the local ``workers`` are unused: a config's or a resumed run's record's
+    value is left aside (a run started on local processes continues on a cluster), one given
+    in the same command (``--workers``, ``--set``) is refused.
+
     Raises
     ------
     ConfigError
-        ``workers`` > 1 with a scheduler (the cluster's workers evaluate).
+        ``workers`` > 1 given beside a scheduler (the cluster's workers evaluate).
     RideError
         ``dask`` asked for without ``distributed`` installed.
     """
     from ridecli.algorithms.executors import make_executor
 
     run = setup.run
-    if run.scheduler is not None and workers > 1:
+    given = any(override.section == section and override.path == ("workers",)
+                for override in setup.overrides)
+    if run.scheduler is not None and workers > 1 and given:  # both asked for at once
         raise ConfigError(f"{setup.source_of(section, 'workers')}: [workers] expected 1 with a "
                           f"scheduler (the cluster's workers evaluate), got {workers}")
     try:

@@ -10,6 +10,8 @@ both.
 
 from __future__ import annotations
 
+import os
+
 #: A setting the run's record holds that is no single config field: an input file, ``--set``,
 #: ``--algo``, ``--quick``; refused with ``--resume`` but not turned into an override.
 RECORDED = None
@@ -56,6 +58,10 @@ SETTINGS = {
     "frf": {**_INPUTS, "speed": "run.speeds", "damping": "run.damping"},
     "modes": {**_INPUTS, "speed": "run.speeds", "damping": "run.damping"},
 }
+
+#: The environment variable naming a Dask scheduler for ``--scheduler`` (README: Running on a
+#: cluster); an explicit ``--executor serial`` or ``processes`` leaves it unused.
+SCHEDULER_VARIABLE = "RIDE_SCHEDULER"
 
 #: Parameters whose flag is not ``--`` + the name with dashes.
 _FLAGS = {"set_": "--set", "road_file": "--road", "road_class": "--class"}
@@ -104,6 +110,12 @@ def overrides(command, values):
         if target is not RECORDED and _given(values.get(name)):
             section, *path = target.split(".")
             found.append((label(name, values[name]), section, tuple(path), _plain(values[name])))
+    environment = os.environ.get(SCHEDULER_VARIABLE)
+    if ("scheduler" in SETTINGS[command] and environment and values.get("scheduler") is None
+            and _plain(values.get("executor")) in (None, "dask")):
+        # the environment's scheduler, unless --executor says to evaluate locally
+        found.append((f"{SCHEDULER_VARIABLE}={environment}", "run", ("scheduler",),
+                      environment))
     return found
 
 

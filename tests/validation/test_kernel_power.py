@@ -2,7 +2,7 @@
 
 Source: ``exp(y log x)`` evaluated by numpy in extended precision (x87 long double, 64-bit
 significand: its own error is below ``|y ln x| * 2^-63``, 2000 times below the bound tested),
-and the stated bound of the module, ``(|y ln x| + 4) * 2^-52`` relative.
+and the stated bound of the module, ``(1.5 |y ln x| + 4) * 2^-52`` relative.
 """
 
 import numba
@@ -33,9 +33,9 @@ def test_power_is_within_its_stated_bound_over_the_dampers_range():
     y = rng.uniform(0.01, 4.0, x.size)
     exact = _reference(x, y)
     error = np.abs(_powers(x, y) / exact - 1.0).astype(float)
-    bound = (np.abs(y * np.log(x)) + 4.0) * 2.0**-52
+    bound = (1.5 * np.abs(y * np.log(x)) + 4.0) * 2.0**-52
     assert np.all(error <= bound)
-    assert error.max() < 3e-14  # |y ln x| <= 4 ln(1e6) = 55: the bound is 1.3e-14 .. 1.3e-14
+    assert error.max() < 3e-14  # |y ln x| <= 4 ln(1e6) = 55: the bound is 8.9e-16 .. 1.9e-14
 
 
 def test_power_at_the_extremes_of_the_float_range():
@@ -43,7 +43,7 @@ def test_power_at_the_extremes_of_the_float_range():
     x = np.array([2.2250738585072014e-308, 1e-300, 1e-20, 1.0, 1.5, 1e20, 1e300])
     y = np.array([0.5, 1.0, 4.0, 3.0, 0.5, 4.0, 1.0])
     error = np.abs(_powers(x, y) / _reference(x, y) - 1.0).astype(float)
-    assert np.all(error <= (np.abs(y * np.log(x)) + 4.0) * 2.0**-52)
+    assert np.all(error <= (1.5 * np.abs(y * np.log(x)) + 4.0) * 2.0**-52)
     assert _powers(np.array([1.0]), np.array([2.7]))[0] == 1.0  # log 1 = 0 exactly
 
 
@@ -62,7 +62,8 @@ def test_kernel_force_matches_the_damper_law_within_the_bound():
     rates = np.concatenate((np.linspace(-2.0, 2.0, 4001), [0.0, 1e-4, -1e-4, 1e-3, -1e-3]))
     ours = forces(rates, law.c1, law.c2, law.c3, law.v_bleed)
     expected = law.force(rates)
-    # |c3 ln v| <= 0.6 ln(1e3) = 4.1 outside the bleed band: bound (4.1 + 4) 2^-52 = 1.8e-15,
+    # |c3 ln v| <= 0.6 ln(1e3) = 4.1 outside the bleed band: bound (1.5 x 4.1 + 4) 2^-52 =
+    # 2.3e-15,
     # plus one rounding each of the bleed band's speed / bleed and of the gain: 3e-15
     assert np.allclose(ours, expected, rtol=3e-15, atol=0.0)
     assert ours[rates == 0.0].tolist() == [0.0, 0.0]
