@@ -94,8 +94,14 @@ def sweep(setup, design=None, psd_speed=None):
         PSD of each design at ``psd_speed``.
     """
     original = configuration.to_vehicle(setup.vehicle)
-    compared = compared_designs(original, design)
+    compared = compared_designs(original, design, setup.run.damping)
     vehicles = [original, *(entry.vehicle for entry in compared)]
+    if setup.run.equivalent_at is not None:  # eq. (8) coefficients, as simulate takes them
+        from ridecli.vehicle import with_equivalent_damping
+
+        stroke = setup.run.equivalent_at
+        vehicles = [with_equivalent_damping(v, stroke.amplitude, stroke.frequency)[0]
+                    for v in vehicles]
     labels = ["Original", *(entry.label for entry in compared)]
     road = stationary_road(setup)
     settings = configuration.to_run(setup.run)

@@ -6,6 +6,8 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
+from ridecli import config as configuration
+from ridecli.errors import ConfigError
 from ridecli.studies.designs import compared_vehicle, design_labels
 
 #: The label of the one compared design (the paper's Table 4 row).
@@ -52,7 +54,7 @@ def _labels(sources):
     return [OPTIMIZED] if len(sources) == 1 else design_labels(sources, RESERVED_KEYS)
 
 
-def compared_designs(original, design):
+def compared_designs(original, design, damping="nonlinear"):
     """Load and check the compared designs.
 
     Parameters
@@ -60,6 +62,9 @@ def compared_designs(original, design):
     original : Vehicle
         The original design's numeric model.
     design : path, mapping, config, a list of them, or None
+    damping : {"nonlinear", "equivalent"}
+        The run's damping model: with ``nonlinear`` every design needs a damper law on the
+        links the original has one on (the designs share one batch of one model).
 
     Returns
     -------
@@ -68,14 +73,23 @@ def compared_designs(original, design):
     Raises
     ------
     ConfigError
-        A design that cannot be read, is invalid, or is not a design of the original's
-        vehicle (other bodies or links), naming its file.
+        A design that cannot be read, is invalid, is not a design of the original's vehicle
+        (other bodies or links), or, with ``nonlinear`` damping, has a damper law where the
+        original has none or none where it has one, naming its file and the link.
     """
     sources = as_list(design)
     found = []
     for label, source in zip(_labels(sources), sources, strict=True):
         vehicle, document = compared_vehicle(original, source,
                                              "Table 4 compares designs of one vehicle")
+        for mine, theirs in zip(original.links, vehicle.links, strict=True):
+            if damping == "nonlinear" and (mine.damper is None) != (theirs.damper is None):
+                raise ConfigError(
+                    f"{configuration.source_name('vehicle', source)}: "
+                    f"[{mine.name.replace('.', ' -> ')} -> damper] expected "
+                    f"{'a damper law' if theirs.damper is None else 'no damper law'}, as the "
+                    "original has, for a sweep with nonlinear damping (its designs drive one "
+                    "model in one batch); compare it with --damping equivalent, or ride frf")
         file = str(source) if isinstance(source, str | os.PathLike) else None
         found.append(ComparedDesign(label, vehicle, document, file))
     return found

@@ -30,7 +30,16 @@ def test_sweep_takes_a_design_whose_damper_is_linear(tmp_path):
     assert ride("frf", *QUARTER, "--design", design, "--damping", "nonlinear").returncode == 0
     swept = ride("sweep", *QUARTER, "--method", "statlin", "--speeds", "40,80",
                  "--design", design)
-    assert swept.returncode == 0, swept.stderr
+    # refused in one line naming the file and the link (the lead's choice: the sweep drives
+    # one model in one batch, so its designs share the damper laws' links)
+    assert swept.returncode == 1 and "Traceback" not in swept.stderr, swept.stderr
+    assert swept.stderr.strip().splitlines() == [
+        f"error: {design}: [suspension -> front -> damper] expected a damper law, as the "
+        "original has, for a sweep with nonlinear damping (its designs drive one model in "
+        "one batch); compare it with --damping equivalent, or ride frf"]
+    # with equivalent damping both are linear models: it runs
+    assert ride("sweep", *QUARTER, "--method", "statlin", "--speeds", "40,80", "--damping",
+                "equivalent", "--design", design).returncode == 0
 
 
 def test_an_explicit_serial_executor_is_not_refused_for_the_environments_scheduler():
