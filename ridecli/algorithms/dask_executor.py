@@ -63,7 +63,7 @@ class ProblemPlugin(WorkerPlugin):
 
         numba.set_num_threads(1)
         PROBLEMS[self.name] = self.problem
-        if getattr(getattr(self.problem, "settings", None), "method", None) == "time":
+        if _simulates(self.problem):
             from ridecli.solvers import time as time_solver
 
             time_solver.warmup()
@@ -71,6 +71,15 @@ class ProblemPlugin(WorkerPlugin):
     def teardown(self, worker):
         """Forget the problem."""
         PROBLEMS.pop(self.name, None)
+
+
+def _simulates(problem):
+    """Whether a problem runs the time method: its own ``settings``, or those of the problems
+    it wraps (a pareto problem's ``suspension``, a robust problem's ``problems``)."""
+    if getattr(getattr(problem, "settings", None), "method", None) == "time":
+        return True
+    inner = [getattr(problem, "suspension", None), *getattr(problem, "problems", ())]
+    return any(_simulates(part) for part in inner if part is not None)
 
 
 def evaluate_chunk(name, designs):

@@ -276,3 +276,22 @@ def test_tasks_never_hold_one_design_of_a_larger_batch():
             parts = chunks(designs, threads)
             assert np.array_equal(np.concatenate(parts), designs)
             assert all(len(part) >= min(2, size) for part in parts)
+
+
+@pytest.mark.parametrize(("config", "overrides", "simulates"), [
+    ("pareto-quarter-car.yaml", ["pareto.method=time", "pareto.damping=nonlinear"], True),
+    ("pareto-robust-quarter-car.yaml", ["pareto.method=time", "pareto.damping=nonlinear"], True),
+    ("pareto-quarter-car.yaml", [], False),
+])
+def test_workers_warm_the_kernel_for_every_time_method_problem(config, overrides, simulates):
+    """The plugin loads the compiled kernel before a worker's first task for a pareto
+    problem too, plain or robust, whose settings sit in the problems it wraps (review of
+    issue 14: only a problem with its own settings was warmed)."""
+    from ridecli import studies
+    from ridecli.algorithms.dask_executor import _simulates
+    from ridecli.studies import pareto
+
+    setup = studies.load_setup(CONFIGS / "quarter-car.yaml", overrides=overrides,
+                               sections=("vehicle", "road", "run", "pareto"),
+                               pareto=CONFIGS / config)
+    assert _simulates(pareto.problem_of(setup, pareto.load_config(setup))) is simulates
