@@ -83,3 +83,14 @@ def compared_vehicle(original, source, purpose):
         raise ConfigError(f"{configuration.source_name('vehicle', source)}: the design's "
                           f"bodies and links differ from the original's; {purpose}")
     return vehicle, document
+
+
+def at_stroke(vehicles, stroke):
+    """The vehicles with each damped link's ``damping`` from eq. (8) at ``stroke`` (the run
+    config's ``equivalent_at``, as ``ride simulate`` takes it); unchanged for None."""
+    if stroke is None:
+        return list(vehicles)
+    from ridecli.vehicle import with_equivalent_damping
+
+    return [with_equivalent_damping(v, stroke.amplitude, stroke.frequency)[0]
+            for v in vehicles]

@@ -20,7 +20,7 @@ import numpy as np
 
 from ridecli import config as configuration
 from ridecli.errors import ConfigError
-from ridecli.studies.designs import compared_vehicle, design_labels
+from ridecli.studies.designs import at_stroke, compared_vehicle, design_labels
 from ridecli.studies.events import stationary_road
 from ridecli.studies.results import STATLIN_UNITS, Result
 
@@ -156,13 +156,7 @@ def _vehicles(setup, designs):
                                              "ride frf overlays designs of one vehicle")
         vehicles.append(vehicle)
         documents[label] = document
-    if setup.run.equivalent_at is not None:
-        from ridecli.vehicle import with_equivalent_damping
-
-        stroke = setup.run.equivalent_at
-        vehicles = [with_equivalent_damping(v, stroke.amplitude, stroke.frequency)[0]
-                    for v in vehicles]
-    return vehicles, documents
+    return at_stroke(vehicles, setup.run.equivalent_at), documents
 
 
 def frequency_response(setup, designs=(), frequencies=None):

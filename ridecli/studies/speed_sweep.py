@@ -13,6 +13,7 @@ from ridecli.responses import (
 )
 from ridecli.studies import speed_tasks
 from ridecli.studies.comparison import paired_ratio
+from ridecli.studies.designs import at_stroke
 from ridecli.studies.events import stationary_road
 from ridecli.studies.problem import TERMS
 from ridecli.studies.records import (
@@ -95,13 +96,8 @@ def sweep(setup, design=None, psd_speed=None):
     """
     original = configuration.to_vehicle(setup.vehicle)
     compared = compared_designs(original, design, setup.run.damping)
-    vehicles = [original, *(entry.vehicle for entry in compared)]
-    if setup.run.equivalent_at is not None:  # eq. (8) coefficients, as simulate takes them
-        from ridecli.vehicle import with_equivalent_damping
-
-        stroke = setup.run.equivalent_at
-        vehicles = [with_equivalent_damping(v, stroke.amplitude, stroke.frequency)[0]
-                    for v in vehicles]
+    vehicles = at_stroke([original, *(entry.vehicle for entry in compared)],
+                         setup.run.equivalent_at)
     labels = ["Original", *(entry.label for entry in compared)]
     road = stationary_road(setup)
     settings = configuration.to_run(setup.run)

@@ -1,12 +1,9 @@
 """Reproducers of the review of this session's work (``git diff eb5442a``): each asserts the
 correct behaviour, so each fails until its defect is fixed."""
 
-import numba
 import numpy as np
 import yaml
 from conftest import CONFIGS, ROOT, ride
-
-from ridecli.solvers.power import power
 
 QUARTER = ["--vehicle", CONFIGS / "quarter-car.yaml"]
 
@@ -74,25 +71,6 @@ def test_resume_on_a_scheduler_of_a_run_started_with_workers(tmp_path, monkeypat
     assert resumed.returncode == 1
     assert "workers" not in resumed.stderr and "dask scheduler" in resumed.stderr, \
         resumed.stderr
-
-
-@numba.njit(error_model="numpy")
-def _powers(x, y):
-    out = np.empty(x.size)
-    for i in range(x.size):
-        out[i] = power(x[i], y[i])
-    return out
-
-
-def test_power_law_bound_holds_where_the_module_states_it():
-    # ridecli/solvers/power.py first stated (|y ln x| + 4) 2^-52, which left out the rounding
-    # of t = y ln x (up to |t| 2^-53 relative in the result): a random search (1e6 points,
-    # |t| in 50..708) found 1.07 times it at this point. The corrected bound counts it.
-    x, y = np.array([2.786997913026943]), np.array([-532.7581739492247])
-    exact = np.exp(y.astype(np.longdouble) * np.log(x.astype(np.longdouble)))
-    error = float(np.abs(_powers(x, y)[0] / exact[0] - 1.0))
-    assert error > (abs(y[0] * np.log(x[0])) + 4.0) * 2.0**-52  # the first bound fails here
-    assert error <= (1.5 * abs(y[0] * np.log(x[0])) + 4.0) * 2.0**-52
 
 
 def test_sweep_honours_the_run_configs_equivalent_at(tmp_path):

@@ -67,3 +67,15 @@ def test_kernel_force_matches_the_damper_law_within_the_bound():
     # plus one rounding each of the bleed band's speed / bleed and of the gain: 3e-15
     assert np.allclose(ours, expected, rtol=3e-15, atol=0.0)
     assert ours[rates == 0.0].tolist() == [0.0, 0.0]
+
+
+def test_the_bound_counts_the_rounding_of_y_ln_x():
+    """The module first stated (|y ln x| + 4) 2^-52, which left out the rounding of
+    t = y ln x (up to |t| 2^-53 relative in the result): a random search of the review
+    (1e6 points, |t| in 50..708) found 1.07 times it at this point. The corrected bound
+    counts it."""
+    x, y = np.array([2.786997913026943]), np.array([-532.7581739492247])
+    error = float(np.abs(_powers(x, y)[0] / _reference(x, y)[0] - 1.0))
+    t = abs(y[0] * np.log(x[0]))
+    assert error > (t + 4.0) * 2.0**-52  # the first bound fails here
+    assert error <= (1.5 * t + 4.0) * 2.0**-52
