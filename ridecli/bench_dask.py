@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ridecli.bench import median_time
+from ridecli.bench_common import median_time
 
 #: Designs per measured batch, by method: a population of ``ride optimise`` (40) and a
 #: batch of the time method long enough (about 2 s serial) for the per-batch overhead to show.

@@ -7,7 +7,7 @@ evaluated by their numpy ``force``) must give the same seat acceleration history
 import numpy as np
 import pytest
 
-from ridecli.bench import reference_derivative, reference_simulation
+from ridecli.bench_baseline import reference_derivative, reference_simulation
 from ridecli.dampers import TableDamper
 from ridecli.responses import road_profiles
 from ridecli.solvers import time as time_solver

@@ -1,0 +1,70 @@
+"""Peak memory against simulated duration, in ``python -m ridecli.bench`` (``--only
+scaling``; issue 13: a 1 h drive must not need memory proportional to it unless histories are
+saved).
+
+One design (``ride simulate``'s defaults: the truck at 60 km/h on one class C road, time
+method, no histories kept), through the Python API, in a new interpreter per duration. The
+figure is the growth of the interpreter's peak resident set (``ru_maxrss``) over the
+simulation: its peak after a 1 s drive (the imports done and the compiled kernel loaded) is
+subtracted. One unmeasured child runs first, so that no measured one compiles (whose memory
+would raise its baseline and hide the growth). The memory is bounded when its growth from
+the second longest to the longest drive stays below :data:`BOUNDED_BELOW` per simulated
+second.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+from ridecli.bench_common import child_environment
+
+#: Simulated durations [s], the longest the run config allows (3600 s) last.
+DURATIONS = (60.0, 600.0, 3600.0)
+
+#: Growth per simulated second [bytes/s] under which the memory counts as bounded: 1 kB/s,
+#: 3 MB over the last 50 minutes of the hour, about 1 % of the 80-115 kB/s of the kernel that
+#: keeps the whole occupant's acceleration (issue 13).
+BOUNDED_BELOW = 1e3
+
+#: The child: its peak after a short drive, then after the measured one [kB on Linux].
+_CHILD = """
+import resource, sys
+from ridecli import api
+api.simulate(duration=1.0, transient=0.5)
+baseline = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+api.simulate(duration=float(sys.argv[1]), histories=False)
+print(baseline, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+"""
+
+
+def peak_growth(duration):
+    """Growth of a new interpreter's peak resident set over one design's drive of
+    ``duration`` [s], in bytes."""
+    run = subprocess.run([sys.executable, "-c", _CHILD, str(duration)], capture_output=True,
+                         text=True, env=child_environment(), check=False)
+    if run.returncode != 0:
+        raise SystemExit(f"the memory figure's child ({duration:g} s) failed: "
+                         f"{run.stderr[-400:]}")
+    baseline, peak = (int(word) for word in run.stdout.split()[-2:])
+    return (peak - baseline) * 1024.0  # ru_maxrss counts kibibytes on Linux
+
+
+def growth_rate(durations, peaks):
+    """Growth per simulated second between the two longest drives [bytes/s]; ``durations``
+    [s] ascending, ``peaks`` [bytes]."""
+    return (peaks[-1] - peaks[-2]) / (durations[-1] - durations[-2])
+
+
+def run():
+    """Measure and print the peak memory against duration; returns the figures."""
+    peak_growth(1.0)  # the caches warm (a kernel compiled here would be measured)
+    peaks = [peak_growth(duration) for duration in DURATIONS]
+    rate = growth_rate(DURATIONS, peaks)
+    print("peak memory of one design against duration (ride simulate's defaults, no "
+          "histories; ru_maxrss growth in a new interpreter): "
+          + ", ".join(f"{d:g} s: {p / 1e6:.1f} MB" for d, p in zip(DURATIONS, peaks,
+                                                                    strict=True))
+          + f"; {rate / 1e3:.1f} kB per simulated second from {DURATIONS[-2]:g} to "
+          f"{DURATIONS[-1]:g} s")
+    return {"peak_bytes": dict(zip(DURATIONS, peaks, strict=True)), "peak_growth_rate": rate}

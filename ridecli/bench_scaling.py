@@ -1,0 +1,113 @@
+"""Cost against the work asked, in ``python -m ridecli.bench`` (``--only scaling``; issue 13):
+the time kernel's CPU time on one core (numba on one thread) against the simulated duration,
+the number of designs and the model's size, each fitted or stated; peak memory against
+duration is :mod:`ridecli.bench_memory`'s.
+
+- duration: 40 designs over 15, 30, 60 and 120 s (transient included), fitted as
+  ``offset + slope T``; linear when every point is within :data:`LINEAR_WITHIN` of the fit;
+- designs: 1, 8, 20, 40 and 80 designs of 30 s, fitted as ``overhead + per_design N`` over
+  the batches of whole vectors (8 systems and more: the kernel pads a group to a multiple of
+  8, and one system alone runs as scalar code, whose cost is stated beside the fit); the
+  per-call overhead also measured directly, 40 designs over 20 steps;
+- model size: quarter car (2 DOF), truck (7), tandem (8), 40 designs each, in system-steps/s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ridecli.bench_common import BatchCase, one_thread, shipped_vehicle
+
+#: Largest relative deviation of a point from the straight-line fit for the cost to count as
+#: linear: 10 %, the spread of repeated benchmark runs on a shared host (README).
+LINEAR_WITHIN = 0.10
+
+#: Simulated durations of the duration figure [s].
+DURATIONS = (15.0, 30.0, 60.0, 120.0)
+
+#: Batch sizes of the designs figure; the smallest batch of whole vectors fitted.
+COUNTS = (1, 8, 20, 40, 80)
+VECTOR = 8
+
+#: Vehicles of the model-size figure: label and shipped configuration.
+MODELS = (("quarter car", "quarter-car.yaml"), ("truck", "vehicle.yaml"),
+          ("tandem", "tandem.yaml"))
+
+
+@dataclass(frozen=True)
+class LinearFit:
+    """Least-squares line ``offset + slope x`` through measured costs.
+
+    Attributes
+    ----------
+    offset : float
+        The cost at x = 0 (per call) [s]
+    slope : float
+        The cost per unit of x [s]
+    worst : float
+        Largest relative deviation of a measured point from the line [-]
+    """
+
+    offset: float
+    slope: float
+    worst: float
+
+    @property
+    def linear(self):
+        """Whether every point lies within :data:`LINEAR_WITHIN` of the line."""
+        return self.worst <= LINEAR_WITHIN
+
+
+def linear_fit(x, cost):
+    """The least-squares line through ``(x, cost)``, cost [s]."""
+    x, cost = np.asarray(x, dtype=float), np.asarray(cost, dtype=float)
+    slope, offset = np.polyfit(x, cost, 1)
+    worst = float(np.max(np.abs(offset + slope * x - cost) / cost))
+    return LinearFit(float(offset), float(slope), worst)
+
+
+def run(vehicle, road, dx, repeats=3):
+    """Measure and print the cost against duration, designs and model size on one core;
+    returns the figures."""
+    with one_thread():
+        return _measure(vehicle, road, dx, repeats)
+
+
+def _measure(vehicle, road, dx, repeats):
+    BatchCase(vehicle, 1, road, dx, 0.02, 0.0).run()  # the kernel loaded
+    print("cost against the work asked, one core (CPU time, numba on 1 thread), truck at "
+          "60 km/h:")
+    cost = [BatchCase(vehicle, 40, road, dx, duration).cpu_seconds(repeats)
+            for duration in DURATIONS]
+    by_duration = linear_fit(DURATIONS, cost)
+    print("  against simulated duration (40 designs): "
+          + ", ".join(f"{d:g} s: {c * 1e3:.0f} ms" for d, c in zip(DURATIONS, cost, strict=True))
+          + f"; fit {by_duration.offset * 1e3:.1f} ms per call + {by_duration.slope * 1e3:.2f} "
+          f"ms per simulated second (worst deviation {by_duration.worst:.1%})")
+
+    cost = np.array([BatchCase(vehicle, count, road, dx, 30.0).cpu_seconds(repeats)
+                     for count in COUNTS])
+    vectors = np.asarray(COUNTS) >= VECTOR
+    by_designs = linear_fit(np.asarray(COUNTS)[vectors], cost[vectors])
+    alone = float(cost[~vectors][0])
+    call = BatchCase(vehicle, 40, road, dx, 0.02, 0.0).cpu_seconds(repeats)  # 20 steps
+    print("  against designs (30 s each): "
+          + ", ".join(f"{n}: {c * 1e3:.0f} ms" for n, c in zip(COUNTS, cost, strict=True))
+          + f"; fit over {VECTOR}+ designs {by_designs.offset * 1e3:.1f} ms per batch + "
+          f"{by_designs.slope * 1e3:.2f} ms per design (worst deviation "
+          f"{by_designs.worst:.1%}; groups are padded to whole vectors of {VECTOR}); one "
+          f"design alone (scalar code) {alone * 1e3:.1f} ms = "
+          f"{alone / by_designs.slope:.1f} designs of a batch; per-call overhead measured "
+          f"with 20 steps of 40 designs: {call * 1e3:.1f} ms")
+
+    rates = {}
+    for label, file_name in MODELS:
+        case = BatchCase(shipped_vehicle(file_name), 40, road, dx, 30.0)
+        rates[f"{label} ({case.batch.mass.shape[1]} DOF)"] = (
+            case.system_steps / case.cpu_seconds(repeats))
+    print("  against model size (40 designs, 30 s): " + ", ".join(
+        f"{label} {rate / 1e6:.2f} M" for label, rate in rates.items()) + " system-steps/s")
+    return {"by_duration": by_duration, "by_designs": by_designs, "one_design_alone": alone,
+            "per_call": call, "by_model": rates}
