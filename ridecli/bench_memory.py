@@ -58,7 +58,7 @@ def growth_rate(durations, peaks):
 
 def run():
     """Measure and print the peak memory against duration; returns the figures."""
-    peak_growth(1.0)  # the caches warm (a kernel compiled here would be measured)
+    peak_growth(6.0)  # the caches warm (a kernel compiled here would be measured)
     peaks = [peak_growth(duration) for duration in DURATIONS]
     rate = growth_rate(DURATIONS, peaks)
     print("peak memory of one design against duration (ride simulate's defaults, no "
