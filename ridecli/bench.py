@@ -81,23 +81,28 @@ def run(sections=SECTIONS, baseline_seconds=20.0, repeats=7, baseline_repeats=3,
     return figures
 
 
+def parser():
+    """The command line's parser."""
+    options = argparse.ArgumentParser(prog="python -m ridecli.bench", description=__doc__,
+                                      formatter_class=argparse.RawDescriptionHelpFormatter)
+    options.add_argument("--baseline-seconds", type=float, default=20.0,
+                         help="simulated time of each baseline run [s] (default 20)")
+    options.add_argument("--repeats", type=int, default=7, help="repetitions of our cases")
+    options.add_argument("--no-optimise", action="store_true",
+                         help="skip the optimisation problem's rates and ride optimise")
+    options.add_argument("--only", choices=(*SECTIONS, "optimisers", "dask"),
+                         help="one section (default: " + ", ".join(SECTIONS) + ")")
+    options.add_argument("--suite", action="store_true",
+                         help="also time the test suite, python -m pytest -q (minutes)")
+    options.add_argument("--seeds", type=int, default=10, help="seeds of the optimiser section")
+    options.add_argument("--workers", type=int, default=1,
+                         help="processes of the optimiser section")
+    return options
+
+
 def main():
     """Command-line entry point."""
-    parser = argparse.ArgumentParser(prog="python -m ridecli.bench", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--baseline-seconds", type=float, default=20.0,
-                        help="simulated time of each baseline run [s] (default 20)")
-    parser.add_argument("--repeats", type=int, default=7, help="repetitions of our cases")
-    parser.add_argument("--no-optimise", action="store_true",
-                        help="skip the optimisation problem's rates and ride optimise")
-    parser.add_argument("--only", choices=(*SECTIONS, "optimisers", "dask"),
-                        help="one section (default: " + ", ".join(SECTIONS) + ")")
-    parser.add_argument("--suite", action="store_true",
-                        help="also time the test suite, python -m pytest -q (minutes)")
-    parser.add_argument("--seeds", type=int, default=10, help="seeds of the optimiser section")
-    parser.add_argument("--workers", type=int, default=1,
-                        help="processes of the optimiser section")
-    arguments = parser.parse_args()
+    arguments = parser().parse_args()
     if arguments.only == "optimisers":
         from ridecli.bench_optimisers import benchmark
 
