@@ -4,12 +4,14 @@ saved).
 
 One design (``ride simulate``'s defaults: the truck at 60 km/h on one class C road, time
 method, no histories kept), through the Python API, in a new interpreter per duration. The
-figure is the growth of the interpreter's peak resident set (``ru_maxrss``) over the
-simulation: its peak after a 1 s drive (the imports done and the compiled kernel loaded) is
-subtracted. One unmeasured child runs first, so that no measured one compiles (whose memory
-would raise its baseline and hide the growth). The memory is bounded when its growth from
-the second longest to the longest drive stays below :data:`BOUNDED_BELOW` per simulated
-second.
+figure is the growth of the interpreter's peak resident set over the simulation: its peak
+after a 1 s drive (the imports done and the compiled kernel loaded) is subtracted. The peak is
+``VmHWM`` of Linux's ``/proc/self/status``, the peak of this process image alone
+(``ru_maxrss`` also keeps the resident set of the process it was forked from, here this
+benchmark's hundreds of MB, which hid the growth). One unmeasured child runs
+first, so that no measured one compiles (whose memory would raise its baseline). The memory
+is bounded when its growth from the second longest to the longest drive stays below
+:data:`BOUNDED_BELOW` per simulated second.
 """
 
 from __future__ import annotations
@@ -27,14 +29,20 @@ DURATIONS = (60.0, 600.0, 3600.0)
 #: keeps the whole occupant's acceleration (issue 13).
 BOUNDED_BELOW = 1e3
 
-#: The child: its peak after a short drive, then after the measured one [kB on Linux].
+#: The child: its peak after a short drive, then after the measured one [KiB].
 _CHILD = """
-import resource, sys
+import pathlib, sys
 from ridecli import api
+
+def peak():
+    return next(int(line.split()[1]) for line in
+                pathlib.Path("/proc/self/status").read_text().splitlines()
+                if line.startswith("VmHWM:"))
+
 api.simulate(duration=1.0, transient=0.5)
-baseline = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+baseline = peak()
 api.simulate(duration=float(sys.argv[1]), histories=False)
-print(baseline, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+print(baseline, peak())
 """
 
 
@@ -47,7 +55,7 @@ def peak_growth(duration):
         raise SystemExit(f"the memory figure's child ({duration:g} s) failed: "
                          f"{run.stderr[-400:]}")
     baseline, peak = (int(word) for word in run.stdout.split()[-2:])
-    return (peak - baseline) * 1024.0  # ru_maxrss counts kibibytes on Linux
+    return (peak - baseline) * 1024.0  # VmHWM counts kibibytes
 
 
 def growth_rate(durations, peaks):
@@ -62,7 +70,7 @@ def run():
     peaks = [peak_growth(duration) for duration in DURATIONS]
     rate = growth_rate(DURATIONS, peaks)
     print("peak memory of one design against duration (ride simulate's defaults, no "
-          "histories; ru_maxrss growth in a new interpreter): "
+          "histories; growth of the peak resident set, VmHWM, in a new interpreter): "
           + ", ".join(f"{d:g} s: {p / 1e6:.1f} MB" for d, p in zip(DURATIONS, peaks,
                                                                     strict=True))
           + f"; {rate / 1e3:.1f} kB per simulated second from {DURATIONS[-2]:g} to "
