@@ -84,8 +84,8 @@ def _measure(vehicle, road, dx, repeats):
     by_duration = linear_fit(DURATIONS, cost)
     print("  against simulated duration (40 designs): "
           + ", ".join(f"{d:g} s: {c * 1e3:.0f} ms" for d, c in zip(DURATIONS, cost, strict=True))
-          + f"; fit {by_duration.offset * 1e3:.1f} ms per call + {by_duration.slope * 1e3:.2f} "
-          f"ms per simulated second (worst deviation {by_duration.worst:.1%})")
+          + f"; fit {by_duration.slope * 1e3:.2f} ms per simulated second, "
+          f"{by_duration.offset * 1e3:+.1f} ms per call (worst deviation {by_duration.worst:.1%})")
 
     cost = np.array([BatchCase(vehicle, count, road, dx, 30.0).cpu_seconds(repeats)
                      for count in COUNTS])
@@ -95,8 +95,8 @@ def _measure(vehicle, road, dx, repeats):
     call = BatchCase(vehicle, 40, road, dx, 0.02, 0.0).cpu_seconds(repeats)  # 20 steps
     print("  against designs (30 s each): "
           + ", ".join(f"{n}: {c * 1e3:.0f} ms" for n, c in zip(COUNTS, cost, strict=True))
-          + f"; fit over {VECTOR}+ designs {by_designs.offset * 1e3:.1f} ms per batch + "
-          f"{by_designs.slope * 1e3:.2f} ms per design (worst deviation "
+          + f"; fit over {VECTOR}+ designs {by_designs.slope * 1e3:.2f} ms per design, "
+          f"{by_designs.offset * 1e3:+.1f} ms per batch (worst deviation "
           f"{by_designs.worst:.1%}; groups are padded to whole vectors of {VECTOR}); one "
           f"design alone (scalar code) {alone * 1e3:.1f} ms = "
           f"{alone / by_designs.slope:.1f} designs of a batch; per-call overhead measured "

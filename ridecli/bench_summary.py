@@ -75,13 +75,13 @@ def _share(key):
 
 def _duration(f):
     fit = f["by_duration"]
-    return (f"{fit.slope * 1e3:.2f} ms per simulated s + {fit.offset * 1e3:.1f} ms per call "
+    return (f"{fit.slope * 1e3:.2f} ms per simulated s, {fit.offset * 1e3:+.1f} ms per call "
             f"(worst {fit.worst:.1%} off)", fit.linear)
 
 
 def _designs(f):
     fit = f["by_designs"]
-    return (f"{fit.slope * 1e3:.2f} ms per design + {fit.offset * 1e3:.1f} ms per batch "
+    return (f"{fit.slope * 1e3:.2f} ms per design, {fit.offset * 1e3:+.1f} ms per batch "
             f"(worst {fit.worst:.1%} off; {f['per_call'] * 1e3:.1f} ms per call measured); 1 "
             f"design alone {f['one_design_alone'] * 1e3:.1f} ms", fit.linear)
 
