@@ -32,14 +32,17 @@ def median_time(function, repeats):
     return float(np.median(times))
 
 
-def median_cpu_time(function, repeats):
-    """Median CPU time of this process over ``repeats`` calls [s]."""
-    times = []
-    for _ in range(repeats):
-        start = time.process_time()
-        function()
-        times.append(time.process_time() - start)
-    return float(np.median(times))
+def interleaved_cpu_times(functions, repeats):
+    """Median CPU time of each of ``functions`` over ``repeats`` rounds, each round calling
+    every function once [s]: a change of the host's load falls on every function alike
+    instead of on the ones timed while it lasted."""
+    times = np.empty((repeats, len(functions)))
+    for round_times in times:
+        for index, function in enumerate(functions):
+            start = time.process_time()
+            function()
+            round_times[index] = time.process_time() - start
+    return np.median(times, axis=0)
 
 
 @contextlib.contextmanager
@@ -126,7 +129,7 @@ class BatchCase:
 
     def cpu_seconds(self, repeats):
         """Median CPU time of ``repeats`` simulations [s]."""
-        return median_cpu_time(self.run, repeats)
+        return float(interleaved_cpu_times([self.run], repeats)[0])
 
     @property
     def system_steps(self):

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ridecli.bench_common import BatchCase, one_thread, shipped_vehicle
+from ridecli.bench_common import BatchCase, interleaved_cpu_times, one_thread, shipped_vehicle
 
 #: Largest relative deviation of a point from the straight-line fit for the cost to count as
 #: linear: 10 %, the spread of repeated benchmark runs on a shared host (README).
@@ -68,7 +68,7 @@ def linear_fit(x, cost):
     return LinearFit(float(offset), float(slope), worst)
 
 
-def run(vehicle, road, dx, repeats=3):
+def run(vehicle, road, dx, repeats=5):
     """Measure and print the cost against duration, designs and model size on one core;
     returns the figures."""
     with one_thread():
@@ -79,16 +79,16 @@ def _measure(vehicle, road, dx, repeats):
     BatchCase(vehicle, 1, road, dx, 0.02, 0.0).run()  # the kernel loaded
     print("cost against the work asked, one core (CPU time, numba on 1 thread), truck at "
           "60 km/h:")
-    cost = [BatchCase(vehicle, 40, road, dx, duration).cpu_seconds(repeats)
-            for duration in DURATIONS]
+    cost = interleaved_cpu_times([BatchCase(vehicle, 40, road, dx, duration).run
+                                  for duration in DURATIONS], repeats)
     by_duration = linear_fit(DURATIONS, cost)
     print("  against simulated duration (40 designs): "
           + ", ".join(f"{d:g} s: {c * 1e3:.0f} ms" for d, c in zip(DURATIONS, cost, strict=True))
           + f"; fit {by_duration.slope * 1e3:.2f} ms per simulated second, "
           f"{by_duration.offset * 1e3:+.1f} ms per call (worst deviation {by_duration.worst:.1%})")
 
-    cost = np.array([BatchCase(vehicle, count, road, dx, 30.0).cpu_seconds(repeats)
-                     for count in COUNTS])
+    cost = interleaved_cpu_times([BatchCase(vehicle, count, road, dx, 30.0).run
+                                  for count in COUNTS], repeats)
     vectors = np.asarray(COUNTS) >= VECTOR
     by_designs = linear_fit(np.asarray(COUNTS)[vectors], cost[vectors])
     alone = float(cost[~vectors][0])
@@ -102,11 +102,11 @@ def _measure(vehicle, road, dx, repeats):
           f"{alone / by_designs.slope:.1f} designs of a batch; per-call overhead measured "
           f"with 20 steps of 40 designs: {call * 1e3:.1f} ms")
 
-    rates = {}
-    for label, file_name in MODELS:
-        case = BatchCase(shipped_vehicle(file_name), 40, road, dx, 30.0)
-        rates[f"{label} ({case.batch.mass.shape[1]} DOF)"] = (
-            case.system_steps / case.cpu_seconds(repeats))
+    cases = {label: BatchCase(shipped_vehicle(file_name), 40, road, dx, 30.0)
+             for label, file_name in MODELS}
+    seconds = interleaved_cpu_times([case.run for case in cases.values()], repeats)
+    rates = {f"{label} ({case.batch.mass.shape[1]} DOF)": case.system_steps / cost
+             for (label, case), cost in zip(cases.items(), seconds, strict=True)}
     print("  against model size (40 designs, 30 s): " + ", ".join(
         f"{label} {rate / 1e6:.2f} M" for label, rate in rates.items()) + " system-steps/s")
     return {"by_duration": by_duration, "by_designs": by_designs, "one_design_alone": alone,
