@@ -10,14 +10,15 @@ from test_cli import fenced_blocks
 
 from ridecli.bench import SECTIONS, parser
 
-PREFIX = ["python", "-m", "ridecli.bench"]
+PREFIX = "python -m ridecli.bench"
 
 
 def readme_bench_lines():
     """The ``python -m ridecli.bench`` lines of README.md's shell blocks, as arguments."""
     blocks = fenced_blocks((ROOT / "README.md").read_text())
-    lines = [shlex.split(line.split("#")[0]) for block in blocks for line in block.splitlines()]
-    return [line[len(PREFIX):] for line in lines if line[:len(PREFIX)] == PREFIX]
+    lines = [line.split("#")[0].strip() for block in blocks for line in block.splitlines()]
+    return [shlex.split(line)[3:] for line in lines
+            if line == PREFIX or line.startswith(PREFIX + " ")]
 
 
 def test_every_readme_bench_example_parses():
