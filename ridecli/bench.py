@@ -20,6 +20,7 @@ also alone with ``--only``:
 from __future__ import annotations
 
 import argparse
+import os
 
 #: The sections of a default run, in their order.
 SECTIONS = ("solvers", "scaling", "commands", "startup")
@@ -51,11 +52,13 @@ def run(sections=SECTIONS, baseline_seconds=20.0, repeats=7, baseline_repeats=3,
 
     figures = {}
     vehicle, road, dx = default_case()
+    load = os.getloadavg()[0]  # the host's load while B is measured, for the summary
     if suite or any(section in NEEDS_BASELINE for section in sections):
         from ridecli import bench_baseline
 
         figures["baseline"] = bench_baseline.measure(vehicle, road, dx, baseline_seconds,
                                                      baseline_repeats)
+        load = max(load, os.getloadavg()[0])
     if "solvers" in sections:
         from ridecli import bench_solvers
 
@@ -76,7 +79,10 @@ def run(sections=SECTIONS, baseline_seconds=20.0, repeats=7, baseline_repeats=3,
 
         figures.update(bench_startup.run())
     if set(sections) - {"startup"} or suite:
-        print("\nissue 13's figures (B measured in this run):")
+        measured = (f"B measured in this run, load average up to {load:.1f} while it was, "
+                    if "baseline" in figures else "")
+        print(f"\nissue 13's figures ({measured}{os.getloadavg()[0]:.1f} at the end, "
+              f"{os.cpu_count()} cores; a load that changed moves the ratios):")
         print(bench_summary.table(bench_summary.rows(figures)))
     return figures
 
