@@ -23,6 +23,48 @@ CONFIGS = ROOT / "configs"
 SHORT = ["--set", "run.duration=8", "--set", "run.transient=2"]
 
 
+#: Whether this run leaves out the tests marked ``slow`` (a StashKey of the pytest config).
+LEAVES_OUT_SLOW = pytest.StashKey[bool]()
+
+
+def _default_selection(config):
+    """True when pytest was given no paths, ``-m`` or ``-k``: the everyday ``python -m pytest``
+    then leaves out the tests marked ``slow``, which ``python -m pytest -m slow`` (README's test
+    command runs both) or naming their file or node runs."""
+    return (config.args_source == pytest.Config.ArgsSource.TESTPATHS
+            and not config.option.markexpr and not config.option.keyword)
+
+
+def pytest_configure(config):
+    config.addinivalue_line(
+        "markers", "slow: a long validation or end-to-end run (>= 1 s): left out of the default "
+                   "run, run by `python -m pytest -m slow` and in CI (issue 13)")
+    worker = getattr(config, "workerinput", None)  # pytest-xdist: the controller decided
+    config.stash[LEAVES_OUT_SLOW] = (worker["ride_leaves_out_slow"] if worker is not None
+                                     else _default_selection(config))
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_configure_node(node):
+    """pytest-xdist: give each worker the controller's choice (a worker sees no testpaths)."""
+    node.workerinput["ride_leaves_out_slow"] = node.config.stash[LEAVES_OUT_SLOW]
+
+
+def pytest_report_header(config):
+    if config.stash[LEAVES_OUT_SLOW]:
+        return "the tests marked slow are left out: `python -m pytest -m slow` runs them"
+    return None
+
+
+def pytest_collection_modifyitems(config, items):
+    if not config.stash[LEAVES_OUT_SLOW]:
+        return
+    slow = [item for item in items if item.get_closest_marker("slow") is not None]
+    if slow:
+        config.hook.pytest_deselected(items=slow)
+        items[:] = [item for item in items if item.get_closest_marker("slow") is None]
+
+
 def ride_process(*arguments):
     """Run ``python -m ridecli`` with arguments in a new process; the completed process."""
     return subprocess.run([sys.executable, "-m", "ridecli", *arguments], capture_output=True,

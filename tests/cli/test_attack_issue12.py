@@ -86,6 +86,7 @@ def _quarter_car_over_short_bump(speed_kmh, height, length, start):
     return 1000.0 * np.max(np.abs(states[0] - states[1])), np.max(np.abs(acceleration))
 
 
+@pytest.mark.slow
 def test_a_short_bump_at_speed_is_resolved_or_refused():
     # A 2 cm long, 5 cm high half-sine bump (a cleat) at 120 km/h: the vehicle crosses it in
     # 0.6 ms, less than one 1 ms RK4 step (33 mm of road per step). ride checked only that the

@@ -5,6 +5,7 @@ import json
 import shutil
 
 import numpy as np
+import pytest
 from conftest import SHORT, interrupt_when, ride
 
 from ridecli.output import storage
@@ -24,6 +25,7 @@ def _edit(path, recompute_digest):
     np.savez(path, fingerprint=np.array(stamp), **extra, **arrays)
 
 
+@pytest.mark.slow
 def test_an_edited_checkpoint_is_refused(tmp_path):
     run = tmp_path / "run"
     checkpoint = run / "checkpoints" / "pso.npz"
@@ -47,6 +49,7 @@ def test_an_edited_checkpoint_is_refused(tmp_path):
     assert json.loads(resumed.stdout)["results"][0]["fun"] > 0
 
 
+@pytest.mark.slow
 def test_a_checkpoint_that_is_not_a_regular_file_is_refused_at_once(tmp_path):
     """A FIFO in place of a checkpoint blocked np.load forever; now it is refused like any
     user file that is not a regular file (in a process of its own: before the fix it hung)."""
@@ -71,6 +74,7 @@ def test_a_checkpoint_that_is_not_a_regular_file_is_refused_at_once(tmp_path):
         f"error: {checkpoint}: cannot read checkpoint (a named pipe, expected a regular file)"]
 
 
+@pytest.mark.slow
 def test_an_edit_of_an_earlier_batch_that_changes_the_run_is_refused(tmp_path):
     """An edit with a recomputed digest in the first batch: either the algorithm then asks for
     other designs than the journal recorded, or the batch is re-evaluated (the last or the

@@ -42,6 +42,7 @@ def test_readme_starts_with_the_two_commands_and_ci_runs_the_second():
     assert commands[1] in (ROOT / ".ci" / "run").read_text()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("command", readme_commands())
 def test_readme_command_runs(command, tmp_path):
     arguments = shlex.split(command)[1:]
@@ -243,6 +244,7 @@ def test_console_script_is_installed():
     assert result.returncode == 0 and "simulate" in result.stdout
 
 
+@pytest.mark.slow
 def test_a_real_process_exits_0_1_and_2_without_tracebacks():
     """The other CLI tests run in-process; this one checks `python -m ridecli` itself."""
     good = ride_process("simulate", "--method", "statlin", "--json")

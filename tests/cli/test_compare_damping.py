@@ -52,6 +52,7 @@ def test_nonlinear_rows_are_simulate_over_the_same_roads():
             assert mine[key] == theirs[key]
 
 
+@pytest.mark.slow
 def test_out_writes_tables_and_valid_plots_with_the_reference(tmp_path):
     reference = tmp_path / "measured-aw.csv"
     reference.write_text("speed [km/h],aw_seat [m/s^2],note\n30,0.45,x\n60,0.62,y\n")

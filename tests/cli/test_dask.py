@@ -111,6 +111,7 @@ def _json(result):
     return _without_times(json.loads(result.stdout))
 
 
+@pytest.mark.slow
 def test_pareto_and_sensitivity_on_two_workers_are_the_serial_runs_to_the_bit(cluster):
     serial = _json(ride("pareto", *PARETO, "--json"))
     remote = _json(ride("pareto", *PARETO, "--scheduler", cluster.address, "--json"))
@@ -121,6 +122,7 @@ def test_pareto_and_sensitivity_on_two_workers_are_the_serial_runs_to_the_bit(cl
     assert _json(from_environment) == _json(ride(*morris))
 
 
+@pytest.mark.slow
 def test_sweep_and_compare_damping_spread_by_speed_are_the_serial_runs_to_the_bit(cluster):
     """Every speed a task of its own (speed_tasks.py): the same roads, the same values."""
     runs = [["sweep", *QUARTER, "--speeds", "40:100:20", "--realisations", "2", *SHORT],
@@ -132,6 +134,7 @@ def test_sweep_and_compare_damping_spread_by_speed_are_the_serial_runs_to_the_bi
     assert local == _json(ride(*runs[0], "--json"))
 
 
+@pytest.mark.slow
 def test_a_worker_killed_mid_run_changes_no_bit(cluster):
     """SIGKILL a worker while the scheduler has tasks of the run on it: they run again on
     the other worker and the result is the serial one."""
@@ -158,6 +161,7 @@ def test_a_worker_killed_mid_run_changes_no_bit(cluster):
     assert _json(remote) == _json(ride("optimise", *OPTIMISE, "--budget", "1600", "--json"))
 
 
+@pytest.mark.slow
 def test_a_lost_scheduler_ends_the_run_in_one_line_and_resume_continues_here(cluster,
                                                                             tmp_path):
     run = tmp_path / "run"
@@ -205,6 +209,7 @@ QUICK = {"sweep": [*SHORT, "--realisations", "2", "--speeds", "40,80"],
          "reproduce": ["--quick", "--budget", "60", "--realisations", "2"]}
 
 
+@pytest.mark.slow
 def test_readme_cluster_examples_run_on_a_scheduler(cluster, tmp_path):
     for environment, arguments in _readme_cluster_commands():
         environment = {key: value.replace(EXAMPLE, cluster.address)
@@ -216,6 +221,7 @@ def test_readme_cluster_examples_run_on_a_scheduler(cluster, tmp_path):
         assert result.returncode == 0, result.stderr
 
 
+@pytest.mark.slow
 def test_ctrl_c_on_a_local_cluster_exits_130_in_one_line(tmp_path):
     """Ctrl-C mid-run stops the local cluster and says how to continue, nothing else."""
     from conftest import interrupt_when
@@ -229,6 +235,7 @@ def test_ctrl_c_on_a_local_cluster_exits_130_in_one_line(tmp_path):
         f"with: ride pareto --resume {run}"]
 
 
+@pytest.mark.slow
 def test_a_scheduler_that_does_not_answer_is_one_line(monkeypatch):
     from ridecli.algorithms import dask_executor
 

@@ -13,6 +13,7 @@ Bounded for CI: 30 derandomized examples of short runs (3 s, 1 s transient), und
 import json
 
 import numpy as np
+import pytest
 from conftest import CONFIGS, ride
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -91,6 +92,7 @@ def runs(draw):
 
 @settings(max_examples=30, derandomize=True, deadline=None, database=None,
           suppress_health_check=[HealthCheck.too_slow])
+@pytest.mark.slow
 @given(runs())
 def test_extreme_vehicle_gives_finite_responses_or_one_line(run):
     vehicle, method, overrides = run

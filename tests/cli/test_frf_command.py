@@ -41,6 +41,7 @@ def test_every_shipped_vehicle(vehicle, damping):
         assert all(-180 <= row[f"{key}_phase"] <= 180 for key in expected)
 
 
+@pytest.mark.slow
 def test_out_writes_csv_json_and_png_with_two_designs_overlaid(tmp_path):
     design = ROOT / "results" / "optimise" / "best-pso.yaml"
     softer = tmp_path / "softer.yaml"

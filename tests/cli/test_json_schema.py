@@ -79,6 +79,7 @@ def test_json_output_follows_the_schema(name):
     check_document(document)
 
 
+@pytest.mark.slow
 def test_written_files_follow_the_schema_and_csv_headers_come_from_the_units(tmp_path):
     sweep_design = None
     for name in ("simulate", "compare-damping", "optimise", "pareto", "modes"):

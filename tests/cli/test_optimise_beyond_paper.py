@@ -3,6 +3,7 @@ command line, their outputs, and Ctrl-C then --resume equal to an uninterrupted 
 
 import json
 
+import pytest
 from conftest import SHORT, comparable_table3, interrupt_when, ride
 
 ARGUMENTS = ["optimise", "--algo", "de,cmaes", "--budget", "300", "--final-realisations", "2",
@@ -23,6 +24,7 @@ def test_writes_their_best_designs(tmp_path):
         assert simulated.returncode == 0, simulated.stderr
 
 
+@pytest.mark.slow
 def test_interrupt_and_resume_equals_an_uninterrupted_run(tmp_path):
     """Ctrl-C once CMA-ES has checkpointed (DE finished before it); resuming from DE's journal
     is tested in tests/unit/test_constrained_optimisers.py."""

@@ -71,6 +71,7 @@ def test_same_seed_same_result():
     assert comparable_table3(first) == comparable_table3(second)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("when", ["ga.npz", "direct.npz"])
 def test_interrupt_and_resume_equals_an_uninterrupted_run(tmp_path, when):
     """Ctrl-C while the GA runs, or later during DIRECT; --resume must give the same table."""

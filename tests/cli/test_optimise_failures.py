@@ -9,9 +9,11 @@ ends normally.
 import json
 
 import numpy as np
+import pytest
 from conftest import ride
 
 
+@pytest.mark.slow
 def test_time_optimisation_survives_failing_candidates():
     result = ride("optimise", "--algo", "ga", "--method", "time", "--budget", "40",
                   "--final-realisations", "1", "--set", "optimise.variables.cf3.upper=4",

@@ -116,6 +116,7 @@ def test_an_unwritable_out_is_refused_before_the_work(tmp_path, where, monkeypat
     assert len(lines) == 1 and lines[0].startswith(f"error: --out {out}: "), result.stderr
 
 
+@pytest.mark.slow
 def test_two_runs_cannot_write_the_same_out_at_once(tmp_path):
     out = tmp_path / "busy"
     process = subprocess.Popen(

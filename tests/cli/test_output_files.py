@@ -5,6 +5,7 @@ with no NaN or Infinity token (issue 9)."""
 import csv
 import json
 
+import pytest
 from conftest import SHORT, ride
 
 #: Columns whose cells are words, not numbers (every other column must parse with float()).
@@ -41,6 +42,7 @@ def _check_tree(root):
     return checked
 
 
+@pytest.mark.slow
 def test_every_csv_cell_and_json_document_of_every_command_parses(tmp_path):
     optimise = ["--algo", "pso,direct", "--budget", "30", "--final-realisations", "2", *SHORT]
     commands = {

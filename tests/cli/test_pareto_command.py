@@ -85,6 +85,7 @@ def test_resume_after_an_interruption_gives_the_uninterrupted_run(tmp_path):
     assert resumed.rows == whole.rows and resumed.evaluations == whole.evaluations
 
 
+@pytest.mark.slow
 def test_ctrl_c_then_resume_on_the_command_line(tmp_path):
     out = tmp_path / "run"
     arguments = [*QUARTER, "--budget", "400", "--population", "20"]

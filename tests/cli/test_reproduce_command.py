@@ -41,6 +41,7 @@ def _comparable(rows):
     return [{k: v for k, v in row.items() if k != "wall_time"} for row in rows]
 
 
+@pytest.mark.slow
 def test_every_file_is_written_with_its_header(paper):
     for folder, names in FILES.items():
         for name in names:
@@ -84,6 +85,7 @@ def test_numbers_equal_the_individual_commands(paper):
     assert table4["table4_average"] == swept["table4_average"]
 
 
+@pytest.mark.slow
 def test_resume_continues_from_the_last_finished_stage(paper, tmp_path):
     import shutil
 
@@ -116,6 +118,7 @@ def test_resume_refuses_new_settings_and_empty_directories(tmp_path):
     assert result.returncode == 1 and "nothing to resume" in result.stderr
 
 
+@pytest.mark.slow
 def test_ctrl_c_during_the_optimiser_then_resume(tmp_path):
     """A real Ctrl-C while DIRECT runs: exit 130, then --resume finishes the optimiser from its
     checkpoint with the result of an uninterrupted run, and the later stages."""

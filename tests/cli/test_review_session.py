@@ -2,6 +2,7 @@
 correct behaviour, so each fails until its defect is fixed."""
 
 import numpy as np
+import pytest
 import yaml
 from conftest import CONFIGS, ROOT, ride
 
@@ -48,6 +49,7 @@ def test_an_explicit_serial_executor_is_not_refused_for_the_environments_schedul
     assert result.returncode == 0, result.stderr
 
 
+@pytest.mark.slow
 def test_resume_on_a_scheduler_of_a_run_started_with_workers(tmp_path, monkeypatch):
     # README: "--executor and --scheduler are the only options a --resume may change ...
     # continue on another cluster". A run started with --workers 2 keeps optimise.workers = 2,

@@ -51,6 +51,7 @@ def test_the_library_resumes_an_interrupted_run_to_the_bit(tmp_path):
     assert resumed.to_dict() == whole.to_dict()  # every float equal: bit for bit
 
 
+@pytest.mark.slow
 def test_ctrl_c_then_resume_gives_the_uninterrupted_files(tmp_path):
     # the truck, 16 trajectories: 144 designs in chunks of 15 (about 0.2 s each), so Ctrl-C
     # pressed on the first checkpoint lands while later chunks are being evaluated
@@ -155,6 +156,7 @@ def test_a_pareto_config_run_resumes_from_the_command_line(tmp_path):
         assert (out / name).read_bytes() == (whole / name).read_bytes(), name
 
 
+@pytest.mark.slow
 def test_the_api_writes_out_and_resumes_an_interrupted_run(tmp_path):
     """``ridecli.sensitivity(out=..., resume=...)`` as ``--out`` and ``--resume``."""
     _interrupted(tmp_path / "run")

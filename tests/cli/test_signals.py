@@ -10,6 +10,7 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
 from conftest import ROOT, SHORT, ride
 
 
@@ -67,6 +68,7 @@ def _survivors(pids, timeout=15):
     return survivors
 
 
+@pytest.mark.slow
 def test_sigterm_checkpoints_exits_143_leaves_no_process_and_resumes(tmp_path):
     out = tmp_path / "run"
     with open(tmp_path / "stderr", "w") as log:
@@ -89,6 +91,7 @@ def test_sigterm_checkpoints_exits_143_leaves_no_process_and_resumes(tmp_path):
     assert json.loads(resumed.stdout)["results"][0]["nfev"] == 400
 
 
+@pytest.mark.slow
 def test_workers_end_when_the_main_process_is_killed(tmp_path):
     out = tmp_path / "run"
     with open(tmp_path / "stderr", "w") as log:

@@ -110,6 +110,7 @@ def test_progress_goes_to_stderr_in_plain_lines_when_it_is_not_a_terminal():
     assert "optimise pso" not in result.stdout and "Table 3" in result.stdout
 
 
+@pytest.mark.slow
 def test_reproduce_runs_for_another_vehicle_with_its_progress_on_stderr(tmp_path):
     out = tmp_path / "paper"
     result = ride("reproduce", "--quick", "--budget", "20", "--vehicle",
@@ -127,6 +128,7 @@ def test_reproduce_runs_for_another_vehicle_with_its_progress_on_stderr(tmp_path
     assert again.returncode == 2 and "drop --vehicle" in again.stderr
 
 
+@pytest.mark.slow
 def test_quiet_leaves_stderr_empty_and_the_result_on_stdout(tmp_path):
     result = ride("-q", "simulate", "--method", "frequency", "--out", tmp_path / "simulate")
     assert result.returncode == 0 and result.stderr == ""

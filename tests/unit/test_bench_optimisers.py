@@ -12,6 +12,7 @@ import pytest
 from ridecli.bench_optimisers import benchmark
 
 
+@pytest.mark.slow
 def test_the_table_of_a_problem_with_a_known_optimum():
     result = benchmark(problems=("g06",), algorithms=("cmaes", "direct"), seeds=2)
     cmaes, direct = result.rows

@@ -98,6 +98,7 @@ def test_first_order_recursion_is_lfilter_bit_for_bit(monkeypatch):
                           signal.lfilter([1.0], [1.0, -0.9997], x, axis=1))
 
 
+@pytest.mark.slow
 def test_stability_table_searched_from_inside_is_the_full_search():
     angles, radii = stability._boundary_table()
     assert np.array_equal(radii, stability._boundary(angles))  # the whole grid searched
@@ -126,6 +127,7 @@ def _read_only_copy(destination):
     return package
 
 
+@pytest.mark.slow
 def test_kernel_cache_in_the_user_directory_when_the_package_is_read_only(tmp_path):
     package = _read_only_copy(tmp_path / "site")
     before = sorted(p.relative_to(package) for p in package.rglob("*"))

@@ -30,6 +30,7 @@ def kernel_and_reference(vehicle, road, speed, duration=1.5):
     return ours, reference[: ours.size]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["quarter_car", "truck", "tandem"])
 def test_seat_acceleration_history_matches_solve_ivp(name, request, class_c_road):
     """1.5 s at 60 km/h with the nonlinear dampers: the RMS difference of the two histories is
@@ -41,6 +42,7 @@ def test_seat_acceleration_history_matches_solve_ivp(name, request, class_c_road
     assert difference < 2e-3
 
 
+@pytest.mark.slow
 def test_table_law_branch_of_the_kernel(truck, class_c_road):
     """Suspension dampers given as force-velocity tables take the kernel's table branch; the
     same tables evaluated by numpy in the reference give the same history."""

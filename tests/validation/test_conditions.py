@@ -181,6 +181,7 @@ def test_best_designs_are_the_vehicle_as_configured():
     assert document["suspension"]["front"]["stiffness"] == problem.upper[0]
 
 
+@pytest.mark.slow
 def test_a_robust_run_resumes_after_ctrl_c_to_the_same_result(tmp_path):
     out = tmp_path / "run"
     arguments = ["optimise", "--algo", "ga,pso", "--budget", "120", "--final-realisations", "1",

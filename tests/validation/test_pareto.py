@@ -25,6 +25,7 @@ class Benchmark:
                 np.empty((len(designs), 0)))
 
 
+@pytest.mark.slow
 def test_zdt1_front_against_its_known_front():
     """ZDT1's front f2 = 1 - sqrt(f1): its exact hypervolume to (1.1, 1.1) is
     0.1 + 2/3 + 0.11 (the integral of 1.1 - f2 over f1 in [0, 1], plus the strip f1 in
@@ -80,6 +81,7 @@ def test_replay_reproduces_the_uninterrupted_run():
     assert np.array_equal(resumed.X, whole.X) and np.array_equal(resumed.F, whole.F)
 
 
+@pytest.mark.slow
 def test_quarter_car_front_against_a_brute_force_grid():
     setup = studies.load_setup(CONFIGS / "quarter-car.yaml", sections=(
         "vehicle", "road", "run", "pareto"), pareto=CONFIGS / "pareto-quarter-car.yaml")

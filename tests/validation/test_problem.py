@@ -66,6 +66,7 @@ def test_normalised_objective_is_relative_to_the_original(problem):
     assert weighted.evaluate(weighted.original[None])[0][0] == pytest.approx(7.0, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_a_design_value_does_not_depend_on_its_batch_or_executor(problem):
     designs = np.random.default_rng(2).uniform(problem.lower, problem.upper, (7, 8))
     together = problem.evaluate(designs)
@@ -107,6 +108,7 @@ def test_every_algorithm_improves_on_the_original_feasibly(problem, name):
     assert np.all(result.x >= problem.lower) and np.all(result.x <= problem.upper)
 
 
+@pytest.mark.slow
 def test_the_optimum_lies_at_soft_springs_and_strong_dampers(problem):
     """The paper reports stiffness at the lower bounds and damper parameters near the upper
     bounds for all four algorithms; PSO at the default budget finds the same corner."""

@@ -27,6 +27,7 @@ def band_averages(frequency, density, lower, upper):
 
 @pytest.mark.parametrize("road", [OrnsteinUhlenbeckRoad(SPECTRUM), SpectralRoad(SPECTRUM)],
                          ids=["ou", "spectral"])
+@pytest.mark.slow
 def test_profile_psd_follows_the_iso_8608_line(road):
     """Welch PSD of the generated profiles, averaged over one-third-octave bands 0.05-3
     cycles/m, within 10 % of the ISO line Gq(n0) (n/n0)^-2. The OU spectrum falls below the line

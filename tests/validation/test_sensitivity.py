@@ -130,6 +130,7 @@ def _quarter_car_setup():
                                         sections=("vehicle", "road", "run", "optimise"))
 
 
+@pytest.mark.slow
 def test_quarter_car_indices_against_a_quadrature_of_the_closed_form_solution():
     """``ride sensitivity --config configs/pareto-quarter-car.yaml`` (a pareto config: its
     objectives aw_seat and dtl_front are the responses) against the Sobol indices of the

@@ -39,6 +39,7 @@ def assert_pooled_agreement(timed, exact, speeds):
         assert abs(pooled) < 3 * pooled_se, (key, pooled, pooled_se)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["truck", "tandem", "quarter_car"])
 def test_time_matches_frequency_for_the_linear_model(name, request, class_c_road):
     """Equivalent dampers, speeds 30-100 km/h, 16 realisations of 55 s each, pooled over the
@@ -66,6 +67,7 @@ def test_time_matches_frequency_on_a_spectral_road(truck):
     assert_pooled_agreement(timed, exact, speeds)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("speed_kmh", [30.0, 60.0, 100.0])
 def test_statlin_within_5_percent_of_nonlinear_time_domain(truck, class_c_road, speed_kmh):
     """Nonlinear dampers (eq. 5): statlin against the time domain over 64 realisations.
