@@ -42,6 +42,13 @@ def pytest_configure(config):
     worker = getattr(config, "workerinput", None)  # pytest-xdist: the controller decided
     config.stash[LEAVES_OUT_SLOW] = (worker["ride_leaves_out_slow"] if worker is not None
                                      else _default_selection(config))
+    if worker is None and not config.option.collectonly:
+        # Compile (or load) the kernel once, here, before any worker starts: otherwise every
+        # xdist worker of a clean checkout compiles it at the same time, and the one-line
+        # announcement lands in whichever test first simulates.
+        from ridecli.solvers import time as time_solver
+
+        time_solver.warmup()
 
 
 @pytest.hookimpl(optionalhook=True)
