@@ -27,12 +27,14 @@ def _ride(*args, columns="80", cwd=None):
                           text=True, env=env, cwd=cwd)
 
 
+@pytest.mark.slow
 def test_columns_zero_still_prints_the_table():
     done = _ride("simulate", "--method", "frequency", "--speeds", "60", columns="0")
     assert done.returncode == 0
     assert "aw_seat" in done.stdout
 
 
+@pytest.mark.slow
 def test_frequency_simulate_loads_neither_numba_nor_matplotlib():
     code = ("import sys\n"
             "sys.argv = ['ride', 'simulate', '--method', 'frequency', '--speeds', '60']\n"

@@ -16,6 +16,7 @@ EXAMPLES = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("arguments", EXAMPLES)
 def test_issue_examples_run(arguments):
     result = ride("compare-damping", *arguments, *SHORT, "--json")

@@ -76,6 +76,7 @@ def test_a_speed_with_equivalent_damping_is_noted_not_silently_ignored():
         "rows"]
 
 
+@pytest.mark.slow
 def test_out_writes_the_tables_the_json_and_the_figure(tmp_path):
     out = tmp_path / "modes"
     result = ride("modes", "--vehicle", CONFIGS / "tandem.yaml", "--out", out)

@@ -10,6 +10,7 @@ ARGUMENTS = ["optimise", "--algo", "de,cmaes", "--budget", "300", "--final-reali
              *SHORT]
 
 
+@pytest.mark.slow
 def test_writes_their_best_designs(tmp_path):
     out = tmp_path / "run"
     result = ride(*ARGUMENTS, "--out", str(out), "--json")

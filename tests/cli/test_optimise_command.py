@@ -30,6 +30,7 @@ def test_issue_examples_run(arguments):
             if "--budget" in arguments else outcome["nfev"] <= 120, name
 
 
+@pytest.mark.slow
 def test_all_writes_every_output_and_best_designs_simulate(tmp_path):
     out = tmp_path / "optimise"
     result = ride("optimise", "--algo", "all", "--seed", "1", "--out", str(out), *SMALL)
@@ -138,6 +139,7 @@ def test_bad_usage_exits_2(arguments):
     assert result.returncode == 2 and "Traceback" not in result.stderr
 
 
+@pytest.mark.slow
 def test_active_bounds_name_the_bounds_the_best_designs_press_against(tmp_path):
     """active-bounds.csv (issue 11): a variable is 'lower'/'upper' exactly when the best
     design's value in table3.json sits on that bound of the config (checked here from the two

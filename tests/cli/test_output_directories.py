@@ -150,6 +150,7 @@ def test_road_out_must_be_a_directory(tmp_path, where):
     assert [path.name for path in tmp_path.iterdir()] == ["file"]  # nothing else was left
 
 
+@pytest.mark.slow
 def test_an_edited_manifest_or_commit_record_cannot_touch_files_outside(tmp_path):
     """The records ride keeps in --out name the files it may replace or remove; an edited one
     (a path outside, a hidden file, the wrong shape, a FIFO) must not make a run delete or

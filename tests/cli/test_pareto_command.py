@@ -166,6 +166,7 @@ def test_every_truck_runs_the_default_study(vehicle):
     assert len(document["constraints"]) == 7  # eqs. (24)-(26) of both axles, all kept
 
 
+@pytest.mark.slow
 def test_workers_give_the_serial_run_to_the_bit():
     arguments = [*QUARTER, "--budget", "60", "--population", "20", "--json"]
     serial, parallel = invoke(arguments), invoke([*arguments, "--workers", "2"])

@@ -68,6 +68,7 @@ def test_every_file_is_written_with_its_header(paper):
         "compare-damping", "optimise", "sweep", "road", "report"]
 
 
+@pytest.mark.slow
 def test_numbers_equal_the_individual_commands(paper):
     compared = json.loads(ride("compare-damping", *QUICK_RUN, "--json").stdout)
     mine = json.loads((paper / "compare-damping" / "compare-damping.json").read_text())

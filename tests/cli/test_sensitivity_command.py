@@ -80,6 +80,7 @@ def test_bad_input_is_one_line_naming_the_field():
         assert len(completed.stderr.strip().splitlines()) == 1
 
 
+@pytest.mark.slow
 def test_at_the_committed_optimum_every_bound_is_active(tmp_path):
     """results/optimise/best-pso.yaml is the paper's corner (README, Findings): springs at
     their lower bounds, damper parameters at their upper ones; active-bounds.csv says so."""

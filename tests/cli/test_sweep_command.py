@@ -28,6 +28,7 @@ def test_examples_run(arguments):
     assert labels == expected
 
 
+@pytest.mark.slow
 def test_out_writes_table4_and_the_figure(tmp_path):
     result = ride("sweep", "--speeds", "30:100:10", "--design", str(DESIGN), "--out",
                   str(tmp_path), *FEW)

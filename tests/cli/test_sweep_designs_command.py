@@ -16,6 +16,7 @@ def _designs():
     return [argument for path in DESIGNS for argument in ("--design", str(path))]
 
 
+@pytest.mark.slow
 def test_several_designs_each_get_rows_fall_ratios_and_averages(tmp_path):
     result = ride("sweep", *FAST, *_designs(), "--out", str(tmp_path), "--json")
     assert result.returncode == 0, result.stderr

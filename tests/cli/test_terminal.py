@@ -173,6 +173,7 @@ def test_help_groups_options_and_says_what_to_type():
     assert "<list" not in text and "TEXT" not in text
 
 
+@pytest.mark.slow
 def test_init_writes_templates_that_every_command_reads(tmp_path):
     result = ride("init", tmp_path)
     assert result.returncode == 0, result.stderr

@@ -53,6 +53,7 @@ def g10():
 G06, G10 = -6961.81387558, 7049.24802052867
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["de", "cmaes"])
 def test_g06_optimum_within_the_budget(name):
     """Worst of 3 seeds at 2000 evaluations: DE 2.0e-3, CMA-ES 1e-8 above the optimum;
@@ -72,6 +73,7 @@ def test_deb_rules_beat_the_static_penalty_on_g06():
         assert deb.fun < penalty.fun - 100, seed  # the penalty's shortfall: 166-1350
 
 
+@pytest.mark.slow
 def test_cmaes_reaches_the_g10_optimum():
     """Seeds 0, 1 and 2 at 10 000 evaluations end 0.13, 0.04 and 0.88 above the optimum
     (seed 0 here, to keep the suite fast); 0.1 % relative (7.0) is the benchmark's success

@@ -75,12 +75,14 @@ def test_help_loads_neither_numba_nor_matplotlib():
     assert not loaded & {*NEVER_ON_START, "scipy", "pydantic"}
 
 
+@pytest.mark.slow
 def test_frequency_simulation_loads_only_what_it_uses():
     loaded = loaded_after(command("simulate", "--method", "frequency", "--damping",
                                   "equivalent", "--speeds", "60"))
     assert not loaded & {*NEVER_ON_START, *SCIPY_EXTRAS}
 
 
+@pytest.mark.slow
 def test_frf_without_out_loads_neither_the_kernel_nor_the_plots():
     loaded = loaded_after(command("frf", "--damping", "nonlinear", "--frequencies", "1:10:5"))
     assert not loaded & {*NEVER_ON_START, *SCIPY_EXTRAS}

@@ -10,6 +10,7 @@ from ridecli.studies import load_setup, simulate
 from ridecli.studies.records import design_constraints
 
 
+@pytest.mark.slow
 def test_equivalent_at_uses_the_eq8_coefficients():
     """Deriving the equivalent dampers by eq. (8) at a stroke equals setting those coefficients
     by hand."""

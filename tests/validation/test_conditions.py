@@ -114,6 +114,7 @@ def test_one_condition_reproduces_the_plain_problem_to_the_bit():
         np.testing.assert_array_equal(a, b)
 
 
+@pytest.mark.slow
 def test_robust_run_writes_the_conditions_table(tmp_path):
     out = tmp_path / "run"
     result = ride("optimise", "--algo", "pso", "--vehicle", str(QUARTER), "--config",

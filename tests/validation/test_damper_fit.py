@@ -46,6 +46,7 @@ def test_noiseless_linear_data_give_the_coefficient_back_exactly():
     assert fit.values[0] == pytest.approx(12000.0, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_noisy_data_fall_within_the_intervals_as_often_as_95_percent_says():
     """400 seeded data sets of the paper's front damper with 30 N noise: each parameter's
     interval holds the true value in about 95 % of them."""

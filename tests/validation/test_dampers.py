@@ -102,6 +102,7 @@ def test_eq8_magnitude_quoted_in_the_spec():
     FRONT,
     TableDamper((-1.0, -0.1, 0.1, 1.0), (-2000.0, -500.0, 1500.0, 6000.0)),
 ], ids=["power", "table"])
+@pytest.mark.slow
 def test_gaussian_linearisation_against_monte_carlo(law, sigma):
     """Closed-form E[dF/dv] and E[F] against a Monte Carlo average over 4e6 Gaussian
     velocities (derivative by central difference). Sampling error: the slope average has a

@@ -43,6 +43,7 @@ def test_zdt1_front_against_its_known_front():
     assert found == pytest.approx(known, rel=0.01)
 
 
+@pytest.mark.slow
 def test_dtlz2_front_against_the_sphere():
     """DTLZ2 (3 objectives, NSGA-III): the front is the positive octant of the unit sphere, so
     the hypervolume to (1.1, 1.1, 1.1) is 1.1^3 - pi/6 exactly."""

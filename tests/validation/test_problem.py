@@ -97,6 +97,7 @@ def test_time_problem_drives_the_roads_of_simulate():
         assert details["terms"][0, 0, index] == row[key] * factor  # same roads: exact
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(ALGORITHMS))
 def test_every_algorithm_improves_on_the_original_feasibly(problem, name):
     """At 300 evaluations (the default budget is 2000) each algorithm already returns a

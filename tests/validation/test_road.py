@@ -53,6 +53,7 @@ def test_ou_profile_variance_is_the_analytic_ou_variance():
     assert np.mean(np.var(profiles, axis=1)) == pytest.approx(analytic, rel=0.05)
 
 
+@pytest.mark.slow
 def test_spectral_profile_variance_is_the_band_integral():
     """A random-phase sum over a full period has variance sum A_k^2/2 exactly, a Riemann sum of
     integral Gq(n) dn over [n_min, n_max] with dn = 1/L = 2.5e-5 cycles/m: within 0.5 %."""

@@ -35,6 +35,7 @@ def test_fall_ratios_follow_from_the_original_and_optimized_rows(document):
         assert averages[term] == pytest.approx(np.mean(falls), rel=1e-12)
 
 
+@pytest.mark.slow
 def test_paired_errors_match_a_bootstrap_over_realisations():
     setup = studies.load_setup(run_options={"speeds": "40,80", "realisations": 24,
                                           "duration": 8.0, "transient": 2.0, "seed": 9})

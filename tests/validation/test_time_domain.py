@@ -55,6 +55,7 @@ def test_time_matches_frequency_for_the_linear_model(name, request, class_c_road
     assert_pooled_agreement(timed, exact, speeds)
 
 
+@pytest.mark.slow
 def test_time_matches_frequency_on_a_spectral_road(truck):
     """The spectral road's band-limited ISO PSD, as the frequency method uses it, is the PSD of
     the profiles it generates: 4 speeds x 16 realisations, pooled as above."""
