@@ -55,7 +55,16 @@ def _setup(command, configs, values, overrides=(), run_defaults=None):
         configs.get("vehicle"), configs.get("road"), configs.get("run"), _overrides(overrides),
         run_defaults=run_defaults, optimise=configs.get("optimise"),
         options=settings.overrides(command, values), sections=tuple(configs),
-        pareto=configs.get("pareto"))
+        pareto=configs.get("pareto"), study=_study(command, configs))
+
+
+def _study(command, configs):
+    """The optimisation study ``command`` runs (its config's section), else None."""
+    if command in ("optimise", "pareto"):
+        return command
+    if command == "sensitivity":
+        return "pareto" if "pareto" in configs else "optimise"
+    return None
 
 
 def _resumed(command, directory, manifest, values, fields=()):

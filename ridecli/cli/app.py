@@ -262,7 +262,8 @@ def optimise_command(
             raise typer.BadParameter(str(error), param_hint="--algo") from None
         setup = studies.load_setup(vehicle, road, run, set_ or (), optimise=config,
                                  options=settings.overrides("optimise", arguments),
-                                 sections=("vehicle", "road", "run", "optimise"))
+                                 sections=("vehicle", "road", "run", "optimise"),
+                                 study="optimise")
     if out is not None:
         claim(out)
         studies.check_checkpoint_folder(out)
@@ -564,7 +565,7 @@ def pareto_command(
     else:
         setup = studies.load_setup(vehicle, road, run, set_ or (), pareto=config,
                                    options=settings.overrides("pareto", arguments),
-                                   sections=sections)
+                                   sections=sections, study="pareto")
     if out is not None:
         claim(out)
     with _reporter() as report:

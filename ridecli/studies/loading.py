@@ -12,6 +12,20 @@ from ridecli.errors import ConfigError
 #: reproduce): the paper's speeds, and enough realisations for standard errors.
 SWEEP_DEFAULTS = {"speeds": "30:100:10", "realisations": 8}
 
+#: Run-config fields an optimisation study loads but does not read, with what it reads instead
+#: (its own config's fields): a ``--set`` that sets one would change nothing, so it is refused.
+#: A run file that sets them is a file shared with other commands, and is not refused.
+UNREAD_RUN = {
+    "optimise": {"speeds": "set optimise.objective.speeds",
+                 "method": "set optimise.objective.method",
+                 "realisations": "set optimise.objective.realisations",
+                 "damping": "it always evaluates the nonlinear dampers",
+                 "equivalent_at": "it always evaluates the nonlinear dampers"},
+    "pareto": {"speeds": "set pareto.speeds", "method": "set pareto.method",
+               "realisations": "set pareto.realisations", "damping": "set pareto.damping",
+               "equivalent_at": "its equivalent damping is each link's own coefficient"},
+}
+
 @dataclass
 class Setup:
     """Validated configs of one run and their fully resolved documents."""
@@ -35,7 +49,7 @@ class Setup:
 
 def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None,
                run_defaults=None, optimise=None, options=(), sections=("vehicle", "road", "run"),
-               pareto=None):
+               pareto=None, study=None):
     """Load the configs (files or built-in defaults) with ``--set`` overrides.
 
     Parameters
@@ -54,6 +68,9 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
         Further command-line options as overrides of any section (``None`` values left out).
     sections : tuple of str
         The sections to load (add ``"optimise"`` for ``ride optimise``).
+    study : {"optimise", "pareto"}, optional
+        The optimisation study the setup is for: an override of a run field it does not read
+        (:data:`UNREAD_RUN`) is refused, naming the field it reads instead.
     """
     parsed = []
     if run is None:
@@ -67,10 +84,15 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
     for label, section, path, value in options:
         if value is not None:
             parsed.append(configuration.Override(label, section, tuple(path), value))
+    unread = UNREAD_RUN.get(study, {})
     for override in parsed:
         if override.section not in sections:  # it would be silently ignored
             raise ConfigError(f"{override.label}: this command reads no {override.section} "
                               f"config (it reads {', '.join(sections)})")
+        if override.section == "run" and override.path and override.path[0] in unread:
+            raise ConfigError(f"{override.label}: [run -> {override.path[0]}] this command "
+                              f"does not read it with its {study} config: "
+                              f"{unread[override.path[0]]}")
     files = {"vehicle": vehicle, "road": road, "run": run, "optimise": optimise,
              "pareto": pareto}
     loaded = {section: configuration.load(section, files[section], parsed)

@@ -150,7 +150,8 @@ def load_study(vehicle, road, run, config, overrides=(), options=()):
 
     section = configuration.study_section(config)
     return load_setup(vehicle, road, run, overrides, options=options,
-                      sections=("vehicle", "road", "run", section), **{section: config})
+                      sections=("vehicle", "road", "run", section), study=section,
+                      **{section: config})
 
 
 def run_record(setup, method, samples, design, values):
