@@ -180,3 +180,117 @@ def band_mean_square(signal_values, sample_rate, weight_function):
     power[..., 1 : (n + 1) // 2] *= 2.0  # one-sided: fold the negative frequencies
     frequency = np.fft.rfftfreq(n, 1.0 / sample_rate)
     return np.sum(power * np.abs(weight_function(frequency)) ** 2, axis=-1)
+
+
+def seat_statistics(acceleration, sample_rate):
+    """The time method's seat responses from whole records (each record's own periodogram and
+    its Wk-weighted history by FFT over the record).
+
+    Parameters
+    ----------
+    acceleration : ndarray (B, n)
+        Seat acceleration after the transient [m/s^2].
+    sample_rate : float
+        [Hz]
+
+    Returns
+    -------
+    dict
+        ``aw_seat`` (eqs. 15-17), ``aw_seat_wk`` (ISO 2631-1 clause 6.4.2) and ``seat_rms``
+        [m/s^2], ``vdv`` (clause 6.3.2) [m/s^1.75], ``crest_factor`` (clause 6.2.1) [-], each
+        (B,); the crest factor is NaN without motion (0 / 0).
+    """
+    weighted = weighted_history(acceleration, sample_rate, "wk")
+    with np.errstate(invalid="ignore"):  # no motion (a flat road): peak / RMS is 0 / 0, NaN
+        crest = crest_factor(weighted)
+    return {
+        "aw_seat": np.sqrt(band_mean_square(acceleration, sample_rate, paper_weighting)),
+        "aw_seat_wk": np.sqrt(band_mean_square(acceleration, sample_rate, wk_weighting)),
+        "seat_rms": np.sqrt(np.mean(acceleration**2, axis=1)),
+        "vdv": vibration_dose_value(weighted, sample_rate),
+        "crest_factor": crest,
+    }
+
+
+#: Record before a streamed block that its Wk weighting sees (the filter's memory) [s]: the
+#: slowest pole of Wk, the 0.4 Hz Butterworth high-pass, decays as exp(-2 pi 0.4 t / sqrt 2),
+#: below 3e-13 after it; what is left is the 1/k tail of the sampled response's Nyquist edge
+#: (|h_k| ~ 3e-4 / k at 1 kHz), an error below 1e-5 of the weighted RMS.
+WK_MEMORY = 16.384
+
+#: Record after a streamed block that its Wk weighting sees [s]: the non-causal half of the
+#: same 1/k tail (the exact response sampled up to the Nyquist frequency is not causal).
+WK_LOOKAHEAD = 4.096
+
+
+class SeatStream:
+    """The seat responses of :func:`seat_statistics` from a record given block by block, in
+    memory bounded by a block (the time method's long records, issue 13).
+
+    - ``aw_seat``, ``aw_seat_wk``: the mean of the blocks' periodograms weighted by their
+      lengths (Welch's method with a rectangular window and no overlap), each block's mean
+      square by :func:`band_mean_square` (Parseval, eq. 15);
+    - ``seat_rms``: the running sum of squares;
+    - ``vdv``, ``crest_factor``: from the Wk-weighted history, each block weighted by FFT
+      together with :data:`WK_MEMORY` of record before it and :data:`WK_LOOKAHEAD` after it
+      (zeros before the record: the filter at rest), of which the block's part is kept
+      (overlap-save).
+
+    Parameters
+    ----------
+    systems : int
+        Rows of every block.
+    sample_rate : float
+        [Hz]
+    """
+
+    def __init__(self, systems, sample_rate):
+        self.sample_rate = sample_rate
+        self.memory = int(np.ceil(WK_MEMORY * sample_rate))
+        self.lookahead = int(np.ceil(WK_LOOKAHEAD * sample_rate))
+        self.pending = np.zeros((systems, self.memory))  # memory, then unweighted samples
+        self.count = 0
+        self.paper_sum = np.zeros(systems)
+        self.wk_sum = np.zeros(systems)
+        self.square_sum = np.zeros(systems)
+        self.weighted_square_sum = np.zeros(systems)
+        self.weighted_fourth_sum = np.zeros(systems)
+        self.weighted_peak = np.zeros(systems)
+
+    def add(self, block):
+        """Account for the next block of the record, (systems, n) [m/s^2]."""
+        n = block.shape[1]
+        rate = self.sample_rate
+        self.count += n
+        self.paper_sum += n * band_mean_square(block, rate, paper_weighting)
+        self.wk_sum += n * band_mean_square(block, rate, wk_weighting)
+        self.square_sum += np.sum(block**2, axis=1)
+        self.pending = np.concatenate((self.pending, block), axis=1)
+        ready = self.pending.shape[1] - self.memory - self.lookahead
+        if ready > 0:
+            self._weigh(ready)
+
+    def _weigh(self, ready):
+        """Weight the next ``ready`` samples of ``pending`` and keep what later ones need."""
+        weighted = weighted_history(self.pending, self.sample_rate, "wk")
+        kept = weighted[:, self.memory:self.memory + ready]
+        self.weighted_square_sum += np.sum(kept**2, axis=1)
+        self.weighted_fourth_sum += np.sum(kept**4, axis=1)
+        self.weighted_peak = np.maximum(self.weighted_peak, np.max(np.abs(kept), axis=1))
+        self.pending = self.pending[:, ready:]
+
+    def finish(self):
+        """The responses of the whole record, as :func:`seat_statistics` returns them."""
+        ready = self.pending.shape[1] - self.memory
+        if ready > 0:
+            self._weigh(ready)
+        count = self.count
+        with np.errstate(invalid="ignore"):  # no motion: peak / RMS is 0 / 0, NaN
+            crest = self.weighted_peak / np.sqrt(self.weighted_square_sum / count)
+        return {
+            "aw_seat": np.sqrt(self.paper_sum / count),
+            "aw_seat_wk": np.sqrt(self.wk_sum / count),
+            "seat_rms": np.sqrt(self.square_sum / count),
+            "vdv": (self.weighted_fourth_sum / self.sample_rate) ** 0.25,  # clause 6.3.2
+            "crest_factor": crest,  # clause 6.2.1
+        }

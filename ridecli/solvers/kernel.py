@@ -186,9 +186,9 @@ def _power_parameters(nl_code, nl_par, system):
 
 @numba.njit(error_model="numpy")
 def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code,
-             nl_par, nl_count, profiles, dx, road_of, speed, start, z_start, dt, n_steps, n_skip,
-             acc_row, mon_rows, mon_road, mon_scale, lift_flag,
-             acc_out, mon_sum, mon_sumsq, lift_count, status, history):
+             nl_par, nl_count, profiles, dx, road_of, speed, start, z_start, v_start, dt,
+             first_step, n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag,
+             acc_out, mon_sum, mon_sumsq, lift_count, status, history, z_end, v_end):
     """RK4 over the systems ``first`` to ``last``, as lanes; arguments as :func:`integrate`.
 
     ``single`` (a compile-time constant, so compiled twice): 1 when ``first == last``, where
@@ -229,18 +229,20 @@ def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_pu
     scale = _lanes(mon_scale, system)
     lift = _lanes(lift_flag, system)
     z = _lanes(z_start, system)
-    v = np.zeros((n, width))
+    v = _lanes(v_start, system)
     work = np.empty((2 * n + 2 * contacts, width))
     slope = np.empty((4, n, width))  # the accelerations of the four stages
     rate_slope = np.empty((4, n, width))  # and their velocities
     rate = np.empty(width)
     force = np.empty(width)
-    total = np.zeros((monitors, width))
-    total_square = np.zeros((monitors, width))
+    # the sums go on from the previous call's (zeros at the first), as one call's would
+    total = _lanes(mon_sum, system)
+    total_square = _lanes(mon_sumsq, system)
+    record_first = max(first_step - n_skip, 0)  # the record of acc_out's first column
     lifts = np.zeros(width, dtype=np.int64)
     lifted = np.empty(width, dtype=np.bool_)
     bad = np.empty(width, dtype=np.bool_)
-    for step in range(n_steps):
+    for step in range(first_step, n_steps):
         t = step * dt
         for c in range(n):
             for lane in range(width):
@@ -255,7 +257,7 @@ def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_pu
                           bleed, inverse_bleed, code, nl_par, nl_count, system, rate, force,
                           slope, stage)
             if stage == 0 and step >= n_skip:
-                _record(step - n_skip, work, n, slope, occupant, monitor_rows, monitor_road,
+                _record(step - n_skip - record_first, work, n, slope, occupant, monitor_rows, monitor_road,
                         scale, lift, system, alive, keep, total, total_square, lifted, lifts,
                         rate, acc_out, history)
             ahead = _STAGE_STEP[stage] * dt
@@ -283,8 +285,11 @@ def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_pu
             b = system[lane]
             lift_count[b] += lifts[lane]
             for k in range(monitors):
-                mon_sum[b, k] += total[k, lane]
-                mon_sumsq[b, k] += total_square[k, lane]
+                mon_sum[b, k] = total[k, lane]
+                mon_sumsq[b, k] = total_square[k, lane]
+            for c in range(n):
+                z_end[b, c] = z[c, lane]
+                v_end[b, c] = v[c, lane]
 
 
 @numba.njit(inline="always")
@@ -355,9 +360,9 @@ def _record(record, work, n, slope, occupant, monitor_rows, monitor_road, scale,
 
 @numba.njit(parallel=True)
 def integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par, nl_count,
-              profiles, dx, road_of, speed, start, z_start, dt, n_steps, n_skip,
-              acc_row, mon_rows, mon_road, mon_scale, lift_flag, groups,
-              acc_out, mon_sum, mon_sumsq, lift_count, status, history):
+              profiles, dx, road_of, speed, start, z_start, v_start, dt, first_step, n_steps,
+              n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag, groups,
+              acc_out, mon_sum, mon_sumsq, lift_count, status, history, z_end, v_end):
     """RK4 over all systems, in ``groups`` groups of consecutive systems advanced in
     parallel (:func:`group_count`): single systems, or groups of a multiple of
     :data:`VECTOR_LANES` systems but the last; see :func:`ridecli.solvers.time.simulate` for
@@ -366,6 +371,14 @@ def integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
     ``history`` (B, n + monitors + contacts, n_recorded) receives, when its last axis is not
     empty, the coordinates, each monitor's deflection [m] and the road under each contact [m]
     at every recorded step; of size 0 (the default path) it costs one test per step.
+
+    Steps ``first_step`` to ``n_steps - 1`` are integrated from the state ``z_start``,
+    ``v_start`` (B, n) [m, rad, m/s, rad/s], and the final state is written to ``z_end``,
+    ``v_end``; the monitors' sums go on from the values in ``mon_sum``, ``mon_sumsq`` and
+    ``lift_count``. Calling it over consecutive step ranges, each call starting from the
+    previous one's end state, gives the bits of one call over all the steps (the time
+    method's bounded memory). Column 0 of ``acc_out`` and ``history`` is the record
+    ``max(first_step - n_skip, 0)``.
     """
     batch = z_start.shape[0]
     size = 1 if groups == batch else -(-batch // (groups * VECTOR_LANES)) * VECTOR_LANES
@@ -374,14 +387,16 @@ def integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
         last = min(first + size, batch) - 1
         if first == last:
             _advance(1, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code,
-                     nl_par, nl_count, profiles, dx, road_of, speed, start, z_start, dt,
-                     n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag,
-                     acc_out, mon_sum, mon_sumsq, lift_count, status, history)
+                     nl_par, nl_count, profiles, dx, road_of, speed, start, z_start, v_start,
+                     dt, first_step, n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale,
+                     lift_flag, acc_out, mon_sum, mon_sumsq, lift_count, status, history,
+                     z_end, v_end)
         else:
             _advance(0, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code,
-                     nl_par, nl_count, profiles, dx, road_of, speed, start, z_start, dt,
-                     n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag,
-                     acc_out, mon_sum, mon_sumsq, lift_count, status, history)
+                     nl_par, nl_count, profiles, dx, road_of, speed, start, z_start, v_start,
+                     dt, first_step, n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale,
+                     lift_flag, acc_out, mon_sum, mon_sumsq, lift_count, status, history,
+                     z_end, v_end)
 
 
 _INDEX = types.int64[::1]
@@ -395,10 +410,11 @@ _REAL3 = types.float64[:, :, ::1]
 SIGNATURE = (
     _INDEX, _INDEX, _REAL2,  # rows, columns, values
     _REAL3, _REAL3, _REAL3, _INDEX2, _REAL3, _INDEX2,  # nl_rows ... nl_count
-    _REAL2, types.float64, _INDEX, _REAL, _REAL2, _REAL2,  # profiles, dx ... z_start
-    types.float64, types.int64, types.int64,  # dt, n_steps, n_skip
+    _REAL2, types.float64, _INDEX, _REAL, _REAL2, _REAL2, _REAL2,  # profiles ... v_start
+    types.float64, types.int64, types.int64, types.int64,  # dt, first_step, n_steps, n_skip
     _REAL2, _REAL3, _REAL3, _REAL2, _FLAGS2, types.int64,  # acc_row ... lift_flag, groups
     _REAL2, _REAL2, _REAL2, _INDEX, _INDEX, _REAL3,  # acc_out ... status, history
+    _REAL2, _REAL2,  # z_end, v_end
 )
 
 try:
@@ -410,7 +426,7 @@ except RuntimeError:  # numba found no writable cache directory, not even the us
 _state = {"loaded": False}
 
 #: Number of leading arguments of :data:`SIGNATURE` that are inputs; the outputs follow.
-INPUTS = 24
+INPUTS = 26
 
 
 def group_count(batch):

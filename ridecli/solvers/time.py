@@ -20,21 +20,23 @@ from dataclasses import dataclass
 import numpy as np
 
 from ridecli import budget, stability
-from ridecli.comfort import (
-    band_mean_square,
-    crest_factor,
-    paper_weighting,
-    vibration_dose_value,
-    weighted_history,
-    wk_weighting,
-)
+from ridecli.comfort import WK_LOOKAHEAD, WK_MEMORY, SeatStream, seat_statistics
 from ridecli.errors import SimulationError
 
 #: Bytes one recorded sample of one system costs from the kernel to its responses: the float64
 #: record (8) and the spectra and weighted histories the responses compute from it (complex
 #: rfft and its weighted copy, weighted history and its powers): a peak of 43 bytes measured
-#: with tracemalloc (truck, 55 s at 1 kHz); 96 leaves room for the Welch spectra.
+#: with tracemalloc (truck, 55 s at 1 kHz); 96 leaves room for the Welch spectra. Held for
+#: the whole record up to :data:`BLOCK` samples, for one block (and the weighting's overlap)
+#: beyond: :func:`held_samples`.
 BYTES_PER_SAMPLE = 96
+
+#: Longest record kept whole [samples]: up to it (the default 55 s at 1 kHz, every committed
+#: result) the responses are computed from the whole record; a longer one, unless its
+#: histories or the record itself are asked for, is integrated and its responses accumulated
+#: block by block (:class:`ridecli.comfort.SeatStream`), in blocks of at most this length, so
+#: that memory does not grow with the duration (issue 13).
+BLOCK = 2**16
 
 #: Seconds the kernel takes to compile on a cache miss, for the announcement: loading it
 #: with the cache cleared took 20.3 s of CPU against 0.7 s from the cache (2-core host,
@@ -109,6 +111,30 @@ class TimeSettings:
         return int(round(self.transient / self.time_step))
 
 
+def streams(n_record, histories=False, records=False):
+    """Whether a record of ``n_record`` samples is integrated and evaluated block by block:
+    longer than :data:`BLOCK`, and neither its histories nor the record itself asked for."""
+    return n_record > BLOCK and not (histories or records)
+
+
+def held_samples(n_record, sample_rate, histories=False, records=False):
+    """Samples of each system's seat record held at once: the whole record, or a block and
+    the Wk weighting's overlap when it streams (:func:`streams`)."""
+    if not streams(n_record, histories, records):
+        return n_record
+    return BLOCK + int(np.ceil((WK_MEMORY + WK_LOOKAHEAD) * sample_rate))
+
+
+def _block_ends(settings, n_record, stream):
+    """The step after each kernel call's last: one call, or the transient and the first
+    block, then blocks of nearly equal length, none longer than :data:`BLOCK`."""
+    if not stream:
+        return [settings.steps]
+    blocks = -(-n_record // BLOCK)
+    edges = np.linspace(0, n_record, blocks + 1).round().astype(np.int64)
+    return [settings.skipped + int(edge) for edge in edges[1:]]
+
+
 def required_length(batch, settings):
     """Profile length the batch needs [m]: wheelbase plus the distance driven, with a margin."""
     wheelbase = np.max(batch.road_x[:, 0] - batch.road_x[:, -1])
@@ -142,7 +168,8 @@ def _kernel_laws(batch):
     return code, parameters, count
 
 
-def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories=False):
+def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories=False,
+             records=False):
     """Integrate every system of a batch over its road profile.
 
     Parameters
@@ -164,11 +191,18 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
         Also record every coordinate, monitored deflection and road elevation at each
         recorded step (``history``, see :func:`ridecli.histories.named_histories`); off by
         default, which allocates nothing and leaves every other value unchanged.
+    records : bool
+        Return the whole seat record (``acceleration``) even when it is longer than
+        :data:`BLOCK`; otherwise such a record is integrated block by block and only its
+        statistics are returned (``seat``), in memory bounded by the block.
 
     Returns
     -------
     dict
-        ``acceleration`` (B, n_recorded) occupant acceleration after the transient [m/s^2];
+        ``acceleration`` (B, n_recorded) occupant acceleration after the transient [m/s^2],
+        for a record of at most :data:`BLOCK` samples or with ``histories`` or ``records``;
+        ``seat``: the responses of :func:`ridecli.comfort.seat_statistics` of a longer one,
+        accumulated block by block (:class:`ridecli.comfort.SeatStream`);
         ``monitor_mean``, ``monitor_rms`` (B, n_monitors); ``lift_off`` (B,) [-];
         ``monitors``: list of (kind, name); ``sample_rate`` [Hz]; ``failed`` (B,) bool and
         ``reasons`` (list of str or None): systems without a result (zeros in their rows);
@@ -180,9 +214,12 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
     n_record = settings.steps - settings.skipped
     if n_record < 16:
         raise SimulationError("the duration after the transient is too short to evaluate")
+    rate = 1.0 / settings.time_step
+    stream = streams(n_record, histories, records)
+    held = held_samples(n_record, rate, histories, records)
     budget.check_memory(
-        "the time method's records", float(batch.size) * n_record * BYTES_PER_SAMPLE,
-        f"{batch.size} systems x {n_record} samples x {BYTES_PER_SAMPLE} bytes",
+        "the time method's records", float(batch.size) * held * BYTES_PER_SAMPLE,
+        f"{batch.size} systems x {held} samples x {BYTES_PER_SAMPLE} bytes",
         "integrate fewer systems per call")
     reasons = stability.check_time_step(batch, settings.time_step,
                                         raise_error=failures == "raise")
@@ -217,7 +254,6 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
     lift_flag = np.zeros(mon_scale.shape, dtype=np.bool_)
     lift_flag[:, len(batch.suspension):] = True
 
-    acceleration = np.zeros((batch.size, n_record))
     mon_sum = np.zeros(mon_scale.shape)
     mon_sumsq = np.zeros(mon_scale.shape)
     lift_count = np.zeros(batch.size, dtype=np.int64)
@@ -230,13 +266,28 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
             "shorten run.duration or raise run.time_step")
     history = np.zeros((batch.size, channels, n_record) if histories else (batch.size, 0, 0))
     kernel = _kernel()
+    state = np.zeros((2,) + z_start.shape)
+    state[0] = z_start
     inputs = kernel.arguments((
         rows, columns, values, nl_rows, nl_road, nl_push, code, parameters, count, profiles,
-        dx, road_of, batch.speed, start, z_start, settings.time_step, settings.steps,
-        settings.skipped, batch.occupant_row, mon_rows, mon_road, mon_scale, lift_flag,
-        kernel.group_count(batch.size)))
-    kernel.integrate(*inputs, acceleration, mon_sum, mon_sumsq, lift_count, status, history)
-    finite = np.all(np.isfinite(acceleration), axis=1)
+        dx, road_of, batch.speed, start, state[0], state[1], settings.time_step, 0,
+        settings.steps, settings.skipped, batch.occupant_row, mon_rows, mon_road, mon_scale,
+        lift_flag, kernel.group_count(batch.size)))
+    seat = SeatStream(batch.size, rate) if stream else None
+    finite = np.ones(batch.size, dtype=bool)
+    first_step = 0
+    for end in _block_ends(settings, n_record, stream):
+        inputs[14:16] = state  # z and v, the previous call's end
+        inputs[17:19] = first_step, end
+        acceleration = np.zeros((batch.size, end - max(first_step, settings.skipped)))
+        following = np.zeros_like(state)
+        kernel.integrate(*inputs, acceleration, mon_sum, mon_sumsq, lift_count, status,
+                         history, following[0], following[1])
+        state, first_step = following, end
+        finite &= np.all(np.isfinite(acceleration), axis=1)
+        if stream:
+            with np.errstate(over="ignore", invalid="ignore"):  # refused below, or failed
+                seat.add(acceleration)
     for b in np.flatnonzero((status != 0) | ~finite):
         if reasons[b] is None:
             reasons[b] = _divergence(batch, b, status[b], settings)
@@ -244,20 +295,27 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
             raise SimulationError(reasons[b])
     failed = np.array([reason is not None for reason in reasons], dtype=bool)
     # a failed system has no result: its rows are zeros, never a partial run's values
-    acceleration[failed] = 0.0
+    if stream:
+        with np.errstate(over="ignore", invalid="ignore"):  # a failed system's: zeros below
+            extra = {"seat": seat.finish()}
+        for value in extra["seat"].values():
+            value[failed] = 0.0
+    else:
+        acceleration[failed] = 0.0
+        extra = {"acceleration": acceleration}
     mon_sum[failed] = 0.0
     mon_sumsq[failed] = 0.0
     lift_count[failed] = 0
     history[failed] = 0.0
-    extra = {"history": history} if histories else {}
+    if histories:
+        extra["history"] = history
     return {
         **extra,
-        "acceleration": acceleration,
         "monitor_mean": mon_sum / n_record,
         "monitor_rms": np.sqrt(mon_sumsq / n_record),
         "lift_off": lift_count / n_record,
         "monitors": monitors,
-        "sample_rate": 1.0 / settings.time_step,
+        "sample_rate": rate,
         "failed": failed,
         "reasons": reasons,
     }
@@ -280,18 +338,10 @@ def _divergence(batch, b, status, settings):
 
 def responses(batch, result):
     """Ride responses from a time-domain result, each an array (B,); keys as the frequency ones."""
-    rate = result["sample_rate"]
-    acceleration = result["acceleration"]
-    weighted = weighted_history(acceleration, rate, "wk")
-    with np.errstate(invalid="ignore"):  # no motion (a flat road): peak / RMS is 0 / 0, NaN
-        crest = crest_factor(weighted)
-    out = {
-        "aw_seat": np.sqrt(band_mean_square(acceleration, rate, paper_weighting)),
-        "aw_seat_wk": np.sqrt(band_mean_square(acceleration, rate, wk_weighting)),
-        "seat_rms": np.sqrt(np.mean(acceleration**2, axis=1)),
-        "vdv": vibration_dose_value(weighted, rate),
-        "crest_factor": crest,
-    }
+    if "seat" in result:  # a long record, streamed
+        out = dict(result["seat"])
+    else:
+        out = seat_statistics(result["acceleration"], result["sample_rate"])
     ratios = {}
     for m, (kind, name) in enumerate(result["monitors"]):
         if kind == "sws":
