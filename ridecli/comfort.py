@@ -232,9 +232,11 @@ class SeatStream:
       square by :func:`band_mean_square` (Parseval, eq. 15);
     - ``seat_rms``: the running sum of squares;
     - ``vdv``, ``crest_factor``: from the Wk-weighted history, each block weighted by FFT
-      together with :data:`WK_MEMORY` of record before it and :data:`WK_LOOKAHEAD` after it
-      (zeros before the record: the filter at rest), of which the block's part is kept
-      (overlap-save).
+      together with :data:`WK_MEMORY` of record before it and :data:`WK_LOOKAHEAD` after it,
+      of which the block's part is kept (overlap-save). Before the record the filter rests
+      on its first sample (held constant, to which Wk's gain is 0), so that no step enters
+      at the start; the whole record's FFT instead joins its end to its start, and the jump
+      there puts a spurious peak in its first samples.
 
     Parameters
     ----------
@@ -248,7 +250,7 @@ class SeatStream:
         self.sample_rate = sample_rate
         self.memory = int(np.ceil(WK_MEMORY * sample_rate))
         self.lookahead = int(np.ceil(WK_LOOKAHEAD * sample_rate))
-        self.pending = np.zeros((systems, self.memory))  # memory, then unweighted samples
+        self.pending = None  # memory, then samples not yet weighted; set by the first block
         self.count = 0
         self.paper_sum = np.zeros(systems)
         self.wk_sum = np.zeros(systems)
@@ -265,6 +267,8 @@ class SeatStream:
         self.paper_sum += n * band_mean_square(block, rate, paper_weighting)
         self.wk_sum += n * band_mean_square(block, rate, wk_weighting)
         self.square_sum += np.sum(block**2, axis=1)
+        if self.pending is None:  # the filter at rest on the first sample
+            self.pending = np.repeat(block[:, :1], self.memory, axis=1)
         self.pending = np.concatenate((self.pending, block), axis=1)
         ready = self.pending.shape[1] - self.memory - self.lookahead
         if ready > 0:

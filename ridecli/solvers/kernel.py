@@ -257,9 +257,9 @@ def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_pu
                           bleed, inverse_bleed, code, nl_par, nl_count, system, rate, force,
                           slope, stage)
             if stage == 0 and step >= n_skip:
-                _record(step - n_skip - record_first, work, n, slope, occupant, monitor_rows, monitor_road,
-                        scale, lift, system, alive, keep, total, total_square, lifted, lifts,
-                        rate, acc_out, history)
+                _record(step - n_skip - record_first, work, n, slope, occupant, monitor_rows,
+                        monitor_road, scale, lift, system, alive, keep, total, total_square,
+                        lifted, lifts, rate, acc_out, history)
             ahead = _STAGE_STEP[stage] * dt
             for c in range(n):
                 for lane in range(width):

@@ -235,8 +235,11 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
     code, parameters, count = _kernel_laws(batch)
 
     start = batch.road_x - batch.road_x[:, -1:]
-    distance = np.arange(profiles.shape[1]) * dx
-    q0 = np.stack([np.interp(start[b], distance, profiles[road_of[b]]) for b in range(batch.size)])
+    # the profile's first samples hold every contact's start: the values of interpolating the
+    # whole profile, in memory that does not grow with it
+    distance = np.arange(min(int(np.max(start) / dx) + 2, profiles.shape[1])) * dx
+    q0 = np.stack([np.interp(start[b], distance, profiles[road_of[b], :distance.size])
+                   for b in range(batch.size)])
     static_load = np.einsum("bnr,br->bn", road_stiffness, q0)
     z_start = np.linalg.solve(stiffness, static_load[..., None])[..., 0]
 
