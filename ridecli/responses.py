@@ -254,7 +254,7 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
         time_settings = settings.time_settings
         systems = designs * realisations * speeds
         chunk = time_chunk(systems, time_settings, profiles, road, vehicles, settings, dx,
-                           length)
+                           length, histories, records=spectra)
         repeated = [vehicle for vehicle in vehicles for _ in range(realisations)]
         batch = build_batch(repeated, settings.speeds, settings.damping)
         batch.design = batch.design // realisations  # messages name the caller's design
@@ -266,7 +266,8 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
             part = np.arange(start, min(start + chunk, batch.size))
             piece = batch.subset(part)
             result = time_solver.simulate(piece, profiles, dx, road_of[part], time_settings,
-                                          failures=failures, histories=histories)
+                                          failures=failures, histories=histories,
+                                          records=spectra)  # the PSD: the whole record
             if histories:
                 from ridecli.histories import named_histories
 
@@ -362,12 +363,15 @@ def _check_finite(values, batch, method, failed=None):
             f"no result was written")
 
 
-def time_chunk(systems, time_settings, profiles, road, vehicles, settings, dx, length):
+def time_chunk(systems, time_settings, profiles, road, vehicles, settings, dx, length,
+               histories=False, records=False):
     """Systems per kernel call for a time-method run, after its work and memory estimates.
 
     At most :data:`TIME_CHUNK`, fewer when their records and responses would not fit the
     memory budget beside the road profiles; refuses a run that even one system per call, or
-    the road profiles alone, cannot fit, and one of absurd work.
+    the road profiles alone, cannot fit, and one of absurd work. A record longer than
+    :data:`ridecli.solvers.time.BLOCK` costs one block, unless ``histories`` or ``records``
+    (the whole record kept) are asked for (:func:`ridecli.solvers.time.held_samples`).
     """
     steps = time_settings.steps
     advice = ("raise run.time_step, shorten run.duration, or use fewer speeds, designs or "
@@ -380,13 +384,15 @@ def time_chunk(systems, time_settings, profiles, road, vehicles, settings, dx, l
     else:
         samples = float(profiles.size)
     profile_bytes = 8.0 * samples * 2  # the profiles and the kernel's contiguous copy
-    record = max(steps - time_settings.skipped, 0) * float(time_solver.BYTES_PER_SAMPLE)
+    held = time_solver.held_samples(max(steps - time_settings.skipped, 0),
+                                    1.0 / time_settings.time_step, histories, records)
+    record = held * float(time_solver.BYTES_PER_SAMPLE)
     room = budget.memory_budget() - profile_bytes
     if record > room:
         budget.check_memory(
             "the time method", profile_bytes + record,
             f"road profiles {budget.size_text(profile_bytes)} and one system's record of "
-            f"{steps - time_settings.skipped} samples x {time_solver.BYTES_PER_SAMPLE} bytes",
+            f"{held} samples x {time_solver.BYTES_PER_SAMPLE} bytes",
             "shorten run.duration or raise run.time_step" if record > profile_bytes else
             "raise road.dx, shorten run.duration, or lower the speeds or run.realisations")
     return int(max(1, min(TIME_CHUNK, room // max(record, 1.0))))

@@ -34,9 +34,13 @@ BYTES_PER_SAMPLE = 96
 #: Longest record kept whole [samples]: up to it (the default 55 s at 1 kHz, every committed
 #: result) the responses are computed from the whole record; a longer one, unless its
 #: histories or the record itself are asked for, is integrated and its responses accumulated
-#: block by block (:class:`ridecli.comfort.SeatStream`), in blocks of at most this length, so
-#: that memory does not grow with the duration (issue 13).
+#: block by block (:class:`ridecli.comfort.SeatStream`), in blocks of at most
+#: :func:`block_length`, so that memory does not grow with the duration (issue 13).
 BLOCK = 2**16
+
+#: Shortest block as a multiple of the Wk weighting's overlap (memory and lookahead), so that
+#: weighting the overlap again with each block costs at most a third more FFT work [-].
+BLOCK_OVERLAPS = 3
 
 #: Seconds the kernel takes to compile on a cache miss, for the announcement: loading it
 #: with the cache cleared took 20.3 s of CPU against 0.7 s from the cache (2-core host,
@@ -117,20 +121,31 @@ def streams(n_record, histories=False, records=False):
     return n_record > BLOCK and not (histories or records)
 
 
+def _overlap(sample_rate):
+    """Samples of record the Wk weighting of a streamed block sees beside it."""
+    return int(np.ceil(WK_MEMORY * sample_rate)) + int(np.ceil(WK_LOOKAHEAD * sample_rate))
+
+
+def block_length(sample_rate):
+    """Longest block of a streamed record [samples]: :data:`BLOCK`, or
+    :data:`BLOCK_OVERLAPS` times the weighting's overlap at high sample rates."""
+    return max(BLOCK, BLOCK_OVERLAPS * _overlap(sample_rate))
+
+
 def held_samples(n_record, sample_rate, histories=False, records=False):
     """Samples of each system's seat record held at once: the whole record, or a block and
     the Wk weighting's overlap when it streams (:func:`streams`)."""
     if not streams(n_record, histories, records):
         return n_record
-    return BLOCK + int(np.ceil((WK_MEMORY + WK_LOOKAHEAD) * sample_rate))
+    return block_length(sample_rate) + _overlap(sample_rate)
 
 
 def _block_ends(settings, n_record, stream):
     """The step after each kernel call's last: one call, or the transient and the first
-    block, then blocks of nearly equal length, none longer than :data:`BLOCK`."""
+    block, then blocks of nearly equal length, none longer than :func:`block_length`."""
     if not stream:
         return [settings.steps]
-    blocks = -(-n_record // BLOCK)
+    blocks = -(-n_record // block_length(1.0 / settings.time_step))
     edges = np.linspace(0, n_record, blocks + 1).round().astype(np.int64)
     return [settings.skipped + int(edge) for edge in edges[1:]]
 

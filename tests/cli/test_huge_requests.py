@@ -33,8 +33,9 @@ def test_huge_road_is_refused_with_its_estimate(arguments, estimate):
 
 def test_huge_time_requests_are_refused_with_their_estimates():
     # within the config's ranges (time_step >= 1 us, duration <= 1 h, realisations <= 1000):
-    # one system's record: 3.6e9 samples x 96 bytes = 345 GB
-    line = _refused("simulate", "--time-step", "1e-6", "--duration", "3600")
+    # one system's record: 3.6e9 samples x 96 bytes = 345 GB (sweep keeps the whole record
+    # for its PSD; simulate's records stream in blocks, issue 13)
+    line = _refused("sweep", "--method", "time", "--time-step", "1e-6", "--duration", "3600")
     assert "one system's record of 3595000000 samples" in line and "run.time_step" in line
     # 8 speeds x 1000 realisations x 3.6e8 steps = 2.9e12 system-steps
     line = _refused("simulate", "--speeds", "30:100:10", "--realisations", "1000",

@@ -34,11 +34,14 @@ def _simulate(vehicles, settings, road, damping="nonlinear", **options):
 class _Blocks:
     """Stands in for comfort.SeatStream: keeps the blocks the solver hands over."""
 
+    lengths = []  # of the blocks of every instance
+
     def __init__(self, systems, sample_rate):
         self.blocks = []
 
     def add(self, block):
         self.blocks.append(block.copy())
+        self.lengths.append(block.shape[1])
 
     def finish(self):
         return {"record": np.concatenate(self.blocks, axis=1)}
@@ -54,9 +57,11 @@ def test_blocks_give_the_bits_of_one_call(truck, monkeypatch):
     designs = _designs(truck, 9)
     _, whole = _simulate(designs, settings, rough, records=True)
     monkeypatch.setattr(time_solver, "BLOCK", 700)
+    monkeypatch.setattr(time_solver, "BLOCK_OVERLAPS", 0)  # blocks shorter than the overlap
     monkeypatch.setattr(time_solver, "SeatStream", _Blocks)
     _, blocked = _simulate(designs, settings, rough)
     assert "acceleration" not in blocked
+    assert _Blocks.lengths == [667, 667, 666]
     assert np.array_equal(blocked["seat"]["record"], whole["acceleration"])
     for key in ("monitor_mean", "monitor_rms", "lift_off"):
         assert np.array_equal(blocked[key], whole[key]), key
