@@ -222,7 +222,9 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
     spectra : bool
         Also return the one-sided seat acceleration PSD: ``info["seat_psd"]`` (D, S, R, F)
         [(m/s^2)^2/Hz] at ``info["psd_frequency"]`` (F,) [Hz] (Welch for the time method, the
-        exact ``|H|^2 G_q`` on the quadrature nodes otherwise).
+        exact ``|H|^2 G_q`` on the quadrature nodes otherwise). The time method then keeps
+        each system's whole record, however long (it streams otherwise: memory grows with
+        the duration only with ``spectra`` or ``histories``).
     failures : {"raise", "report"}
         Time method: ``raise`` stops at the first system whose step is unstable or whose
         simulation diverges (SimulationError); ``report`` gives such systems NaN responses and
