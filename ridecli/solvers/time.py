@@ -9,6 +9,11 @@ road later (spec section 4).
 
 The state is started at the quasi-static deflection ``K z0 = K_r q(0)``, at rest; the transient
 is discarded before any statistic is accumulated.
+
+A record longer than :data:`BLOCK` samples is integrated block by block (the kernel resumes
+from the previous block's state, giving the bits of one call) and its seat responses are
+accumulated by :class:`ridecli.comfort.SeatStream`, so that memory does not grow with the
+duration unless the histories or the record itself are asked for (docs/model.md).
 """
 
 from __future__ import annotations
