@@ -8,6 +8,7 @@ independent method.
 import json
 
 import numpy as np
+import pytest
 from conftest import ride
 
 
@@ -17,6 +18,7 @@ def _rows(*arguments):
     return json.loads(result.stdout)["rows"][0]
 
 
+@pytest.mark.slow
 def test_a_streamed_long_drive_agrees_with_statlin():
     """600 s (nine blocks) against statlin: within 10 %, which covers statlin's own deviation
     from the nonlinear time method (within 5 %, test_time_domain) and twice the 2.7 % standard

@@ -97,6 +97,7 @@ def _stream(record, blocks):
     return stream.finish()
 
 
+@pytest.mark.slow
 def test_streamed_responses_match_the_whole_record(truck, class_c_road):
     """A 190 s record of 8 designs (three blocks) evaluated by SeatStream against the
     responses of the whole record computed here.
@@ -157,6 +158,7 @@ def _exact_aw_and_error(truck, road, record_seconds):
     return np.sqrt(mean_square), 0.5 * np.sqrt(variance) / mean_square
 
 
+@pytest.mark.slow
 def test_streamed_aw_of_a_long_drive_matches_the_frequency_method(truck, class_c_road):
     """One realisation of 900 s (14 blocks) of the linear model (equivalent dampers),
     streamed, against the exact frequency-domain aw. Tolerance: 4 standard errors of the
@@ -185,6 +187,7 @@ def _peak_bytes(truck, road, duration):
         tracemalloc.stop()
 
 
+@pytest.mark.slow
 def test_memory_does_not_grow_with_the_duration(truck, class_c_road):
     """Peak memory of a 600 s drive within 1.25 times that of a 150 s one (both streamed): it
     would be 4 times if it grew with the duration; the 25 % is the last block's length (the
