@@ -116,6 +116,7 @@ def test_an_unwritable_out_is_refused_before_the_work(tmp_path, where, monkeypat
     assert len(lines) == 1 and lines[0].startswith(f"error: --out {out}: "), result.stderr
 
 
+@pytest.mark.slow
 def test_two_runs_cannot_write_the_same_out_at_once(tmp_path):
     out = tmp_path / "busy"
     process = subprocess.Popen(
@@ -149,6 +150,7 @@ def test_road_out_must_be_a_directory(tmp_path, where):
     assert [path.name for path in tmp_path.iterdir()] == ["file"]  # nothing else was left
 
 
+@pytest.mark.slow
 def test_an_edited_manifest_or_commit_record_cannot_touch_files_outside(tmp_path):
     """The records ride keeps in --out name the files it may replace or remove; an edited one
     (a path outside, a hidden file, the wrong shape, a FIFO) must not make a run delete or

@@ -85,6 +85,7 @@ def test_resume_after_an_interruption_gives_the_uninterrupted_run(tmp_path):
     assert resumed.rows == whole.rows and resumed.evaluations == whole.evaluations
 
 
+@pytest.mark.slow
 def test_ctrl_c_then_resume_on_the_command_line(tmp_path):
     out = tmp_path / "run"
     arguments = [*QUARTER, "--budget", "400", "--population", "20"]
@@ -165,6 +166,7 @@ def test_every_truck_runs_the_default_study(vehicle):
     assert len(document["constraints"]) == 7  # eqs. (24)-(26) of both axles, all kept
 
 
+@pytest.mark.slow
 def test_workers_give_the_serial_run_to_the_bit():
     arguments = [*QUARTER, "--budget", "60", "--population", "20", "--json"]
     serial, parallel = invoke(arguments), invoke([*arguments, "--workers", "2"])

@@ -27,6 +27,7 @@ def band_averages(frequency, density, lower, upper):
 
 @pytest.mark.parametrize("road", [OrnsteinUhlenbeckRoad(SPECTRUM), SpectralRoad(SPECTRUM)],
                          ids=["ou", "spectral"])
+@pytest.mark.slow
 def test_profile_psd_follows_the_iso_8608_line(road):
     """Welch PSD of the generated profiles, averaged over one-third-octave bands 0.05-3
     cycles/m, within 10 % of the ISO line Gq(n0) (n/n0)^-2. The OU spectrum falls below the line
@@ -52,6 +53,7 @@ def test_ou_profile_variance_is_the_analytic_ou_variance():
     assert np.mean(np.var(profiles, axis=1)) == pytest.approx(analytic, rel=0.05)
 
 
+@pytest.mark.slow
 def test_spectral_profile_variance_is_the_band_integral():
     """A random-phase sum over a full period has variance sum A_k^2/2 exactly, a Riemann sum of
     integral Gq(n) dn over [n_min, n_max] with dn = 1/L = 2.5e-5 cycles/m: within 0.5 %."""
