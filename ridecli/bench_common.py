@@ -127,6 +127,11 @@ class BatchCase:
         return self.solver.simulate(self.batch, self.profiles, self.dx,
                                     np.zeros(self.batch.size, dtype=int), self.settings)
 
+    def evaluate(self):
+        """Simulate the batch and compute its responses (a record longer than the kernel's
+        block has its seat statistics accumulated during the simulation)."""
+        return self.solver.responses(self.batch, self.run())
+
     def cpu_seconds(self, repeats):
         """Median CPU time of ``repeats`` simulations [s]."""
         return float(interleaved_cpu_times([self.run], repeats)[0])

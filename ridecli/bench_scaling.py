@@ -3,8 +3,11 @@ the time kernel's CPU time on one core (numba on one thread) against the simulat
 the number of designs and the model's size, each fitted or stated; peak memory against
 duration is :mod:`ridecli.bench_memory`'s.
 
-- duration: 40 designs over 15, 30, 60 and 120 s (transient included), fitted as
-  ``offset + slope T``; linear when every point is within :data:`LINEAR_WITHIN` of the fit;
+- duration: 40 designs over 15, 30, 60 and 120 s (transient included), simulation and
+  responses (a record longer than the kernel's block of 2^16 samples has its seat statistics
+  accumulated during the simulation, a shorter one after it: only the two together compare
+  across durations), fitted as ``offset + slope T``; linear when every point is within
+  :data:`LINEAR_WITHIN` of the fit;
 - designs: 1, 8, 20, 40 and 80 designs of 30 s, fitted as ``overhead + per_design N`` over
   the batches of whole vectors (8 systems and more: the kernel pads a group to a multiple of
   8, and one system alone runs as scalar code, whose cost is stated beside the fit); the
@@ -79,10 +82,10 @@ def _measure(vehicle, road, dx, repeats):
     BatchCase(vehicle, 1, road, dx, 0.02, 0.0).run()  # the kernel loaded
     print("cost against the work asked, one core (CPU time, numba on 1 thread), truck at "
           "60 km/h:")
-    cost = interleaved_cpu_times([BatchCase(vehicle, 40, road, dx, duration).run
+    cost = interleaved_cpu_times([BatchCase(vehicle, 40, road, dx, duration).evaluate
                                   for duration in DURATIONS], repeats)
     by_duration = linear_fit(DURATIONS, cost)
-    print("  against simulated duration (40 designs): "
+    print("  against simulated duration (40 designs, simulation and responses): "
           + ", ".join(f"{d:g} s: {c * 1e3:.0f} ms" for d, c in zip(DURATIONS, cost, strict=True))
           + f"; fit {by_duration.slope * 1e3:.2f} ms per simulated second, "
           f"{by_duration.offset * 1e3:+.1f} ms per call (worst deviation {by_duration.worst:.1%})")

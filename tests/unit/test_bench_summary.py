@@ -58,7 +58,7 @@ def test_every_verdict_of_a_synthetic_run():
         "ride reproduce, warm": "met",  # 10 s = 0.17 B <= B/5
         "ride optimise --algo all": "NOT MET",  # 6 s = 0.10 B > B/12
         "test suite (--suite)": "NOT MET",  # 0.83 B, but it failed
-        "cost against duration, 40 designs, one core": "met",  # 4.5 % within 10 %
+        "cost against duration, 40 designs with responses, one core": "met",  # 4.5 % < 10 %
         "cost against designs (30 s), one core": "NOT MET",  # 20 % off the line
         "throughput against model size, one core": "stated",
         "peak memory, one design, no histories": "NOT MET",  # 112 kB/s >= 1 kB/s
