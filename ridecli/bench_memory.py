@@ -29,33 +29,69 @@ DURATIONS = (60.0, 600.0, 3600.0)
 #: keeps the whole occupant's acceleration (issue 13).
 BOUNDED_BELOW = 1e3
 
-#: The child: its peak after a short drive, then after the measured one [KiB].
-_CHILD = """
+#: The children's measure: this process image's peak resident set [KiB].
+_PEAK = """
 import pathlib, sys
-from ridecli import api
 
-def peak():
+def status(field="VmHWM"):
     return next(int(line.split()[1]) for line in
                 pathlib.Path("/proc/self/status").read_text().splitlines()
-                if line.startswith("VmHWM:"))
+                if line.startswith(field + ":"))
 
+peak = status
+"""
+
+#: The child of the figure: its peak after a short drive, then after the measured one.
+_CHILD = _PEAK + """
+from ridecli import api
 api.simulate(duration=1.0, transient=0.5)
 baseline = peak()
 api.simulate(duration=float(sys.argv[1]), histories=False)
 print(baseline, peak())
 """
 
+#: The child of its parts: the road's profile drawn, then the peak reset to the resident set
+#: (Linux's clear_refs 5) and the design simulated and its responses computed (the
+#: functions the solvers' section times), so that the road's temporaries freed do not hide
+#: the simulation's growth.
+_PARTS_CHILD = _PEAK + """
+from ridecli.bench_common import BatchCase, default_case
+vehicle, road, dx = default_case()
+BatchCase(vehicle, 1, road, dx, 1.0, 0.5).evaluate()
+baseline = peak()
+case = BatchCase(vehicle, 1, road, dx, float(sys.argv[1]))
+drawn = peak()
+pathlib.Path("/proc/self/clear_refs").write_text("5")
+resident = status("VmRSS")
+case.evaluate()
+print(baseline, drawn, resident, peak())
+"""
 
-def peak_growth(duration):
-    """Growth of a new interpreter's peak resident set over one design's drive of
-    ``duration`` [s], in bytes."""
-    run = subprocess.run([sys.executable, "-c", _CHILD, str(duration)], capture_output=True,
+
+def _child_peaks(program, duration, count):
+    """The ``count`` sizes [KiB] a child running ``program`` for a drive of ``duration`` [s]
+    prints last."""
+    run = subprocess.run([sys.executable, "-c", program, str(duration)], capture_output=True,
                          text=True, env=child_environment(), check=False)
     if run.returncode != 0:
         raise SystemExit(f"the memory figure's child ({duration:g} s) failed: "
                          f"{run.stderr[-400:]}")
-    baseline, peak = (int(word) for word in run.stdout.split()[-2:])
+    return [int(word) for word in run.stdout.split()[-count:]]
+
+
+def peak_growth(duration):
+    """Growth of a new interpreter's peak resident set over one design's drive of
+    ``duration`` [s] by the Python API, in bytes."""
+    baseline, peak = _child_peaks(_CHILD, duration, 2)
     return (peak - baseline) * 1024.0  # VmHWM counts kibibytes
+
+
+def part_growths(duration):
+    """Growth of a new interpreter's peak resident set [bytes] while the road profile of a
+    drive of ``duration`` [s] is drawn, and then while one design is simulated over it and
+    its responses computed."""
+    baseline, drawn, resident, peak = _child_peaks(_PARTS_CHILD, duration, 4)
+    return (drawn - baseline) * 1024.0, (peak - resident) * 1024.0
 
 
 def growth_rate(durations, peaks):
@@ -68,11 +104,17 @@ def run():
     """Measure and print the peak memory against duration; returns the figures."""
     peak_growth(6.0)  # the caches warm (a kernel compiled here would be measured)
     peaks = [peak_growth(duration) for duration in DURATIONS]
+    parts = [part_growths(duration) for duration in DURATIONS]
     rate = growth_rate(DURATIONS, peaks)
     print("peak memory of one design against duration (ride simulate's defaults, no "
           "histories; growth of the peak resident set, VmHWM, in a new interpreter): "
           + ", ".join(f"{d:g} s: {p / 1e6:.1f} MB" for d, p in zip(DURATIONS, peaks,
                                                                     strict=True))
           + f"; {rate / 1e3:.1f} kB per simulated second from {DURATIONS[-2]:g} to "
-          f"{DURATIONS[-1]:g} s")
-    return {"peak_bytes": dict(zip(DURATIONS, peaks, strict=True)), "peak_growth_rate": rate}
+          f"{DURATIONS[-1]:g} s. Its parts, in another interpreter: drawing the road "
+          + ", ".join(f"{road / 1e6:.1f}" for road, _ in parts) + " MB, then simulating and "
+          "the responses " + ", ".join(f"{rest / 1e6:.1f}" for _, rest in parts) + " MB")
+    return {"peak_bytes": dict(zip(DURATIONS, peaks, strict=True)), "peak_growth_rate": rate,
+            "peak_road_bytes": dict(zip(DURATIONS, (road for road, _ in parts), strict=True)),
+            "peak_simulation_bytes": dict(zip(DURATIONS, (rest for _, rest in parts),
+                                              strict=True))}

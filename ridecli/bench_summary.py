@@ -95,8 +95,11 @@ def _memory(f):
     from ridecli.bench_memory import BOUNDED_BELOW
 
     peaks = ", ".join(f"{d:g} s {p / 1e6:.0f} MB" for d, p in f["peak_bytes"].items())
+    road, simulation = ("/".join(f"{p / 1e6:.0f}" for p in f[key].values())
+                        for key in ("peak_road_bytes", "peak_simulation_bytes"))
     rate = f["peak_growth_rate"]
-    return f"{peaks}; {rate / 1e3:.1f} kB per simulated s", rate < BOUNDED_BELOW
+    return (f"{peaks}; {rate / 1e3:.1f} kB per simulated s (apart: drawing the road {road} MB, "
+            f"then simulating {simulation} MB)", rate < BOUNDED_BELOW)
 
 
 #: The rows: figure, issue 13's baseline, goal, the figures each needs, and how its value and
@@ -122,13 +125,12 @@ ROWS = (
     ("test suite (--suite)", "214-243 s, 1.3-2.7 B", "<= B", ("baseline", "suite"),
      _share("suite")),
     ("cost against duration, 40 designs with responses, one core", "-", "linear",
-     ("by_duration",),
-     _duration),
+     ("by_duration",), _duration),
     ("cost against designs (30 s), one core", "-", "linear, overhead stated",
      ("by_designs", "one_design_alone", "per_call"), _designs),
     ("throughput against model size, one core", "-", "stated", ("by_model",), _model),
-    ("peak memory, one design, no histories", "-", "bounded", ("peak_bytes",
-                                                              "peak_growth_rate"), _memory),
+    ("peak memory, one design, no histories", "-", "bounded",
+     ("peak_bytes", "peak_growth_rate", "peak_road_bytes", "peak_simulation_bytes"), _memory),
 )
 
 

@@ -41,6 +41,8 @@ def figures():
             "one_design_alone": 0.024, "per_call": 0.0024,
             "by_model": {"quarter car (2 DOF)": 16.8e6, "truck (7 DOF)": 5.2e6},
             "peak_bytes": {60.0: 8e6, 600.0: 25e6, 3600.0: 361e6},
+            "peak_road_bytes": {60.0: 1e6, 600.0: 20e6, 3600.0: 140e6},
+            "peak_simulation_bytes": {60.0: 3e6, 600.0: 0.0, 3600.0: 18e6},
             "peak_growth_rate": 112e3}
 
 
@@ -67,6 +69,9 @@ def test_every_verdict_of_a_synthetic_run():
     assert rows["test suite (--suite)"].now == "50.0 s = 0.83 B, FAILED"
     assert rows["one 60 s nonlinear run"].now == "50.0 ms, 1200x"
     assert rows["ride reproduce, warm"].issue == "38-58 s, 0.44 B"
+    assert rows["peak memory, one design, no histories"].now == (
+        "60 s 8 MB, 600 s 25 MB, 3600 s 361 MB; 112.0 kB per simulated s (apart: drawing the "
+        "road 1/20/140 MB, then simulating 3/0/18 MB)")
 
 
 def test_figures_not_measured_are_said_so_in_the_markdown_table():
