@@ -130,7 +130,13 @@ def integrate_spectrum(density, nodes, weights, f_high):
         slope = np.log(last / before) / np.log(nodes[-1] / nodes[-2])
         at_edge = last * (f_high / nodes[-1]) ** slope
         tail = np.where((slope < -1) & (last > 0), at_edge * f_high / (-slope - 1), 0.0)
-    return total + np.nan_to_num(tail)
+    # np.nan_to_num's values (NaN -> 0, +-inf -> +-the largest float) without its Python
+    # overhead, which was a tenth of a one-design statlin evaluation
+    return total + np.clip(np.where(np.isnan(tail), 0.0, tail), -_LARGEST, _LARGEST)
+
+
+#: The largest finite float, which :func:`integrate_spectrum` puts for an infinite tail.
+_LARGEST = np.finfo(float).max
 
 
 @dataclass
@@ -163,7 +169,12 @@ class LinearSolution:
 
     def variance(self, transfer):
         """Variance of a response with transfer function ``transfer`` (B, nf)."""
-        density = np.abs(transfer) ** 2 * self.road_psd
+        return self.variances(transfer[None])[0]
+
+    def variances(self, transfers):
+        """Variances of K responses at once, (K, B), from their transfer functions stacked
+        (K, B, nf): each row integrated alike, as :meth:`variance` integrates it alone."""
+        density = np.abs(transfers) ** 2 * self.road_psd
         return integrate_spectrum(density, self.frequency, self.weights, self.f_high)
 
 
@@ -266,28 +277,32 @@ def responses(batch, solution, duration, mean_deflection=None):
     """
     from scipy import special
 
-    f = solution.frequency
     acceleration = solution.occupant_acceleration
-    out = {
-        "aw_seat": np.sqrt(solution.variance(acceleration * paper_weighting(f))),
-        "aw_seat_wk": np.sqrt(solution.variance(acceleration * wk_weighting(f))),
-        "seat_rms": np.sqrt(solution.variance(acceleration)),
-    }
+    paper, wk = weightings(solution.frequency)
+    suspension = list(batch.suspension.items())
+    tyre_links = [link for link, _ in batch.tyres]
+    # every variance in one integration (K, B, nf): the seat's three, the working spaces',
+    # the tyre forces'
+    transfers = np.concatenate((
+        np.stack((acceleration * paper, acceleration * wk, acceleration)),
+        np.moveaxis(solution.deflection[:, :, [link for _, link in suspension]], 2, 0),
+        np.moveaxis(batch.stiffness[:, tyre_links, None]
+                    * solution.deflection[:, :, tyre_links].transpose(0, 2, 1), 1, 0)))
+    sigma = np.sqrt(solution.variances(transfers))
+    out = {"aw_seat": sigma[0], "aw_seat_wk": sigma[1], "seat_rms": sigma[2]}
     # Gaussian a_w: E[a^4] = 3 sigma^4, so VDV = (3 sigma^4 T)^(1/4) (ISO 2631-1 clause 6.3.2)
     out["vdv"] = (3.0 * out["aw_seat_wk"] ** 4 * duration) ** 0.25
     out["crest_factor"] = np.full(batch.size, np.nan)
     mean = np.zeros(batch.geometry.shape[:2]) if mean_deflection is None else mean_deflection
-    for name, link in batch.suspension.items():
-        sigma = np.sqrt(solution.variance(solution.deflection[:, :, link]))
+    for row, (name, link) in enumerate(suspension, start=3):
         offset = mean[:, link]
-        out[f"sws_{name}"] = 1e3 * np.sqrt(sigma**2 + offset**2)
+        out[f"sws_{name}"] = 1e3 * np.sqrt(sigma[row] ** 2 + offset**2)
         out[f"sws_{name}_mean"] = 1e3 * offset
     ratios = {}
-    for column, (link, axle) in enumerate(batch.tyres):
-        force = batch.stiffness[:, link, None] * solution.deflection[:, :, link]
-        ratios.setdefault(axle, []).append(
-            np.sqrt(solution.variance(force)) / batch.wheel_load[:, column]
-        )
+    first_tyre = 3 + len(suspension)
+    for column, (_, axle) in enumerate(batch.tyres):
+        ratios.setdefault(axle, []).append(sigma[first_tyre + column]
+                                           / batch.wheel_load[:, column])
     for axle, values in ratios.items():
         out[f"dtl_{axle}"] = np.max(values, axis=0)
     # Gaussian tyre force: P(F_dyn > W) = Q(1/DTL); the worst tyre's fraction of time
@@ -295,3 +310,24 @@ def responses(batch, solution, duration, mean_deflection=None):
     with np.errstate(divide="ignore"):  # no excitation (a flat road): DTL 0, no lift-off
         out["lift_off"] = special.ndtr(-1.0 / worst)
     return out
+
+
+#: Weightings at recent quadrature nodes: node bytes -> (paper, Wk), at most _CACHED of them.
+_WEIGHTINGS = {}
+_CACHED = 8
+
+
+def weightings(frequency):
+    """The paper's weighting (eq. 17) and ISO 2631-1's Wk (Annex A.2) at ``frequency`` [Hz],
+    (nf,) each [-]; remembered for the last few node sets (an optimisation evaluates every
+    design on the same nodes)."""
+    key = frequency.tobytes()
+    found = _WEIGHTINGS.get(key)
+    if found is None:
+        if len(_WEIGHTINGS) >= _CACHED:
+            _WEIGHTINGS.clear()
+        found = (paper_weighting(frequency), wk_weighting(frequency))
+        for values in found:
+            values.flags.writeable = False  # shared by every caller
+        _WEIGHTINGS[key] = found
+    return found
