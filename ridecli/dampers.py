@@ -29,13 +29,6 @@ KERNEL_TABLE = 1
 _SQRT_PI = np.sqrt(np.pi)
 
 
-def _upper_gamma(a, x):
-    """Non-regularised upper incomplete gamma function Gamma(a, x) for a > 0."""
-    from scipy import special
-
-    return special.gamma(a) * special.gammaincc(a, x)
-
-
 @dataclass(frozen=True)
 class LinearDamper:
     """Viscous damper ``F = c v``.
@@ -178,27 +171,64 @@ def power_law_linearisation(c1, c2, c3, v_bleed, sigma):
     (ndarray, ndarray)
         ``E[dF/dv]`` [N s/m] and ``E[F]`` [N].
     """
-    from scipy import special
+    return PowerLaws(c1, c2, c3, v_bleed).linearise(sigma)
 
-    sigma = np.asarray(sigma, dtype=float)
-    c3, vb = np.asarray(c3, dtype=float), np.asarray(v_bleed, dtype=float)
-    bleed = vb > 0.0
-    # no motion (sigma -> 0, e.g. a flat road): inside the bleed band, E[p'] = v_bleed^(c3-1)
-    # and E[p] = 0; below 1e-150 m/s 2 sigma^2 would underflow, so the limit is used there
-    still = sigma < 1e-150
-    sigma = np.where(bleed, np.where(still, 1.0, sigma), np.maximum(sigma, 1e-150))
-    tb = vb**2 / (2.0 * sigma**2)
-    two_var = 2.0 * sigma**2
-    slope = c3 * two_var ** ((c3 - 1.0) / 2.0) * _upper_gamma(c3 / 2.0, tb) / _SQRT_PI
-    mean_profile = two_var ** (c3 / 2.0) * _upper_gamma((c3 + 1.0) / 2.0, tb) / _SQRT_PI
-    with np.errstate(divide="ignore", invalid="ignore"):  # 0^(c3-1) of a law without bleed
-        band = vb ** (c3 - 1.0)
-        slope = slope + np.where(bleed, band * special.erf(np.sqrt(tb)), 0.0)
-        mean_profile = mean_profile + np.where(
-            bleed, band * np.sqrt(2.0 / np.pi) * sigma * (-np.expm1(-tb)), 0.0)
-    slope = np.where(still & bleed, band, slope)
-    mean_profile = np.where(still & bleed, 0.0, mean_profile)
-    return c1 * c2 * slope, c1 * mean_profile
+
+class PowerLaws:
+    """Power laws (arrays of parameters) prepared for :meth:`linearise` at many RMS velocities:
+    what does not depend on the velocity (the gamma functions of the exponents, the bleed
+    band's slope) computed once, for the iterations of a statistical linearisation.
+
+    Parameters
+    ----------
+    c1, c2, c3, v_bleed : float or ndarray
+        As :func:`power_law_linearisation`'s [N/(m/s)^c3], [-], [-], [m/s].
+    """
+
+    def __init__(self, c1, c2, c3, v_bleed):
+        from scipy import special
+
+        c1, c2 = np.asarray(c1, dtype=float), np.asarray(c2, dtype=float)
+        c3, vb = np.asarray(c3, dtype=float), np.asarray(v_bleed, dtype=float)
+        self.c1, self.gain, self.c3 = c1, c1 * c2, c3
+        self.bleed = vb > 0.0
+        self.any_bleed = bool(np.any(self.bleed))
+        self.bleed_squared = vb**2
+        self.slope_exponent, self.mean_exponent = (c3 - 1.0) / 2.0, c3 / 2.0
+        # Gamma(a, x) = Gamma(a) Q(a, x): the first factor per law, the second per velocity
+        self.slope_order, self.mean_order = c3 / 2.0, (c3 + 1.0) / 2.0
+        self.slope_gamma = special.gamma(self.slope_order)
+        self.mean_gamma = special.gamma(self.mean_order)
+        with np.errstate(divide="ignore", invalid="ignore"):  # 0^(c3-1) of a law without bleed
+            self.band = vb ** (c3 - 1.0)
+
+    def linearise(self, sigma):
+        """``E[dF/dv]`` [N s/m] and ``E[F]`` [N] of each law at RMS velocity ``sigma`` [m/s]
+        (broadcast with the laws' arrays); see :meth:`PowerLawDamper.gaussian_linearisation`.
+        """
+        from scipy import special
+
+        sigma = np.asarray(sigma, dtype=float)
+        # no motion (sigma -> 0, e.g. a flat road): inside the bleed band, E[p'] =
+        # v_bleed^(c3-1) and E[p] = 0; below 1e-150 m/s 2 sigma^2 would underflow, so the
+        # limit is used there
+        still = sigma < 1e-150
+        sigma = np.where(self.bleed, np.where(still, 1.0, sigma), np.maximum(sigma, 1e-150))
+        two_var = 2.0 * sigma**2
+        tb = self.bleed_squared / two_var
+        slope = (self.c3 * two_var ** self.slope_exponent
+                 * (self.slope_gamma * special.gammaincc(self.slope_order, tb)) / _SQRT_PI)
+        mean_profile = (two_var ** self.mean_exponent
+                        * (self.mean_gamma * special.gammaincc(self.mean_order, tb)) / _SQRT_PI)
+        if self.any_bleed:  # (without bleed these terms are zero and change nothing)
+            band, bleed = self.band, self.bleed
+            with np.errstate(invalid="ignore"):  # inf * 0 of a law without bleed, not taken
+                slope = slope + np.where(bleed, band * special.erf(np.sqrt(tb)), 0.0)
+                mean_profile = mean_profile + np.where(
+                    bleed, band * np.sqrt(2.0 / np.pi) * sigma * (-np.expm1(-tb)), 0.0)
+            slope = np.where(still & bleed, band, slope)
+            mean_profile = np.where(still & bleed, 0.0, mean_profile)
+        return self.gain * slope, self.c1 * mean_profile
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ridecli.dampers import PowerLawDamper, power_law_linearisation
+from ridecli.dampers import PowerLawDamper, PowerLaws
 from ridecli.errors import SimulationError
 from ridecli.solvers import frequency, low_rank
 
@@ -45,13 +45,13 @@ class StatlinSettings:
 
 
 def _power_laws(batch):
-    """The parameters ``c1, c2, c3, v_bleed`` (each (B, m)) of a batch whose nonlinear
-    dampers are all power laws, else None."""
+    """The batch's nonlinear dampers as one :class:`~ridecli.dampers.PowerLaws` of (B, m)
+    parameters when they are all power laws, else None."""
     if not all(isinstance(law, PowerLawDamper) for laws in batch.laws for law in laws):
         return None
     values = np.array([[(law.c1, law.c2, law.c3, law.v_bleed) for law in laws]
                        for laws in batch.laws], dtype=float).reshape(batch.size, -1, 4)
-    return tuple(np.moveaxis(values, 2, 0))
+    return PowerLaws(*np.moveaxis(values, 2, 0))
 
 
 def _linearise(batch, sigma, power_laws=None):
@@ -61,7 +61,7 @@ def _linearise(batch, sigma, power_laws=None):
     same arithmetic as each law's own, elementwise).
     """
     if power_laws is not None:
-        return power_law_linearisation(*power_laws, sigma)
+        return power_laws.linearise(sigma)
     c_eq = np.empty(sigma.shape)
     mean = np.empty(sigma.shape)
     for b, laws in enumerate(batch.laws):
@@ -94,7 +94,8 @@ def _secant_step(previous, current):
     step = x - x_old
     with np.errstate(divide="ignore", invalid="ignore"):
         slope = np.where(np.abs(step) > 1e-14, (g - g_old) / step, 0.0)
-    slope = np.clip(np.nan_to_num(slope), -0.9, 0.9)
+    # np.nan_to_num's NaN -> 0 (an infinite slope is clipped alike), without its overhead
+    slope = np.clip(np.where(np.isnan(slope), 0.0, slope), -0.9, 0.9)
     return x + (g - x) / (1.0 - slope)
 
 
