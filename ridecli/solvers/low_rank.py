@@ -93,18 +93,32 @@ def well_conditioned(condition):
     return condition < MAX_CONDITION
 
 
-def _pole_sums(resolvent, first, second):
-    """``sum_k first[i, k] resolvent[f, k] second[k, j]`` per system, (B, nf, J, I), the
-    short axis ``J`` before ``I``.
+def _pole_sums(resolvent, first, seconds):
+    """``sum_k first[i, k] resolvent[f, k] second[k, j]`` for each of ``seconds``, per system:
+    a list of (B, nf, J_s, I), the short axis ``J_s`` before ``I``.
 
     One matrix product of the resolvent per system (never mixing systems, so that a system's
     values do not depend on its batch).
     """
     size, poles = resolvent.shape[0], resolvent.shape[2]
-    rows, columns = first.shape[1], second.shape[2]
-    # a C-ordered operand: numpy's matmul leaves BLAS for its own loops (much slower) on others
-    outer = np.ascontiguousarray(second[:, :, :, None] * first.transpose(0, 2, 1)[:, :, None, :])
-    return (resolvent @ outer.reshape(size, poles, -1)).reshape(size, -1, columns, rows)
+    rows = first.shape[1]
+    columns = [second.shape[2] for second in seconds]
+    # C-ordered operands: numpy's matmul leaves BLAS for its own loops (much slower) on others
+    outer = np.empty((size, poles, sum(columns), rows), dtype=complex)
+    for second, end in zip(seconds, np.cumsum(columns), strict=True):
+        outer[:, :, end - second.shape[2]:end, :] = (second[:, :, :, None]
+                                                      * first.transpose(0, 2, 1)[:, :, None, :])
+    product = (resolvent @ outer.reshape(size, poles, -1)).reshape(size, -1, sum(columns), rows)
+    return np.split(product, np.cumsum(columns)[:-1], axis=2)
+
+
+def _combine(terms, weights):
+    """``sum_c terms[:, :, c, :] weights[:, :, c]``, (B, nf, I), as a short loop over ``c``
+    (numpy's reduction over a short axis is many times slower)."""
+    total = terms[:, :, 0, :] * weights[:, :, 0, None]
+    for column in range(1, terms.shape[2]):
+        total += terms[:, :, column, :] * weights[:, :, column, None]
+    return total
 
 
 class LowRankSolver:
@@ -133,12 +147,12 @@ class LowRankSolver:
         self.frequency, self.weights = nodes
         size, n = batch.mass.shape
         m, r = len(links), batch.delays.shape[1]
-        # the largest arrays: the (B, nf, 2n) resolvent and start modal amplitudes, the
-        # (B, nf, n, 2r + m) products of the solution, its (B, nf, n + L + r) responses and the
-        # (m, m, B, nf) update, 16 bytes each entry, doubled for temporaries
+        # the largest arrays: the (B, nf, 2n) resolvent, the (B, nf, n, 2r + m) pole sums of
+        # the solution, its (B, nf, n + L + r) responses and the (m, m, B, nf) update, 16 bytes
+        # each entry, doubled for temporaries
         budget.check_memory(
             "the frequency solution",
-            32.0 * size * self.frequency.size * (n * (5 + 2 * r + m) + batch.geometry.shape[1]
+            32.0 * size * self.frequency.size * (n * (3 + 2 * r + m) + batch.geometry.shape[1]
                                                  + r + m * m),
             f"{size} systems x {self.frequency.size} frequencies x {n} coordinates",
             "use fewer speeds or designs per run")
@@ -148,23 +162,22 @@ class LowRankSolver:
         self.phase = frequency.delay_phase(self.omega, batch.delays)  # e(w), (B, nf, r)
         # the road inputs' displacements and rates, (B, nf, 2r), and what they force in the
         # modes, V^-1_v M^-1 [K_r, C_r], (B, 2n, 2r)
-        inputs = np.concatenate((self.phase, 1j * self.omega[None, :, None] * self.phase),
-                                axis=-1)
-        modal_inputs = left @ np.concatenate((road_stiffness, road_damping), axis=-1)
-        # 1 / (i w - lambda_k): the start model's poles at each frequency, (B, nf, 2n); every
-        # response is a matrix product of it (never einsum: 10-20 times slower on complex
-        # arrays)
+        self.inputs = np.concatenate((self.phase, 1j * self.omega[None, :, None] * self.phase),
+                                     axis=-1)
+        self.modal_inputs = left @ np.concatenate((road_stiffness, road_damping), axis=-1)
+        # 1 / (i w - lambda_k): the start model's poles at each frequency, (B, nf, 2n); it is
+        # the one array of that size: every response is one matrix product of it (never
+        # einsum: 10-20 times slower on complex arrays)
         self.resolvent = 1.0 / (1j * self.omega[None, :, None] - poles[:, None, :])
-        # the start model's modal amplitudes, diag(1 / (i w - lambda)) V^-1_v M^-1 r_0
-        self.start_modal = self.resolvent * (inputs @ modal_inputs.transpose(0, 2, 1))
         links_geometry = batch.geometry[:, links, :]  # U^T, (B, m, n)
         self.right = right
         self.link_forcing = left @ links_geometry.transpose(0, 2, 1)  # V^-1_v M^-1 U, (B, 2n, m)
         link_modes = links_geometry @ right  # U^T V_z, (B, m, 2n)
         # a = U^T z_0 and S = U^T D_0^-1 U, stored unknown-first, (m, B, nf) and
         # (m, m, B, nf): each component contiguous over the systems and frequencies
-        self.start_deflection = _components(self.start_modal @ link_modes.transpose(0, 2, 1))
-        compliance = _pole_sums(self.resolvent, link_modes, self.link_forcing)
+        through_inputs, compliance = _pole_sums(self.resolvent, link_modes,
+                                                (self.modal_inputs, self.link_forcing))
+        self.start_deflection = _components(_combine(through_inputs, self.inputs))
         self.compliance = np.ascontiguousarray(compliance.transpose(3, 2, 0, 1))  # S[j, l]
         # b, None when no nonlinear link meets the road (the suspensions: b = 0)
         self.link_road = (_components(self.phase @ batch.road_selection[:, links, :]
@@ -213,9 +226,9 @@ class LowRankSolver:
         correction = (update * deflection).transpose(1, 2, 0)  # W (X - b), (B, nf, m)
         # modal amplitudes, then coordinates: products of at most 2n columns (OpenBLAS
         # threads wider ones, which a loaded host pays for many times over)
-        modal = self.start_modal - self.resolvent * (correction
-                                                     @ self.link_forcing.transpose(0, 2, 1))
-        coordinates = modal @ self.right.transpose(0, 2, 1)
+        forcing = (self.inputs @ self.modal_inputs.transpose(0, 2, 1)
+                   - correction @ self.link_forcing.transpose(0, 2, 1))
+        coordinates = (self.resolvent * forcing) @ self.right.transpose(0, 2, 1)
         return frequency.linear_solution(self.batch, self.frequency, self.weights,
                                          coordinates, self.phase, self.road_psd, self.f_high)
 
