@@ -14,6 +14,8 @@ This module is numeric: it imports no config or CLI code.
 
 from __future__ import annotations
 
+import time
+
 from ridecli.errors import SimulationError
 
 #: Fraction of the available memory a run may plan to use [-].
@@ -26,8 +28,25 @@ MEMORY_CAP = 8 * 2**30
 MAX_SYSTEM_STEPS = 1e12
 
 
+#: How long a reading of the available memory is reused [s]: an optimisation checks its
+#: budget at every evaluation, thousands a second, and each reading took about 10 us.
+READING_LIFETIME = 1.0
+
+#: The last reading: (time.monotonic() when read [s], bytes or None).
+_last_reading = [-float("inf"), None]
+
+
 def available_memory():
-    """Available memory from ``/proc/meminfo`` [bytes], or None where it cannot be read."""
+    """Available memory from ``/proc/meminfo`` [bytes], or None where it cannot be read; read
+    again once the last reading is :data:`READING_LIFETIME` old."""
+    now = time.monotonic()
+    if now - _last_reading[0] >= READING_LIFETIME:
+        _last_reading[:] = [now, _read_available()]
+    return _last_reading[1]
+
+
+def _read_available():
+    """``MemAvailable`` of ``/proc/meminfo`` [bytes], or None where it cannot be read."""
     try:
         with open("/proc/meminfo") as handle:
             for line in handle:

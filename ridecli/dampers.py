@@ -192,7 +192,7 @@ class PowerLaws:
         c3, vb = np.asarray(c3, dtype=float), np.asarray(v_bleed, dtype=float)
         self.c1, self.gain, self.c3 = c1, c1 * c2, c3
         self.bleed = vb > 0.0
-        self.any_bleed = bool(np.any(self.bleed))
+        self.any_bleed, self.all_bleed = bool(np.any(self.bleed)), bool(np.all(self.bleed))
         self.bleed_squared = vb**2
         self.slope_exponent, self.mean_exponent = (c3 - 1.0) / 2.0, c3 / 2.0
         # Gamma(a, x) = Gamma(a) Q(a, x): the first factor per law, the second per velocity
@@ -201,6 +201,7 @@ class PowerLaws:
         self.mean_gamma = special.gamma(self.mean_order)
         with np.errstate(divide="ignore", invalid="ignore"):  # 0^(c3-1) of a law without bleed
             self.band = vb ** (c3 - 1.0)
+            self.band_mean = self.band * np.sqrt(2.0 / np.pi)
 
     def linearise(self, sigma):
         """``E[dF/dv]`` [N s/m] and ``E[F]`` [N] of each law at RMS velocity ``sigma`` [m/s]
@@ -211,23 +212,30 @@ class PowerLaws:
         sigma = np.asarray(sigma, dtype=float)
         # no motion (sigma -> 0, e.g. a flat road): inside the bleed band, E[p'] =
         # v_bleed^(c3-1) and E[p] = 0; below 1e-150 m/s 2 sigma^2 would underflow, so the
-        # limit is used there
+        # limit is used there (the usual case, no law still, skips these steps: they change
+        # nothing then)
         still = sigma < 1e-150
-        sigma = np.where(self.bleed, np.where(still, 1.0, sigma), np.maximum(sigma, 1e-150))
+        any_still = bool(np.any(still))
+        if any_still:
+            sigma = np.where(self.bleed, np.where(still, 1.0, sigma), np.maximum(sigma, 1e-150))
         two_var = 2.0 * sigma**2
         tb = self.bleed_squared / two_var
         slope = (self.c3 * two_var ** self.slope_exponent
                  * (self.slope_gamma * special.gammaincc(self.slope_order, tb)) / _SQRT_PI)
         mean_profile = (two_var ** self.mean_exponent
                         * (self.mean_gamma * special.gammaincc(self.mean_order, tb)) / _SQRT_PI)
-        if self.any_bleed:  # (without bleed these terms are zero and change nothing)
-            band, bleed = self.band, self.bleed
+        if self.all_bleed:
+            slope = slope + self.band * special.erf(np.sqrt(tb))
+            mean_profile = mean_profile + self.band_mean * sigma * (-np.expm1(-tb))
+        elif self.any_bleed:  # (without bleed these terms are zero and change nothing)
+            bleed = self.bleed
             with np.errstate(invalid="ignore"):  # inf * 0 of a law without bleed, not taken
-                slope = slope + np.where(bleed, band * special.erf(np.sqrt(tb)), 0.0)
+                slope = slope + np.where(bleed, self.band * special.erf(np.sqrt(tb)), 0.0)
                 mean_profile = mean_profile + np.where(
-                    bleed, band * np.sqrt(2.0 / np.pi) * sigma * (-np.expm1(-tb)), 0.0)
-            slope = np.where(still & bleed, band, slope)
-            mean_profile = np.where(still & bleed, 0.0, mean_profile)
+                    bleed, self.band_mean * sigma * (-np.expm1(-tb)), 0.0)
+        if any_still and self.any_bleed:
+            slope = np.where(still & self.bleed, self.band, slope)
+            mean_profile = np.where(still & self.bleed, 0.0, mean_profile)
         return self.gain * slope, self.c1 * mean_profile
 
 

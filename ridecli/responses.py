@@ -309,7 +309,8 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
 
     batch = build_batch(vehicles, settings.speeds, settings.damping, assemblies)
     info = {"realisations": 1}
-    linear_damping = statlin.start_coefficients(batch)  # nonlinear links as statlin starts
+    start = statlin.starting_point(batch)
+    linear_damping = start.damping  # nonlinear links as statlin starts
     start_modes = low_rank.modes(batch, linear_damping) if batch.nonlinear else None
     stability.check_damped(batch, linear_damping, batch.link_names,
                            None if start_modes is None else start_modes[:2])
@@ -320,7 +321,7 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
             values = frequency.responses(batch, solution, duration)
         else:
             solution, details = statlin.solve(batch, road, nodes=nodes,
-                                              start_modes=start_modes)
+                                              start_modes=start_modes, start=start)
             values = frequency.responses(batch, solution, duration,
                                          details["mean_deflection"])
             info["c_eq"] = details["c_eq"].reshape(designs, speeds, -1)

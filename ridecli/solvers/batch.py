@@ -87,6 +87,11 @@ class SystemBatch:
                 fields[name] = value
         return SystemBatch(**fields)
 
+    def stiffness_matrix(self):
+        """``K = G^T diag(k) G`` stacked over the batch, (B, n, n) [N/m]."""
+        g = self.geometry
+        return np.swapaxes(g, 1, 2) @ (self.stiffness[:, :, None] * g)
+
     def matrices(self, damping=None):
         """Return ``K, C, K_r, C_r`` stacked over the batch.
 
@@ -98,7 +103,7 @@ class SystemBatch:
         c = self.damping if damping is None else damping
         g, e, k = self.geometry, self.road_selection, self.stiffness
         gt = np.swapaxes(g, 1, 2)
-        stiffness = gt @ (k[:, :, None] * g)
+        stiffness = self.stiffness_matrix()
         damping_matrix = gt @ (c[:, :, None] * g)
         road_stiffness = gt @ (k[:, :, None] * e)
         road_damping = gt @ (c[:, :, None] * e)

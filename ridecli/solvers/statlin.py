@@ -70,14 +70,42 @@ def _linearise(batch, sigma, power_laws=None):
     return c_eq, mean
 
 
+@dataclass(frozen=True)
+class Start:
+    """Where the iteration of a batch starts (:func:`starting_point`).
+
+    Attributes
+    ----------
+    damping : ndarray (B, L)
+        Link damping, each nonlinear damper at its ``c_eq`` for :data:`START_VELOCITY`
+        [N s/m].
+    c_eq, mean_force : ndarray (B, m)
+        The nonlinear dampers' coefficients and mean forces there [N s/m], [N].
+    power_laws : PowerLaws or None
+        The batch's laws when all are power laws (:func:`_power_laws`).
+    """
+
+    damping: np.ndarray
+    c_eq: np.ndarray
+    mean_force: np.ndarray
+    power_laws: object
+
+
+def starting_point(batch):
+    """The :class:`Start` of a batch's iteration."""
+    damping = batch.damping.copy()
+    links = list(batch.nonlinear)
+    power_laws = _power_laws(batch)
+    c_eq, mean_force = _linearise(batch, np.full((batch.size, len(links)), START_VELOCITY),
+                                  power_laws)
+    damping[:, links] = c_eq
+    return Start(damping, c_eq, mean_force, power_laws)
+
+
 def start_coefficients(batch):
     """The link damping of the iteration's start, (B, L) [N s/m]: the batch's linear damping,
     each nonlinear damper at its ``c_eq`` for an RMS velocity of :data:`START_VELOCITY`."""
-    damping = batch.damping.copy()
-    links = list(batch.nonlinear)
-    damping[:, links] = _linearise(batch, np.full((batch.size, len(links)), START_VELOCITY),
-                                   _power_laws(batch))[0]
-    return damping
+    return starting_point(batch).damping
 
 
 def _secant_step(previous, current):
@@ -99,7 +127,7 @@ def _secant_step(previous, current):
     return x + (g - x) / (1.0 - slope)
 
 
-def solve(batch, road, settings=StatlinSettings(), nodes=None, start_modes=None):
+def solve(batch, road, settings=StatlinSettings(), nodes=None, start_modes=None, start=None):
     """Statistically linearised stationary solution of every system of a batch.
 
     Each system iterates until its own coefficients have converged and is then frozen, so a
@@ -118,6 +146,8 @@ def solve(batch, road, settings=StatlinSettings(), nodes=None, start_modes=None)
     start_modes : tuple, optional
         ``low_rank.modes`` of the batch with :func:`start_coefficients`, when already
         computed.
+    start : Start, optional
+        :func:`starting_point` of the batch, when already made.
 
     Returns
     -------
@@ -127,12 +157,10 @@ def solve(batch, road, settings=StatlinSettings(), nodes=None, start_modes=None)
         ``mean_deflection`` (B, L) [m], ``iterations`` (the most any system needed).
     """
     links = list(batch.nonlinear)
-    damping = batch.damping.copy()
-    power_laws = _power_laws(batch)
     # initial guess: the coefficients at a typical suspension velocity of 0.1 m/s RMS
-    c_eq, mean_force = _linearise(batch, np.full((batch.size, len(links)), START_VELOCITY),
-                                  power_laws)
-    damping[:, links] = c_eq
+    start = starting_point(batch) if start is None else start
+    damping, c_eq, mean_force, power_laws = (start.damping, start.c_eq, start.mean_force,
+                                             start.power_laws)
     if nodes is None:
         nodes = frequency.batch_quadrature(batch, damping, settings.grid)
     if not links:
@@ -183,7 +211,7 @@ def static_offset(batch, mean_force):
     ``K z_bar = -G_nl^T F_bar`` (the damper force pulls the upper point down in extension).
     """
     links = list(batch.nonlinear)
-    stiffness = batch.matrices()[0]
+    stiffness = batch.stiffness_matrix()
     load = -np.einsum("bjn,bj->bn", batch.geometry[:, links, :], mean_force)
     offset = np.linalg.solve(stiffness, load[..., None])[..., 0]
     return np.einsum("bln,bn->bl", batch.geometry, offset)
