@@ -92,6 +92,20 @@ class SystemBatch:
         g = self.geometry
         return np.swapaxes(g, 1, 2) @ (self.stiffness[:, :, None] * g)
 
+    def damping_matrix(self, damping=None):
+        """``C = G^T diag(c) G`` stacked over the batch, (B, n, n) [N s/m], with the link
+        damping ``damping`` (B, L) replacing :attr:`damping` when given [N s/m]."""
+        c = self.damping if damping is None else damping
+        g = self.geometry
+        return np.swapaxes(g, 1, 2) @ (c[:, :, None] * g)
+
+    def road_matrices(self, damping=None):
+        """``K_r = G^T diag(k) E`` and ``C_r = G^T diag(c) E`` stacked over the batch,
+        (B, n, r) each [N/m], [N s/m]; ``damping`` as :meth:`damping_matrix`'s."""
+        c = self.damping if damping is None else damping
+        gt, e = np.swapaxes(self.geometry, 1, 2), self.road_selection
+        return gt @ (self.stiffness[:, :, None] * e), gt @ (c[:, :, None] * e)
+
     def matrices(self, damping=None):
         """Return ``K, C, K_r, C_r`` stacked over the batch.
 
@@ -100,14 +114,8 @@ class SystemBatch:
         damping : ndarray (B, L), optional
             Link damping replacing :attr:`damping` (statistical linearisation) [N s/m].
         """
-        c = self.damping if damping is None else damping
-        g, e, k = self.geometry, self.road_selection, self.stiffness
-        gt = np.swapaxes(g, 1, 2)
-        stiffness = self.stiffness_matrix()
-        damping_matrix = gt @ (c[:, :, None] * g)
-        road_stiffness = gt @ (k[:, :, None] * e)
-        road_damping = gt @ (c[:, :, None] * e)
-        return stiffness, damping_matrix, road_stiffness, road_damping
+        return (self.stiffness_matrix(), self.damping_matrix(damping),
+                *self.road_matrices(damping))
 
 
 def build_batch(vehicles, speeds, damping="nonlinear", assemblies=None):

@@ -63,9 +63,9 @@ def modes(batch, damping):
     condition : ndarray (B,)
         Frobenius condition number of each system's eigenvector matrix [-].
     """
-    stiffness, damping_matrix = batch.matrices(damping)[:2]
     n = batch.mass.shape[1]
-    poles, vectors = np.linalg.eig(state_matrices(batch.mass, stiffness, damping_matrix))
+    poles, vectors = np.linalg.eig(state_matrices(batch.mass, batch.stiffness_matrix(),
+                                                  batch.damping_matrix(damping)))
     inverse = inverse_or_nan(vectors)
     condition = (np.linalg.norm(vectors, axis=(1, 2)) * np.linalg.norm(inverse, axis=(1, 2)))
     condition = np.where(np.isfinite(condition), condition, np.inf)
@@ -157,7 +157,7 @@ class LowRankSolver:
             f"{size} systems x {self.frequency.size} frequencies x {n} coordinates",
             "use fewer speeds or designs per run")
         poles, right, left, _ = start_modes if start_modes is not None else modes(batch, damping)
-        road_stiffness, road_damping = batch.matrices(damping)[2:]
+        road_stiffness, road_damping = batch.road_matrices(damping)
         self.omega = 2 * np.pi * self.frequency
         self.phase = frequency.delay_phase(self.omega, batch.delays)  # e(w), (B, nf, r)
         # the road inputs' displacements and rates, (B, nf, 2r), and what they force in the
@@ -258,8 +258,11 @@ def solve_components(matrix, rhs):
         return rhs / matrix[0]
     if size == 2:
         determinant = matrix[0, 0] * matrix[1, 1] - matrix[0, 1] * matrix[1, 0]
-        return np.stack((rhs[0] * matrix[1, 1] - matrix[0, 1] * rhs[1],
-                         matrix[0, 0] * rhs[1] - matrix[1, 0] * rhs[0])) / determinant
+        found = np.empty(rhs.shape, dtype=np.result_type(matrix, rhs))
+        found[0] = rhs[0] * matrix[1, 1] - matrix[0, 1] * rhs[1]
+        found[1] = matrix[0, 0] * rhs[1] - matrix[1, 0] * rhs[0]
+        found /= determinant
+        return found
     stacked = np.moveaxis(matrix, (0, 1), (-2, -1))
     return np.moveaxis(np.linalg.solve(stacked, np.moveaxis(rhs, 0, -1)[..., None])[..., 0],
                        -1, 0)
