@@ -124,7 +124,10 @@ class Evaluation:
 
     def mean(self, key):
         """Mean over realisations, (D, S)."""
-        return np.mean(self.samples[key], axis=2)
+        values = self.samples[key]
+        if values.shape[2] == 1:  # one realisation (the frequency methods): itself, exactly
+            return values[:, :, 0].copy()
+        return np.mean(values, axis=2)
 
     def standard_error(self, key):
         """Standard error of the mean over realisations, (D, S); NaN with one realisation."""
@@ -344,6 +347,11 @@ MAY_BE_UNDEFINED = ("crest_factor",)
 
 def _check_finite(values, batch, method, failed=None):
     """Refuse a non-finite response of any system (but those listed as ``failed``)."""
+    checked = [value for key, value in values.items() if key not in MAY_BE_UNDEFINED]
+    undefined = [value for key, value in values.items() if key in MAY_BE_UNDEFINED]
+    if (np.isfinite(np.asarray(checked, dtype=float)).all()
+            and not np.isinf(np.asarray(undefined, dtype=float)).any()):
+        return  # the usual case, in one test; the loop below finds what is wrong
     for key, value in values.items():
         value = np.asarray(value, dtype=float)
         bad = ~np.isfinite(value)

@@ -144,6 +144,7 @@ class SuspensionProblem:
             self.profiles = None
             self.nodes = quadrature_nodes(vehicle, self.settings)
         self.reference = None
+        self.checked_keys = None  # the response keys check_terms last accepted
         self.failures = {}  # design (tuple) -> why it has no result, from evaluate()
         original = self.details(self.original[None])
         self.reference = original["terms"][0]
@@ -192,7 +193,9 @@ class SuspensionProblem:
         evaluation = evaluate(vehicles, self.road, self.settings, dx=self.dx,
                               profiles=self.profiles, nodes=self.nodes, failures=failures,
                               assemblies=assemblies)
-        check_terms(self.terms, evaluation.keys, self.source)
+        if evaluation.keys != self.checked_keys:  # the same for every design of the problem
+            check_terms(self.terms, evaluation.keys, self.source)
+            self.checked_keys = evaluation.keys
         reasons = [None] * len(vehicles)
         if "failed" in evaluation.info:  # time method: the first failed system of each design
             failed = evaluation.info["failed"].reshape(len(vehicles), -1)
