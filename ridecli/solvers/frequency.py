@@ -242,8 +242,8 @@ def linear_solution(batch, frequency, weights, coordinates, phase, psd, f_high):
     ``phase`` (B, nf, r) and the road PSD (B, nf) [m^2/Hz] on nodes ``frequency`` [Hz]."""
     omega = 2 * np.pi * frequency
     # matrix products of each system: einsum is 10-20 times slower on complex arrays
-    deflection = (coordinates @ batch.geometry.transpose(0, 2, 1)
-                  - phase @ batch.road_selection.transpose(0, 2, 1))
+    deflection = coordinates @ batch.geometry.transpose(0, 2, 1)
+    deflection -= phase @ batch.road_selection.transpose(0, 2, 1)
     occupant = -(omega**2)[None, :] * (coordinates @ batch.occupant_row[:, :, None])[..., 0]
     return LinearSolution(frequency, weights, psd, coordinates, deflection, occupant, f_high)
 

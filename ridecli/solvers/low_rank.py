@@ -168,7 +168,8 @@ class LowRankSolver:
         # 1 / (i w - lambda_k): the start model's poles at each frequency, (B, nf, 2n); it is
         # the one array of that size: every response is one matrix product of it (never
         # einsum: 10-20 times slower on complex arrays)
-        self.resolvent = 1.0 / (1j * self.omega[None, :, None] - poles[:, None, :])
+        self.resolvent = 1j * self.omega[None, :, None] - poles[:, None, :]
+        np.divide(1.0, self.resolvent, out=self.resolvent)
         links_geometry = batch.geometry[:, links, :]  # U^T, (B, m, n)
         self.right = right
         self.link_forcing = left @ links_geometry.transpose(0, 2, 1)  # V^-1_v M^-1 U, (B, 2n, m)
@@ -226,9 +227,12 @@ class LowRankSolver:
         correction = (update * deflection).transpose(1, 2, 0)  # W (X - b), (B, nf, m)
         # modal amplitudes, then coordinates: products of at most 2n columns (OpenBLAS
         # threads wider ones, which a loaded host pays for many times over)
-        forcing = (self.inputs @ self.modal_inputs.transpose(0, 2, 1)
-                   - correction @ self.link_forcing.transpose(0, 2, 1))
-        coordinates = (self.resolvent * forcing) @ self.right.transpose(0, 2, 1)
+        # (in place: each (B, nf, 2n) temporary is megabytes a batch, and fresh memory costs
+        # more than the arithmetic)
+        forcing = self.inputs @ self.modal_inputs.transpose(0, 2, 1)
+        forcing -= correction @ self.link_forcing.transpose(0, 2, 1)
+        np.multiply(self.resolvent, forcing, out=forcing)  # (this order: FMA rounds it)
+        coordinates = forcing @ self.right.transpose(0, 2, 1)
         return frequency.linear_solution(self.batch, self.frequency, self.weights,
                                          coordinates, self.phase, self.road_psd, self.f_high)
 
