@@ -95,7 +95,7 @@ def well_conditioned(condition):
 
 def _pole_sums(resolvent, first, seconds):
     """``sum_k first[i, k] resolvent[f, k] second[k, j]`` for each of ``seconds``, per system:
-    a list of (B, nf, J_s, I), the short axis ``J_s`` before ``I``.
+    a list of (J_s, I, B, nf), each component contiguous over the systems and frequencies.
 
     One matrix product of the resolvent per system (never mixing systems, so that a system's
     values do not depend on its batch).
@@ -109,15 +109,18 @@ def _pole_sums(resolvent, first, seconds):
         outer[:, :, end - second.shape[2]:end, :] = (second[:, :, :, None]
                                                       * first.transpose(0, 2, 1)[:, :, None, :])
     product = (resolvent @ outer.reshape(size, poles, -1)).reshape(size, -1, sum(columns), rows)
-    return np.split(product, np.cumsum(columns)[:-1], axis=2)
+    # frequencies innermost: numpy's elementwise loops over axes of 2 (the (B, nf, J, I)
+    # layout) cost several times the arithmetic
+    return np.split(np.ascontiguousarray(product.transpose(2, 3, 0, 1)),
+                    np.cumsum(columns)[:-1], axis=0)
 
 
 def _combine(terms, weights):
-    """``sum_c terms[:, :, c, :] weights[:, :, c]``, (B, nf, I), as a short loop over ``c``
-    (numpy's reduction over a short axis is many times slower)."""
-    total = terms[:, :, 0, :] * weights[:, :, 0, None]
-    for column in range(1, terms.shape[2]):
-        total += terms[:, :, column, :] * weights[:, :, column, None]
+    """``sum_c terms[c] weights[c]``, (I, B, nf), of terms (C, I, B, nf) and weights (C, B, nf),
+    as a short loop over ``c`` (numpy's reduction over a short axis is many times slower)."""
+    total = terms[0] * weights[0]
+    for column in range(1, terms.shape[0]):
+        total += terms[column] * weights[column]
     return total
 
 
@@ -178,8 +181,10 @@ class LowRankSolver:
         # (m, m, B, nf): each component contiguous over the systems and frequencies
         through_inputs, compliance = _pole_sums(self.resolvent, link_modes,
                                                 (self.modal_inputs, self.link_forcing))
-        self.start_deflection = _components(_combine(through_inputs, self.inputs))
-        self.compliance = np.ascontiguousarray(compliance.transpose(3, 2, 0, 1))  # S[j, l]
+        phase = self.phase.transpose(2, 0, 1)  # the inputs again, (2r, B, nf)
+        inputs = np.concatenate((phase, 1j * self.omega[None, None, :] * phase))
+        self.start_deflection = _combine(through_inputs, inputs)
+        self.compliance = np.ascontiguousarray(compliance.transpose(1, 0, 2, 3))  # S[j, l]
         # b, None when no nonlinear link meets the road (the suspensions: b = 0)
         self.link_road = (_components(self.phase @ batch.road_selection[:, links, :]
                                       .transpose(0, 2, 1))
@@ -212,11 +217,10 @@ class LowRankSolver:
     def velocity_std(self, coefficients):
         """RMS relative velocity of every nonlinear link, (B, m) [m/s]."""
         deflection = self.link_deflection(coefficients)[0]
-        # (B, m, nf) contiguous: each row summed alike whatever the batch
-        density = np.ascontiguousarray(
-            (np.abs(deflection) ** 2 * self.velocity_psd).transpose(1, 0, 2))
+        # (m, B, nf) contiguous: each row summed alike whatever the batch
+        density = np.abs(deflection) ** 2 * self.velocity_psd
         return np.sqrt(frequency.integrate_spectrum(density, self.frequency, self.weights,
-                                                    self.f_high))
+                                                    self.f_high)).T
 
     def solution(self, coefficients):
         """The full :class:`frequency.LinearSolution` with the links at ``coefficients``.
