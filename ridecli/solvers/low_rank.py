@@ -94,13 +94,13 @@ def well_conditioned(condition):
 
 
 def _pole_sums(resolvent, first, seconds):
-    """``sum_k first[i, k] resolvent[f, k] second[k, j]`` for each of ``seconds``, per system:
+    """``sum_k first[i, k] resolvent[k, f] second[k, j]`` for each of ``seconds``, per system:
     a list of (J_s, I, B, nf), each component contiguous over the systems and frequencies.
 
     One matrix product of the resolvent per system (never mixing systems, so that a system's
     values do not depend on its batch).
     """
-    size, poles = resolvent.shape[0], resolvent.shape[2]
+    size, poles = resolvent.shape[:2]
     rows = first.shape[1]
     columns = [second.shape[2] for second in seconds]
     # C-ordered operands: numpy's matmul leaves BLAS for its own loops (much slower) on others
@@ -108,10 +108,11 @@ def _pole_sums(resolvent, first, seconds):
     for second, end in zip(seconds, np.cumsum(columns), strict=True):
         outer[:, :, end - second.shape[2]:end, :] = (second[:, :, :, None]
                                                       * first.transpose(0, 2, 1)[:, :, None, :])
-    product = (resolvent @ outer.reshape(size, poles, -1)).reshape(size, -1, sum(columns), rows)
-    # frequencies innermost: numpy's elementwise loops over axes of 2 (the (B, nf, J, I)
-    # layout) cost several times the arithmetic
-    return np.split(np.ascontiguousarray(product.transpose(2, 3, 0, 1)),
+    # the product transposed, (B, J I, nf): frequencies innermost, since numpy's elementwise
+    # loops over axes of 2 (a (B, nf, J, I) layout) cost several times the arithmetic
+    product = (outer.reshape(size, poles, -1).transpose(0, 2, 1)
+               @ resolvent).reshape(size, sum(columns), rows, -1)
+    return np.split(np.ascontiguousarray(product.transpose(1, 2, 0, 3)),
                     np.cumsum(columns)[:-1], axis=0)
 
 
@@ -150,7 +151,7 @@ class LowRankSolver:
         self.frequency, self.weights = nodes
         size, n = batch.mass.shape
         m, r = len(links), batch.delays.shape[1]
-        # the largest arrays: the (B, nf, 2n) resolvent, the (B, nf, n, 2r + m) pole sums of
+        # the largest arrays: the (B, 2n, nf) resolvent, the (B, nf, n, 2r + m) pole sums of
         # the solution, its (B, nf, n + L + r) responses and the (m, m, B, nf) update, 16 bytes
         # each entry, doubled for temporaries
         budget.check_memory(
@@ -163,15 +164,16 @@ class LowRankSolver:
         road_stiffness, road_damping = batch.road_matrices(damping)
         self.omega = 2 * np.pi * self.frequency
         self.phase = frequency.delay_phase(self.omega, batch.delays)  # e(w), (B, nf, r)
-        # the road inputs' displacements and rates, (B, nf, 2r), and what they force in the
+        # the road inputs' displacements and rates, (B, 2r, nf), and what they force in the
         # modes, V^-1_v M^-1 [K_r, C_r], (B, 2n, 2r)
-        self.inputs = np.concatenate((self.phase, 1j * self.omega[None, :, None] * self.phase),
-                                     axis=-1)
+        phase = self.phase.transpose(0, 2, 1)  # (B, r, nf)
+        self.inputs = np.concatenate((phase, 1j * self.omega[None, None, :] * phase), axis=1)
         self.modal_inputs = left @ np.concatenate((road_stiffness, road_damping), axis=-1)
-        # 1 / (i w - lambda_k): the start model's poles at each frequency, (B, nf, 2n); it is
-        # the one array of that size: every response is one matrix product of it (never
-        # einsum: 10-20 times slower on complex arrays)
-        self.resolvent = 1j * self.omega[None, :, None] - poles[:, None, :]
+        # 1 / (i w - lambda_k): the start model's poles at each frequency, (B, 2n, nf),
+        # frequencies innermost (as every array here: numpy's loops over short axes cost
+        # several times the arithmetic); it is the one array of that size: every response is
+        # one matrix product of it (never einsum: 10-20 times slower on complex arrays)
+        self.resolvent = 1j * self.omega[None, None, :] - poles[:, :, None]
         np.divide(1.0, self.resolvent, out=self.resolvent)
         links_geometry = batch.geometry[:, links, :]  # U^T, (B, m, n)
         self.right = right
@@ -181,9 +183,7 @@ class LowRankSolver:
         # (m, m, B, nf): each component contiguous over the systems and frequencies
         through_inputs, compliance = _pole_sums(self.resolvent, link_modes,
                                                 (self.modal_inputs, self.link_forcing))
-        phase = self.phase.transpose(2, 0, 1)  # the inputs again, (2r, B, nf)
-        inputs = np.concatenate((phase, 1j * self.omega[None, None, :] * phase))
-        self.start_deflection = _combine(through_inputs, inputs)
+        self.start_deflection = _combine(through_inputs, self.inputs.transpose(1, 0, 2))
         self.compliance = np.ascontiguousarray(compliance.transpose(1, 0, 2, 3))  # S[j, l]
         # b, None when no nonlinear link meets the road (the suspensions: b = 0)
         self.link_road = (_components(self.phase @ batch.road_selection[:, links, :]
@@ -228,15 +228,15 @@ class LowRankSolver:
         ``z = D_0^-1 (r_0 - U W (X - b))``: the start amplitudes less the correction's.
         """
         deflection, update = self.link_deflection(coefficients)
-        correction = (update * deflection).transpose(1, 2, 0)  # W (X - b), (B, nf, m)
+        correction = (update * deflection).transpose(1, 0, 2)  # W (X - b), (B, m, nf)
         # modal amplitudes, then coordinates: products of at most 2n columns (OpenBLAS
         # threads wider ones, which a loaded host pays for many times over)
         # (in place: each (B, nf, 2n) temporary is megabytes a batch, and fresh memory costs
         # more than the arithmetic)
-        forcing = self.inputs @ self.modal_inputs.transpose(0, 2, 1)
-        forcing -= correction @ self.link_forcing.transpose(0, 2, 1)
+        forcing = self.modal_inputs @ self.inputs
+        forcing -= self.link_forcing @ correction
         np.multiply(self.resolvent, forcing, out=forcing)  # (this order: FMA rounds it)
-        coordinates = forcing @ self.right.transpose(0, 2, 1)
+        coordinates = (self.right @ forcing).transpose(0, 2, 1)
         return frequency.linear_solution(self.batch, self.frequency, self.weights,
                                          coordinates, self.phase, self.road_psd, self.f_high)
 
