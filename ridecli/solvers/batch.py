@@ -158,7 +158,8 @@ def build_batch(vehicles, speeds, damping="nonlinear", assemblies=None):
     repeat = np.repeat
 
     def stack(name):
-        return repeat(np.stack([getattr(a, name) for a in assemblies]), n_speeds, axis=0)
+        values = np.stack([getattr(a, name) for a in assemblies])
+        return values if n_speeds == 1 else repeat(values, n_speeds, axis=0)
 
     laws = []
     for vehicle, assembly in zip(vehicles, assemblies, strict=True):
