@@ -191,6 +191,7 @@ class LowRankSolver:
                           if np.any(batch.road_selection[:, links, :]) else None)
         self.road_psd = temporal_psd(road, self.frequency[None, :], batch.speed[:, None])
         self.velocity_psd = self.omega**2 * self.road_psd  # |i w|^2 G_t, (B, nf)
+        self.last = (None, None)  # the last coefficients and their link_deflection
 
     def link_deflection(self, coefficients):
         """The nonlinear links' deflections ``X - b`` and ``W``, (m, B, nf) each.
@@ -200,6 +201,9 @@ class LowRankSolver:
         coefficients : ndarray (B, m)
             The nonlinear links' damping [N s/m].
         """
+        last_coefficients, found = self.last
+        if last_coefficients is not None and np.array_equal(last_coefficients, coefficients):
+            return found  # the solution at the iteration's last coefficients
         update = 1j * self.omega * (coefficients - self.start).T[:, :, None]  # W, (m, B, nf)
         scaled = self.compliance * update[None]  # S W
         rhs = self.start_deflection
@@ -212,6 +216,7 @@ class LowRankSolver:
         deflection = solve_components(scaled, rhs)
         if self.link_road is not None:
             deflection -= self.link_road
+        self.last = (coefficients.copy(), (deflection, update))
         return deflection, update
 
     def velocity_std(self, coefficients):
