@@ -212,10 +212,11 @@ class SuspensionProblem:
         if self.settings.method == "time":  # sampled over roads: values carry their errors
             roads = evaluation.info["realisations"]
             errors = {key[4:]: evaluation.standard_error(key) for key in dtl}
+        speeds_kmh = self.speeds_kmh  # once: a list made afresh at each call
         constraints = [
             None if reasons[d] is not None else
             design_constraints(vehicle, self.limits, {axle: values[d] for axle, values in
-                                                      axles.items()}, self.speeds_kmh,
+                                                      axles.items()}, speeds_kmh,
                                None if errors is None else {
                                    axle: values[d] for axle, values in errors.items()}, roads)
             for d, vehicle in enumerate(vehicles)
