@@ -93,36 +93,22 @@ def well_conditioned(condition):
     return condition < MAX_CONDITION
 
 
-def _pole_sums(resolvent, first, seconds):
-    """``sum_k first[i, k] resolvent[k, f] second[k, j]`` for each of ``seconds``, per system:
-    a list of (J_s, I, B, nf), each component contiguous over the systems and frequencies.
+def _pole_sums(resolvent, first, second):
+    """``sum_k first[i, k] resolvent[k, f] second[k, j]`` per system, (I, J, B, nf), each
+    component contiguous over the systems and frequencies.
 
     One matrix product of the resolvent per system (never mixing systems, so that a system's
     values do not depend on its batch).
     """
     size, poles = resolvent.shape[:2]
-    rows = first.shape[1]
-    columns = [second.shape[2] for second in seconds]
-    # C-ordered operands: numpy's matmul leaves BLAS for its own loops (much slower) on others
-    outer = np.empty((size, poles, sum(columns), rows), dtype=complex)
-    for second, end in zip(seconds, np.cumsum(columns), strict=True):
-        outer[:, :, end - second.shape[2]:end, :] = (second[:, :, :, None]
-                                                      * first.transpose(0, 2, 1)[:, :, None, :])
+    rows, columns = first.shape[1], second.shape[2]
+    # a C-ordered operand: numpy's matmul leaves BLAS for its own loops (much slower) on others
+    outer = np.ascontiguousarray(second[:, :, :, None] * first.transpose(0, 2, 1)[:, :, None, :])
     # the product transposed, (B, J I, nf): frequencies innermost, since numpy's elementwise
     # loops over axes of 2 (a (B, nf, J, I) layout) cost several times the arithmetic
     product = (outer.reshape(size, poles, -1).transpose(0, 2, 1)
-               @ resolvent).reshape(size, sum(columns), rows, -1)
-    return np.split(np.ascontiguousarray(product.transpose(1, 2, 0, 3)),
-                    np.cumsum(columns)[:-1], axis=0)
-
-
-def _combine(terms, weights):
-    """``sum_c terms[c] weights[c]``, (I, B, nf), of terms (C, I, B, nf) and weights (C, B, nf),
-    as a short loop over ``c`` (numpy's reduction over a short axis is many times slower)."""
-    total = terms[0] * weights[0]
-    for column in range(1, terms.shape[0]):
-        total += terms[column] * weights[column]
-    return total
+               @ resolvent).reshape(size, columns, rows, -1)
+    return np.ascontiguousarray(product.transpose(2, 1, 0, 3))
 
 
 class LowRankSolver:
@@ -151,12 +137,12 @@ class LowRankSolver:
         self.frequency, self.weights = nodes
         size, n = batch.mass.shape
         m, r = len(links), batch.delays.shape[1]
-        # the largest arrays: the (B, 2n, nf) resolvent, the (B, nf, n, 2r + m) pole sums of
-        # the solution, its (B, nf, n + L + r) responses and the (m, m, B, nf) update, 16 bytes
-        # each entry, doubled for temporaries
+        # the largest arrays: the (B, 2n, nf) resolvent and start modal amplitudes, the
+        # (B, nf, n, 2r + m) products of the solution, its (B, nf, n + L + r) responses and the
+        # (m, m, B, nf) update, 16 bytes each entry, doubled for temporaries
         budget.check_memory(
             "the frequency solution",
-            32.0 * size * self.frequency.size * (n * (3 + 2 * r + m) + batch.geometry.shape[1]
+            32.0 * size * self.frequency.size * (n * (5 + 2 * r + m) + batch.geometry.shape[1]
                                                  + r + m * m),
             f"{size} systems x {self.frequency.size} frequencies x {n} coordinates",
             "use fewer speeds or designs per run")
@@ -179,12 +165,14 @@ class LowRankSolver:
         self.right = right
         self.link_forcing = left @ links_geometry.transpose(0, 2, 1)  # V^-1_v M^-1 U, (B, 2n, m)
         link_modes = links_geometry @ right  # U^T V_z, (B, m, 2n)
+        # the start model's modal amplitudes diag(1 / (i w - lambda)) V^-1_v M^-1 r_0, (B, 2n, nf)
+        self.start_modal = self.modal_inputs @ self.inputs
+        np.multiply(self.resolvent, self.start_modal, out=self.start_modal)
         # a = U^T z_0 and S = U^T D_0^-1 U, stored unknown-first, (m, B, nf) and
         # (m, m, B, nf): each component contiguous over the systems and frequencies
-        through_inputs, compliance = _pole_sums(self.resolvent, link_modes,
-                                                (self.modal_inputs, self.link_forcing))
-        self.start_deflection = _combine(through_inputs, self.inputs.transpose(1, 0, 2))
-        self.compliance = np.ascontiguousarray(compliance.transpose(1, 0, 2, 3))  # S[j, l]
+        self.start_deflection = np.ascontiguousarray(
+            (link_modes @ self.start_modal).transpose(1, 0, 2))
+        self.compliance = _pole_sums(self.resolvent, link_modes, self.link_forcing)  # S[j, l]
         # b, None when no nonlinear link meets the road (the suspensions: b = 0)
         self.link_road = (_components(self.phase @ batch.road_selection[:, links, :]
                                       .transpose(0, 2, 1))
@@ -238,9 +226,9 @@ class LowRankSolver:
         # threads wider ones, which a loaded host pays for many times over)
         # (in place: each (B, nf, 2n) temporary is megabytes a batch, and fresh memory costs
         # more than the arithmetic)
-        forcing = self.modal_inputs @ self.inputs
-        forcing -= self.link_forcing @ correction
+        forcing = self.link_forcing @ correction
         np.multiply(self.resolvent, forcing, out=forcing)  # (this order: FMA rounds it)
+        np.subtract(self.start_modal, forcing, out=forcing)
         coordinates = (self.right @ forcing).transpose(0, 2, 1)
         return frequency.linear_solution(self.batch, self.frequency, self.weights,
                                          coordinates, self.phase, self.road_psd, self.f_high)
