@@ -262,7 +262,7 @@ def solve_components(matrix, rhs):
         found = np.empty(rhs.shape, dtype=np.result_type(matrix, rhs))
         found[0] = rhs[0] * matrix[1, 1] - matrix[0, 1] * rhs[1]
         found[1] = matrix[0, 0] * rhs[1] - matrix[1, 0] * rhs[0]
-        found /= determinant
+        found *= 1.0 / determinant  # one complex division a system and frequency, not two
         return found
     stacked = np.moveaxis(matrix, (0, 1), (-2, -1))
     return np.moveaxis(np.linalg.solve(stacked, np.moveaxis(rhs, 0, -1)[..., None])[..., 0],
