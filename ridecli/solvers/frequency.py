@@ -312,22 +312,33 @@ def responses(batch, solution, duration, mean_deflection=None):
     return out
 
 
-#: Weightings at recent quadrature nodes: node bytes -> (paper, Wk), at most _CACHED of them.
-_WEIGHTINGS = {}
-_CACHED = 8
+#: Arrays computed for recent keys (node sets, delays, roads and speeds): key -> arrays, at
+#: most _CACHED of them, each entry at most _REMEMBERED_BYTES (:func:`remembered`).
+_REMEMBERED = {}
+_CACHED = 16
+_REMEMBERED_BYTES = 2**23
+
+
+def remembered(key, make):
+    """``make()``, a tuple of arrays (and other objects), remembered under ``key`` for the next
+    calls (the last :data:`_CACHED` keys, when the arrays are small): an optimisation
+    evaluates every design on the same nodes, roads and speeds. Remembered arrays are made
+    read-only, since every caller shares them."""
+    found = _REMEMBERED.get(key)
+    if found is None:
+        found = make()
+        arrays = [values for values in found if isinstance(values, np.ndarray)]
+        if sum(values.nbytes for values in arrays) <= _REMEMBERED_BYTES:
+            if len(_REMEMBERED) >= _CACHED:
+                _REMEMBERED.clear()
+            for values in arrays:
+                values.flags.writeable = False
+            _REMEMBERED[key] = found
+    return found
 
 
 def weightings(frequency):
     """The paper's weighting (eq. 17) and ISO 2631-1's Wk (Annex A.2) at ``frequency`` [Hz],
-    (nf,) each [-]; remembered for the last few node sets (an optimisation evaluates every
-    design on the same nodes)."""
-    key = frequency.tobytes()
-    found = _WEIGHTINGS.get(key)
-    if found is None:
-        if len(_WEIGHTINGS) >= _CACHED:
-            _WEIGHTINGS.clear()
-        found = (paper_weighting(frequency), wk_weighting(frequency))
-        for values in found:
-            values.flags.writeable = False  # shared by every caller
-        _WEIGHTINGS[key] = found
-    return found
+    (nf,) each [-]; remembered (:func:`remembered`)."""
+    return remembered(("weightings", frequency.tobytes()),
+                      lambda: (paper_weighting(frequency), wk_weighting(frequency)))

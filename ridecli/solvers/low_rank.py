@@ -148,12 +148,12 @@ class LowRankSolver:
             "use fewer speeds or designs per run")
         poles, right, left, _ = start_modes if start_modes is not None else modes(batch, damping)
         road_stiffness, road_damping = batch.road_matrices(damping)
-        self.omega = 2 * np.pi * self.frequency
-        self.phase = frequency.delay_phase(self.omega, batch.delays)  # e(w), (B, nf, r)
-        # the road inputs' displacements and rates, (B, 2r, nf), and what they force in the
-        # modes, V^-1_v M^-1 [K_r, C_r], (B, 2n, 2r)
-        phase = self.phase.transpose(0, 2, 1)  # (B, r, nf)
-        self.inputs = np.concatenate((phase, 1j * self.omega[None, None, :] * phase), axis=1)
+        # e(w), (B, nf, r), and the road inputs' displacements and rates, (B, 2r, nf): the
+        # same for every design of an optimisation (remembered; read-only)
+        self.omega, self.phase, self.inputs = frequency.remembered(
+            ("road inputs", batch.delays.shape, batch.delays.tobytes(),
+             self.frequency.tobytes()), lambda: _road_inputs(self.frequency, batch.delays))
+        # what the road inputs force in the modes, V^-1_v M^-1 [K_r, C_r], (B, 2n, 2r)
         self.modal_inputs = left @ np.concatenate((road_stiffness, road_damping), axis=-1)
         # 1 / (i w - lambda_k): the start model's poles at each frequency, (B, 2n, nf),
         # frequencies innermost (as every array here: numpy's loops over short axes cost
@@ -177,8 +177,10 @@ class LowRankSolver:
         self.link_road = (_components(self.phase @ batch.road_selection[:, links, :]
                                       .transpose(0, 2, 1))
                           if np.any(batch.road_selection[:, links, :]) else None)
-        self.road_psd = temporal_psd(road, self.frequency[None, :], batch.speed[:, None])
-        self.velocity_psd = self.omega**2 * self.road_psd  # |i w|^2 G_t, (B, nf)
+        # G_t and |i w|^2 G_t, (B, nf) each (remembered with the road, which keeps its id)
+        _, self.road_psd, self.velocity_psd = frequency.remembered(
+            ("road psd", id(road), batch.speed.tobytes(), self.frequency.tobytes()),
+            lambda: _road_spectra(road, self.frequency, batch.speed))
         self.last = (None, None)  # the last coefficients and their link_deflection
 
     def link_deflection(self, coefficients):
@@ -231,7 +233,24 @@ class LowRankSolver:
         np.subtract(self.start_modal, forcing, out=forcing)
         coordinates = (self.right @ forcing).transpose(0, 2, 1)
         return frequency.linear_solution(self.batch, self.frequency, self.weights,
-                                         coordinates, self.phase, self.road_psd, self.f_high)
+                                         coordinates, self.phase, self.road_psd.copy(),
+                                         self.f_high)
+
+
+def _road_inputs(nodes, delays):
+    """``w`` (nf,) [1/s], ``e(w)`` (B, nf, r) and the road inputs ``[e, i w e]`` (B, 2r, nf) at
+    the quadrature nodes [Hz] for contacts ``delays`` (B, r) [s] behind the leading one."""
+    omega = 2 * np.pi * nodes
+    phase = frequency.delay_phase(omega, delays)
+    rates = phase.transpose(0, 2, 1)  # (B, r, nf)
+    return omega, phase, np.concatenate((rates, 1j * omega[None, None, :] * rates), axis=1)
+
+
+def _road_spectra(road, nodes, speed):
+    """The road, its temporal PSD ``G_t`` under the leading contact (B, nf) [m^2/Hz] at nodes
+    [Hz] for speeds (B,) [m/s], and the road velocity's ``|i w|^2 G_t`` [m^2/s^2/Hz]."""
+    psd = temporal_psd(road, nodes[None, :], speed[:, None])
+    return road, psd, (2 * np.pi * nodes) ** 2 * psd
 
 
 def _components(values):

@@ -165,3 +165,20 @@ def test_one_non_finite_response_is_still_named(truck):
     values["crest_factor"] = np.array([np.nan, np.inf])
     with pytest.raises(SimulationError, match="non-finite crest_factor"):
         _check_finite(values, batch, "statlin")
+
+
+def test_only_small_arrays_are_remembered(monkeypatch):
+    monkeypatch.setattr(frequency, "_REMEMBERED", {})
+    made = []
+
+    def make(size):
+        made.append(size)
+        return (np.zeros(size), "kept beside")
+
+    small = frequency.remembered(("test", 1), lambda: make(10))
+    assert frequency.remembered(("test", 1), lambda: make(10)) is small and made == [10]
+    assert not small[0].flags.writeable
+    count = frequency._REMEMBERED_BYTES // 8 + 1  # one float over the limit
+    large = frequency.remembered(("test", 2), lambda: make(count))
+    frequency.remembered(("test", 2), lambda: make(count))
+    assert made == [10, count, count] and large[0].flags.writeable  # made each time, private
