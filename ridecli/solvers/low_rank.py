@@ -181,6 +181,7 @@ class LowRankSolver:
         _, self.road_psd, self.velocity_psd = frequency.remembered(
             ("road psd", id(road), batch.speed.tobytes(), self.frequency.tobytes()),
             lambda: _road_spectra(road, self.frequency, batch.speed))
+        self.rate = 1j * self.omega  # i w, (nf,)
         self.last = (None, None)  # the last coefficients and their link_deflection
 
     def link_deflection(self, coefficients):
@@ -194,7 +195,7 @@ class LowRankSolver:
         last_coefficients, found = self.last
         if last_coefficients is not None and np.array_equal(last_coefficients, coefficients):
             return found  # the solution at the iteration's last coefficients
-        update = 1j * self.omega * (coefficients - self.start).T[:, :, None]  # W, (m, B, nf)
+        update = self.rate * (coefficients - self.start).T[:, :, None]  # W, (m, B, nf)
         scaled = self.compliance * update[None]  # S W
         rhs = self.start_deflection
         if self.link_road is not None:
