@@ -124,7 +124,10 @@ class Evaluation:
 
     def mean(self, key):
         """Mean over realisations, (D, S)."""
-        return np.mean(self.samples[key], axis=2)
+        values = self.samples[key]
+        if values.shape[2] == 1:  # one realisation (the frequency methods): itself, exactly
+            return values[:, :, 0].copy()
+        return np.mean(values, axis=2)
 
     def standard_error(self, key):
         """Standard error of the mean over realisations, (D, S); NaN with one realisation."""
@@ -312,7 +315,8 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
 
     batch = build_batch(vehicles, settings.speeds, settings.damping, assemblies)
     info = {"realisations": 1}
-    linear_damping = statlin.start_coefficients(batch)  # nonlinear links as statlin starts
+    start = statlin.starting_point(batch)
+    linear_damping = start.damping  # nonlinear links as statlin starts
     start_modes = low_rank.modes(batch, linear_damping) if batch.nonlinear else None
     stability.check_damped(batch, linear_damping, batch.link_names,
                            None if start_modes is None else start_modes[:2])
@@ -323,7 +327,7 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
             values = frequency.responses(batch, solution, duration)
         else:
             solution, details = statlin.solve(batch, road, nodes=nodes,
-                                              start_modes=start_modes)
+                                              start_modes=start_modes, start=start)
             values = frequency.responses(batch, solution, duration,
                                          details["mean_deflection"])
             info["c_eq"] = details["c_eq"].reshape(designs, speeds, -1)
@@ -346,6 +350,11 @@ MAY_BE_UNDEFINED = ("crest_factor",)
 
 def _check_finite(values, batch, method, failed=None):
     """Refuse a non-finite response of any system (but those listed as ``failed``)."""
+    checked = [value for key, value in values.items() if key not in MAY_BE_UNDEFINED]
+    undefined = [value for key, value in values.items() if key in MAY_BE_UNDEFINED]
+    if (np.isfinite(np.asarray(checked, dtype=float)).all()
+            and not np.isinf(np.asarray(undefined, dtype=float)).any()):
+        return  # the usual case, in one test; the loop below finds what is wrong
     for key, value in values.items():
         value = np.asarray(value, dtype=float)
         bad = ~np.isfinite(value)

@@ -63,9 +63,9 @@ def modes(batch, damping):
     condition : ndarray (B,)
         Frobenius condition number of each system's eigenvector matrix [-].
     """
-    stiffness, damping_matrix = batch.matrices(damping)[:2]
     n = batch.mass.shape[1]
-    poles, vectors = np.linalg.eig(state_matrices(batch.mass, stiffness, damping_matrix))
+    poles, vectors = np.linalg.eig(state_matrices(batch.mass, batch.stiffness_matrix(),
+                                                  batch.damping_matrix(damping)))
     inverse = inverse_or_nan(vectors)
     condition = (np.linalg.norm(vectors, axis=(1, 2)) * np.linalg.norm(inverse, axis=(1, 2)))
     condition = np.where(np.isfinite(condition), condition, np.inf)
@@ -93,32 +93,22 @@ def well_conditioned(condition):
     return condition < MAX_CONDITION
 
 
-def _pole_sums(resolvent, first, seconds):
-    """``sum_k first[i, k] resolvent[f, k] second[k, j]`` for each of ``seconds``, per system:
-    a list of (B, nf, J_s, I), the short axis ``J_s`` before ``I``.
+def _pole_sums(resolvent, first, second):
+    """``sum_k first[i, k] resolvent[k, f] second[k, j]`` per system, (I, J, B, nf), each
+    component contiguous over the systems and frequencies.
 
     One matrix product of the resolvent per system (never mixing systems, so that a system's
     values do not depend on its batch).
     """
-    size, poles = resolvent.shape[0], resolvent.shape[2]
-    rows = first.shape[1]
-    columns = [second.shape[2] for second in seconds]
-    # C-ordered operands: numpy's matmul leaves BLAS for its own loops (much slower) on others
-    outer = np.empty((size, poles, sum(columns), rows), dtype=complex)
-    for second, end in zip(seconds, np.cumsum(columns), strict=True):
-        outer[:, :, end - second.shape[2]:end, :] = (second[:, :, :, None]
-                                                      * first.transpose(0, 2, 1)[:, :, None, :])
-    product = (resolvent @ outer.reshape(size, poles, -1)).reshape(size, -1, sum(columns), rows)
-    return np.split(product, np.cumsum(columns)[:-1], axis=2)
-
-
-def _combine(terms, weights):
-    """``sum_c terms[:, :, c, :] weights[:, :, c]``, (B, nf, I), as a short loop over ``c``
-    (numpy's reduction over a short axis is many times slower)."""
-    total = terms[:, :, 0, :] * weights[:, :, 0, None]
-    for column in range(1, terms.shape[2]):
-        total += terms[:, :, column, :] * weights[:, :, column, None]
-    return total
+    size, poles = resolvent.shape[:2]
+    rows, columns = first.shape[1], second.shape[2]
+    # a C-ordered operand: numpy's matmul leaves BLAS for its own loops (much slower) on others
+    outer = np.ascontiguousarray(second[:, :, :, None] * first.transpose(0, 2, 1)[:, :, None, :])
+    # the product transposed, (B, J I, nf): frequencies innermost, since numpy's elementwise
+    # loops over axes of 2 (a (B, nf, J, I) layout) cost several times the arithmetic
+    product = (outer.reshape(size, poles, -1).transpose(0, 2, 1)
+               @ resolvent).reshape(size, columns, rows, -1)
+    return np.ascontiguousarray(product.transpose(2, 1, 0, 3))
 
 
 class LowRankSolver:
@@ -147,44 +137,52 @@ class LowRankSolver:
         self.frequency, self.weights = nodes
         size, n = batch.mass.shape
         m, r = len(links), batch.delays.shape[1]
-        # the largest arrays: the (B, nf, 2n) resolvent, the (B, nf, n, 2r + m) pole sums of
-        # the solution, its (B, nf, n + L + r) responses and the (m, m, B, nf) update, 16 bytes
-        # each entry, doubled for temporaries
+        # the largest arrays: the (B, 2n, nf) resolvent and start modal amplitudes, the
+        # (B, nf, n, 2r + m) products of the solution, its (B, nf, n + L + r) responses and the
+        # (m, m, B, nf) update, 16 bytes each entry, doubled for temporaries
         budget.check_memory(
             "the frequency solution",
-            32.0 * size * self.frequency.size * (n * (3 + 2 * r + m) + batch.geometry.shape[1]
+            32.0 * size * self.frequency.size * (n * (5 + 2 * r + m) + batch.geometry.shape[1]
                                                  + r + m * m),
             f"{size} systems x {self.frequency.size} frequencies x {n} coordinates",
             "use fewer speeds or designs per run")
         poles, right, left, _ = start_modes if start_modes is not None else modes(batch, damping)
-        road_stiffness, road_damping = batch.matrices(damping)[2:]
-        self.omega = 2 * np.pi * self.frequency
-        self.phase = frequency.delay_phase(self.omega, batch.delays)  # e(w), (B, nf, r)
-        # the road inputs' displacements and rates, (B, nf, 2r), and what they force in the
-        # modes, V^-1_v M^-1 [K_r, C_r], (B, 2n, 2r)
-        self.inputs = np.concatenate((self.phase, 1j * self.omega[None, :, None] * self.phase),
-                                     axis=-1)
+        road_stiffness, road_damping = batch.road_matrices(damping)
+        # e(w), (B, nf, r), and the road inputs' displacements and rates, (B, 2r, nf): the
+        # same for every design of an optimisation (remembered; read-only)
+        self.omega, self.phase, self.inputs = frequency.remembered(
+            ("road inputs", batch.delays.shape, batch.delays.tobytes(),
+             self.frequency.tobytes()), lambda: _road_inputs(self.frequency, batch.delays))
+        # what the road inputs force in the modes, V^-1_v M^-1 [K_r, C_r], (B, 2n, 2r)
         self.modal_inputs = left @ np.concatenate((road_stiffness, road_damping), axis=-1)
-        # 1 / (i w - lambda_k): the start model's poles at each frequency, (B, nf, 2n); it is
-        # the one array of that size: every response is one matrix product of it (never
-        # einsum: 10-20 times slower on complex arrays)
-        self.resolvent = 1.0 / (1j * self.omega[None, :, None] - poles[:, None, :])
+        # 1 / (i w - lambda_k): the start model's poles at each frequency, (B, 2n, nf),
+        # frequencies innermost (as every array here: numpy's loops over short axes cost
+        # several times the arithmetic); it is the one array of that size: every response is
+        # one matrix product of it (never einsum: 10-20 times slower on complex arrays)
+        self.resolvent = 1j * self.omega[None, None, :] - poles[:, :, None]
+        np.divide(1.0, self.resolvent, out=self.resolvent)
         links_geometry = batch.geometry[:, links, :]  # U^T, (B, m, n)
         self.right = right
         self.link_forcing = left @ links_geometry.transpose(0, 2, 1)  # V^-1_v M^-1 U, (B, 2n, m)
         link_modes = links_geometry @ right  # U^T V_z, (B, m, 2n)
+        # the start model's modal amplitudes diag(1 / (i w - lambda)) V^-1_v M^-1 r_0, (B, 2n, nf)
+        self.start_modal = self.modal_inputs @ self.inputs
+        np.multiply(self.resolvent, self.start_modal, out=self.start_modal)
         # a = U^T z_0 and S = U^T D_0^-1 U, stored unknown-first, (m, B, nf) and
         # (m, m, B, nf): each component contiguous over the systems and frequencies
-        through_inputs, compliance = _pole_sums(self.resolvent, link_modes,
-                                                (self.modal_inputs, self.link_forcing))
-        self.start_deflection = _components(_combine(through_inputs, self.inputs))
-        self.compliance = np.ascontiguousarray(compliance.transpose(3, 2, 0, 1))  # S[j, l]
+        self.start_deflection = np.ascontiguousarray(
+            (link_modes @ self.start_modal).transpose(1, 0, 2))
+        self.compliance = _pole_sums(self.resolvent, link_modes, self.link_forcing)  # S[j, l]
         # b, None when no nonlinear link meets the road (the suspensions: b = 0)
         self.link_road = (_components(self.phase @ batch.road_selection[:, links, :]
                                       .transpose(0, 2, 1))
                           if np.any(batch.road_selection[:, links, :]) else None)
-        self.road_psd = temporal_psd(road, self.frequency[None, :], batch.speed[:, None])
-        self.velocity_psd = self.omega**2 * self.road_psd  # |i w|^2 G_t, (B, nf)
+        # G_t and |i w|^2 G_t, (B, nf) each (remembered with the road, which keeps its id)
+        _, self.road_psd, self.velocity_psd = frequency.remembered(
+            ("road psd", id(road), batch.speed.tobytes(), self.frequency.tobytes()),
+            lambda: _road_spectra(road, self.frequency, batch.speed))
+        self.rate = 1j * self.omega  # i w, (nf,)
+        self.last = (None, None)  # the last coefficients and their link_deflection
 
     def link_deflection(self, coefficients):
         """The nonlinear links' deflections ``X - b`` and ``W``, (m, B, nf) each.
@@ -194,7 +192,10 @@ class LowRankSolver:
         coefficients : ndarray (B, m)
             The nonlinear links' damping [N s/m].
         """
-        update = 1j * self.omega * (coefficients - self.start).T[:, :, None]  # W, (m, B, nf)
+        last_coefficients, found = self.last
+        if last_coefficients is not None and np.array_equal(last_coefficients, coefficients):
+            return found  # the solution at the iteration's last coefficients
+        update = self.rate * (coefficients - self.start).T[:, :, None]  # W, (m, B, nf)
         scaled = self.compliance * update[None]  # S W
         rhs = self.start_deflection
         if self.link_road is not None:
@@ -206,16 +207,16 @@ class LowRankSolver:
         deflection = solve_components(scaled, rhs)
         if self.link_road is not None:
             deflection -= self.link_road
+        self.last = (coefficients.copy(), (deflection, update))
         return deflection, update
 
     def velocity_std(self, coefficients):
         """RMS relative velocity of every nonlinear link, (B, m) [m/s]."""
         deflection = self.link_deflection(coefficients)[0]
-        # (B, m, nf) contiguous: each row summed alike whatever the batch
-        density = np.ascontiguousarray(
-            (np.abs(deflection) ** 2 * self.velocity_psd).transpose(1, 0, 2))
+        # (m, B, nf) contiguous: each row summed alike whatever the batch
+        density = np.abs(deflection) ** 2 * self.velocity_psd
         return np.sqrt(frequency.integrate_spectrum(density, self.frequency, self.weights,
-                                                    self.f_high))
+                                                    self.f_high)).T
 
     def solution(self, coefficients):
         """The full :class:`frequency.LinearSolution` with the links at ``coefficients``.
@@ -223,14 +224,34 @@ class LowRankSolver:
         ``z = D_0^-1 (r_0 - U W (X - b))``: the start amplitudes less the correction's.
         """
         deflection, update = self.link_deflection(coefficients)
-        correction = (update * deflection).transpose(1, 2, 0)  # W (X - b), (B, nf, m)
+        correction = (update * deflection).transpose(1, 0, 2)  # W (X - b), (B, m, nf)
         # modal amplitudes, then coordinates: products of at most 2n columns (OpenBLAS
         # threads wider ones, which a loaded host pays for many times over)
-        forcing = (self.inputs @ self.modal_inputs.transpose(0, 2, 1)
-                   - correction @ self.link_forcing.transpose(0, 2, 1))
-        coordinates = (self.resolvent * forcing) @ self.right.transpose(0, 2, 1)
+        # (in place: each (B, nf, 2n) temporary is megabytes a batch, and fresh memory costs
+        # more than the arithmetic)
+        forcing = self.link_forcing @ correction
+        np.multiply(self.resolvent, forcing, out=forcing)  # (this order: FMA rounds it)
+        np.subtract(self.start_modal, forcing, out=forcing)
+        coordinates = (self.right @ forcing).transpose(0, 2, 1)
         return frequency.linear_solution(self.batch, self.frequency, self.weights,
-                                         coordinates, self.phase, self.road_psd, self.f_high)
+                                         coordinates, self.phase, self.road_psd.copy(),
+                                         self.f_high)
+
+
+def _road_inputs(nodes, delays):
+    """``w`` (nf,) [1/s], ``e(w)`` (B, nf, r) and the road inputs ``[e, i w e]`` (B, 2r, nf) at
+    the quadrature nodes [Hz] for contacts ``delays`` (B, r) [s] behind the leading one."""
+    omega = 2 * np.pi * nodes
+    phase = frequency.delay_phase(omega, delays)
+    rates = phase.transpose(0, 2, 1)  # (B, r, nf)
+    return omega, phase, np.concatenate((rates, 1j * omega[None, None, :] * rates), axis=1)
+
+
+def _road_spectra(road, nodes, speed):
+    """The road, its temporal PSD ``G_t`` under the leading contact (B, nf) [m^2/Hz] at nodes
+    [Hz] for speeds (B,) [m/s], and the road velocity's ``|i w|^2 G_t`` [m^2/s^2/Hz]."""
+    psd = temporal_psd(road, nodes[None, :], speed[:, None])
+    return road, psd, (2 * np.pi * nodes) ** 2 * psd
 
 
 def _components(values):
@@ -258,8 +279,11 @@ def solve_components(matrix, rhs):
         return rhs / matrix[0]
     if size == 2:
         determinant = matrix[0, 0] * matrix[1, 1] - matrix[0, 1] * matrix[1, 0]
-        return np.stack((rhs[0] * matrix[1, 1] - matrix[0, 1] * rhs[1],
-                         matrix[0, 0] * rhs[1] - matrix[1, 0] * rhs[0])) / determinant
+        found = np.empty(rhs.shape, dtype=np.result_type(matrix, rhs))
+        found[0] = rhs[0] * matrix[1, 1] - matrix[0, 1] * rhs[1]
+        found[1] = matrix[0, 0] * rhs[1] - matrix[1, 0] * rhs[0]
+        found *= 1.0 / determinant  # one complex division a system and frequency, not two
+        return found
     stacked = np.moveaxis(matrix, (0, 1), (-2, -1))
     return np.moveaxis(np.linalg.solve(stacked, np.moveaxis(rhs, 0, -1)[..., None])[..., 0],
                        -1, 0)
