@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ridecli.dampers import PowerLawDamper, power_law_linearisation
+from ridecli.dampers import PowerLawDamper, PowerLaws
 from ridecli.errors import SimulationError
 from ridecli.solvers import frequency, low_rank
 
@@ -45,13 +45,13 @@ class StatlinSettings:
 
 
 def _power_laws(batch):
-    """The parameters ``c1, c2, c3, v_bleed`` (each (B, m)) of a batch whose nonlinear
-    dampers are all power laws, else None."""
+    """The batch's nonlinear dampers as one :class:`~ridecli.dampers.PowerLaws` of (B, m)
+    parameters when they are all power laws, else None."""
     if not all(isinstance(law, PowerLawDamper) for laws in batch.laws for law in laws):
         return None
     values = np.array([[(law.c1, law.c2, law.c3, law.v_bleed) for law in laws]
                        for laws in batch.laws], dtype=float).reshape(batch.size, -1, 4)
-    return tuple(np.moveaxis(values, 2, 0))
+    return PowerLaws(*np.moveaxis(values, 2, 0))
 
 
 def _linearise(batch, sigma, power_laws=None):
@@ -61,7 +61,7 @@ def _linearise(batch, sigma, power_laws=None):
     same arithmetic as each law's own, elementwise).
     """
     if power_laws is not None:
-        return power_law_linearisation(*power_laws, sigma)
+        return power_laws.linearise(sigma)
     c_eq = np.empty(sigma.shape)
     mean = np.empty(sigma.shape)
     for b, laws in enumerate(batch.laws):
@@ -70,14 +70,42 @@ def _linearise(batch, sigma, power_laws=None):
     return c_eq, mean
 
 
+@dataclass(frozen=True)
+class Start:
+    """Where the iteration of a batch starts (:func:`starting_point`).
+
+    Attributes
+    ----------
+    damping : ndarray (B, L)
+        Link damping, each nonlinear damper at its ``c_eq`` for :data:`START_VELOCITY`
+        [N s/m].
+    c_eq, mean_force : ndarray (B, m)
+        The nonlinear dampers' coefficients and mean forces there [N s/m], [N].
+    power_laws : PowerLaws or None
+        The batch's laws when all are power laws (:func:`_power_laws`).
+    """
+
+    damping: np.ndarray
+    c_eq: np.ndarray
+    mean_force: np.ndarray
+    power_laws: object
+
+
+def starting_point(batch):
+    """The :class:`Start` of a batch's iteration."""
+    damping = batch.damping.copy()
+    links = list(batch.nonlinear)
+    power_laws = _power_laws(batch)
+    c_eq, mean_force = _linearise(batch, np.full((batch.size, len(links)), START_VELOCITY),
+                                  power_laws)
+    damping[:, links] = c_eq
+    return Start(damping, c_eq, mean_force, power_laws)
+
+
 def start_coefficients(batch):
     """The link damping of the iteration's start, (B, L) [N s/m]: the batch's linear damping,
     each nonlinear damper at its ``c_eq`` for an RMS velocity of :data:`START_VELOCITY`."""
-    damping = batch.damping.copy()
-    links = list(batch.nonlinear)
-    damping[:, links] = _linearise(batch, np.full((batch.size, len(links)), START_VELOCITY),
-                                   _power_laws(batch))[0]
-    return damping
+    return starting_point(batch).damping
 
 
 def _secant_step(previous, current):
@@ -94,11 +122,12 @@ def _secant_step(previous, current):
     step = x - x_old
     with np.errstate(divide="ignore", invalid="ignore"):
         slope = np.where(np.abs(step) > 1e-14, (g - g_old) / step, 0.0)
-    slope = np.clip(np.nan_to_num(slope), -0.9, 0.9)
+    # np.nan_to_num's NaN -> 0 (an infinite slope is clipped alike), without its overhead
+    slope = np.clip(np.where(np.isnan(slope), 0.0, slope), -0.9, 0.9)
     return x + (g - x) / (1.0 - slope)
 
 
-def solve(batch, road, settings=StatlinSettings(), nodes=None, start_modes=None):
+def solve(batch, road, settings=StatlinSettings(), nodes=None, start_modes=None, start=None):
     """Statistically linearised stationary solution of every system of a batch.
 
     Each system iterates until its own coefficients have converged and is then frozen, so a
@@ -117,6 +146,8 @@ def solve(batch, road, settings=StatlinSettings(), nodes=None, start_modes=None)
     start_modes : tuple, optional
         ``low_rank.modes`` of the batch with :func:`start_coefficients`, when already
         computed.
+    start : Start, optional
+        :func:`starting_point` of the batch, when already made.
 
     Returns
     -------
@@ -126,12 +157,10 @@ def solve(batch, road, settings=StatlinSettings(), nodes=None, start_modes=None)
         ``mean_deflection`` (B, L) [m], ``iterations`` (the most any system needed).
     """
     links = list(batch.nonlinear)
-    damping = batch.damping.copy()
-    power_laws = _power_laws(batch)
     # initial guess: the coefficients at a typical suspension velocity of 0.1 m/s RMS
-    c_eq, mean_force = _linearise(batch, np.full((batch.size, len(links)), START_VELOCITY),
-                                  power_laws)
-    damping[:, links] = c_eq
+    start = starting_point(batch) if start is None else start
+    damping, c_eq, mean_force, power_laws = (start.damping, start.c_eq, start.mean_force,
+                                             start.power_laws)
     if nodes is None:
         nodes = frequency.batch_quadrature(batch, damping, settings.grid)
     if not links:
@@ -182,7 +211,7 @@ def static_offset(batch, mean_force):
     ``K z_bar = -G_nl^T F_bar`` (the damper force pulls the upper point down in extension).
     """
     links = list(batch.nonlinear)
-    stiffness = batch.matrices()[0]
+    stiffness = batch.stiffness_matrix()
     load = -np.einsum("bjn,bj->bn", batch.geometry[:, links, :], mean_force)
     offset = np.linalg.solve(stiffness, load[..., None])[..., 0]
     return np.einsum("bln,bn->bl", batch.geometry, offset)
