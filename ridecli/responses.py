@@ -170,9 +170,15 @@ def road_profiles(road, length, dx, seed, realisations):
         f"{dx:g} m x 8 bytes x {2 * realisations + 2} copies while drawn", "shorten the road "
         "(road.length, run.duration or the speeds), raise road.dx or draw fewer run.realisations")
     children = np.random.SeedSequence(seed).spawn(realisations)
-    return np.concatenate(
-        [road.generate(length, dx, np.random.default_rng(child), 1) for child in children]
-    )
+    if realisations == 1:  # the drawn array itself: no copy
+        return road.generate(length, dx, np.random.default_rng(children[0]), 1)
+    profiles = None
+    for row, child in enumerate(children):
+        profile = road.generate(length, dx, np.random.default_rng(child), 1)[0]
+        if profiles is None:
+            profiles = np.empty((realisations, profile.size))
+        profiles[row] = profile
+    return profiles
 
 
 def time_profiles(vehicles, road, settings, dx=0.01, length=None):

@@ -107,12 +107,30 @@ class OrnsteinUhlenbeckRoad:
             Elevations [m] at ``s = 0, dx, 2 dx, ...``.
         """
         samples = int(np.ceil(length / dx)) + 1
-        rho = np.exp(-2.0 * np.pi * self.spectrum.nq * dx)
-        innovations = rng.standard_normal((count, samples))
-        innovations[:, 1:] *= np.sqrt(self.variance * (1.0 - rho**2))
-        innovations[:, 0] *= np.sqrt(self.variance)
-        return first_order_recursion(innovations, float(rho))
+        rho = float(np.exp(-2.0 * np.pi * self.spectrum.nq * dx))
+        step_scale = np.sqrt(self.variance * (1.0 - rho**2))
+        profiles = np.empty((count, samples))
+        # Drawn and filtered in pieces of GENERATION_PIECE samples into the one output array,
+        # so that drawing a long road needs the memory of the road, not three copies of it:
+        # a row's normals come from rng in the order one draw of the whole row gives them,
+        # and the recursion carries y_(k-1) over (x_k + rho y_(k-1), its own step), so every
+        # profile is the single draw's to the bit.
+        long = samples > PYTHON_RECURSION_LIMIT  # as if filtered whole
+        for row in profiles:
+            for first in range(0, samples, GENERATION_PIECE):
+                piece = rng.standard_normal(min(GENERATION_PIECE, samples - first))
+                if first == 0:
+                    piece[1:] *= step_scale
+                    piece[0] *= np.sqrt(self.variance)
+                else:
+                    piece *= step_scale
+                    piece[0] += rho * row[first - 1]
+                row[first:first + piece.size] = first_order_recursion(piece, rho, long)
+        return profiles
 
+
+#: Samples of road drawn and filtered at a time by :meth:`OrnsteinUhlenbeckRoad.generate`.
+GENERATION_PIECE = 1 << 20
 
 #: Samples up to which :func:`first_order_recursion` runs in Python rather than importing
 #: scipy.signal: at about 0.2 s per million samples, 2 million cost what the import does
@@ -120,7 +138,7 @@ class OrnsteinUhlenbeckRoad:
 PYTHON_RECURSION_LIMIT = 2_000_000
 
 
-def first_order_recursion(x, rho):
+def first_order_recursion(x, rho, scipy=None):
     """``y_0 = x_0``, ``y_k = x_k + rho y_(k-1)`` along the last axis, bit for bit as
     ``scipy.signal.lfilter([1], [1, -rho], x, axis=-1)``.
 
@@ -134,13 +152,15 @@ def first_order_recursion(x, rho):
         Innovations, any unit [u].
     rho : float
         Recursion coefficient [-].
+    scipy : bool, optional
+        Use lfilter whatever the size (True) or never (False); default: above the limit.
 
     Returns
     -------
     ndarray
         The filtered sequence, shape and unit of ``x`` [u].
     """
-    if x.size > PYTHON_RECURSION_LIMIT:
+    if x.size > PYTHON_RECURSION_LIMIT if scipy is None else scipy:
         from scipy import signal
 
         return signal.lfilter([1.0], [1.0, -rho], x, axis=-1)

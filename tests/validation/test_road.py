@@ -98,3 +98,26 @@ def test_measured_profile_psd_drives_the_frequency_method(truck):
     estimated = frequency.responses(batch, frequency.solve(batch, measured), 55.0)
     for key in ("aw_seat", "sws_front", "sws_rear", "dtl_front", "dtl_rear"):
         np.testing.assert_allclose(estimated[key], exact[key], rtol=0.03, err_msg=key)
+
+
+def test_a_long_ou_road_drawn_in_pieces_is_the_single_draw_to_the_bit(monkeypatch):
+    # Reference: the exact OU discretisation written here as one draw of every normal and
+    # one lfilter over the whole row (what generate did before it drew in pieces); pieces
+    # of 1000 samples, so that 2.5 pieces and the lfilter path (above the Python limit, here
+    # lowered to 1500) are both crossed.
+    from scipy import signal
+
+    from ridecli import road as road_module
+
+    road = road_module.OrnsteinUhlenbeckRoad(road_module.RoadSpectrum(256e-6))
+    monkeypatch.setattr(road_module, "GENERATION_PIECE", 1000)
+    for limit, length in ((10**9, 25.0), (1500, 25.0), (1500, 9.99)):
+        monkeypatch.setattr(road_module, "PYTHON_RECURSION_LIMIT", limit)
+        drawn = road.generate(length, 0.01, np.random.default_rng(3), 2)
+        samples = int(np.ceil(length / 0.01)) + 1
+        rho = np.exp(-2.0 * np.pi * road.spectrum.nq * 0.01)
+        innovations = np.random.default_rng(3).standard_normal((2, samples))
+        innovations[:, 1:] *= np.sqrt(road.variance * (1.0 - rho**2))
+        innovations[:, 0] *= np.sqrt(road.variance)
+        expected = signal.lfilter([1.0], [1.0, -rho], innovations, axis=-1)
+        assert np.array_equal(drawn, expected), (limit, length)
