@@ -75,7 +75,7 @@ def comfort_band(aw):
     return " / ".join(labels)
 
 
-def weighted_history(acceleration, sample_rate, weighting="wk"):
+def weighted_history(acceleration, sample_rate, weighting="wk", spectrum=None):
     """Frequency-weighted acceleration history, the weighting applied exactly by FFT.
 
     Parameters
@@ -85,6 +85,8 @@ def weighted_history(acceleration, sample_rate, weighting="wk"):
     sample_rate : float
         [Hz]
     weighting : {"wk", "paper"}
+    spectrum : ndarray (..., n // 2 + 1), optional
+        ``numpy.fft.rfft(acceleration, axis=-1)`` when the caller has it already.
 
     Returns
     -------
@@ -94,7 +96,9 @@ def weighted_history(acceleration, sample_rate, weighting="wk"):
     n = acceleration.shape[-1]
     frequency = np.fft.rfftfreq(n, 1.0 / sample_rate)
     response = wk_response(frequency) if weighting == "wk" else paper_weighting(frequency)
-    return np.fft.irfft(np.fft.rfft(acceleration, axis=-1) * response, n=n, axis=-1)
+    if spectrum is None:
+        spectrum = np.fft.rfft(acceleration, axis=-1)
+    return np.fft.irfft(spectrum * response, n=n, axis=-1)
 
 
 def vibration_dose_value(weighted, sample_rate):
@@ -154,7 +158,7 @@ def crest_factor(weighted):
     return np.max(np.abs(weighted), axis=-1) / rms
 
 
-def band_mean_square(signal_values, sample_rate, weight_function):
+def band_mean_square(signal_values, sample_rate, weight_function, spectrum=None):
     """Mean square of a weighted signal from its one-sided periodogram (Parseval).
 
     Computes ``sum_k W(f_k)^2 P_k`` over the record's Fourier bins, the discrete form of
@@ -168,6 +172,8 @@ def band_mean_square(signal_values, sample_rate, weight_function):
         [Hz]
     weight_function : callable
         W(f) [-] at frequency [Hz].
+    spectrum : ndarray (..., n // 2 + 1), optional
+        ``numpy.fft.rfft(signal_values, axis=-1)`` when the caller has it already.
 
     Returns
     -------
@@ -175,7 +181,8 @@ def band_mean_square(signal_values, sample_rate, weight_function):
         Mean square in the signal's unit squared.
     """
     n = signal_values.shape[-1]
-    spectrum = np.fft.rfft(signal_values, axis=-1)
+    if spectrum is None:
+        spectrum = np.fft.rfft(signal_values, axis=-1)
     power = np.abs(spectrum) ** 2 / n**2
     power[..., 1 : (n + 1) // 2] *= 2.0  # one-sided: fold the negative frequencies
     frequency = np.fft.rfftfreq(n, 1.0 / sample_rate)
@@ -200,12 +207,15 @@ def seat_statistics(acceleration, sample_rate):
         [m/s^2], ``vdv`` (clause 6.3.2) [m/s^1.75], ``crest_factor`` (clause 6.2.1) [-], each
         (B,); the crest factor is NaN without motion (0 / 0).
     """
-    weighted = weighted_history(acceleration, sample_rate, "wk")
+    spectrum = np.fft.rfft(acceleration, axis=-1)  # one FFT for the three statistics
+    weighted = weighted_history(acceleration, sample_rate, "wk", spectrum)
     with np.errstate(invalid="ignore"):  # no motion (a flat road): peak / RMS is 0 / 0, NaN
         crest = crest_factor(weighted)
     return {
-        "aw_seat": np.sqrt(band_mean_square(acceleration, sample_rate, paper_weighting)),
-        "aw_seat_wk": np.sqrt(band_mean_square(acceleration, sample_rate, wk_weighting)),
+        "aw_seat": np.sqrt(band_mean_square(acceleration, sample_rate, paper_weighting,
+                                            spectrum)),
+        "aw_seat_wk": np.sqrt(band_mean_square(acceleration, sample_rate, wk_weighting,
+                                               spectrum)),
         "seat_rms": np.sqrt(np.mean(acceleration**2, axis=1)),
         "vdv": vibration_dose_value(weighted, sample_rate),
         "crest_factor": crest,
@@ -264,8 +274,9 @@ class SeatStream:
         n = block.shape[1]
         rate = self.sample_rate
         self.count += n
-        self.paper_sum += n * band_mean_square(block, rate, paper_weighting)
-        self.wk_sum += n * band_mean_square(block, rate, wk_weighting)
+        spectrum = np.fft.rfft(block, axis=-1)  # one FFT for both periodogram sums
+        self.paper_sum += n * band_mean_square(block, rate, paper_weighting, spectrum)
+        self.wk_sum += n * band_mean_square(block, rate, wk_weighting, spectrum)
         self.square_sum += np.sum(block**2, axis=1)
         if self.pending is None:  # the filter at rest on the first sample
             self.pending = np.repeat(block[:, :1], self.memory, axis=1)
