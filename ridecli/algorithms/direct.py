@@ -35,6 +35,7 @@ class Direct:
     label = "DIRECT"  #: how tables name it (the paper's abbreviation)
     seed_index = 1  #: its seed is the child [seed, seed_index]; never renumber
     in_paper = True  #: one of the paper's four (Table 3), run by --algo all
+    one_per_call = True  #: evaluates one design per call (ridecli.algorithms.concurrent)
 
     def run(self, evaluator, rng):
         """Run DIRECT until the budget is spent; returns the stop message."""

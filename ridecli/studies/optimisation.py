@@ -8,14 +8,15 @@ While a run is unfinished its directory holds ``run.json`` (the resolved setting
 
 from __future__ import annotations
 
-from dataclasses import replace
+import os
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
 from ridecli import config as configuration
-from ridecli.algorithms import ALGORITHMS
-from ridecli.algorithms.base import CheckpointError, Journal, minimize
+from ridecli.algorithms import ALGORITHMS, concurrent
+from ridecli.algorithms.base import Journal
 from ridecli.errors import ConfigError, SimulationError
 from ridecli.output import storage
 from ridecli.responses import unit_of
@@ -83,6 +84,37 @@ def _checkpoint_stamp(record, name):
     return storage.fingerprint({**execution.settled(record), "algorithm": name})
 
 
+@dataclass
+class Checkpoint:
+    """An algorithm's iteration callback (picklable: it runs in the process running the
+    algorithm): ``run.json`` before its first checkpoint (``manifest``: None when resuming),
+    then its checkpoint (``path``: None without a directory)."""
+
+    path: Path | None
+    stamp: str
+    manifest: Path | None
+    record: dict
+
+    def __call__(self, evaluator):
+        """Write the checkpoint of ``evaluator``'s journal."""
+        if self.manifest is not None:  # with the first checkpoint: a run refused before has none
+            storage.atomic_write(self.manifest, storage.json_text(self.record))
+            self.manifest = None
+        if self.path is not None:
+            storage.write_checkpoint(self.path, evaluator.journal.arrays(), self.stamp)
+
+
+def lanes(setup, algorithms):
+    """Processes running ``algorithms`` side by side (:mod:`ridecli.algorithms.concurrent`):
+    one per core, up to one per algorithm, unless an executor, a scheduler or ``workers`` > 1
+    was chosen (then one: the algorithms in turn, each batch spread over the executor's
+    workers; ``executor: serial`` keeps the whole run in this process)."""
+    run = setup.run
+    if run.executor is not None or run.scheduler is not None or setup.optimise.workers > 1:
+        return 1
+    return max(1, min(os.cpu_count() or 1, len(algorithms)))
+
+
 def optimise(setup, algorithms, directory=None, resume=False, progress=None):
     """Run the algorithms on the setup's problem, each with the same budget.
 
@@ -110,37 +142,25 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
         if folder.exists() and any(folder.iterdir()):
             raise ConfigError(f"{directory}: holds checkpoints of an unfinished run; continue "
                               f"it with --resume {directory}, or choose another --out")
-    manifest_path = [Path(directory) / MANIFEST] if folder is not None and not resume else []
+    manifest_path = Path(directory) / MANIFEST if folder is not None and not resume else None
     problem = build_problem(setup)
     final = final_problem(setup)  # before the optimisers: a term it cannot form is refused now
     executor = execution.executor(setup, problem, setup.optimise.workers, "optimise")
     budget = setup.optimise.budget
-    results = {}
+    jobs = []
+    for name in algorithms:
+        stamp = _checkpoint_stamp(record, name)
+        path = folder / f"{name}.npz" if folder is not None else None
+        replay = None
+        if resume and path is not None and path.exists():
+            replay = Journal.from_arrays(storage.read_checkpoint(path, stamp))
+        jobs.append(concurrent.Job(
+            name, make_algorithm(name, setup.optimise.algorithms), budget,
+            np.random.SeedSequence([setup.run.seed, ALGORITHMS[name].seed_index]), replay,
+            Checkpoint(path, stamp, manifest_path, record), None if path is None else str(path)))
     try:
-        for name in algorithms:
-            stamp = _checkpoint_stamp(record, name)
-            path = folder / f"{name}.npz" if folder is not None else None
-            replay = None
-            if resume and path is not None and path.exists():
-                replay = Journal.from_arrays(storage.read_checkpoint(path, stamp))
-
-            def iteration(evaluator, name=name, path=path, stamp=stamp):
-                if manifest_path:  # with the first checkpoint: a run refused before has none
-                    storage.atomic_write(manifest_path.pop(), storage.json_text(record))
-                if path is not None:
-                    storage.write_checkpoint(path, evaluator.journal.arrays(), stamp)
-                if progress is not None:
-                    progress(name, evaluator.nfev, evaluator.budget, evaluator.best[1],
-                             evaluator.best_feasible)
-
-            seed = np.random.SeedSequence([setup.run.seed, ALGORITHMS[name].seed_index])
-            try:
-                results[name] = minimize(problem, make_algorithm(name,
-                                                                 setup.optimise.algorithms),
-                                         budget, seed, executor, replay, iteration,
-                                         verify_replay=True)
-            except CheckpointError as error:
-                raise CheckpointError(f"{path}: {error}") from None
+        results = concurrent.run(problem, jobs, lanes(setup, algorithms), executor, progress,
+                                 verify_replay=True)
     except BaseException:
         executor.close(abort=True)  # Ctrl-C, SIGTERM or an error: no worker outlives it
         raise
