@@ -17,6 +17,7 @@ of the command run alone.
 from __future__ import annotations
 
 import time
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -26,12 +27,19 @@ from ridecli.algorithms import ALGORITHMS, PAPER_ALGORITHMS
 from ridecli.errors import ConfigError
 from ridecli.output import directories, plots, storage
 from ridecli.studies import optimisation, optimisation_outputs, report, writers
+from ridecli.studies.beside import Beside
 from ridecli.studies.events import stationary_road
 from ridecli.studies.optimisation_results import OptimiseResult
 from ridecli.studies.results import SCHEMA_VERSION
 
 STAGES = ("compare-damping", "optimise", "sweep", "road", "report")
 MANIFEST = "reproduce.json"
+
+#: The stages that need no other's files, run in a process beside this one's when the run
+#: config leaves the executor to ride (:func:`ridecli.studies.optimisation.lanes`): their
+#: rows still follow :data:`STAGES`, and a stage waits for those it needs (:data:`NEEDS`).
+BESIDE = ("compare-damping", "road")
+NEEDS = {"sweep": ("optimise",), "report": STAGES[:-1]}
 
 #: ``--quick``: the same pipeline with small budgets (for the tests), as config overrides.
 QUICK = [("--quick", "run", ("duration",), 10.0), ("--quick", "run", ("transient",), 2.0),
@@ -172,29 +180,101 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
                   "section_units": {"road": ROAD_UNITS}}
         storage.atomic_write(path, storage.json_text(record))
         (out / "report.md").unlink(missing_ok=True)  # the previous run's: its stages go now
-    for index, name in enumerate(STAGES, start=1):
-        done = {row["stage"]: row["seconds"] for row in record["rows"]}
-        if name in done:
+    done = {row["stage"]: row["seconds"] for row in record["rows"]}
+    beside = [name for name in BESIDE if name not in done]
+    lane = None
+    if beside and optimisation.lanes(setup, STAGES) > 1:
+        lane = Beside(partial(_timed_stage, setup, out, resume), beside)
+    rows = _Rows(record, path, lane, stage_progress)
+    try:
+        for index, name in enumerate(STAGES, start=1):
+            if name in done:
+                if stage_progress:
+                    stage_progress(index, name, "skip", done[name])
+                continue
+            if lane is not None and name in lane:
+                rows.waiting.append((index, name))
+            elif any(earlier in NEEDS.get(name, ()) for _, earlier in rows.waiting):
+                rows.settle(block=True)
             if stage_progress:
-                stage_progress(index, name, "skip", done[name])
-            continue
-        if stage_progress:
-            stage_progress(index, name, "start", 0.0)
-        start = time.perf_counter()
-        folder = out / name
-        with directories.claimed(out if name == "report" else folder):
-            _stage(setup, out, folder, name, resume, record, optimise_progress)
-        seconds = time.perf_counter() - start
-        record["rows"].append({"stage": name, "seconds": seconds})
-        record["complete"] = len(record["rows"]) == len(STAGES)
-        storage.atomic_write(path, storage.json_text(record))
-        if stage_progress:
-            stage_progress(index, name, "done", seconds)
+                stage_progress(index, name, "start", 0.0)
+            if lane is not None and name in lane:
+                continue
+            result = _timed_stage(setup, out, resume, name, record, rows.polling(
+                optimise_progress))
+            rows.settle(block=True)  # the stages before this one
+            rows.finish(index, name, *result)
+    except BaseException:
+        if lane is not None:
+            lane.close(abort=True)  # Ctrl-C, SIGTERM or an error: its stages run on --resume
+        raise
+    if lane is not None:
+        lane.close()
     return record
 
 
+class _Rows:
+    """``reproduce.json``'s rows, in the order of :data:`STAGES` whichever process ran each
+    stage: a stage run beside is recorded once it and every stage before it have finished,
+    its ``done`` shown after the stage this process was running (not amid its progress)."""
+
+    def __init__(self, record, path, lane, stage_progress):
+        self.record, self.path, self.lane = record, path, lane
+        self.stage_progress = stage_progress
+        self.waiting = []  # (index, name) of the stages started beside, not yet recorded
+        self.unshown = []  # (index, name, seconds) recorded, their ``done`` not yet shown
+
+    def finish(self, index, name, seconds, figures=None, show=True):
+        """Record a finished stage (``figures``: the road stage's) and write the manifest."""
+        if figures is not None:
+            self.record["road"] = figures
+        self.record["rows"].append({"stage": name, "seconds": seconds})
+        self.record["complete"] = len(self.record["rows"]) == len(STAGES)
+        storage.atomic_write(self.path, storage.json_text(self.record))
+        self.unshown.append((index, name, seconds))
+        if show and self.stage_progress:
+            for shown in self.unshown:
+                self.stage_progress(shown[0], shown[1], "done", shown[2])
+        if show:
+            self.unshown = []
+
+    def settle(self, block=False):
+        """Record the waiting stages that finished (``block``: wait for them), in order, each
+        once every stage before it is recorded."""
+        while self.waiting:
+            index, name = self.waiting[0]
+            recorded = {row["stage"] for row in self.record["rows"]}
+            if not set(STAGES[:index - 1]) <= recorded or not (block or self.lane.done(name)):
+                return
+            self.waiting.pop(0)
+            self.finish(index, name, *self.lane.result(name), show=block)
+
+    def polling(self, progress):
+        """``progress`` (the optimiser's callback) that also records the stages beside as
+        they finish, so that an interrupted optimiser does not lose them."""
+        if not self.waiting:
+            return progress
+
+        def polled(*arguments):
+            self.settle()
+            if progress is not None:
+                progress(*arguments)
+
+        return polled
+
+
+def _timed_stage(setup, out, resume, name, record=None, optimise_progress=None):
+    """Run one stage in its claimed folder: (seconds, the road stage's figures or None)."""
+    start = time.perf_counter()
+    folder = out / name
+    with directories.claimed(out if name == "report" else folder):
+        figures = _stage(setup, out, folder, name, resume, record, optimise_progress)
+    return time.perf_counter() - start, figures
+
+
 def _stage(setup, out, folder, name, resume, record, optimise_progress):
-    """Run one stage, writing its files into ``folder`` (``report.md`` into ``out``)."""
+    """Run one stage, writing its files into ``folder`` (``report.md`` into ``out``); the
+    road stage returns its figures."""
     if name == "compare-damping":
         writers.write_compare_damping(setup, studies.compare_damping(setup), folder)
     elif name == "optimise":
@@ -210,6 +290,7 @@ def _stage(setup, out, folder, name, resume, record, optimise_progress):
         result.design_algorithm = ALGORITHMS[best].label
         writers.write_sweep(result, folder)
     elif name == "road":
-        record["road"] = _road_stage(setup, folder)
+        return _road_stage(setup, folder)
     else:
         directories.commit(out, "reproduce", {"report.md": report.markdown(out, record)})
+    return None

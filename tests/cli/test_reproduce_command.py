@@ -124,9 +124,12 @@ def test_ctrl_c_during_the_optimiser_then_resume(tmp_path):
                                   out / "optimise" / "checkpoints" / "direct.npz")
     assert code == 130, stderr
     assert f"ride reproduce --out {out} --resume" in stderr and "Traceback" not in stderr
+    # compare-damping runs beside the optimiser: recorded if it finished before the Ctrl-C
+    recorded = [row["stage"] for row in json.loads((out / "reproduce.json").read_text())["rows"]]
+    assert recorded in ([], ["compare-damping"]), recorded
     resumed = ride("reproduce", "--out", str(out), "--resume")
     assert resumed.returncode == 0, resumed.stderr
-    assert "[1/5] compare-damping already done" in resumed.stderr
+    assert ("[1/5] compare-damping already done" in resumed.stderr) == bool(recorded)
     reference = json.loads(ride(
         "optimise", "--algo", "all", "--budget", "300", "--final-realisations", "2",
         "--set", "run.duration=10", "--set", "run.transient=2", "--json").stdout)

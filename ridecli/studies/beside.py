@@ -1,0 +1,59 @@
+"""Stages of a study run in a spawned process beside this one's (issue 13): ``ride reproduce``'s
+compare-damping and road stages, which depend on no other stage, while this process runs the
+optimiser and the sweep.
+
+The process is the process executor's kind (:func:`ridecli.algorithms.executors._install`):
+it ends with this process, leaves Ctrl-C and SIGTERM to it, and runs numba on one thread (it
+shares the cores). Its stages write their own folders, as they would in this process, and
+their numbers do not depend on where they run (every evaluation is seeded by the config).
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+
+from ridecli.algorithms import executors
+from ridecli.errors import RideError
+
+
+class Beside:
+    """Runs ``stage(name)`` for each of ``names``, in order, in one spawned process.
+
+    Parameters
+    ----------
+    stage : callable
+        Picklable (a module-level function, or a :func:`functools.partial` of one).
+    names : sequence of str
+    """
+
+    def __init__(self, stage, names):
+        self.pool = ProcessPoolExecutor(
+            max_workers=1, mp_context=multiprocessing.get_context("spawn"),
+            initializer=executors._install, initargs=(None, os.getpid()))
+        self.futures = {name: self.pool.submit(stage, name) for name in names}
+
+    def __contains__(self, name):
+        return name in self.futures
+
+    def done(self, name):
+        """Whether ``stage(name)`` has ended."""
+        return self.futures[name].done()
+
+    def result(self, name):
+        """What ``stage(name)`` returned, once it has (its error is raised here)."""
+        try:
+            return self.futures[name].result()
+        except BrokenProcessPool:
+            raise RideError(f"the process running the {name} stage died (killed, or out of "
+                            "memory); continue with --resume") from None
+
+    def close(self, abort=False):
+        """Stop the process; ``abort``: at once (an interrupted run: the stages it did not
+        finish run again on --resume)."""
+        if abort:
+            for process in list((self.pool._processes or {}).values()):
+                process.kill()
+        self.pool.shutdown(wait=True, cancel_futures=True)
