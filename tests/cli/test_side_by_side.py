@@ -1,0 +1,60 @@
+"""`ride optimise --algo all` with its algorithms side by side, one process per core (issue 13):
+Table 3 and the convergence equal those of `--executor serial` (every algorithm in this process,
+in turn) to the bit, and SIGTERM stops every process and leaves a run that resumes to the same
+result. Real processes for the signal; children are found in /proc."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+
+from conftest import ROOT, SHORT, ride
+from test_signals import _children, _survivors
+
+OPTIMISE = ["optimise", "--algo", "all", "--final-realisations", "2", *SHORT]
+
+
+def _comparable(document):
+    """Table 3 without its wall times (the only values a schedule changes) and the history."""
+    rows = [{k: v for k, v in row.items() if k != "wall_time"} for row in document["rows"]]
+    return rows, document["convergence"]
+
+
+def test_side_by_side_equals_the_serial_run():
+    side = ride(*OPTIMISE, "--budget", "100", "--json")
+    serial = ride(*OPTIMISE, "--budget", "100", "--executor", "serial", "--json")
+    assert side.returncode == 0 and serial.returncode == 0, side.stderr + serial.stderr
+    assert _comparable(json.loads(side.stdout)) == _comparable(json.loads(serial.stdout))
+
+
+def test_sigterm_stops_every_lane_and_the_run_resumes(tmp_path):
+    out = tmp_path / "run"
+    budget = ["--budget", "400"]  # the lane's GA and PSO outlast the signal by ~0.5 s
+    with open(tmp_path / "stderr", "w") as log:
+        process = subprocess.Popen([sys.executable, "-m", "ridecli", *OPTIMISE, *budget, "--out",
+                                    str(out)],
+                                   cwd=ROOT, stdout=subprocess.DEVNULL, stderr=log)
+        try:
+            # CS runs in the spawned lane (DIRECT, the longest, here): its first checkpoint
+            # means both lanes run; spawning and one iteration take seconds, 120 s bounds a
+            # loaded machine
+            deadline = time.monotonic() + 120
+            while not (out / "checkpoints" / "cs.npz").exists() and time.monotonic() < deadline:
+                assert process.poll() is None, "the run ended before CS's first checkpoint"
+                time.sleep(0.02)
+            children = _children(process.pid)
+            assert children, "no spawned lane"
+            process.send_signal(signal.SIGTERM)
+            process.wait(timeout=60)  # the lane is killed, not waited for: 60 s is ample
+        finally:
+            if process.poll() is None:
+                process.kill()
+    stderr = (tmp_path / "stderr").read_text()
+    assert _survivors(children) == []
+    assert process.returncode == 143, stderr
+    assert "Traceback" not in stderr
+    resumed = ride("optimise", "--resume", out, "--json")
+    assert resumed.returncode == 0, resumed.stderr
+    uninterrupted = ride(*OPTIMISE, *budget, "--json")
+    assert _comparable(json.loads(resumed.stdout)) == _comparable(json.loads(uninterrupted.stdout))
