@@ -30,7 +30,9 @@ def test_side_by_side_equals_the_serial_run():
 
 def test_sigterm_stops_every_lane_and_the_run_resumes(tmp_path):
     out = tmp_path / "run"
-    budget = ["--budget", "400"]  # the lane's GA and PSO outlast the signal by ~0.5 s
+    # after CS's first checkpoint its lane has ~1100 evaluations left (~0.6 s unloaded):
+    # the signal lands while both lanes run
+    budget = ["--budget", "400"]
     with open(tmp_path / "stderr", "w") as log:
         process = subprocess.Popen([sys.executable, "-m", "ridecli", *OPTIMISE, *budget, "--out",
                                     str(out)],
