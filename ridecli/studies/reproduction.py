@@ -184,6 +184,9 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
     beside = [name for name in BESIDE if name not in done]
     lane = None
     if beside and optimisation.lanes(setup, STAGES) > 1:
+        from ridecli.solvers import time as time_solver
+
+        time_solver.warmup()  # compiled here, announced, if the cache missed: not in both
         lane = Beside(partial(_timed_stage, setup, out, resume), beside)
     rows = _Rows(record, path, lane, stage_progress)
     try:
