@@ -9,6 +9,7 @@ import subprocess
 import sys
 import time
 
+import pytest
 from conftest import ROOT, SHORT, ride
 from test_signals import _children, _survivors
 
@@ -21,6 +22,7 @@ def _comparable(document):
     return rows, document["convergence"]
 
 
+@pytest.mark.slow
 def test_side_by_side_equals_the_serial_run():
     side = ride(*OPTIMISE, "--budget", "100", "--json")
     serial = ride(*OPTIMISE, "--budget", "100", "--executor", "serial", "--json")
@@ -28,6 +30,7 @@ def test_side_by_side_equals_the_serial_run():
     assert _comparable(json.loads(side.stdout)) == _comparable(json.loads(serial.stdout))
 
 
+@pytest.mark.slow
 def test_sigterm_stops_every_lane_and_the_run_resumes(tmp_path):
     out = tmp_path / "run"
     # after CS's first checkpoint its lane has ~1100 evaluations left (~0.6 s unloaded):

@@ -51,6 +51,7 @@ def _bits(value):
     return np.ascontiguousarray(value, dtype=float).tobytes()
 
 
+@pytest.mark.slow
 def test_side_by_side_runs_equal_the_serial_runs(setup, problem):
     serial_seen, serial_progress = _recorder()
     serial = concurrent.run(problem, _jobs(setup), 1, progress=serial_progress)
