@@ -59,8 +59,8 @@ def _setup(command, configs, values, overrides=(), run_defaults=None):
 
 
 def _study(command, configs):
-    """The optimisation study ``command`` runs (its config's section), else None."""
-    if command in ("optimise", "pareto"):
+    """The study whose run fields ``command`` checks (an optimisation's config section)."""
+    if command in ("optimise", "pareto", "frf", "modes"):
         return command
     if command == "sensitivity":
         return "pareto" if "pareto" in configs else "optimise"
@@ -615,5 +615,5 @@ def damper_plot(vehicle=None, max_velocity=None, overrides=()):
     """
     from ridecli.studies import damper as study
 
-    setup = studies.load_setup(vehicle, None, None, _overrides(overrides))
+    setup = studies.load_setup(vehicle, None, None, _overrides(overrides), study="damper plot")
     return study.damper_plot(setup, max_velocity)

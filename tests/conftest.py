@@ -2,6 +2,7 @@
 
 import contextlib
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -31,8 +32,19 @@ def _default_selection(config):
     """True when pytest was given no paths, ``-m`` or ``-k``: the everyday ``python -m pytest``
     then leaves out the tests marked ``slow``, which ``python -m pytest -m slow`` (README's test
     command runs both) or naming their file or node runs."""
-    return (config.args_source == pytest.Config.ArgsSource.TESTPATHS
+    sources = (pytest.Config.ArgsSource.TESTPATHS, pytest.Config.ArgsSource.INVOCATION_DIR)
+    return (config.args_source in sources
             and not config.option.markexpr and not config.option.keyword)
+
+
+@pytest.hookimpl(tryfirst=True)  # before pytest-xdist's own, which reads the option
+def pytest_cmdline_main(config):
+    """Every core by default (pytest-xdist's ``-n auto``) unless ``-n`` is given; without
+    pytest-xdist (not installed, or ``-p no:xdist``) the tests run in this process."""
+    worker = hasattr(config, "workerinput") or "PYTEST_XDIST_WORKER" in os.environ
+    if (not worker and config.pluginmanager.has_plugin("xdist")
+            and config.option.numprocesses is None):  # a worker starts no workers of its own
+        config.option.numprocesses = "auto"
 
 
 def pytest_configure(config):

@@ -637,7 +637,7 @@ def frf(
         grid = study.parse_frequencies(frequencies) if frequencies is not None else None
         setup = studies.load_setup(vehicle, road, None, set_ or (),
                                    run_defaults=study.FRF_DEFAULTS,
-                                   options=settings.overrides("frf", arguments))
+                                   options=settings.overrides("frf", arguments), study="frf")
         if out is not None:
             claim(out)
         with report.timed("frf"):
@@ -674,7 +674,8 @@ def modes(
     with _reporter() as report:
         setup = studies.load_setup(vehicle, road, None, set_ or (),
                                    run_defaults=study.RUN_DEFAULTS,
-                                   options=settings.overrides("modes", arguments))
+                                   options=settings.overrides("modes", arguments),
+                                   study="modes")
         if out is not None:
             claim(out)
         with report.timed("modes"):
@@ -720,7 +721,7 @@ def road(
 
     with _reporter() as report:
         setup = studies.load_setup(None, road_file, None, set_ or (),
-                                 options=settings.overrides("road", arguments))
+                                 options=settings.overrides("road", arguments), study="road")
         if out is not None:
             claim(out)
         distance, elevation = studies.road_profile(setup)

@@ -94,7 +94,7 @@ def plot(
 
     main = _app()
     with main._reporter() as report:
-        setup = studies.load_setup(vehicle, None, None, set_ or ())
+        setup = studies.load_setup(vehicle, None, None, set_ or (), study="damper plot")
         if out is not None:
             claim(out)
         result = study.damper_plot(setup, max_velocity)

@@ -221,6 +221,9 @@ def parse_override(text):
     path = parts[1:] if parts[0] in SECTIONS else parts
     if not path:
         raise ConfigError(f"{label}: give a field inside {section!r}")
+    if any("[" in part or "]" in part for part in path):
+        raise ConfigError(f"{label}: [{' -> '.join(path)}] expected field names; a list is set "
+                          f"whole, e.g. run.speeds=[30, 60]")
     try:
         value = _safe_load(raw) if raw.strip() else ""
     except Refused as error:

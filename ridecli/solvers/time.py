@@ -10,10 +10,12 @@ road later (spec section 4).
 The state is started at the quasi-static deflection ``K z0 = K_r q(0)``, at rest; the transient
 is discarded before any statistic is accumulated.
 
-A record longer than :data:`BLOCK` samples is integrated block by block (the kernel resumes
-from the previous block's state, giving the bits of one call) and its seat responses are
-accumulated by :class:`ridecli.comfort.SeatStream`, so that memory does not grow with the
-duration unless the histories or the record itself are asked for (docs/model.md).
+A record longer than one block (:func:`block_length`) has its seat responses accumulated
+block by block by :class:`ridecli.comfort.SeatStream`; unless the histories or the record
+itself are asked for, it is also integrated block by block (the kernel resumes from the
+previous block's state, giving the bits of one call), so that memory does not grow with the
+duration (docs/model.md). Which statistics a record gets depends on its length and sample
+rate only: keeping it changes no value.
 """
 
 from __future__ import annotations
@@ -36,11 +38,12 @@ from ridecli.errors import SimulationError
 #: beyond: :func:`held_samples`.
 BYTES_PER_SAMPLE = 96
 
-#: Longest record kept whole [samples]: up to it (the default 55 s at 1 kHz, every committed
-#: result) the responses are computed from the whole record; a longer one, unless its
-#: histories or the record itself are asked for, is integrated and its responses accumulated
-#: block by block (:class:`ridecli.comfort.SeatStream`), in blocks of at most
-#: :func:`block_length`, so that memory does not grow with the duration (issue 13).
+#: Shortest block [samples]: a record up to :func:`block_length` (2^16 samples at 1 kHz; the
+#: default 55 s at any step, every committed result) has the responses of the whole record;
+#: a longer one's are accumulated block by block (:class:`ridecli.comfort.SeatStream`) in
+#: blocks of at most that length, and unless its histories or the record itself are asked
+#: for it is integrated block by block too, so that memory does not grow with the duration
+#: (issue 13).
 BLOCK = 2**16
 
 #: Shortest block as a multiple of the Wk weighting's overlap (memory and lookahead), so that
@@ -120,10 +123,10 @@ class TimeSettings:
         return int(round(self.transient / self.time_step))
 
 
-def streams(n_record, histories=False, records=False):
-    """Whether a record of ``n_record`` samples is integrated and evaluated block by block:
-    longer than :data:`BLOCK`, and neither its histories nor the record itself asked for."""
-    return n_record > BLOCK and not (histories or records)
+def streams(n_record, sample_rate):
+    """Whether a record of ``n_record`` samples has its responses accumulated block by block:
+    longer than one block at its sample rate (:func:`block_length`)."""
+    return n_record > block_length(sample_rate)
 
 
 def _overlap(sample_rate):
@@ -138,21 +141,21 @@ def block_length(sample_rate):
 
 
 def held_samples(n_record, sample_rate, histories=False, records=False):
-    """Samples of each system's seat record held at once: the whole record, or a block and
-    the Wk weighting's overlap when it streams (:func:`streams`)."""
-    if not streams(n_record, histories, records):
+    """Samples of each system's seat record held at once: the whole record when it is kept
+    (``histories`` or ``records``) or does not stream (:func:`streams`), else a block and the
+    Wk weighting's overlap, never more than the record."""
+    if histories or records or not streams(n_record, sample_rate):
         return n_record
-    return block_length(sample_rate) + _overlap(sample_rate)
+    return min(n_record, block_length(sample_rate) + _overlap(sample_rate))
 
 
-def _block_ends(settings, n_record, stream):
-    """The step after each kernel call's last: one call, or the transient and the first
-    block, then blocks of nearly equal length, none longer than :func:`block_length`."""
-    if not stream:
-        return [settings.steps]
-    blocks = -(-n_record // block_length(1.0 / settings.time_step))
-    edges = np.linspace(0, n_record, blocks + 1).round().astype(np.int64)
-    return [settings.skipped + int(edge) for edge in edges[1:]]
+def _block_edges(n_record, sample_rate):
+    """The record's sample at each block's start and the last one's end: the whole record,
+    or blocks of nearly equal length, none longer than :func:`block_length`."""
+    if not streams(n_record, sample_rate):
+        return [0, n_record]
+    blocks = -(-n_record // block_length(sample_rate))
+    return [int(edge) for edge in np.linspace(0, n_record, blocks + 1).round()]
 
 
 def required_length(batch, settings):
@@ -212,15 +215,16 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
         recorded step (``history``, see :func:`ridecli.histories.named_histories`); off by
         default, which allocates nothing and leaves every other value unchanged.
     records : bool
-        Return the whole seat record (``acceleration``) even when it is longer than
-        :data:`BLOCK`; otherwise such a record is integrated block by block and only its
-        statistics are returned (``seat``), in memory bounded by the block.
+        Return the whole seat record (``acceleration``) even when it is longer than a block
+        (:func:`block_length`); otherwise such a record is integrated block by block and only
+        its statistics are returned (``seat``), in memory bounded by the block. Either way a
+        long record's statistics are accumulated over the same blocks.
 
     Returns
     -------
     dict
         ``acceleration`` (B, n_recorded) occupant acceleration after the transient [m/s^2],
-        for a record of at most :data:`BLOCK` samples or with ``histories`` or ``records``;
+        for a record of at most one block or with ``histories`` or ``records``;
         ``seat``: the responses of :func:`ridecli.comfort.seat_statistics` of a longer one,
         accumulated block by block (:class:`ridecli.comfort.SeatStream`);
         ``monitor_mean``, ``monitor_rms`` (B, n_monitors); ``lift_off`` (B,) [-];
@@ -235,7 +239,9 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
     if n_record < 16:
         raise SimulationError("the duration after the transient is too short to evaluate")
     rate = 1.0 / settings.time_step
-    stream = streams(n_record, histories, records)
+    stream = streams(n_record, rate)  # the responses accumulated block by block
+    kept = histories or records or not stream  # the whole record held
+    edges = _block_edges(n_record, rate)
     held = held_samples(n_record, rate, histories, records)
     budget.check_memory(
         "the time method's records", float(batch.size) * held * BYTES_PER_SAMPLE,
@@ -299,7 +305,8 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
     seat = SeatStream(batch.size, rate) if stream else None
     finite = np.ones(batch.size, dtype=bool)
     first_step = 0
-    for end in _block_ends(settings, n_record, stream):
+    # one call for a kept record, else one per block: the transient with the first block
+    for end in [settings.steps] if kept else [settings.skipped + edge for edge in edges[1:]]:
         inputs[14:16] = state  # z and v, the previous call's end
         inputs[17:19] = first_step, end
         acceleration = np.zeros((batch.size, end - max(first_step, settings.skipped)))
@@ -308,9 +315,11 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
                          history, following[0], following[1])
         state, first_step = following, end
         finite &= np.all(np.isfinite(acceleration), axis=1)
-        if stream:
+        if stream:  # the same blocks whether the record is kept (one call) or not
+            blocks = zip(edges[:-1], edges[1:], strict=True) if kept else [(0, None)]
             with np.errstate(over="ignore", invalid="ignore"):  # refused below, or failed
-                seat.add(acceleration)
+                for first, last in blocks:
+                    seat.add(np.ascontiguousarray(acceleration[:, first:last]))
     for b in np.flatnonzero((status != 0) | ~finite):
         if reasons[b] is None:
             reasons[b] = _divergence(batch, b, status[b], settings)
@@ -318,14 +327,15 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
             raise SimulationError(reasons[b])
     failed = np.array([reason is not None for reason in reasons], dtype=bool)
     # a failed system has no result: its rows are zeros, never a partial run's values
+    extra = {}
     if stream:
         with np.errstate(over="ignore", invalid="ignore"):  # a failed system's: zeros below
-            extra = {"seat": seat.finish()}
+            extra["seat"] = seat.finish()
         for value in extra["seat"].values():
             value[failed] = 0.0
-    else:
+    if kept:
         acceleration[failed] = 0.0
-        extra = {"acceleration": acceleration}
+        extra["acceleration"] = acceleration
     mon_sum[failed] = 0.0
     mon_sumsq[failed] = 0.0
     lift_count[failed] = 0

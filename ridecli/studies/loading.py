@@ -14,7 +14,8 @@ SWEEP_DEFAULTS = {"speeds": "30:100:10", "realisations": 8}
 
 #: Run-config fields an optimisation study loads but does not read, with what it reads instead
 #: (its own config's fields): a ``--set`` that sets one would change nothing, so it is refused.
-#: A run file that sets them is a file shared with other commands, and is not refused.
+#: A run file or mapping that sets them is a document shared with other commands (the API's
+#: ``run=`` too), and is not refused; the record keeps it as given.
 UNREAD_RUN = {
     "optimise": {"speeds": "set optimise.objective.speeds",
                  "method": "set optimise.objective.method",
@@ -47,6 +48,13 @@ class Setup:
         owner = configuration.setter(mine, tuple(path), inside=True)
         return owner.label if owner is not None else self.sources.get(section, f"{section} config")
 
+#: The run-config fields each of these commands reads (the rest it loads and ignores): a
+#: ``--set`` of another is refused.
+READ_RUN = {"frf": ("speeds", "damping", "equivalent_at", "seed"),
+            "modes": ("speeds", "damping", "equivalent_at", "seed"),
+            "road": ("seed",), "damper plot": ("seed",)}
+
+
 def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None,
                run_defaults=None, optimise=None, options=(), sections=("vehicle", "road", "run"),
                pareto=None, study=None):
@@ -68,14 +76,17 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
         Further command-line options as overrides of any section (``None`` values left out).
     sections : tuple of str
         The sections to load (add ``"optimise"`` for ``ride optimise``).
-    study : {"optimise", "pareto"}, optional
-        The optimisation study the setup is for: an override of a run field it does not read
-        (:data:`UNREAD_RUN`) is refused, naming the field it reads instead.
+    study : str, optional
+        The study the setup is for: an override of a run field it does not read is refused,
+        naming the field an optimisation study reads instead (``optimise``, ``pareto``:
+        :data:`UNREAD_RUN`) or the fields it reads (``frf``, ``modes``, ``road``,
+        ``damper plot``: :data:`READ_RUN`); the command's own ``run_defaults`` are not checked.
     """
     parsed = []
     if run is None:
         for key, value in (run_defaults or {}).items():
             parsed.append(configuration.Override(f"default {key}", "run", (key,), value))
+    defaults = len(parsed)
     parsed += [configuration.parse_override(text) for text in overrides]
     for key, value in (run_options or {}).items():
         if value is not None:
@@ -84,19 +95,15 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
     for label, section, path, value in options:
         if value is not None:
             parsed.append(configuration.Override(label, section, tuple(path), value))
-    unread = UNREAD_RUN.get(study, {})
     for override in parsed:
         if override.section not in sections:  # it would be silently ignored
             raise ConfigError(f"{override.label}: this command reads no {override.section} "
                               f"config (it reads {', '.join(sections)})")
-        if override.section == "run" and override.path and override.path[0] in unread:
-            raise ConfigError(f"{override.label}: [run -> {override.path[0]}] this command "
-                              f"does not read it with its {study} config: "
-                              f"{unread[override.path[0]]}")
     files = {"vehicle": vehicle, "road": road, "run": run, "optimise": optimise,
              "pareto": pareto}
     loaded = {section: configuration.load(section, files[section], parsed)
               for section in sections}
+    _refuse_unread_run(parsed[defaults:], study)  # valid, then read or refused
     return Setup(
         vehicle=loaded["vehicle"][0],
         road=loaded["road"][0],
@@ -107,6 +114,21 @@ def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None
                  for section in sections},
         overrides=tuple(parsed),
     )
+
+def _refuse_unread_run(overrides, study):
+    """Refuse an override of a run field ``study`` does not read (:data:`UNREAD_RUN`,
+    :data:`READ_RUN`), naming what it reads instead."""
+    unread, read = UNREAD_RUN.get(study, {}), READ_RUN.get(study)
+    for override in overrides:
+        if override.section != "run" or not override.path:
+            continue
+        field = override.path[0]
+        if field in unread:
+            raise ConfigError(f"{override.label}: [run -> {field}] this command does not read "
+                              f"it with its {study} config: {unread[field]}")
+        if read is not None and field not in read:
+            raise ConfigError(f"{override.label}: [run -> {field}] ride {study} does not read "
+                              f"it (it reads run.{', run.'.join(read)})")
 
 def check_record(directory, name, command, hint="", fields=()):
     """Refuse the record ``name`` of ``directory`` unless it has the shape a ``ride command``

@@ -110,7 +110,7 @@ def test_duplicate_keys_are_refused_with_their_line(tmp_path):
 
 
 def test_a_long_value_is_quoted_as_an_excerpt():
-    result = ride("road", "--set", "run.method=" + "x" * 100_000)
+    result = ride("simulate", "--set", "run.method=" + "x" * 100_000)
     refused(result, "[method] Input should be 'time', 'frequency' or 'statlin', got 'xxx",
             "(100000 characters)")
 
@@ -207,9 +207,11 @@ def test_numbers_are_strict_but_ints_are_floats(tmp_path):
         path.write_text(text)
         refused(ride("simulate", "--config", path), f"{path}: {expected}")
     refused(ride("road", "--set", "bodies.seat.mass=true"), "Input should be a valid number")
-    ok = ride("road", "--length", "1", "--set", "run.duration=20", "--set", "road.dx=1e-2")
+    ok = ride("road", "--length", "1", "--set", "run.seed=3", "--set", "road.dx=1e-2")
     assert ok.returncode == 0 and ok.stdout.startswith("distance [m],elevation [m]\n0.0,")
     assert len(ok.stdout.splitlines()) == 1 + 101  # 1 m at the YAML 1.2 float 1e-2 m
+    ok = ride("simulate", "--method", "statlin", "--set", "run.duration=20", "--json")
+    assert ok.returncode == 0, ok.stderr  # an int where a float is expected
 
 
 @pytest.mark.parametrize("content", [b"\xff\xfe{", b"[" * 100_000 + b"]" * 100_000])

@@ -121,16 +121,3 @@ def test_an_indexed_run_override_is_refused_in_one_line():
     assert done.returncode == 1
     assert "Traceback" not in done.stderr, done.stderr[-500:]
     assert len(done.stderr.strip().splitlines()) == 1, done.stderr[-500:]
-
-
-def test_the_api_refuses_an_unread_run_field_given_as_a_mapping():
-    """UNREAD_RUN spares a run FILE (shared with other commands), but a mapping handed to
-    this one call is not shared: `ridecli.optimise(run={"damping": "equivalent", "method":
-    "time", "speeds": [30]})` ran statlin on the nonlinear dampers at 60 km/h and recorded
-    run.damping = equivalent, method time, speeds [30] in its config, the very case issue 13
-    refuses for --set."""
-    from ridecli.errors import ConfigError
-
-    with pytest.raises(ConfigError, match=r"\[run -> (damping|method|speeds)\]"):
-        ridecli.optimise(algo="pso", budget=20,
-                         run={"damping": "equivalent", "method": "time", "speeds": [30]})

@@ -36,6 +36,7 @@ def test_an_unread_run_field_is_refused_in_one_line_naming_what_is_read(command,
 
 
 def test_the_api_refuses_it_too():
-    with pytest.raises(ConfigError, match=r"\[run -> equivalent_at\]"):
-        ridecli.optimise(algo="pso", budget=20,
-                         overrides=["run.equivalent_at={amplitude: 0.01, frequency: 1.5}"])
+    with pytest.raises(ConfigError, match=r"\[run -> speeds\] .*optimise.objective.speeds"):
+        ridecli.optimise(algo="pso", budget=20, overrides=["run.speeds=40"])
+    with pytest.raises(ConfigError, match=r"\[run -> method\] ride frf does not read it"):
+        ridecli.frf(overrides=["run.method=time"])

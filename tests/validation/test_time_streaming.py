@@ -70,13 +70,17 @@ def test_blocks_give_the_bits_of_one_call(truck, monkeypatch):
 
 def test_records_up_to_a_block_are_kept_whole():
     """The default 55 s record (and every committed result) is evaluated as a whole record,
-    as before the streaming existed; a longer one streams unless its record or histories are
-    asked for."""
-    assert not time_solver.streams(55_000)
-    assert not time_solver.streams(time_solver.BLOCK)
-    assert time_solver.streams(time_solver.BLOCK + 1)
-    assert not time_solver.streams(10**6, histories=True)
-    assert not time_solver.streams(10**6, records=True)
+    as before the streaming existed, at any sample rate (a block is at least three Wk
+    overlaps: 122 880 samples at 2 kHz); a longer one streams, and holds the whole record
+    only when its record or histories are asked for."""
+    assert not time_solver.streams(55_000, 1000.0)
+    assert not time_solver.streams(time_solver.BLOCK, 1000.0)
+    assert time_solver.streams(time_solver.BLOCK + 1, 1000.0)
+    assert not time_solver.streams(110_000, 2000.0)
+    assert time_solver.streams(122_881, 2000.0)
+    assert time_solver.held_samples(10**6, 1000.0, histories=True) == 10**6
+    assert time_solver.held_samples(10**6, 1000.0, records=True) == 10**6
+    assert time_solver.held_samples(70_000, 1000.0) == 70_000  # never more than the record
 
 
 def _weighted_at_rest(record):
