@@ -52,7 +52,8 @@ class Setup:
 #: ``--set`` of another is refused.
 READ_RUN = {"frf": ("speeds", "damping", "equivalent_at", "seed"),
             "modes": ("speeds", "damping", "equivalent_at", "seed"),
-            "road": ("seed",), "damper plot": ("seed",)}
+            "road": ("speeds", "duration", "time_step", "seed"),  # the length a run drives
+            "damper plot": ("seed",)}
 
 
 def load_setup(vehicle=None, road=None, run=None, overrides=(), run_options=None,
