@@ -233,6 +233,22 @@ WK_MEMORY = 16.384
 WK_LOOKAHEAD = 4.096
 
 
+def fast_length(samples):
+    """The smallest length of prime factors 2, 3 and 5 only, at least ``samples`` [-]."""
+    best = 1 << max(samples - 1, 0).bit_length()
+    five = 1
+    while five < best:
+        three = five
+        while three < best:
+            length = three
+            while length < samples:
+                length *= 2
+            best = min(best, length)
+            three *= 3
+        five *= 5
+    return best
+
+
 class SeatStream:
     """The seat responses of :func:`seat_statistics` from a record given block by block, in
     memory bounded by a block (the time method's long records, issue 13).
@@ -286,8 +302,17 @@ class SeatStream:
             self._weigh(ready)
 
     def _weigh(self, ready):
-        """Weight the next ``ready`` samples of ``pending`` and keep what later ones need."""
-        weighted = weighted_history(self.pending, self.sample_rate, "wk")
+        """Weight the next ``ready`` samples of ``pending`` and keep what later ones need.
+
+        The FFT runs over ``pending`` extended by its last value to a length of factors 2, 3
+        and 5 (:func:`fast_length`; a length with a large prime factor costs pocketfft up to
+        three times as much): the extension lies beyond the lookahead, as the record's
+        continuation would, and what it changes in the kept samples is the weighting's tail
+        the lookahead already bounds."""
+        samples = self.pending.shape[1]
+        extended = np.pad(self.pending, ((0, 0), (0, fast_length(samples) - samples)),
+                          mode="edge")
+        weighted = weighted_history(extended, self.sample_rate, "wk")
         kept = weighted[:, self.memory:self.memory + ready]
         self.weighted_square_sum += np.sum(kept**2, axis=1)
         self.weighted_fourth_sum += np.sum(kept**4, axis=1)

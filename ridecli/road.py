@@ -130,7 +130,7 @@ class OrnsteinUhlenbeckRoad:
 
 
 #: Samples of road drawn and filtered at a time by :meth:`OrnsteinUhlenbeckRoad.generate`.
-GENERATION_PIECE = 1 << 20
+GENERATION_PIECE = 1 << 16
 
 #: Samples up to which :func:`first_order_recursion` runs in Python rather than importing
 #: scipy.signal: at about 0.2 s per million samples, 2 million cost what the import does

@@ -32,3 +32,18 @@ def test_the_chunk_of_a_long_drive_follows_the_block(truck, class_c_road, monkey
         settings.time_settings) / 0.01) + 1)
     assert chunk == int((200e6 - profile) // held)
     assert chunk == 12
+
+
+def test_fast_length_is_the_smallest_product_of_2_3_and_5_not_below():
+    # Brute force: the next integer at or above n whose only prime factors are 2, 3 and 5.
+    from ridecli.comfort import fast_length
+
+    def smooth(m):
+        for p in (2, 3, 5):
+            while m % p == 0:
+                m //= p
+        return m == 1
+
+    for n in [1, 2, 7, 97, 20_480, 65_537, 73_884, 78_001, 86_016, 123_457]:
+        expected = next(m for m in range(n, 2 * n + 2) if smooth(m))
+        assert fast_length(n) == expected, n
