@@ -312,7 +312,9 @@ ExecutorOption = option(Executor, "--executor", "serial (this process), processe
     "local processes, else one per core) or dask (a Dask cluster: --scheduler's, else one on "
     "this machine); "
     "the results are the same to the bit. Default: processes with --workers > 1, dask with "
-    "--scheduler, else serial.", "Run settings")
+    "--scheduler, else serial, with optimise's algorithms and reproduce's independent stages "
+    "side by side, one process per core (--executor serial keeps them in turn).",
+    "Run settings")
 SchedulerOption = Annotated[str | None, typer.Option(
     "--scheduler", show_default=False,
     help=help_text("Address of a running Dask scheduler, e.g. tcp://head-node:8786 (implies "

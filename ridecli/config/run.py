@@ -65,7 +65,9 @@ class RunConfig(Strict):
     executor: Literal["serial", "processes", "dask"] | None = Field(
         None, description="where batches of designs are evaluated: this process, local "
         "processes (workers), or a Dask cluster; default processes with workers > 1, dask "
-        "with a scheduler, else serial. Results do not depend on it")
+        "with a scheduler, else serial with optimise's algorithms and reproduce's "
+        "independent stages side by side, one process per core (serial given: in turn). "
+        "Results do not depend on it")
     scheduler: str | None = Field(
         None, description="a Dask scheduler's address, "
         "e.g. tcp://head-node:8786 (default with executor dask: a cluster on this machine)")
