@@ -13,6 +13,7 @@ from typing import Annotated
 import typer
 
 from ridecli.cli import options
+from ridecli.cli.invocation import _console, _json, _reporter
 from ridecli.cli.running import claim, reports_errors
 
 damper_app = typer.Typer(
@@ -20,14 +21,6 @@ damper_app = typer.Typer(
     help=options.help_text("Damper laws: fit eq. (5) to force-velocity bench data, draw a "
                            "vehicle's laws."),
     context_settings={"help_option_names": ["-h", "--help"]})
-
-
-def _app():
-    """The main app module (its reporter, console and JSON output), imported when a command
-    runs: it imports this module."""
-    import importlib
-
-    return importlib.import_module("ridecli.cli.app")  # the package's ``app`` is the Typer
 
 
 @damper_app.command("fit")
@@ -48,8 +41,7 @@ def fit(
     from ridecli.cli import render
     from ridecli.studies import damper as study
 
-    main = _app()
-    with main._reporter() as report:
+    with _reporter() as report:
         if out is not None:
             claim(out)
         result = study.damper_fit(bench, (law or options.DamperLaw.power).value,
@@ -59,7 +51,7 @@ def fit(
             study.write_fit(result, out)
             report.say(f"wrote {out}/fit.csv, fit.json, fit.png and damper.yaml")
         if json_output:
-            return main._json(result.to_dict())
+            return _json(result.to_dict())
         for note in result.notes:
             report.note(note)
         summary = result.fit
@@ -69,7 +61,7 @@ def fit(
                    render.Column(f"{summary['confidence'] * 100:g} % interval",
                                  lambda row: f"{row['lower']:.5g} .. {row['upper']:.5g}"),
                    render.Column("unit", lambda row: row["unit"], text=True)]
-        console = main._console()
+        console = _console()
         render.show(console, f"ride damper fit: {bench}, {summary['law']} law, "
                     f"{summary['points']} points, residual SD {summary['residual_sd']:.3g} N, "
                     f"R^2 {summary['r_squared']:.5f}", columns, result.parameters)
@@ -92,8 +84,7 @@ def plot(
     from ridecli.cli import render
     from ridecli.studies import damper as study
 
-    main = _app()
-    with main._reporter() as report:
+    with _reporter() as report:
         setup = studies.load_setup(vehicle, None, None, set_ or (), study="damper plot")
         if out is not None:
             claim(out)
@@ -102,7 +93,7 @@ def plot(
             study.write_plot(result, out)
             report.say(f"wrote {out}/dampers.png, dampers.csv and dampers.json")
         if json_output:
-            return main._json(result.to_dict())
+            return _json(result.to_dict())
         for note in result.notes:
             report.note(note)
         columns = [render.Column("link", lambda row: row["link"], text=True),
@@ -113,5 +104,5 @@ def plot(
                    render.Column("rebound /\ncompression", lambda row: "-" if row[
                        "rebound_compression_ratio"] is None
                        else f"{row['rebound_compression_ratio']:.3f}")]
-        render.show(main._console(), f"ride damper plot: {setup.vehicle.name or 'vehicle'}",
+        render.show(_console(), f"ride damper plot: {setup.vehicle.name or 'vehicle'}",
                     columns, result.dampers)
