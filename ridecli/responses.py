@@ -7,6 +7,9 @@ Methods (spec section 5, issue 2):
 - ``frequency``: exact stationary response of the linear model (the equivalent dampers, or the
   nonlinear links' ``damping`` coefficients).
 - ``statlin``: statistical linearisation of the nonlinear dampers.
+
+The response keys' units and descriptions are :mod:`ridecli.response_keys`, the road
+realisations :mod:`ridecli.road_realisations`; both re-exported here.
 """
 
 from __future__ import annotations
@@ -18,6 +21,13 @@ import numpy as np
 from ridecli import budget, stability
 from ridecli.errors import ConfigError, SimulationError
 from ridecli.events import EventRoad
+from ridecli.response_keys import (  # noqa: F401  (re-exported: imported from here)
+    DESCRIPTIONS,
+    UNITS,
+    description_of,
+    unit_of,
+)
+from ridecli.road_realisations import road_profiles, time_profiles  # noqa: F401  (as above)
 from ridecli.solvers import frequency, low_rank, statlin
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
@@ -26,48 +36,6 @@ from ridecli.solvers.batch import build_batch
 #: seat accelerations (64 x 60 s at 1 kHz: 31 MB) and lets Ctrl-C act between calls. Fewer when
 #: the records of 64 would not fit the memory budget (a long drive: down to one at a time).
 TIME_CHUNK = 64
-
-#: Units of every response key; working-space keys follow the suspension names.
-UNITS = {
-    "aw_seat": "m/s^2",
-    "aw_seat_wk": "m/s^2",
-    "seat_rms": "m/s^2",
-    "vdv": "m/s^1.75",
-    "crest_factor": "-",
-    "sws": "mm",
-    "dtl": "-",
-    "lift_off": "-",
-}
-
-#: What each response is, for output documents and reports.
-DESCRIPTIONS = {
-    "aw_seat": "f1: seat acceleration, paper weighting 0.5-80 Hz (eqs. 15-17)",
-    "aw_seat_wk": "seat acceleration, ISO 2631-1 Wk weighting",
-    "seat_rms": "unweighted seat acceleration RMS",
-    "vdv": "vibration dose value of the Wk-weighted seat acceleration (ISO 2631-1 6.3.2)",
-    "crest_factor": "peak / RMS of the Wk-weighted seat acceleration (time method only)",
-    "sws": "suspension working space RMS about static equilibrium (eqs. 20-21)",
-    "sws_mean": "mean suspension deflection from the asymmetric dampers (extension positive)",
-    "dtl": "RMS dynamic tyre load / static wheel load (eqs. 18-19)",
-    "lift_off": "fraction of time a tyre leaves the road (time) or Gaussian estimate, worst tyre",
-}
-
-
-def unit_of(key):
-    """Unit of a response key, e.g. ``sws_front`` -> ``mm``."""
-    if key in UNITS:
-        return UNITS[key]
-    return UNITS[key.split("_", 1)[0]]
-
-
-def description_of(key):
-    """What a response key is, e.g. ``dtl_rear`` -> the dynamic tyre load's description."""
-    if key in DESCRIPTIONS:
-        return DESCRIPTIONS[key]
-    kind, _, where = key.partition("_")
-    if where.endswith("_mean"):
-        return f"{DESCRIPTIONS[kind + '_mean']}, {where[: -len('_mean')]}"
-    return f"{DESCRIPTIONS[kind]}, {where}"
 
 
 @dataclass(frozen=True)
@@ -151,53 +119,6 @@ def standard_error(values):
 def in_kmh(speeds):
     """Speeds [m/s] as outputs show them, rounded off the m/s round trip: [km/h]."""
     return [float(round(speed * 3.6, 9)) for speed in speeds]
-
-
-def road_profiles(road, length, dx, seed, realisations):
-    """Independent road profiles, realisation ``r`` from child ``r`` of ``SeedSequence(seed)``.
-
-    A realisation does not depend on how many others are drawn.
-
-    Returns
-    -------
-    ndarray (R, n_samples)
-        Elevations [m] at spacing ``dx``.
-    """
-    samples = float(np.ceil(length / dx)) + 1.0  # as the generators count them
-    budget.check_memory(
-        "the road profiles", 8.0 * samples * (2 * realisations + 2),
-        f"{realisations} realisation(s) x {samples:.3g} samples of {length:.4g} m at dx = "
-        f"{dx:g} m x 8 bytes x {2 * realisations + 2} copies while drawn", "shorten the road "
-        "(road.length, run.duration or the speeds), raise road.dx or draw fewer run.realisations")
-    children = np.random.SeedSequence(seed).spawn(realisations)
-    if realisations == 1:  # the drawn array itself: no copy
-        return road.generate(length, dx, np.random.default_rng(children[0]), 1)
-    profiles = None
-    for row, child in enumerate(children):
-        profile = road.generate(length, dx, np.random.default_rng(child), 1)[0]
-        if profiles is None:
-            profiles = np.empty((realisations, profile.size))
-        profiles[row] = profile
-    return profiles
-
-
-def time_profiles(vehicles, road, settings, dx=0.01, length=None):
-    """The road profiles a time-method evaluation of these designs drives over.
-
-    Pass them to :func:`evaluate` (``profiles=``) to run other designs or damper models over the
-    same roads (common random numbers): equal to what :func:`evaluate` draws itself.
-
-    Returns
-    -------
-    ndarray (R, n_samples)
-        Elevations [m] at spacing ``dx``.
-    """
-    batch = build_batch(list(vehicles), settings.speeds, settings.damping)
-    needed = time_solver.required_length(batch, settings.time_settings)
-    if isinstance(road, EventRoad):  # the leading contact starts ahead of the trailing one
-        road = road.placed(vehicles[0])
-    return road_profiles(road, max(needed, length or 0.0), dx, settings.seed,
-                         settings.realisations)
 
 
 def _reshape(values, designs, speeds, realisations):

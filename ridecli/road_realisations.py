@@ -1,0 +1,58 @@
+"""The road profiles a time-method run drives over: independent realisations from one seed,
+shared by every design and speed of the run (common random numbers)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ridecli import budget
+from ridecli.events import EventRoad
+from ridecli.solvers import time as time_solver
+from ridecli.solvers.batch import build_batch
+
+
+def road_profiles(road, length, dx, seed, realisations):
+    """Independent road profiles, realisation ``r`` from child ``r`` of ``SeedSequence(seed)``.
+
+    A realisation does not depend on how many others are drawn.
+
+    Returns
+    -------
+    ndarray (R, n_samples)
+        Elevations [m] at spacing ``dx``.
+    """
+    samples = float(np.ceil(length / dx)) + 1.0  # as the generators count them
+    budget.check_memory(
+        "the road profiles", 8.0 * samples * (2 * realisations + 2),
+        f"{realisations} realisation(s) x {samples:.3g} samples of {length:.4g} m at dx = "
+        f"{dx:g} m x 8 bytes x {2 * realisations + 2} copies while drawn", "shorten the road "
+        "(road.length, run.duration or the speeds), raise road.dx or draw fewer run.realisations")
+    children = np.random.SeedSequence(seed).spawn(realisations)
+    if realisations == 1:  # the drawn array itself: no copy
+        return road.generate(length, dx, np.random.default_rng(children[0]), 1)
+    profiles = None
+    for row, child in enumerate(children):
+        profile = road.generate(length, dx, np.random.default_rng(child), 1)[0]
+        if profiles is None:
+            profiles = np.empty((realisations, profile.size))
+        profiles[row] = profile
+    return profiles
+
+
+def time_profiles(vehicles, road, settings, dx=0.01, length=None):
+    """The road profiles a time-method evaluation of these designs drives over.
+
+    Pass them to :func:`evaluate` (``profiles=``) to run other designs or damper models over the
+    same roads (common random numbers): equal to what :func:`evaluate` draws itself.
+
+    Returns
+    -------
+    ndarray (R, n_samples)
+        Elevations [m] at spacing ``dx``.
+    """
+    batch = build_batch(list(vehicles), settings.speeds, settings.damping)
+    needed = time_solver.required_length(batch, settings.time_settings)
+    if isinstance(road, EventRoad):  # the leading contact starts ahead of the trailing one
+        road = road.placed(vehicles[0])
+    return road_profiles(road, max(needed, length or 0.0), dx, settings.seed,
+                         settings.realisations)
