@@ -68,7 +68,8 @@ def test_linear_law_time_agrees_with_the_exact_solution(linear_law_document):
 
 
 def test_eq8_coefficients_match_the_closed_form():
-    """Without the bleed band eq. (8) of eq. (5) has a closed form (dampers.py docstring)."""
+    """Without the bleed band eq. (8) of eq. (5) has a closed form (damper_equivalence.py
+    docstring)."""
     overrides = ["suspension.front.damper.v_bleed=0", "suspension.rear.damper.v_bleed=0"]
     setup = studies.load_setup(overrides=overrides, run_options={
         "speeds": "60", "realisations": 2, "duration": 6.0, "transient": 1.0})
