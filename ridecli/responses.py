@@ -18,6 +18,7 @@ import numpy as np
 from ridecli import budget, stability
 from ridecli.errors import ConfigError, SimulationError
 from ridecli.events import EventRoad
+from ridecli.road_stream import ProfileStream, streamable
 from ridecli.solvers import frequency, low_rank, statlin
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
@@ -192,12 +193,16 @@ def time_profiles(vehicles, road, settings, dx=0.01, length=None):
     ndarray (R, n_samples)
         Elevations [m] at spacing ``dx``.
     """
-    batch = build_batch(list(vehicles), settings.speeds, settings.damping)
-    needed = time_solver.required_length(batch, settings.time_settings)
     if isinstance(road, EventRoad):  # the leading contact starts ahead of the trailing one
         road = road.placed(vehicles[0])
-    return road_profiles(road, max(needed, length or 0.0), dx, settings.seed,
+    return road_profiles(road, _profile_length(vehicles, settings, length), dx, settings.seed,
                          settings.realisations)
+
+
+def _profile_length(vehicles, settings, length):
+    """Length of the profiles of :func:`time_profiles` [m]: ``length``, or what the run needs."""
+    batch = build_batch(list(vehicles), settings.speeds, settings.damping)
+    return max(time_solver.required_length(batch, settings.time_settings), length or 0.0)
 
 
 def _reshape(values, designs, speeds, realisations):
@@ -264,6 +269,11 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
         realisations = settings.realisations if profiles is None else profiles.shape[0]
         time_settings = settings.time_settings
         systems = designs * realisations * speeds
+        if (profiles is None and streamable(road)
+                and time_solver.in_blocks(time_settings, histories, records=spectra)):
+            # the profiles of time_profiles, drawn as the kernel reaches them (issue 13)
+            profiles = ProfileStream(road, _profile_length(vehicles, settings, length), dx,
+                                     settings.seed, realisations)
         chunk = time_chunk(systems, time_settings, profiles, road, vehicles, settings, dx,
                            length, histories, records=spectra)
         repeated = [vehicle for vehicle in vehicles for _ in range(realisations)]
@@ -394,10 +404,13 @@ def time_chunk(systems, time_settings, profiles, road, vehicles, settings, dx, l
     advice = ("raise run.time_step, shorten run.duration, or use fewer speeds, designs or "
               "run.realisations")
     budget.check_work(systems, steps, advice)
+    batch = build_batch(list(vehicles)[:1], settings.speeds, settings.damping)
     if profiles is None:
-        batch = build_batch(list(vehicles)[:1], settings.speeds, settings.damping)
         needed = max(time_solver.required_length(batch, time_settings), length or 0.0)
         samples = (float(np.ceil(needed / dx)) + 1.0) * settings.realisations
+    elif isinstance(profiles, ProfileStream):  # a window of each profile at a time
+        span = time_solver.profile_span(batch, time_settings)
+        samples = float(profiles.held_samples(span)) * profiles.shape[0]
     else:
         samples = float(profiles.size)
     profile_bytes = 8.0 * samples * 2  # the profiles and the kernel's contiguous copy

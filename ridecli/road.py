@@ -107,26 +107,59 @@ class OrnsteinUhlenbeckRoad:
             Elevations [m] at ``s = 0, dx, 2 dx, ...``.
         """
         samples = int(np.ceil(length / dx)) + 1
+        profiles = np.empty((count, samples))
+        for row in profiles:
+            first = 0
+            for piece in self.pieces(samples, dx, rng):
+                row[first:first + piece.size] = piece
+                first += piece.size
+        return profiles
+
+    def pieces(self, samples, dx, rng, recursion=None):
+        """The ``samples`` elevations of one profile of :meth:`generate`, drawn and filtered
+        in consecutive pieces of :data:`GENERATION_PIECE` samples (the last one shorter).
+
+        So that a long road needs the memory of a piece, not three copies of the road (and
+        the time method's long drives not the road at all: :mod:`ridecli.road_stream`): the
+        normals come from ``rng`` in the order one draw of the whole row gives them, and
+        the recursion carries y_(k-1) over (x_k + rho y_(k-1), its own step), so every
+        piece is the single draw's to the bit.
+
+        Parameters
+        ----------
+        samples : int
+            Samples of the whole profile.
+        dx : float
+            Sample spacing [m].
+        rng : numpy.random.Generator
+        recursion : callable, optional
+            ``recursion(x, rho)`` computing :func:`first_order_recursion`'s bits (the compiled
+            :func:`ridecli.solvers.recursion.first_order_recursion`); default that function,
+            chosen by the whole profile's size.
+
+        Yields
+        ------
+        ndarray
+            The next elevations [m], in order from ``s = 0``.
+        """
         rho = float(np.exp(-2.0 * np.pi * self.spectrum.nq * dx))
         step_scale = np.sqrt(self.variance * (1.0 - rho**2))
-        profiles = np.empty((count, samples))
-        # Drawn and filtered in pieces of GENERATION_PIECE samples into the one output array,
-        # so that drawing a long road needs the memory of the road, not three copies of it:
-        # a row's normals come from rng in the order one draw of the whole row gives them,
-        # and the recursion carries y_(k-1) over (x_k + rho y_(k-1), its own step), so every
-        # profile is the single draw's to the bit.
         long = samples > PYTHON_RECURSION_LIMIT  # as if filtered whole
-        for row in profiles:
-            for first in range(0, samples, GENERATION_PIECE):
-                piece = rng.standard_normal(min(GENERATION_PIECE, samples - first))
-                if first == 0:
-                    piece[1:] *= step_scale
-                    piece[0] *= np.sqrt(self.variance)
-                else:
-                    piece *= step_scale
-                    piece[0] += rho * row[first - 1]
-                row[first:first + piece.size] = first_order_recursion(piece, rho, long)
-        return profiles
+        previous = 0.0
+        for first in range(0, samples, GENERATION_PIECE):
+            piece = rng.standard_normal(min(GENERATION_PIECE, samples - first))
+            if first == 0:
+                piece[1:] *= step_scale
+                piece[0] *= np.sqrt(self.variance)
+            else:
+                piece *= step_scale
+                piece[0] += rho * previous
+            if recursion is None:
+                piece = first_order_recursion(piece, rho, long)
+            else:
+                piece = recursion(piece, rho)
+            previous = piece[-1]
+            yield piece
 
 
 #: Samples of road drawn and filtered at a time by :meth:`OrnsteinUhlenbeckRoad.generate`.

@@ -82,16 +82,18 @@ def _table_force(parameters, b, j, count, v):
 
 
 @numba.njit(inline="always")
-def _road(profiles, dx, road, start, speed, time, n, work):
+def _road(profiles, offset, dx, road, start, speed, time, n, work):
     """Elevation [m] and its rate [m/s] under each contact of each lane (linear interpolation
-    of the lane's profile) into rows ``2n ..`` and ``2n + contacts ..`` of ``work``."""
+    of the lane's profile) into rows ``2n ..`` and ``2n + contacts ..`` of ``work``; column 0
+    of ``profiles`` is the whole profile's sample ``offset`` (a window of it), and the
+    interpolation is the whole profile's to the bit."""
     last = profiles.shape[1] - 2
     contacts = start.shape[0]
     for i in range(contacts):
         for lane in range(speed.size):
             scaled = (start[i, lane] + speed[lane] * time) / dx
-            index = min(max(int(scaled), 0), last)
-            fraction = scaled - index
+            index = min(max(int(scaled) - offset, 0), last)
+            fraction = scaled - (index + offset)
             low = profiles[road[lane], index]
             rise = profiles[road[lane], index + 1] - low
             work[2 * n + i, lane] = low + fraction * rise
@@ -186,9 +188,9 @@ def _power_parameters(nl_code, nl_par, system):
 
 @numba.njit(error_model="numpy")
 def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code,
-             nl_par, nl_count, profiles, dx, road_of, speed, start, z_start, v_start, dt,
-             first_step, n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag,
-             acc_out, mon_sum, mon_sumsq, lift_count, status, history, z_end, v_end):
+             nl_par, nl_count, profiles, offset, dx, road_of, speed, start, z_start, v_start,
+             dt, first_step, n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale,
+             lift_flag, acc_out, mon_sum, mon_sumsq, lift_count, status, history, z_end, v_end):
     """RK4 over the systems ``first`` to ``last``, as lanes; arguments as :func:`integrate`.
 
     ``single`` (a compile-time constant, so compiled twice): 1 when ``first == last``, where
@@ -250,8 +252,8 @@ def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_pu
                 work[n + c, lane] = v[c, lane]
         for stage in range(4):
             if stage != 2:  # stages 2 and 3 share the road at t + dt / 2
-                _road(profiles, dx, road, lane_start, lane_speed, t + _STAGE_TIME[stage] * dt,
-                      n, work)
+                _road(profiles, offset, dx, road, lane_start, lane_speed,
+                      t + _STAGE_TIME[stage] * dt, n, work)
             _acceleration(work, n, rows, columns, lane_values, lane_nl_rows, lane_nl_road,
                           lane_nl_push, uniform, gain_extension, gain_compression, exponent,
                           bleed, inverse_bleed, code, nl_par, nl_count, system, rate, force,
@@ -360,13 +362,14 @@ def _record(record, work, n, slope, occupant, monitor_rows, monitor_road, scale,
 
 @numba.njit(parallel=True)
 def integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par, nl_count,
-              profiles, dx, road_of, speed, start, z_start, v_start, dt, first_step, n_steps,
-              n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag, groups,
+              profiles, offset, dx, road_of, speed, start, z_start, v_start, dt, first_step,
+              n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag, groups,
               acc_out, mon_sum, mon_sumsq, lift_count, status, history, z_end, v_end):
     """RK4 over all systems, in ``groups`` groups of consecutive systems advanced in
     parallel (:func:`group_count`): single systems, or groups of a multiple of
     :data:`VECTOR_LANES` systems but the last; see :func:`ridecli.solvers.time.simulate` for
-    the other arguments.
+    the other arguments. ``profiles`` may be a window of the whole profiles whose column 0 is
+    their sample ``offset``: it must hold every sample the steps' contacts cross.
 
     ``history`` (B, n + monitors + contacts, n_recorded) receives, when its last axis is not
     empty, the coordinates, each monitor's deflection [m] and the road under each contact [m]
@@ -387,16 +390,16 @@ def integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
         last = min(first + size, batch) - 1
         if first == last:
             _advance(1, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code,
-                     nl_par, nl_count, profiles, dx, road_of, speed, start, z_start, v_start,
-                     dt, first_step, n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale,
-                     lift_flag, acc_out, mon_sum, mon_sumsq, lift_count, status, history,
-                     z_end, v_end)
+                     nl_par, nl_count, profiles, offset, dx, road_of, speed, start, z_start,
+                     v_start, dt, first_step, n_steps, n_skip, acc_row, mon_rows, mon_road,
+                     mon_scale, lift_flag, acc_out, mon_sum, mon_sumsq, lift_count, status,
+                     history, z_end, v_end)
         else:
             _advance(0, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code,
-                     nl_par, nl_count, profiles, dx, road_of, speed, start, z_start, v_start,
-                     dt, first_step, n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale,
-                     lift_flag, acc_out, mon_sum, mon_sumsq, lift_count, status, history,
-                     z_end, v_end)
+                     nl_par, nl_count, profiles, offset, dx, road_of, speed, start, z_start,
+                     v_start, dt, first_step, n_steps, n_skip, acc_row, mon_rows, mon_road,
+                     mon_scale, lift_flag, acc_out, mon_sum, mon_sumsq, lift_count, status,
+                     history, z_end, v_end)
 
 
 _INDEX = types.int64[::1]
@@ -410,7 +413,8 @@ _REAL3 = types.float64[:, :, ::1]
 SIGNATURE = (
     _INDEX, _INDEX, _REAL2,  # rows, columns, values
     _REAL3, _REAL3, _REAL3, _INDEX2, _REAL3, _INDEX2,  # nl_rows ... nl_count
-    _REAL2, types.float64, _INDEX, _REAL, _REAL2, _REAL2, _REAL2,  # profiles ... v_start
+    _REAL2, types.int64, types.float64, _INDEX, _REAL, _REAL2, _REAL2,  # profiles ... z_start
+    _REAL2,  # v_start
     types.float64, types.int64, types.int64, types.int64,  # dt, first_step, n_steps, n_skip
     _REAL2, _REAL3, _REAL3, _REAL2, _FLAGS2, types.int64,  # acc_row ... lift_flag, groups
     _REAL2, _REAL2, _REAL2, _INDEX, _INDEX, _REAL3,  # acc_out ... status, history
@@ -426,7 +430,7 @@ except RuntimeError:  # numba found no writable cache directory, not even the us
 _state = {"loaded": False}
 
 #: Number of leading arguments of :data:`SIGNATURE` that are inputs; the outputs follow.
-INPUTS = 26
+INPUTS = 27
 
 
 def group_count(batch):

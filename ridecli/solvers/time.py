@@ -29,6 +29,7 @@ import numpy as np
 from ridecli import budget, stability
 from ridecli.comfort import WK_LOOKAHEAD, WK_MEMORY, SeatStream, seat_statistics
 from ridecli.errors import SimulationError
+from ridecli.road_stream import ProfileStream, whole_windows
 
 #: Bytes one recorded sample of one system costs from the kernel to its responses: the float64
 #: record (8) and the spectra and weighted histories the responses compute from it (complex
@@ -140,6 +141,26 @@ def block_length(sample_rate):
     return max(BLOCK, BLOCK_OVERLAPS * _overlap(sample_rate))
 
 
+def in_blocks(settings, histories=False, records=False):
+    """Whether :func:`simulate` integrates a run of these settings block by block: its record
+    streams (:func:`streams`) and neither its histories nor the record are kept. Then a
+    :class:`ridecli.road_stream.ProfileStream` is drawn window by window, in memory that does
+    not grow with the duration (:func:`profile_span`)."""
+    n_record = settings.steps - settings.skipped
+    return not (histories or records) and streams(n_record, 1.0 / settings.time_step)
+
+
+def profile_span(batch, settings):
+    """Longest stretch of road one kernel call of :func:`simulate` crosses [m]: the batch's
+    wheelbase and the fastest system's distance over the longest call (the transient and
+    the first block, or :func:`block_length`), and, when the speeds differ, the fastest's
+    lead over the slowest at the end of the drive (which grows with the duration)."""
+    wheelbase = np.max(batch.road_x[:, 0] - batch.road_x[:, -1])
+    longest = (settings.skipped + block_length(1.0 / settings.time_step)) * settings.time_step
+    fastest, slowest = np.max(batch.speed), np.min(batch.speed)
+    return float(wheelbase + fastest * longest + (fastest - slowest) * settings.duration)
+
+
 def held_samples(n_record, sample_rate, histories=False, records=False):
     """Samples of each system's seat record held at once: the whole record when it is kept
     (``histories`` or ``records``) or does not stream (:func:`streams`), else a block and the
@@ -162,6 +183,16 @@ def required_length(batch, settings):
     """Profile length the batch needs [m]: wheelbase plus the distance driven, with a margin."""
     wheelbase = np.max(batch.road_x[:, 0] - batch.road_x[:, -1])
     return wheelbase + np.max(batch.speed) * (settings.duration + 2 * settings.time_step) + 1.0
+
+
+def _reach(batch, start, time_step):
+    """The function of a step range ``(first_step, end)`` giving the nearest and farthest
+    road distances [m] the batch's contacts cross over it: every system's rearmost contact at
+    the range's first step, its foremost at the end of its last step (RK4's last stage)."""
+    near, far = np.min(start), np.max(start)
+    slowest, fastest = np.min(batch.speed), np.max(batch.speed)
+    return lambda first_step, end: (near + slowest * first_step * time_step,
+                                    far + fastest * end * time_step)
 
 
 def _sparse_triplets(matrices):
@@ -198,8 +229,10 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
     Parameters
     ----------
     batch : SystemBatch
-    profiles : ndarray (n_roads, n_samples)
-        Road elevation samples [m] at spacing ``dx``.
+    profiles : ndarray (n_roads, n_samples) or ProfileStream
+        Road elevation samples [m] at spacing ``dx``, or the same drawn piece by piece
+        (:class:`ridecli.road_stream.ProfileStream`): each kernel call is then handed only
+        the window its contacts cross, with the whole profiles' bits.
     dx : float
         [m]
     road_of : ndarray (B,) of int
@@ -240,7 +273,7 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
         raise SimulationError("the duration after the transient is too short to evaluate")
     rate = 1.0 / settings.time_step
     stream = streams(n_record, rate)  # the responses accumulated block by block
-    kept = histories or records or not stream  # the whole record held
+    kept = not in_blocks(settings, histories, records)  # the whole record held
     edges = _block_edges(n_record, rate)
     held = held_samples(n_record, rate, histories, records)
     budget.check_memory(
@@ -261,10 +294,15 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
     code, parameters, count = _kernel_laws(batch)
 
     start = batch.road_x - batch.road_x[:, -1:]
+    calls = [settings.steps] if kept else [settings.skipped + edge for edge in edges[1:]]
+    windows = (profiles.windows() if isinstance(profiles, ProfileStream)
+               else whole_windows(profiles))
+    reach = _reach(batch, start, settings.time_step)
+    offset, window = windows.covering(*reach(0, calls[0]))
     # the profile's first samples hold every contact's start: the values of interpolating the
     # whole profile, in memory that does not grow with it
     distance = np.arange(min(int(np.max(start) / dx) + 2, profiles.shape[1])) * dx
-    q0 = np.stack([np.interp(start[b], distance, profiles[road_of[b], :distance.size])
+    q0 = np.stack([np.interp(start[b], distance, window[road_of[b], :distance.size])
                    for b in range(batch.size)])
     static_load = np.einsum("bnr,br->bn", road_stiffness, q0)
     z_start = np.linalg.solve(stiffness, static_load[..., None])[..., 0]
@@ -298,17 +336,18 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
     state = np.zeros((2,) + z_start.shape)
     state[0] = z_start
     inputs = kernel.arguments((
-        rows, columns, values, nl_rows, nl_road, nl_push, code, parameters, count, profiles,
-        dx, road_of, batch.speed, start, state[0], state[1], settings.time_step, 0,
+        rows, columns, values, nl_rows, nl_road, nl_push, code, parameters, count, window,
+        offset, dx, road_of, batch.speed, start, state[0], state[1], settings.time_step, 0,
         settings.steps, settings.skipped, batch.occupant_row, mon_rows, mon_road, mon_scale,
         lift_flag, kernel.group_count(batch.size)))
     seat = SeatStream(batch.size, rate) if stream else None
     finite = np.ones(batch.size, dtype=bool)
     first_step = 0
     # one call for a kept record, else one per block: the transient with the first block
-    for end in [settings.steps] if kept else [settings.skipped + edge for edge in edges[1:]]:
-        inputs[14:16] = state  # z and v, the previous call's end
-        inputs[17:19] = first_step, end
+    for end in calls:
+        inputs[9:11] = windows.covering(*reach(first_step, end))[::-1]  # window, offset
+        inputs[15:17] = state  # z and v, the previous call's end
+        inputs[18:20] = first_step, end
         acceleration = np.zeros((batch.size, end - max(first_step, settings.skipped)))
         following = np.zeros_like(state)
         kernel.integrate(*inputs, acceleration, mon_sum, mon_sumsq, lift_count, status,
