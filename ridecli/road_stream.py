@@ -17,7 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ridecli.road import GENERATION_PIECE, OrnsteinUhlenbeckRoad
+from ridecli import road as road_module
+from ridecli.road import OrnsteinUhlenbeckRoad
 
 #: Samples a window holds beyond the contacts' first and last positions [samples]: the
 #: interpolation's next sample, and rounding of the positions (relative 1e-16 of at most
@@ -70,7 +71,7 @@ class ProfileStream:
         """Samples of each profile held at once by a pass whose windows span at most
         ``span`` [m]: the window, the piece being drawn and the margins, at most the whole."""
         return min(self.samples, int(np.ceil(span / self.dx)) + 2 * WINDOW_MARGIN
-                   + 2 * GENERATION_PIECE)
+                   + 2 * road_module.GENERATION_PIECE)
 
 
 class ProfileWindows:
