@@ -50,17 +50,22 @@ api.simulate(duration=float(sys.argv[1]), histories=False)
 print(baseline, peak())
 """
 
-#: The child of its parts: the road's profile drawn, then the peak reset to the resident set
-#: (Linux's clear_refs 5) and the design simulated and its responses computed (the
-#: functions the solvers' section times), so that the road's temporaries freed do not hide
-#: the simulation's growth.
+#: The child of its parts: the road's profile drawn whole (as ``ride road`` and a run keeping
+#: its histories hold it), then let go, the peak reset to the resident set (Linux's
+#: clear_refs 5) and the design simulated over the same road streamed
+#: (:class:`ridecli.road_stream.ProfileStream`, as a run without histories draws it) and its
+#: responses computed (the functions the solvers' section times), so that the whole road's
+#: memory freed does not hide the simulation's growth.
 _PARTS_CHILD = _PEAK + """
 from ridecli.bench_common import BatchCase, default_case
+from ridecli.road_stream import ProfileStream
+from ridecli.solvers.time import required_length
 vehicle, road, dx = default_case()
 BatchCase(vehicle, 1, road, dx, 1.0, 0.5).evaluate()
 baseline = peak()
 case = BatchCase(vehicle, 1, road, dx, float(sys.argv[1]))
 drawn = peak()
+case.profiles = ProfileStream(road, required_length(case.batch, case.settings), dx, 0, 1)
 pathlib.Path("/proc/self/clear_refs").write_text("5")
 resident = status("VmRSS")
 case.evaluate()
@@ -88,8 +93,8 @@ def peak_growth(duration):
 
 def part_growths(duration):
     """Growth of a new interpreter's peak resident set [bytes] while the road profile of a
-    drive of ``duration`` [s] is drawn, and then while one design is simulated over it and
-    its responses computed."""
+    drive of ``duration`` [s] is drawn whole, and then while one design is simulated over the
+    same road streamed and its responses computed."""
     baseline, drawn, resident, peak = _child_peaks(_PARTS_CHILD, duration, 4)
     return (drawn - baseline) * 1024.0, (peak - resident) * 1024.0
 
@@ -111,9 +116,10 @@ def run():
           + ", ".join(f"{d:g} s: {p / 1e6:.1f} MB" for d, p in zip(DURATIONS, peaks,
                                                                     strict=True))
           + f"; {rate / 1e3:.1f} kB per simulated second from {DURATIONS[-2]:g} to "
-          f"{DURATIONS[-1]:g} s. Its parts, in another interpreter: drawing the road "
-          + ", ".join(f"{road / 1e6:.1f}" for road, _ in parts) + " MB, then simulating and "
-          "the responses " + ", ".join(f"{rest / 1e6:.1f}" for _, rest in parts) + " MB")
+          f"{DURATIONS[-1]:g} s. Its parts, in another interpreter: drawing the whole road "
+          "(ride road, histories) " + ", ".join(f"{road / 1e6:.1f}" for road, _ in parts)
+          + " MB, then simulating over the road streamed and the responses "
+          + ", ".join(f"{rest / 1e6:.1f}" for _, rest in parts) + " MB")
     return {"peak_bytes": dict(zip(DURATIONS, peaks, strict=True)), "peak_growth_rate": rate,
             "peak_road_bytes": dict(zip(DURATIONS, (road for road, _ in parts), strict=True)),
             "peak_simulation_bytes": dict(zip(DURATIONS, (rest for _, rest in parts),

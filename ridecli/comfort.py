@@ -249,13 +249,34 @@ def fast_length(samples):
     return best
 
 
+def fast_length_below(samples):
+    """The largest length of prime factors 2, 3, 5 and 7 only (radices with their own pass in
+    pocketfft), at most ``samples`` (>= 1) [-]."""
+    best = 1
+    seven = 1
+    while seven <= samples:
+        five = seven
+        while five <= samples:
+            three = five
+            while three <= samples:
+                length = three
+                while 2 * length <= samples:
+                    length *= 2
+                best = max(best, length)
+                three *= 3
+            five *= 5
+        seven *= 7
+    return best
+
+
 class SeatStream:
     """The seat responses of :func:`seat_statistics` from a record given block by block, in
     memory bounded by a block (the time method's long records, issue 13).
 
     - ``aw_seat``, ``aw_seat_wk``: the mean of the blocks' periodograms weighted by their
       lengths (Welch's method with a rectangular window and no overlap), each block's mean
-      square by :func:`band_mean_square` (Parseval, eq. 15);
+      square by :func:`band_mean_square` (Parseval, eq. 15), over the whole block or the
+      samples from its start that :meth:`add` is given;
     - ``seat_rms``: the running sum of squares;
     - ``vdv``, ``crest_factor``: from the Wk-weighted history, each block weighted by FFT
       together with :data:`WK_MEMORY` of record before it and :data:`WK_LOOKAHEAD` after it,
@@ -278,6 +299,7 @@ class SeatStream:
         self.lookahead = int(np.ceil(WK_LOOKAHEAD * sample_rate))
         self.pending = None  # memory, then samples not yet weighted; set by the first block
         self.count = 0
+        self.periodogram_count = 0  # the samples of the periodograms
         self.paper_sum = np.zeros(systems)
         self.wk_sum = np.zeros(systems)
         self.square_sum = np.zeros(systems)
@@ -285,14 +307,20 @@ class SeatStream:
         self.weighted_fourth_sum = np.zeros(systems)
         self.weighted_peak = np.zeros(systems)
 
-    def add(self, block):
-        """Account for the next block of the record, (systems, n) [m/s^2]."""
+    def add(self, block, periodogram=None):
+        """Account for the next block of the record, (systems, n) [m/s^2]; its periodograms
+        (``aw_seat``, ``aw_seat_wk``) over its first ``periodogram`` samples (default all:
+        the time solver passes :func:`fast_length_below`, so that no periodogram's FFT has
+        a large prime factor, which costs pocketfft up to 9 times as much)."""
         n = block.shape[1]
         rate = self.sample_rate
         self.count += n
-        spectrum = np.fft.rfft(block, axis=-1)  # one FFT for both periodogram sums
-        self.paper_sum += n * band_mean_square(block, rate, paper_weighting, spectrum)
-        self.wk_sum += n * band_mean_square(block, rate, wk_weighting, spectrum)
+        used = n if periodogram is None else periodogram
+        self.periodogram_count += used
+        head = block[:, :used]
+        spectrum = np.fft.rfft(head, axis=-1)  # one FFT for both periodogram sums
+        self.paper_sum += used * band_mean_square(head, rate, paper_weighting, spectrum)
+        self.wk_sum += used * band_mean_square(head, rate, wk_weighting, spectrum)
         self.square_sum += np.sum(block**2, axis=1)
         if self.pending is None:  # the filter at rest on the first sample
             self.pending = np.repeat(block[:, :1], self.memory, axis=1)
@@ -314,8 +342,11 @@ class SeatStream:
                           mode="edge")
         weighted = weighted_history(extended, self.sample_rate, "wk")
         kept = weighted[:, self.memory:self.memory + ready]
-        self.weighted_square_sum += np.sum(kept**2, axis=1)
-        self.weighted_fourth_sum += np.sum(kept**4, axis=1)
+        square = kept * kept
+        self.weighted_square_sum += np.sum(square, axis=1)
+        # a^4 as (a^2)^2: within 2 ulp of pow's, at a tenth of its cost (pow was a third of
+        # a streamed record's responses)
+        self.weighted_fourth_sum += np.sum(square * square, axis=1)
         self.weighted_peak = np.maximum(self.weighted_peak, np.max(np.abs(kept), axis=1))
         self.pending = self.pending[:, ready:]
 
@@ -328,8 +359,8 @@ class SeatStream:
         with np.errstate(invalid="ignore"):  # no motion: peak / RMS is 0 / 0, NaN
             crest = self.weighted_peak / np.sqrt(self.weighted_square_sum / count)
         return {
-            "aw_seat": np.sqrt(self.paper_sum / count),
-            "aw_seat_wk": np.sqrt(self.wk_sum / count),
+            "aw_seat": np.sqrt(self.paper_sum / self.periodogram_count),
+            "aw_seat_wk": np.sqrt(self.wk_sum / self.periodogram_count),
             "seat_rms": np.sqrt(self.square_sum / count),
             "vdv": (self.weighted_fourth_sum / self.sample_rate) ** 0.25,  # clause 6.3.2
             "crest_factor": crest,  # clause 6.2.1

@@ -27,7 +27,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from ridecli import budget, stability
-from ridecli.comfort import WK_LOOKAHEAD, WK_MEMORY, SeatStream, seat_statistics
+from ridecli.comfort import (
+    WK_LOOKAHEAD,
+    WK_MEMORY,
+    SeatStream,
+    fast_length,
+    fast_length_below,
+    seat_statistics,
+)
 from ridecli.errors import SimulationError
 from ridecli.road_stream import ProfileStream, whole_windows
 
@@ -137,8 +144,9 @@ def _overlap(sample_rate):
 
 def block_length(sample_rate):
     """Longest block of a streamed record [samples]: :data:`BLOCK`, or
-    :data:`BLOCK_OVERLAPS` times the weighting's overlap at high sample rates."""
-    return max(BLOCK, BLOCK_OVERLAPS * _overlap(sample_rate))
+    :data:`BLOCK_OVERLAPS` times the weighting's overlap at high sample rates (above
+    1.07 kHz) rounded up to a length of prime factors 2, 3 and 5."""
+    return max(BLOCK, fast_length(BLOCK_OVERLAPS * _overlap(sample_rate)))
 
 
 def in_blocks(settings, histories=False, records=False):
@@ -172,11 +180,11 @@ def held_samples(n_record, sample_rate, histories=False, records=False):
 
 def _block_edges(n_record, sample_rate):
     """The record's sample at each block's start and the last one's end: the whole record,
-    or blocks of nearly equal length, none longer than :func:`block_length`."""
+    or blocks of :func:`block_length` (of prime factors 2, 3 and 5, fast for the FFTs of their
+    periodograms), the last one the rest (at most a block)."""
     if not streams(n_record, sample_rate):
         return [0, n_record]
-    blocks = -(-n_record // block_length(sample_rate))
-    return [int(edge) for edge in np.linspace(0, n_record, blocks + 1).round()]
+    return [*range(0, n_record, block_length(sample_rate)), n_record]
 
 
 def required_length(batch, settings):
@@ -358,7 +366,10 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
             blocks = zip(edges[:-1], edges[1:], strict=True) if kept else [(0, None)]
             with np.errstate(over="ignore", invalid="ignore"):  # refused below, or failed
                 for first, last in blocks:
-                    seat.add(np.ascontiguousarray(acceleration[:, first:last]))
+                    block = np.ascontiguousarray(acceleration[:, first:last])
+                    # the last block's periodograms over up to ~1 % fewer samples (a fast
+                    # FFT length, docs/model.md); a whole block's over all of it
+                    seat.add(block, fast_length_below(block.shape[1]))
     for b in np.flatnonzero((status != 0) | ~finite):
         if reasons[b] is None:
             reasons[b] = _divergence(batch, b, status[b], settings)

@@ -39,7 +39,7 @@ class _Blocks:
     def __init__(self, systems, sample_rate):
         self.blocks = []
 
-    def add(self, block):
+    def add(self, block, periodogram=None):
         self.blocks.append(block.copy())
         self.lengths.append(block.shape[1])
 
@@ -61,7 +61,7 @@ def test_blocks_give_the_bits_of_one_call(truck, monkeypatch):
     monkeypatch.setattr(time_solver, "SeatStream", _Blocks)
     _, blocked = _simulate(designs, settings, rough)
     assert "acceleration" not in blocked
-    assert _Blocks.lengths == [667, 666, 667]
+    assert _Blocks.lengths == [700, 700, 600]
     assert np.array_equal(blocked["seat"]["record"], whole["acceleration"])
     for key in ("monitor_mean", "monitor_rms", "lift_off"):
         assert np.array_equal(blocked[key], whole[key]), key
