@@ -69,7 +69,9 @@ class ProfileStream:
 
     def held_samples(self, span):
         """Samples of each profile held at once by a pass whose windows span at most
-        ``span`` [m]: the window, the piece being drawn and the margins, at most the whole."""
+        ``span`` [m]: the window, the piece being drawn and the margins, at most the whole;
+        twice that while a piece is appended (the held samples and their copy), or the held
+        samples and the window's copy (several realisations) handed to the kernel."""
         return min(self.samples, int(np.ceil(span / self.dx)) + 2 * WINDOW_MARGIN
                    + 2 * road_module.GENERATION_PIECE)
 
@@ -103,15 +105,16 @@ class ProfileWindows:
             raise ValueError(f"profile window from sample {first}, before the held "
                              f"{self.first}")
         while self.first + self.held.shape[1] < stop:
+            self._let_go(first)  # before the copy that appends the next piece
             piece = np.stack([next(pieces) for pieces in self.pieces])
-            self._let_go(first, np.concatenate((self.held, piece), axis=1))
-        self._let_go(first, self.held)
+            self.held = np.concatenate((self.held, piece), axis=1)
+        self._let_go(first)
         return first, np.ascontiguousarray(self.held[:, :stop - first])
 
-    def _let_go(self, first, held):
-        """Hold ``held`` (from sample :attr:`first`) without its samples before ``first``."""
-        drop = min(max(first - self.first, 0), held.shape[1])
-        self.held = held[:, drop:]
+    def _let_go(self, first):
+        """Stop holding the samples before ``first`` (as far as they are held)."""
+        drop = min(max(first - self.first, 0), self.held.shape[1])
+        self.held = self.held[:, drop:]
         self.first += drop
 
 

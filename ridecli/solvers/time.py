@@ -348,11 +348,13 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
         offset, dx, road_of, batch.speed, start, state[0], state[1], settings.time_step, 0,
         settings.steps, settings.skipped, batch.occupant_row, mon_rows, mon_road, mon_scale,
         lift_flag, kernel.group_count(batch.size)))
+    del window  # inputs holds it, and lets it go before the next is drawn
     seat = SeatStream(batch.size, rate) if stream else None
     finite = np.ones(batch.size, dtype=bool)
     first_step = 0
     # one call for a kept record, else one per block: the transient with the first block
     for end in calls:
+        inputs[9] = None  # the previous window let go before the next is drawn
         inputs[9:11] = windows.covering(*reach(first_step, end))[::-1]  # window, offset
         inputs[15:17] = state  # z and v, the previous call's end
         inputs[18:20] = first_step, end

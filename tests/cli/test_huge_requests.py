@@ -41,8 +41,10 @@ def test_huge_time_requests_are_refused_with_their_estimates():
     line = _refused("simulate", "--speeds", "30:100:10", "--realisations", "1000",
                     "--duration", "3600", "--time-step", "1e-5")
     assert "2.88e+12 system-steps (8000 systems x 3.6e+08 steps)" in line
-    # 1000 realisations of a 60 km road: 6e9 samples, 48 GB of profiles
-    line = _refused("simulate", "--realisations", "1000", "--duration", "3600")
+    # 1000 realisations of a 60 km spectral road (one inverse FFT, drawn whole; the OU road
+    # streams, issue 13): 6e9 samples, 48 GB of profiles
+    line = _refused("simulate", "--realisations", "1000", "--duration", "3600", "--road",
+                    "configs/road-spectral.yaml")
     assert "would need" in line and "GB" in line
 
 
