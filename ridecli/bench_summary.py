@@ -98,8 +98,9 @@ def _memory(f):
     road, simulation = ("/".join(f"{p / 1e6:.0f}" for p in f[key].values())
                         for key in ("peak_road_bytes", "peak_simulation_bytes"))
     rate = f["peak_growth_rate"]
-    return (f"{peaks}; {rate / 1e3:.1f} kB per simulated s (apart: drawing the road {road} MB, "
-            f"then simulating {simulation} MB)", rate < BOUNDED_BELOW)
+    return (f"{peaks}; {rate / 1e3:.1f} kB per simulated s (apart: drawing the whole road "
+            f"{road} MB, then simulating over it streamed {simulation} MB)",
+            rate < BOUNDED_BELOW)
 
 
 #: The rows: figure, issue 13's baseline, goal, the figures each needs, and how its value and

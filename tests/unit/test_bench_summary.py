@@ -71,7 +71,7 @@ def test_every_verdict_of_a_synthetic_run():
     assert rows["ride reproduce, warm"].issue == "38-58 s, 0.44 B"
     assert rows["peak memory, one design, no histories"].now == (
         "60 s 8 MB, 600 s 25 MB, 3600 s 361 MB; 112.0 kB per simulated s (apart: drawing the "
-        "road 1/20/140 MB, then simulating 3/0/18 MB)")
+        "whole road 1/20/140 MB, then simulating over it streamed 3/0/18 MB)")
 
 
 def test_figures_not_measured_are_said_so_in_the_markdown_table():
