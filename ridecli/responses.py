@@ -199,6 +199,24 @@ def time_profiles(vehicles, road, settings, dx=0.01, length=None):
                          settings.realisations)
 
 
+def frozen_profiles(vehicles, road, settings, dx=0.01, length=None):
+    """The road profiles of :func:`time_profiles`, to pass to :func:`evaluate` calls that must
+    meet the same roads: for a run integrated block by block over an OU road
+    (:func:`ridecli.solvers.time.in_blocks`) the same values as a
+    :class:`ridecli.road_stream.ProfileStream`, drawn window by window in each call (memory
+    that does not grow with the duration, issue 13); otherwise drawn whole.
+
+    Returns
+    -------
+    ndarray (R, n_samples) or ProfileStream
+        Elevations [m] at spacing ``dx``.
+    """
+    if streamable(road) and time_solver.in_blocks(settings.time_settings):
+        return ProfileStream(road, _profile_length(vehicles, settings, length), dx,
+                             settings.seed, settings.realisations)
+    return time_profiles(vehicles, road, settings, dx, length)
+
+
 def _profile_length(vehicles, settings, length):
     """Length of the profiles of :func:`time_profiles` [m]: ``length``, or what the run needs."""
     batch = build_batch(list(vehicles), settings.speeds, settings.damping)
@@ -271,9 +289,7 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
         systems = designs * realisations * speeds
         if (profiles is None and streamable(road)
                 and time_solver.in_blocks(time_settings, histories, records=spectra)):
-            # the profiles of time_profiles, drawn as the kernel reaches them (issue 13)
-            profiles = ProfileStream(road, _profile_length(vehicles, settings, length), dx,
-                                     settings.seed, realisations)
+            profiles = frozen_profiles(vehicles, road, settings, dx, length)
         chunk = time_chunk(systems, time_settings, profiles, road, vehicles, settings, dx,
                            length, histories, records=spectra)
         repeated = [vehicle for vehicle in vehicles for _ in range(realisations)]

@@ -13,8 +13,8 @@ from ridecli.errors import ConfigError
 from ridecli.output.storage import read_reference
 from ridecli.responses import (
     evaluate,
+    frozen_profiles,
     standard_error,
-    time_profiles,
 )
 from ridecli.studies import speed_tasks
 from ridecli.studies.events import stationary_road
@@ -125,7 +125,7 @@ def compare_damping(setup, stroke=None, reference=None):
     eq8_vehicle, eq8_coefficients = with_equivalent_damping(
         vehicle, stroke.amplitude, stroke.frequency)
     dampers = list(eq8_coefficients)
-    profiles = time_profiles([vehicle], road, settings, setup.road.dx, setup.road.length)
+    profiles = frozen_profiles([vehicle], road, settings, setup.road.dx, setup.road.length)
     linear, nonlinear = speed_tasks.evaluate_all(setup, [
         ([vehicle, eq8_vehicle], replace(settings, damping="equivalent"), {"profiles": profiles}),
         ([vehicle], settings, {"profiles": profiles})], road)

@@ -14,7 +14,7 @@ import numpy as np
 
 from ridecli.constraints import design_constraints
 from ridecli.errors import ConfigError, SimulationError
-from ridecli.responses import evaluate, in_kmh, quadrature_nodes, time_profiles, unit_of
+from ridecli.responses import evaluate, frozen_profiles, in_kmh, quadrature_nodes, unit_of
 
 #: Eq. (22)'s terms: name -> (response key, factor from the response's unit to SI); the default
 #: of the optimise config's ``objective.terms``.
@@ -137,7 +137,7 @@ class SuspensionProblem:
         self.patcher = None if patcher is None else patcher(self.lower, self.upper)
         if self.settings.method == "time":
             # frozen roads: every design of a run meets the same profiles (common random numbers)
-            self.profiles = time_profiles([vehicle], road, self.settings, dx)
+            self.profiles = frozen_profiles([vehicle], road, self.settings, dx)
             self.nodes = None
         else:
             # fixed quadrature: a design's value does not depend on the rest of its batch

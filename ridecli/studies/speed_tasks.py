@@ -14,7 +14,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ridecli.responses import Evaluation, evaluate, time_profiles
+from ridecli.responses import Evaluation, evaluate, frozen_profiles
 from ridecli.studies import execution
 
 #: Keys of ``Evaluation.info`` that hold one entry per speed (axis 1), joined over the speeds.
@@ -78,7 +78,7 @@ def evaluate_all(setup, jobs, road):
     for j, (vehicles, settings, keywords) in enumerate(jobs):
         if not local and settings.method == "time":
             if keywords.get("profiles") is None:
-                keywords = {**keywords, "profiles": time_profiles(
+                keywords = {**keywords, "profiles": frozen_profiles(
                     vehicles, road, settings, keywords.get("dx", 0.01), keywords.get("length"))}
             spread[j] = (vehicles, settings, keywords)
     found = {j: evaluate(vehicles, road, settings, **keywords)

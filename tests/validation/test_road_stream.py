@@ -133,8 +133,8 @@ def _settings(duration):
 def test_evaluate_streams_an_ou_road_only(truck, class_c_road, monkeypatch):
     """``evaluate`` of a record longer than a block (700 samples here) hands the kernel a
     ProfileStream of an OU road, with the values of the profiles of ``time_profiles`` passed
-    whole; the spectral road (one inverse FFT) and a kept record (histories) get the whole
-    profiles."""
+    whole, and so does ``frozen_profiles`` (the studies' common roads); the spectral road
+    (one inverse FFT) and a kept record (histories) get the whole profiles."""
     monkeypatch.setattr(time_solver, "BLOCK", 700)
     monkeypatch.setattr(time_solver, "BLOCK_OVERLAPS", 0)
     handed = []
@@ -152,6 +152,13 @@ def test_evaluate_streams_an_ou_road_only(truck, class_c_road, monkeypatch):
     assert handed == [np.ndarray, ProfileStream]
     for key in whole.keys:
         assert np.array_equal(streamed.mean(key), whole.mean(key)), key
+    frozen = responses.frozen_profiles([truck], class_c_road, settings)  # the studies'
+    assert isinstance(frozen, ProfileStream)
+    again = responses.evaluate([truck], class_c_road, settings, profiles=frozen)
+    for key in whole.keys:
+        assert np.array_equal(again.mean(key), whole.mean(key)), key
+    assert isinstance(responses.frozen_profiles([truck], class_c_road, _settings(1.5)),
+                      np.ndarray)  # a record of one block: drawn whole
     handed.clear()
     responses.evaluate([truck], SpectralRoad(RoadSpectrum(256e-6)), settings)
     responses.evaluate([truck], class_c_road, settings, histories=True)
