@@ -120,8 +120,9 @@ class ProfileWindows:
 
 def whole_windows(profiles):
     """Windows of profiles drawn whole (ndarray (R, n) [m]): every one is the whole, at
-    offset 0, as :meth:`ProfileWindows.covering` returns them."""
-    return _Whole(np.ascontiguousarray(profiles))
+    offset 0, as :meth:`ProfileWindows.covering` returns them, C-contiguous, writeable
+    float64 as the kernel takes them (a copy only where they are not)."""
+    return _Whole(np.require(profiles, dtype=np.float64, requirements=("C", "W")))
 
 
 class _Whole:

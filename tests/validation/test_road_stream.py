@@ -214,3 +214,17 @@ def test_a_long_drive_with_its_road_does_not_grow(truck, class_c_road):
     long = _traced_peak(truck, class_c_road, 905.0)
     assert long < 1.25 * short, (short, long)
     assert 8.0 * 900 * 60 / 3.6 / DX > 0.5 * short  # the whole road would show
+
+
+def test_whole_profiles_are_converted_as_the_kernel_takes_them(truck, class_c_road):
+    """Read-only float32 profiles drawn whole give the bits of their float64 copy (each
+    kernel call converts them as the first one did)."""
+    settings = time_solver.TimeSettings(2.0, 1.0, 1e-3)
+    batch = build_batch([truck], [60 / 3.6], "nonlinear")
+    single = road_profiles(class_c_road, time_solver.required_length(batch, settings), DX, 2,
+                           1).astype(np.float32)
+    single.setflags(write=False)
+    found = time_solver.simulate(batch, single, DX, np.zeros(1, int), settings)
+    expected = time_solver.simulate(batch, single.astype(np.float64), DX, np.zeros(1, int),
+                                    settings)
+    _assert_same_results(found, expected)
