@@ -108,7 +108,7 @@ class OrnsteinUhlenbeckRoad:
         """
         samples = int(np.ceil(length / dx)) + 1
         profiles = np.empty((count, samples))
-        for row in profiles:
+        for row in profiles:  # into the output piece by piece: no copy of the whole road
             first = 0
             for piece in self.pieces(samples, dx, rng):
                 row[first:first + piece.size] = piece
@@ -119,11 +119,10 @@ class OrnsteinUhlenbeckRoad:
         """The ``samples`` elevations of one profile of :meth:`generate`, drawn and filtered
         in consecutive pieces of :data:`GENERATION_PIECE` samples (the last one shorter).
 
-        So that a long road needs the memory of a piece, not three copies of the road (and
-        the time method's long drives not the road at all: :mod:`ridecli.road_stream`): the
-        normals come from ``rng`` in the order one draw of the whole row gives them, and
-        the recursion carries y_(k-1) over (x_k + rho y_(k-1), its own step), so every
-        piece is the single draw's to the bit.
+        A long road needs the memory of a piece, not copies of the road (the time method's
+        long drives not the road at all: :mod:`ridecli.road_stream`); the normals come from
+        ``rng`` in the order one draw of the whole row gives them, and the recursion carries
+        y_(k-1) over (x_k + rho y_(k-1)): every piece is the single draw's to the bit.
 
         Parameters
         ----------
@@ -154,10 +153,8 @@ class OrnsteinUhlenbeckRoad:
             else:
                 piece *= step_scale
                 piece[0] += rho * previous
-            if recursion is None:
-                piece = first_order_recursion(piece, rho, long)
-            else:
-                piece = recursion(piece, rho)
+            piece = (first_order_recursion(piece, rho, long) if recursion is None
+                     else recursion(piece, rho))
             previous = piece[-1]
             yield piece
 
