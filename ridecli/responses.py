@@ -27,7 +27,12 @@ from ridecli.response_keys import (  # noqa: F401  (re-exported: imported from h
     description_of,
     unit_of,
 )
-from ridecli.road_realisations import road_profiles, time_profiles  # noqa: F401  (as above)
+from ridecli.road_realisations import (  # noqa: F401  (as above)
+    frozen_profiles,
+    road_profiles,
+    time_profiles,
+)
+from ridecli.road_stream import ProfileStream, streamable
 from ridecli.solvers import frequency, low_rank, statlin
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
@@ -185,6 +190,9 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
         realisations = settings.realisations if profiles is None else profiles.shape[0]
         time_settings = settings.time_settings
         systems = designs * realisations * speeds
+        if (profiles is None and streamable(road)
+                and time_solver.in_blocks(time_settings, histories, records=spectra)):
+            profiles = frozen_profiles(vehicles, road, settings, dx, length)
         chunk = time_chunk(systems, time_settings, profiles, road, vehicles, settings, dx,
                            length, histories, records=spectra)
         repeated = [vehicle for vehicle in vehicles for _ in range(realisations)]
@@ -315,10 +323,13 @@ def time_chunk(systems, time_settings, profiles, road, vehicles, settings, dx, l
     advice = ("raise run.time_step, shorten run.duration, or use fewer speeds, designs or "
               "run.realisations")
     budget.check_work(systems, steps, advice)
+    batch = build_batch(list(vehicles)[:1], settings.speeds, settings.damping)
     if profiles is None:
-        batch = build_batch(list(vehicles)[:1], settings.speeds, settings.damping)
         needed = max(time_solver.required_length(batch, time_settings), length or 0.0)
         samples = (float(np.ceil(needed / dx)) + 1.0) * settings.realisations
+    elif isinstance(profiles, ProfileStream):  # a window of each profile at a time
+        span = time_solver.profile_span(batch, time_settings)
+        samples = float(profiles.held_samples(span)) * profiles.shape[0]
     else:
         samples = float(profiles.size)
     profile_bytes = 8.0 * samples * 2  # the profiles and the kernel's contiguous copy

@@ -7,6 +7,7 @@ import numpy as np
 
 from ridecli import budget
 from ridecli.events import EventRoad
+from ridecli.road_stream import ProfileStream, streamable
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
 
@@ -50,9 +51,31 @@ def time_profiles(vehicles, road, settings, dx=0.01, length=None):
     ndarray (R, n_samples)
         Elevations [m] at spacing ``dx``.
     """
-    batch = build_batch(list(vehicles), settings.speeds, settings.damping)
-    needed = time_solver.required_length(batch, settings.time_settings)
     if isinstance(road, EventRoad):  # the leading contact starts ahead of the trailing one
         road = road.placed(vehicles[0])
-    return road_profiles(road, max(needed, length or 0.0), dx, settings.seed,
+    return road_profiles(road, _profile_length(vehicles, settings, length), dx, settings.seed,
                          settings.realisations)
+
+
+def frozen_profiles(vehicles, road, settings, dx=0.01, length=None):
+    """The road profiles of :func:`time_profiles`, to pass to :func:`evaluate` calls that must
+    meet the same roads: for a run integrated block by block over an OU road
+    (:func:`ridecli.solvers.time.in_blocks`) the same values as a
+    :class:`ridecli.road_stream.ProfileStream`, drawn window by window in each call (memory
+    that does not grow with the duration, issue 13); otherwise drawn whole.
+
+    Returns
+    -------
+    ndarray (R, n_samples) or ProfileStream
+        Elevations [m] at spacing ``dx``.
+    """
+    if streamable(road) and time_solver.in_blocks(settings.time_settings):
+        return ProfileStream(road, _profile_length(vehicles, settings, length), dx,
+                             settings.seed, settings.realisations)
+    return time_profiles(vehicles, road, settings, dx, length)
+
+
+def _profile_length(vehicles, settings, length):
+    """Length of the profiles of :func:`time_profiles` [m]: ``length``, or what the run needs."""
+    batch = build_batch(list(vehicles), settings.speeds, settings.damping)
+    return max(time_solver.required_length(batch, settings.time_settings), length or 0.0)
