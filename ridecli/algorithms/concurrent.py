@@ -155,7 +155,12 @@ class _Messages:
         self.queue.close()
 
 
-def run(problem, jobs, count=1, executor=None, progress=None, verify_replay=False):
+def _started():
+    """A spawned lane's first task: none (submitted to start its interpreter early)."""
+
+
+def run(problem, jobs, count=1, executor=None, progress=None, verify_replay=False,
+        before=None):
     """Run every job, in ``count`` lanes.
 
     Parameters
@@ -173,6 +178,10 @@ def run(problem, jobs, count=1, executor=None, progress=None, verify_replay=Fals
         run, called in this process.
     verify_replay : bool
         See :func:`~.base.minimize`.
+    before : callable, optional
+        Called in this process before any job starts; with spawned lanes, while they start
+        (each imports the modules and unpickles the problem meanwhile), so that its work
+        overlaps theirs. If it raises, no job has started: the lanes are stopped.
 
     Returns
     -------
@@ -181,6 +190,8 @@ def run(problem, jobs, count=1, executor=None, progress=None, verify_replay=Fals
     """
     plan = lanes(jobs, min(count, len(jobs)))
     if len(plan) == 1:
+        if before is not None:
+            before()
         return {job.name: _minimize(problem, job, executor, _local(job, progress, None),
                                     verify_replay) for job in jobs}
     context = multiprocessing.get_context("spawn")
@@ -190,6 +201,10 @@ def run(problem, jobs, count=1, executor=None, progress=None, verify_replay=Fals
                                initargs=(problem, os.getpid(), messages.queue))
     results = {}
     try:
+        if before is not None:
+            for _ in plan[1:]:  # one task each: the pool spawns a lane per task it is given
+                pool.submit(_started)
+            before()
         spawned = {pool.submit(_run, jobs[index], verify_replay): jobs[index].name
                    for lane in plan[1:] for index in lane}
         for index in plan[0]:

@@ -15,6 +15,8 @@ import os
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 
+import numpy as np
+
 from ridecli.algorithms import executors
 from ridecli.errors import RideError
 
@@ -44,11 +46,7 @@ class Beside:
 
     def result(self, name):
         """What ``stage(name)`` returned, once it has (its error is raised here)."""
-        try:
-            return self.futures[name].result()
-        except BrokenProcessPool:
-            raise RideError(f"the process running the {name} stage died (killed, or out of "
-                            "memory); continue with --resume") from None
+        return _result(self.futures[name], name)
 
     def close(self, abort=False):
         """Stop the process; ``abort``: at once (an interrupted run: the stages it did not
@@ -57,3 +55,50 @@ class Beside:
             for process in list((self.pool._processes or {}).values()):
                 process.kill()
         self.pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _result(future, name):
+    """What ``future`` of the process beside returned (its error is raised here)."""
+    try:
+        return future.result()
+    except BrokenProcessPool:
+        raise RideError(f"the process running the {name} stage died (killed, or out of "
+                        "memory); continue with --resume") from None
+
+
+def _evaluate(problem, rows):
+    """``problem.evaluate(rows)`` in the process beside."""
+    return problem.evaluate(rows)
+
+
+class Shared:
+    """An executor of task rows (:class:`ridecli.studies.speed_tasks.SpeedTasks`) shared by
+    this process and the process of a :class:`Beside`: every other row there, after the
+    stages it was given, the others here meanwhile; the results joined in the rows' order.
+    Each row is evaluated alone wherever it runs, so the values are those of this process
+    alone to the bit.
+
+    Parameters
+    ----------
+    beside : Beside
+    name : str
+        The stage the rows belong to (in the error if the process beside dies).
+    """
+
+    def __init__(self, beside, name):
+        self.beside, self.name = beside, name
+
+    def evaluate(self, problem, rows):
+        """The results of ``problem.evaluate(rows)``: a tuple of arrays, one row each."""
+        there = self.beside.pool.submit(_evaluate, problem, rows[1::2])
+        here = problem.evaluate(rows[0::2])
+        theirs = _result(there, self.name)
+        joined = []
+        for mine, other in zip(here, theirs, strict=True):
+            values = np.empty(len(rows), dtype=mine.dtype)
+            values[0::2], values[1::2] = mine, other
+            joined.append(values)
+        return tuple(joined)
+
+    def close(self, abort=False):
+        """Nothing to release: the process beside is its :class:`Beside`'s."""

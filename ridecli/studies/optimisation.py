@@ -25,7 +25,7 @@ from ridecli.studies import conditions, execution
 from ridecli.studies.designs import best_design
 from ridecli.studies.events import stationary_road
 from ridecli.studies.optimisation_results import OptimisationResult, OptimiseResult
-from ridecli.studies.problem import SuspensionProblem
+from ridecli.studies.problem import SuspensionProblem, distinct_details
 from ridecli.studies.results import snake
 
 MANIFEST = "run.json"
@@ -144,7 +144,10 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
                               f"it with --resume {directory}, or choose another --out")
     manifest_path = Path(directory) / MANIFEST if folder is not None and not resume else None
     problem = build_problem(setup)
-    final = final_problem(setup)  # before the optimisers: a term it cannot form is refused now
+    count = lanes(setup, algorithms)
+    # the time-domain problem before the optimisers (a term it cannot form is refused now);
+    # with spawned lanes while they start
+    checked = [] if count > 1 else [final_problem(setup)]
     executor = execution.executor(setup, problem, setup.optimise.workers, "optimise")
     budget = setup.optimise.budget
     jobs = []
@@ -159,13 +162,14 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
             np.random.SeedSequence([setup.run.seed, ALGORITHMS[name].seed_index]), replay,
             Checkpoint(path, stamp, manifest_path, record), None if path is None else str(path)))
     try:
-        results = concurrent.run(problem, jobs, lanes(setup, algorithms), executor, progress,
-                                 verify_replay=True)
+        results = concurrent.run(problem, jobs, count, executor, progress, verify_replay=True,
+                                 before=None if checked else (
+                                     lambda: checked.append(final_problem(setup))))
     except BaseException:
         executor.close(abort=True)  # Ctrl-C, SIGTERM or an error: no worker outlives it
         raise
     executor.close()
-    return table3(setup, problem, results, final)
+    return table3(setup, problem, results, checked[0])
 
 
 def final_problem(setup):
@@ -250,9 +254,10 @@ def table3(setup, problem, results, final):
     try:  # the original's check normalises every other: without it, none has a result
         if isinstance(final, SimulationError):
             raise final
-        checked = final.details(designs, failures="report")  # a design RK4 cannot run: a note
+        # a design RK4 cannot run: a note; each distinct design simulated once
+        checked = distinct_details(final, designs)
         reasons = checked["reasons"]
-        per_realisation = final.realisation_objectives(checked)  # on each road, (n, R)
+        per_realisation = checked["per_realisation"]  # on each road, (n, R)
     except SimulationError as error:
         checked, reasons = None, [str(error)] * len(designs)
     units = problem.build.units(optimise.variables)

@@ -147,6 +147,7 @@ class SuspensionProblem:
         self.checked_keys = None  # the response keys check_terms last accepted
         self.failures = {}  # design (tuple) -> why it has no result, from evaluate()
         original = self.details(self.original[None])
+        self.original_details = original  # its objective is not normalised yet
         self.reference = original["terms"][0]
         self.reference_constraints = original["constraints"][0]
         for (name, (key, _)), values in zip(self.terms.items(), self.reference.T, strict=True):
@@ -279,3 +280,50 @@ class SuspensionProblem:
             if reason is not None:
                 self.failures[tuple(float(x) for x in design)] = reason
         return found["objective"], values
+
+
+def distinct_details(problem, designs):
+    """``problem.details(designs, failures="report")`` and the objective on each road
+    realisation, each distinct design evaluated once, the original's values taken from the
+    problem's construction when it kept them (``original_details``).
+
+    A design's values do not depend on the rest of its batch (statlin's fixed quadrature, the
+    time method's frozen roads and independent systems), so they are those of the whole batch
+    evaluated at once, to the bit (tests/unit/test_distinct_details.py).
+
+    Parameters
+    ----------
+    problem : SuspensionProblem or RobustProblem
+    designs : ndarray (n, n_var)
+
+    Returns
+    -------
+    dict
+        ``objective`` (n,), ``terms``, ``constraints``, ``reasons`` as :meth:`details`, and
+        ``per_realisation`` (n, R) (:meth:`~SuspensionProblem.realisation_objectives`).
+    """
+    designs = np.atleast_2d(np.asarray(designs, dtype=float))
+    _, first, inverse = np.unique(designs, axis=0, return_index=True, return_inverse=True)
+    order = np.sort(first)  # the distinct designs, in the order they first come
+    known = getattr(problem, "original_details", None)
+    original = (np.all(designs[order] == problem.original, axis=1) if known is not None
+                else np.zeros(len(order), dtype=bool))
+    parts = []  # (found, per_realisation), the original's first if it is among them
+    if original.any():
+        parts.append(({**known, "objective": problem.objective(known["terms"])},
+                      problem.realisation_objectives(known)))
+    if not original.all():
+        found = problem.details(designs[order[~original]], failures="report")
+        parts.append((found, problem.realisation_objectives(found)))
+    # the row of each distinct design in the parts joined
+    rows = np.empty(len(order), dtype=int)
+    rows[original] = 0
+    rows[~original] = np.arange((~original).sum()) + int(original.any())
+    pick = rows[np.searchsorted(order, first[np.ravel(inverse)])]
+    joined = {key: np.concatenate([found[key] for found, _ in parts])[pick]
+              for key in ("objective", "terms")}
+    for key in ("constraints", "reasons"):
+        values = [value for found, _ in parts for value in found[key]]
+        joined[key] = [values[row] for row in pick]
+    joined["per_realisation"] = np.concatenate([per for _, per in parts])[pick]
+    return joined

@@ -27,7 +27,7 @@ from ridecli.algorithms import ALGORITHMS, PAPER_ALGORITHMS
 from ridecli.errors import ConfigError
 from ridecli.output import directories, plots, storage
 from ridecli.studies import optimisation, optimisation_outputs, report, writers
-from ridecli.studies.beside import Beside
+from ridecli.studies.beside import Beside, Shared
 from ridecli.studies.events import stationary_road
 from ridecli.studies.optimisation_results import OptimiseResult
 from ridecli.studies.results import SCHEMA_VERSION
@@ -203,8 +203,9 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
                 stage_progress(index, name, "start", 0.0)
             if lane is not None and name in lane:
                 continue
+            shared = Shared(lane, name) if lane is not None and name == "sweep" else None
             result = _timed_stage(setup, out, resume, name, record, rows.polling(
-                optimise_progress))
+                optimise_progress), shared)
             rows.settle(block=True)  # the stages before this one
             rows.finish(index, name, *result)
     except BaseException:
@@ -266,18 +267,19 @@ class _Rows:
         return polled
 
 
-def _timed_stage(setup, out, resume, name, record=None, optimise_progress=None):
+def _timed_stage(setup, out, resume, name, record=None, optimise_progress=None, shared=None):
     """Run one stage in its claimed folder: (seconds, the road stage's figures or None)."""
     start = time.perf_counter()
     folder = out / name
     with directories.claimed(out if name == "report" else folder):
-        figures = _stage(setup, out, folder, name, resume, record, optimise_progress)
+        figures = _stage(setup, out, folder, name, resume, record, optimise_progress, shared)
     return time.perf_counter() - start, figures
 
 
-def _stage(setup, out, folder, name, resume, record, optimise_progress):
+def _stage(setup, out, folder, name, resume, record, optimise_progress, shared=None):
     """Run one stage, writing its files into ``folder`` (``report.md`` into ``out``); the
-    road stage returns its figures."""
+    road stage returns its figures. ``shared``: the sweep's speeds shared with the process
+    beside (:class:`ridecli.studies.beside.Shared`)."""
     if name == "compare-damping":
         writers.write_compare_damping(setup, studies.compare_damping(setup), folder)
     elif name == "optimise":
@@ -289,7 +291,7 @@ def _stage(setup, out, folder, name, resume, record, optimise_progress):
     elif name == "sweep":
         run = OptimiseResult.from_dict(storage.read_json(out / "optimise" / "table3.json"))
         best = _best_algorithm(run)
-        result = studies.sweep(setup, out / "optimise" / f"best-{best}.yaml")
+        result = studies.sweep(setup, out / "optimise" / f"best-{best}.yaml", executor=shared)
         result.design_algorithm = ALGORITHMS[best].label
         writers.write_sweep(result, folder)
     elif name == "road":

@@ -72,7 +72,7 @@ def _psd_speed(speeds_kmh, chosen):
         return match
     return 60.0 if 60.0 in speeds_kmh else speeds_kmh[len(speeds_kmh) // 2]
 
-def sweep(setup, design=None, psd_speed=None):
+def sweep(setup, design=None, psd_speed=None, executor=None):
     """``ride sweep``: the original design, and optionally compared ones, at every speed over
     the same roads; the paper's Table 4.
 
@@ -86,6 +86,9 @@ def sweep(setup, design=None, psd_speed=None):
         distinct keys).
     psd_speed : float, optional
         Speed of the seat-acceleration PSD [km/h].
+    executor : object, optional
+        Spreads the time method's speeds instead of the run config's executor
+        (:func:`ridecli.studies.speed_tasks.evaluate_all`); the values do not change.
 
     Returns
     -------
@@ -105,7 +108,7 @@ def sweep(setup, design=None, psd_speed=None):
     if settings.method == "time":
         settings = one_measured_road(setup, settings, notes)
     (evaluation,) = speed_tasks.evaluate_all(setup, [(vehicles, settings, {
-        "dx": setup.road.dx, "length": setup.road.length, "spectra": True})], road)
+        "dx": setup.road.dx, "length": setup.road.length, "spectra": True})], road, executor)
     speeds_kmh = evaluation.speeds_kmh
     chosen = _psd_speed(speeds_kmh, psd_speed)
     realisations = evaluation.info.get("realisations", 1)

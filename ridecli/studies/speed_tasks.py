@@ -53,27 +53,38 @@ class SpeedTasks:
         return (found,)
 
 
+def _realisation_major(values):
+    """``values`` (D, S, R, ...) laid out as :func:`ridecli.responses.evaluate` lays them out,
+    realisation-major ((D, R, S, ...) in memory), so that a mean over the realisations sums in
+    the same order (numpy's pairwise sum follows the memory layout) and rounds alike."""
+    return np.moveaxis(np.ascontiguousarray(np.moveaxis(values, 1, 2)), 2, 1)
+
+
 def join(parts, speeds):
     """One Evaluation of the per-speed Evaluations ``parts`` (in speed order) at ``speeds``."""
-    samples = {key: np.concatenate([part.samples[key] for part in parts], axis=1)
+    samples = {key: _realisation_major(np.concatenate([part.samples[key] for part in parts],
+                                                      axis=1))
                for key in parts[0].samples}
     info = dict(parts[0].info)
     for key in PER_SPEED:
         if key in info:
-            info[key] = np.concatenate([part.info[key] for part in parts], axis=1)
+            info[key] = _realisation_major(np.concatenate([part.info[key] for part in parts],
+                                                          axis=1))
     return Evaluation(speeds, samples, info)
 
 
-def evaluate_all(setup, jobs, road):
+def evaluate_all(setup, jobs, road, executor=None):
     """The Evaluations of ``jobs`` (each ``(vehicles, settings, keywords)``, as
-    :func:`ridecli.responses.evaluate` takes them), by the setup's executor.
+    :func:`ridecli.responses.evaluate` takes them), by the setup's executor or ``executor``.
 
     With the serial executor (the default) every job is one call of ``evaluate``, as
     without this module; otherwise the time-method jobs are spread, a task row per speed,
     over their profiles drawn here once (unless a job has them), and the others are
-    evaluated in this process.
+    evaluated in this process. ``executor`` (optional; not closed here) spreads them instead
+    of the setup's (``ride reproduce``'s sweep: :class:`ridecli.studies.beside.Shared`).
     """
-    local = setup.run.executor in (None, "serial") and setup.run.scheduler is None
+    local = (executor is None and setup.run.executor in (None, "serial")
+             and setup.run.scheduler is None)
     spread = {}
     for j, (vehicles, settings, keywords) in enumerate(jobs):
         if not local and settings.method == "time":
@@ -85,13 +96,16 @@ def evaluate_all(setup, jobs, road):
              for j, (vehicles, settings, keywords) in enumerate(jobs) if j not in spread}
     if spread:
         tasks = SpeedTasks(list(spread.values()), road)
-        executor = execution.executor(setup, tasks)
-        try:
+        if executor is not None:
             (parts,) = executor.evaluate(tasks, tasks.rows())
-        except BaseException:
-            executor.close(abort=True)
-            raise
-        executor.close()
+        else:
+            executor = execution.executor(setup, tasks)
+            try:
+                (parts,) = executor.evaluate(tasks, tasks.rows())
+            except BaseException:
+                executor.close(abort=True)
+                raise
+            executor.close()
         start = 0
         for j, (_, settings, _) in spread.items():
             count = settings.speeds.size
