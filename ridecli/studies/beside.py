@@ -1,6 +1,6 @@
 """Stages of a study run in a spawned process beside this one's (issue 13): ``ride reproduce``'s
 compare-damping and road stages, which depend on no other stage, while this process runs the
-optimiser and the sweep.
+optimiser and the sweep, and every other speed of the sweep (:class:`Shared`).
 
 The process is the process executor's kind (:func:`ridecli.algorithms.executors._install`):
 it ends with this process, leaves Ctrl-C and SIGTERM to it, and runs numba on one thread (it
@@ -22,30 +22,45 @@ from ridecli.errors import RideError
 
 
 class Beside:
-    """Runs ``stage(name)`` for each of ``names``, in order, in one spawned process.
+    """Runs ``stage(name)`` for each of ``names``, in order, in one spawned process; those in
+    ``later`` once :meth:`start` gives them (or their result is asked for), so that work given
+    to the process meanwhile (:class:`Shared`) runs before them.
 
     Parameters
     ----------
     stage : callable
         Picklable (a module-level function, or a :func:`functools.partial` of one).
     names : sequence of str
+    later : collection of str
+        Names held back.
     """
 
-    def __init__(self, stage, names):
+    def __init__(self, stage, names, later=()):
+        self.stage, self.names = stage, list(names)
         self.pool = ProcessPoolExecutor(
             max_workers=1, mp_context=multiprocessing.get_context("spawn"),
             initializer=executors._install, initargs=(None, os.getpid()))
-        self.futures = {name: self.pool.submit(stage, name) for name in names}
+        self.futures = {}
+        for name in self.names:
+            if name not in later:
+                self.start(name)
 
     def __contains__(self, name):
-        return name in self.futures
+        return name in self.names
+
+    def start(self, name=None):
+        """Give ``stage(name)`` to the process, once (``None``: every name held back)."""
+        for each in self.names if name is None else [name]:
+            if each not in self.futures:
+                self.futures[each] = self.pool.submit(self.stage, each)
 
     def done(self, name):
         """Whether ``stage(name)`` has ended."""
-        return self.futures[name].done()
+        return name in self.futures and self.futures[name].done()
 
     def result(self, name):
         """What ``stage(name)`` returned, once it has (its error is raised here)."""
+        self.start(name)
         return _result(self.futures[name], name)
 
     def close(self, abort=False):
@@ -74,9 +89,9 @@ def _evaluate(problem, rows):
 class Shared:
     """An executor of task rows (:class:`ridecli.studies.speed_tasks.SpeedTasks`) shared by
     this process and the process of a :class:`Beside`: every other row there, after the
-    stages it was given, the others here meanwhile; the results joined in the rows' order.
-    Each row is evaluated alone wherever it runs, so the values are those of this process
-    alone to the bit.
+    stages it was given and before those it holds back, the others here meanwhile; the
+    results joined in the rows' order. Each row is evaluated alone wherever it runs, so the
+    values are those of this process alone to the bit.
 
     Parameters
     ----------
@@ -91,6 +106,7 @@ class Shared:
     def evaluate(self, problem, rows):
         """The results of ``problem.evaluate(rows)``: a tuple of arrays, one row each."""
         there = self.beside.pool.submit(_evaluate, problem, rows[1::2])
+        self.beside.start()  # the stages held back: there while this process ends its work
         here = problem.evaluate(rows[0::2])
         theirs = _result(there, self.name)
         joined = []

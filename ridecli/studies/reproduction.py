@@ -41,6 +41,11 @@ MANIFEST = "reproduce.json"
 BESIDE = ("compare-damping", "road")
 NEEDS = {"sweep": ("optimise",), "report": STAGES[:-1]}
 
+#: The stages beside held back until the sweep's speeds shared with that process are
+#: queued (:class:`ridecli.studies.beside.Shared`): it runs them while this process ends the
+#: sweep (its table and figure), instead of its share of the speeds waiting for them.
+LATER = ("road",)
+
 #: ``--quick``: the same pipeline with small budgets (for the tests), as config overrides.
 QUICK = [("--quick", "run", ("duration",), 10.0), ("--quick", "run", ("transient",), 2.0),
          ("--quick", "run", ("realisations",), 2), ("--quick", "run", ("speeds",), "30:100:35"),
@@ -187,7 +192,8 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
         from ridecli.solvers import time as time_solver
 
         time_solver.warmup()  # compiled here, announced, if the cache missed: not in both
-        lane = Beside(partial(_timed_stage, setup, out, resume), beside)
+        lane = Beside(partial(_timed_stage, setup, out, resume), beside,
+                      later=() if "sweep" in done else LATER)
     rows = _Rows(record, path, lane, stage_progress)
     try:
         for index, name in enumerate(STAGES, start=1):
@@ -196,6 +202,7 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
                     stage_progress(index, name, "skip", done[name])
                 continue
             if lane is not None and name in lane:
+                lane.start(name)
                 rows.waiting.append((index, name))
             elif any(earlier in NEEDS.get(name, ()) for _, earlier in rows.waiting):
                 rows.settle(block=True)
