@@ -226,7 +226,9 @@ def run(problem, jobs, count=1, executor=None, progress=None, verify_replay=Fals
     except BaseException:
         _stop(pool, messages)  # Ctrl-C, SIGTERM or an error: no lane outlives it
         raise
-    pool.shutdown(wait=True)
+    # every lane has sent its results and last messages: its interpreter ends (0.3-0.7 s) while
+    # this process goes on, and is joined at this one's exit
+    pool.shutdown(wait=False)
     messages.close()
     return {job.name: results[job.name] for job in jobs}
 
