@@ -64,9 +64,10 @@ class Beside:
         return _result(self.futures[name], name)
 
     def close(self, abort=False):
-        """Stop the process; ``abort``: at once (an interrupted run: the stages it did not
-        finish run again on --resume)."""
-        if abort:
+        """Stop the process; at once when every task it was given has ended (which spares the
+        wait for its interpreter's teardown, 0.3-0.7 s) or ``abort`` (an interrupted run:
+        the stages it did not finish run again on --resume)."""
+        if abort or all(future.done() for future in self.futures.values()):
             for process in list((self.pool._processes or {}).values()):
                 process.kill()
         self.pool.shutdown(wait=True, cancel_futures=True)
