@@ -27,7 +27,7 @@ from ridecli.algorithms import ALGORITHMS, PAPER_ALGORITHMS
 from ridecli.errors import ConfigError
 from ridecli.output import directories, plots, storage
 from ridecli.studies import optimisation, optimisation_outputs, report, writers
-from ridecli.studies.beside import Beside
+from ridecli.studies.beside import Beside, Shared
 from ridecli.studies.events import stationary_road
 from ridecli.studies.optimisation_results import OptimiseResult
 from ridecli.studies.results import SCHEMA_VERSION
@@ -40,6 +40,11 @@ MANIFEST = "reproduce.json"
 #: rows still follow :data:`STAGES`, and a stage waits for those it needs (:data:`NEEDS`).
 BESIDE = ("compare-damping", "road")
 NEEDS = {"sweep": ("optimise",), "report": STAGES[:-1]}
+
+#: The stages beside held back until the sweep's speeds shared with that process are
+#: queued (:class:`ridecli.studies.beside.Shared`): it runs them while this process ends the
+#: sweep (its table and figure), instead of its share of the speeds waiting for them.
+LATER = ("road",)
 
 #: ``--quick``: the same pipeline with small budgets (for the tests), as config overrides.
 QUICK = [("--quick", "run", ("duration",), 10.0), ("--quick", "run", ("transient",), 2.0),
@@ -187,7 +192,8 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
         from ridecli.solvers import time as time_solver
 
         time_solver.warmup()  # compiled here, announced, if the cache missed: not in both
-        lane = Beside(partial(_timed_stage, setup, out, resume), beside)
+        lane = Beside(partial(_timed_stage, setup, out, resume), beside,
+                      later=() if "sweep" in done else LATER)
     rows = _Rows(record, path, lane, stage_progress)
     try:
         for index, name in enumerate(STAGES, start=1):
@@ -196,6 +202,7 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
                     stage_progress(index, name, "skip", done[name])
                 continue
             if lane is not None and name in lane:
+                lane.start(name)
                 rows.waiting.append((index, name))
             elif any(earlier in NEEDS.get(name, ()) for _, earlier in rows.waiting):
                 rows.settle(block=True)
@@ -203,8 +210,9 @@ def reproduce(setup, out, resume=False, stage_progress=None, optimise_progress=N
                 stage_progress(index, name, "start", 0.0)
             if lane is not None and name in lane:
                 continue
+            shared = Shared(lane, name) if lane is not None and name == "sweep" else None
             result = _timed_stage(setup, out, resume, name, record, rows.polling(
-                optimise_progress))
+                optimise_progress), shared)
             rows.settle(block=True)  # the stages before this one
             rows.finish(index, name, *result)
     except BaseException:
@@ -266,18 +274,19 @@ class _Rows:
         return polled
 
 
-def _timed_stage(setup, out, resume, name, record=None, optimise_progress=None):
+def _timed_stage(setup, out, resume, name, record=None, optimise_progress=None, shared=None):
     """Run one stage in its claimed folder: (seconds, the road stage's figures or None)."""
     start = time.perf_counter()
     folder = out / name
     with directories.claimed(out if name == "report" else folder):
-        figures = _stage(setup, out, folder, name, resume, record, optimise_progress)
+        figures = _stage(setup, out, folder, name, resume, record, optimise_progress, shared)
     return time.perf_counter() - start, figures
 
 
-def _stage(setup, out, folder, name, resume, record, optimise_progress):
+def _stage(setup, out, folder, name, resume, record, optimise_progress, shared=None):
     """Run one stage, writing its files into ``folder`` (``report.md`` into ``out``); the
-    road stage returns its figures."""
+    road stage returns its figures. ``shared``: the sweep's speeds shared with the process
+    beside (:class:`ridecli.studies.beside.Shared`)."""
     if name == "compare-damping":
         writers.write_compare_damping(setup, studies.compare_damping(setup), folder)
     elif name == "optimise":
@@ -289,7 +298,7 @@ def _stage(setup, out, folder, name, resume, record, optimise_progress):
     elif name == "sweep":
         run = OptimiseResult.from_dict(storage.read_json(out / "optimise" / "table3.json"))
         best = _best_algorithm(run)
-        result = studies.sweep(setup, out / "optimise" / f"best-{best}.yaml")
+        result = studies.sweep(setup, out / "optimise" / f"best-{best}.yaml", executor=shared)
         result.design_algorithm = ALGORITHMS[best].label
         writers.write_sweep(result, folder)
     elif name == "road":
