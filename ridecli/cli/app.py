@@ -113,6 +113,39 @@ def _columns():
 
 
 def main():
-    """Console-script entry point."""
+    """Console-script entry point: the command, then the process's end (:func:`_exit_now`)."""
     _columns()
-    app(args=_arguments(sys.argv[1:]))
+    try:
+        app(args=_arguments(sys.argv[1:]))
+    except SystemExit as stop:
+        _exit_now(stop.code)
+    _exit_now(0)
+
+
+def _exit_now(code):
+    """End the process with exit ``code`` (None: 0; a message: printed, 1, as ``sys.exit``
+    does) once the exit handlers have run and stdout and stderr are flushed, without the
+    interpreter's teardown of every module and object: 0.15-0.45 s after a command that
+    loaded numpy, numba and matplotlib, longer than many commands' work (issue 13). Every
+    output file is closed by then (written atomically, ``ridecli.output.storage``). While
+    another thread still runs (none does when a command has returned), the interpreter ends
+    as usual, waiting for it."""
+    import atexit
+    import os
+    import threading
+
+    if code is None:
+        code = 0
+    elif not isinstance(code, int):
+        print(code, file=sys.stderr)
+        code = 1
+    if any(thread.is_alive() and not thread.daemon for thread in threading.enumerate()
+           if thread is not threading.main_thread()):
+        raise SystemExit(code)
+    atexit._run_exitfuncs()  # what the interpreter's exit would run (multiprocessing's, ...)
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # the reader has gone (``| head``) or it is closed
+            pass
+    os._exit(code)
