@@ -43,14 +43,20 @@ def loaded_after(code):
     run = subprocess.run([sys.executable, "-c", program], capture_output=True, text=True,
                          cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)}, timeout=120)
     assert run.returncode == 0, run.stderr
-    return set(run.stdout.split())
+    loaded = set(run.stdout.split())
+    assert "sys" in loaded, "the program ended before it listed the modules"  # never vacuous
+    return loaded
 
 
 def command(*arguments):
     """Code that runs ``ride ARGUMENTS`` as the console script does, whatever the CLI's layout
-    (its output to a throwaway buffer; SystemExit is the normal end of a command)."""
+    (its output to a throwaway buffer; SystemExit is the normal end of a command: the console
+    script's ``os._exit`` is turned into it, so that the modules can be listed after it)."""
     return f"""
-        import contextlib, io, runpy, sys
+        import contextlib, io, os, runpy, sys
+        def _end(code):
+            raise SystemExit(code)
+        os._exit = _end
         sys.argv = ["ride", *{list(arguments)!r}]
         with contextlib.redirect_stdout(io.StringIO()):
             try:
