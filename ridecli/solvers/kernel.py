@@ -36,7 +36,12 @@ DIVERGENCE_LIMIT = 1e3
 #: operations a system alone would: no operation mixes lanes, and no library call differs
 #: between the vector and the scalar code (:mod:`ridecli.solvers.power`; LLVM does not fuse
 #: multiply-adds here), so a system's results do not depend on the others of its group.
-MAX_LANES = 32
+#: Each of the ~450 lane loops of a step has a fixed cost (its loop set-up and the runtime
+#: checks that the arrays do not overlap), which wider groups share: on one core a 40-design
+#: batch ran at 6.0 M system-steps/s as one group of 40 against 5.0 M as 24 + 16, and 96 and
+#: 128 designs as groups of 48 and 64 at 6.1 M (interleaved runs, 2026-12-17); the arrays of
+#: a 64-lane group (~120 kB) stay in the core's L2 cache.
+MAX_LANES = 64
 
 #: Lanes of one iteration of LLVM's vector loops (2 x 4 doubles on AVX2 and AVX-512 hosts):
 #: a group is padded to a multiple of it, since its remainder would run as scalar code.
