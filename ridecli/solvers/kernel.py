@@ -23,6 +23,7 @@ from numba import types
 from numba.core import event
 
 from ridecli.dampers import KERNEL_POWER
+from ridecli.solvers.lanes import gather, model_runs, power_parameters, products
 from ridecli.solvers.power import power
 
 #: A state component beyond this magnitude counts as divergence [m] or [rad] or [m/s].
@@ -104,89 +105,32 @@ def _road(profiles, dx, road, start, speed, time, n, work):
 
 
 @numba.njit(inline="always")
-def _acceleration(work, n, rows, columns, values, nl_rows, nl_road, nl_push, uniform,
-                  gain_extension, gain_compression, exponent, bleed, inverse_bleed, code,
-                  parameters, count, system, rate, force, out, stage):
+def _acceleration(work, n, runs, uniform, gain_extension, gain_compression, exponent, bleed,
+                  inverse_bleed, code, parameters, count, system, rate, slope, stage, width):
     """Acceleration of every coordinate of every lane from the state in ``work``:
-    M^-1 (-K z - C v + K_r q + C_r q' - G_nl^T F_nl), into ``out[stage]`` (n, lanes).
+    M^-1 (-K z - C v + K_r q + C_r q' - G_nl^T F_nl), into rows ``stage n ..`` of ``slope``.
 
-    ``work`` (2n + 2 contacts, lanes) holds ``[z, v, q, q']``; ``rows``, ``columns``,
-    ``values``: the matrix over them as triplets, since the truck's 2 x 7 x 7 + 2 x 7 x 2
-    dense entries hold only 54 nonzeros; ``nl_rows``, ``nl_road``, ``nl_push``: rows of G and
-    E and M^-1 G^T of each nonlinear damper; then each damper's eq. (5) parameters per lane
-    (evaluated on all lanes at once), ``uniform[j]`` when every lane has that law (otherwise
-    the lanes of another law are evaluated again, one by one), the law code of each lane, and
-    the tabulated laws of the systems ``system`` of the lanes.
+    ``work`` (2n + 2 contacts + m + 1, lanes) holds ``[z, v, q, q']``, then receives each
+    nonlinear damper's force ``F_nl`` at the relative velocity ``rate`` (m, lanes) of its
+    rows of G and E (``runs``: :func:`ridecli.solvers.lanes.model_runs`), by eq. (5) on all
+    lanes at once with the parameters per lane, ``uniform[j]`` when every lane has that law
+    (otherwise the lanes of another law are evaluated again, one by one: the law code of
+    each lane, and the tabulated laws of the systems ``system`` of the lanes).
     """
-    width = system.size
-    contacts = nl_road.shape[1]
-    for a in range(n):
-        for lane in range(width):
-            out[stage, a, lane] = 0.0
-    for t in range(rows.size):
-        row = rows[t]
-        column = columns[t]
-        for lane in range(width):
-            out[stage, row, lane] += values[t, lane] * work[column, lane]
+    acceleration_runs, rate_runs = runs[0], runs[1]
+    products(rate, 0, work, rate_runs, width)
+    force = work.shape[0] - uniform.size - 1  # the first force's row
     for j in range(uniform.size):
-        for lane in range(width):
-            rate[lane] = 0.0
-        for c in range(n):
-            for lane in range(width):
-                rate[lane] += nl_rows[j, c, lane] * work[n + c, lane]
-        for i in range(contacts):
-            for lane in range(width):
-                rate[lane] -= nl_road[j, i, lane] * work[2 * n + contacts + i, lane]
         for lane in range(width):  # a tabulated law's lane has zero gains here
-            force[lane] = _power_force(rate[lane], gain_extension[j, lane],
-                                       gain_compression[j, lane], exponent[j, lane],
-                                       bleed[j, lane], inverse_bleed[j, lane])
+            work[force + j, lane] = _power_force(
+                rate[j, lane], gain_extension[j, lane], gain_compression[j, lane],
+                exponent[j, lane], bleed[j, lane], inverse_bleed[j, lane])
         if not uniform[j]:
             for lane in range(width):
                 if code[j, lane] != KERNEL_POWER:
-                    force[lane] = _table_force(parameters, system[lane], j,
-                                               count[system[lane], j], rate[lane])
-        for a in range(n):
-            for lane in range(width):
-                out[stage, a, lane] -= nl_push[j, a, lane] * force[lane]
-
-
-@numba.njit
-def _lanes(array, system):
-    """``array`` (B, ...) gathered for the systems of a group: (product of ..., lanes)."""
-    flat = array.reshape(array.shape[0], -1)
-    out = np.empty((flat.shape[1], system.size), dtype=array.dtype)
-    for lane in range(system.size):
-        for k in range(flat.shape[1]):
-            out[k, lane] = flat[system[lane], k]
-    return out
-
-
-@numba.njit
-def _power_parameters(nl_code, nl_par, system):
-    """Per damper and lane: whether every lane has eq. (5) (``uniform``, (m,)), and its
-    ``c1 (1 + c2)``, ``c1 (1 - c2)``, ``c3``, bleed velocity and its inverse, (m, lanes)."""
-    m = nl_code.shape[1]
-    width = system.size
-    uniform = np.ones(m, dtype=np.bool_)
-    gain_extension = np.zeros((m, width))
-    gain_compression = np.zeros((m, width))
-    exponent = np.ones((m, width))
-    bleed = np.zeros((m, width))
-    inverse_bleed = np.zeros((m, width))
-    for j in range(m):
-        for lane in range(width):
-            b = system[lane]
-            if nl_code[b, j] != KERNEL_POWER:
-                uniform[j] = False
-                continue
-            c1, c2, velocity = nl_par[b, j, 0], nl_par[b, j, 1], nl_par[b, j, 3]
-            gain_extension[j, lane] = c1 * (1.0 + c2)
-            gain_compression[j, lane] = c1 * (1.0 - c2)
-            exponent[j, lane] = nl_par[b, j, 2]
-            bleed[j, lane] = velocity
-            inverse_bleed[j, lane] = 1.0 / velocity if velocity > 0.0 else 0.0
-    return uniform, gain_extension, gain_compression, exponent, bleed, inverse_bleed
+                    work[force + j, lane] = _table_force(parameters, system[lane], j,
+                                                         count[system[lane], j], rate[j, lane])
+    products(slope, stage * n, work, acceleration_runs, width)
 
 
 @numba.njit(error_model="numpy")
@@ -218,31 +162,26 @@ def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_pu
     for lane in range(width):
         system[lane] = min(first + lane, last)
         alive[lane] = first + lane <= last and status[system[lane]] == 0  # refused: not run
-    lane_values = _lanes(values, system)
-    lane_nl_rows = _lanes(nl_rows, system).reshape(m, n, width)
-    lane_nl_road = _lanes(nl_road, system).reshape(m, contacts, width)
-    lane_nl_push = _lanes(nl_push, system).reshape(m, n, width)
+    runs = model_runs(rows, columns, values, nl_rows, nl_road, nl_push, acc_row, mon_rows,
+                      mon_road, system, contacts)
     uniform, gain_extension, gain_compression, exponent, bleed, inverse_bleed = (
-        _power_parameters(nl_code, nl_par, system))
-    code = _lanes(nl_code, system)
-    road = _lanes(road_of.reshape(batch, 1), system)[0]
-    lane_speed = _lanes(speed.reshape(batch, 1), system)[0]
-    lane_start = _lanes(start, system)
-    occupant = _lanes(acc_row, system)
-    monitor_rows = _lanes(mon_rows, system).reshape(monitors, n, width)
-    monitor_road = _lanes(mon_road, system).reshape(monitors, contacts, width)
-    scale = _lanes(mon_scale, system)
-    lift = _lanes(lift_flag, system)
-    z = _lanes(z_start, system)
-    v = _lanes(v_start, system)
-    work = np.empty((2 * n + 2 * contacts, width))
-    slope = np.empty((4, n, width))  # the accelerations of the four stages
+        power_parameters(nl_code, nl_par, system))
+    code = gather(nl_code, system)
+    road = gather(road_of.reshape(batch, 1), system)[0]
+    lane_speed = gather(speed.reshape(batch, 1), system)[0]
+    lane_start = gather(start, system)
+    scale = gather(mon_scale, system)
+    lift = gather(lift_flag, system)
+    z = gather(z_start, system)
+    v = gather(v_start, system)
+    work = np.zeros((2 * n + 2 * contacts + m + 1, width))  # its last row stays zero
+    slope = np.zeros((4 * n + 1, width))  # the accelerations of the four stages, then zeros
     rate_slope = np.empty((4, n, width))  # and their velocities
-    rate = np.empty(width)
-    force = np.empty(width)
+    rate = np.empty((m, width))
+    observed = np.empty((1 + monitors, width))  # the occupant's acceleration, the monitors'
     # the sums go on from the previous call's (zeros at the first), as one call's would
-    total = _lanes(mon_sum, system)
-    total_square = _lanes(mon_sumsq, system)
+    total = gather(mon_sum, system)
+    total_square = gather(mon_sumsq, system)
     record_first = max(first_step - n_skip, 0)  # the record of acc_out's first column
     lifts = np.zeros(width, dtype=np.int64)
     lifted = np.empty(width, dtype=np.bool_)
@@ -257,20 +196,20 @@ def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_pu
             if stage != 2:  # stages 2 and 3 share the road at t + dt / 2
                 _road(profiles, dx, road, lane_start, lane_speed, t + _STAGE_TIME[stage] * dt,
                       n, work)
-            _acceleration(work, n, rows, columns, lane_values, lane_nl_rows, lane_nl_road,
-                          lane_nl_push, uniform, gain_extension, gain_compression, exponent,
-                          bleed, inverse_bleed, code, nl_par, nl_count, system, rate, force,
-                          slope, stage)
+            _acceleration(work, n, runs, uniform, gain_extension, gain_compression, exponent,
+                          bleed, inverse_bleed, code, nl_par, nl_count, system, rate, slope,
+                          stage, width)
             if stage == 0 and step >= n_skip:
-                _record(step - n_skip - record_first, work, n, slope, occupant, monitor_rows,
-                        monitor_road, scale, lift, system, alive, keep, total, total_square,
-                        lifted, lifts, rate, acc_out, history)
+                _record(step - n_skip - record_first, work, n, slope, runs, scale, lift,
+                        system, alive, keep, total, total_square, lifted, lifts, observed,
+                        acc_out, history, width)
             ahead = _STAGE_STEP[stage] * dt
             for c in range(n):
                 for lane in range(width):
-                    rate_slope[stage, c, lane] = work[n + c, lane]
-                    work[c, lane] = z[c, lane] + ahead * work[n + c, lane]
-                    work[n + c, lane] = v[c, lane] + ahead * slope[stage, c, lane]
+                    velocity = work[n + c, lane]
+                    rate_slope[stage, c, lane] = velocity
+                    work[c, lane] = z[c, lane] + ahead * velocity
+                    work[n + c, lane] = v[c, lane] + ahead * slope[stage * n + c, lane]
         sixth = dt / 6.0
         for lane in range(width):
             bad[lane] = False
@@ -278,8 +217,8 @@ def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_pu
             for lane in range(width):
                 z[c, lane] += sixth * (rate_slope[0, c, lane] + 2.0 * rate_slope[1, c, lane]
                                        + 2.0 * rate_slope[2, c, lane] + rate_slope[3, c, lane])
-                v[c, lane] += sixth * (slope[0, c, lane] + 2.0 * slope[1, c, lane]
-                                       + 2.0 * slope[2, c, lane] + slope[3, c, lane])
+                v[c, lane] += sixth * (slope[c, lane] + 2.0 * slope[n + c, lane]
+                                       + 2.0 * slope[2 * n + c, lane] + slope[3 * n + c, lane])
                 within = (abs(z[c, lane]) < DIVERGENCE_LIMIT
                           and abs(v[c, lane]) < DIVERGENCE_LIMIT)
                 bad[lane] |= not within
@@ -315,38 +254,26 @@ def _stop_diverged(step, bad, alive, system, status, z, v):
 
 
 @numba.njit(inline="always")
-def _record(record, work, n, slope, occupant, monitor_rows, monitor_road, scale, lift,
-            system, alive, keep, total, total_square, lifted, lifts, value, acc_out, history):
+def _record(record, work, n, slope, runs, scale, lift, system, alive, keep, total,
+            total_square, lifted, lifts, observed, acc_out, history, width):
     """The occupant's acceleration, the monitors' sums and, if kept, the history of step
-    ``record`` (after the transient) of each lane, from the step's first stage; ``value``
-    (lanes,) is scratch."""
-    width = system.size
-    contacts = monitor_road.shape[1]
+    ``record`` (after the transient) of each lane, from the step's first stage; ``observed``
+    (1 + monitors, lanes) receives the occupant's acceleration and the monitors'
+    deflections."""
     monitors = scale.shape[0]
+    products(observed, 0, slope, runs[3], width)
+    products(observed, 1, work, runs[2], width)
     for lane in range(width):
-        value[lane] = 0.0
         lifted[lane] = False
-    for c in range(n):
-        for lane in range(width):
-            value[lane] += occupant[c, lane] * slope[0, c, lane]
-    for lane in range(width):
         if alive[lane]:
-            acc_out[system[lane], record] = value[lane]
+            acc_out[system[lane], record] = observed[0, lane]
     for k in range(monitors):
-        for lane in range(width):
-            value[lane] = 0.0
-        for c in range(n):
-            for lane in range(width):
-                value[lane] += monitor_rows[k, c, lane] * work[c, lane]
-        for i in range(contacts):
-            for lane in range(width):
-                value[lane] -= monitor_road[k, i, lane] * work[2 * n + i, lane]
         if keep:
             for lane in range(width):
                 if alive[lane]:
-                    history[system[lane], n + k, record] = value[lane]
+                    history[system[lane], n + k, record] = observed[1 + k, lane]
         for lane in range(width):
-            scaled = value[lane] * scale[k, lane]
+            scaled = observed[1 + k, lane] * scale[k, lane]
             total[k, lane] += scaled
             total_square[k, lane] += scaled * scaled
             lifted[lane] |= lift[k, lane] and scaled > 1.0
@@ -354,6 +281,7 @@ def _record(record, work, n, slope, occupant, monitor_rows, monitor_road, scale,
         if lifted[lane]:
             lifts[lane] += 1
     if keep:
+        contacts = history.shape[1] - n - monitors
         for lane in range(width):
             if alive[lane]:
                 b = system[lane]
