@@ -57,15 +57,15 @@ _STAGE_TIME = (0.0, 0.5, 0.5, 1.0)
 _STAGE_STEP = (0.5, 0.5, 1.0, 0.0)
 
 
-@numba.njit(inline="always")
+@numba.njit(forceinline=True, error_model="numpy")
 def _power_force(rate, gain_extension, gain_compression, exponent, bleed, inverse_bleed):
     """Eq. (5) with its bleed band (``dampers.PowerLawDamper``) at relative velocity
     ``rate`` [m/s]; [N]. ``gain_*`` are ``c1 (1 +- c2)``; below the bleed velocity
     ``bleed^c3 * speed / bleed = bleed^(c3 - 1) speed``, the linear part."""
     speed = abs(rate)
-    profile = power(max(speed, bleed, _TINY), exponent)
-    if speed < bleed:
-        profile *= speed * inverse_bleed
+    low = bleed if bleed > _TINY else _TINY  # selects, not max(): vectorisable
+    profile = power(speed if speed > low else low, exponent)
+    profile = profile * (speed * inverse_bleed) if speed < bleed else profile
     gain = gain_extension if rate > 0.0 else gain_compression
     return gain * profile if speed > 0.0 else 0.0
 

@@ -67,7 +67,7 @@ def _float(typing_context, value):
     return types.float64(types.int64), codegen
 
 
-@numba.njit(inline="always")
+@numba.njit(forceinline=True, error_model="numpy")
 def logarithm(x):
     """Natural logarithm of a positive normal float (fdlibm ``e_log.c``, below 1 ulp)."""
     bits = _bits(x)
@@ -87,7 +87,7 @@ def logarithm(x):
     return k * _LN2_HIGH - ((half_square - (s * (half_square + tail) + k * _LN2_LOW)) - f)
 
 
-@numba.njit(inline="always")
+@numba.njit(forceinline=True, error_model="numpy")
 def exponential(t):
     """``e ** t`` for ``|t| <= 708`` (clamped there): ``2^j`` times Taylor's exp(r)."""
     t = min(max(t, -_EXPONENT_LIMIT), _EXPONENT_LIMIT)
@@ -102,7 +102,7 @@ def exponential(t):
     return series * _float((int(j) + 1023) << 52)
 
 
-@numba.njit(inline="always")
+@numba.njit(forceinline=True, error_model="numpy")
 def power(x, y):
     """``x ** y`` for a positive normal ``x``, relative error below ``(1.5 |y ln x| + 4) 2^-52``."""
     return exponential(y * logarithm(x))
