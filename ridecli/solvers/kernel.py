@@ -1,30 +1,40 @@
 """The compiled RK4 kernel of the time method (numba), loaded or compiled at first use.
 
 Imported only by :mod:`ridecli.solvers.time` when a simulation runs, so that nothing else
-pays for numba. The kernel is compiled for one signature, :data:`SIGNATURE` (every argument
-a C-contiguous, writeable array or a scalar), and cached on disk: beside this module in
+pays for numba. The kernel (:data:`KERNELS`: one for systems alone, one for vector groups)
+is compiled for one signature, :data:`SIGNATURE` (every argument a C-contiguous, writeable
+array or a scalar), the two at once in two processes (:func:`load`), and cached on disk:
+beside this module in
 ``__pycache__`` when that directory is writable, otherwise in numba's user-wide cache
 directory (``$XDG_CACHE_HOME/numba``, default ``~/.cache/numba``), which numba falls back to
 by itself, or in ``NUMBA_CACHE_DIR`` when the user set it. No writable directory at all: the
 kernel still runs, compiled in every process.
 
-Layout (issue 13): the systems of a batch are split into groups, one thread each; a group's
+Layout (issue 13): the systems of a batch are split into groups, run on threads; a group's
 systems are the lanes of vectors (structure of arrays, :data:`MAX_LANES`), so that each
-operation of the model is one vector instruction for 4 systems; the damper law's power is
-written out in vectorisable arithmetic (:mod:`ridecli.solvers.power`, its error bound stated
-and tested), and nothing is allocated inside the time loop.
+operation of the model is one vector instruction for 4 systems; every linear combination is
+a sparse product in runs of four terms over one lane array (:mod:`ridecli.solvers.lanes`,
+the dense sums' bits); the damper law's power is written out in vectorisable arithmetic
+(:mod:`ridecli.solvers.forces`, :mod:`ridecli.solvers.power`, its error bound stated and
+tested), and nothing is allocated inside the time loop.
+
+Note: numba's cache is checked against this file's time stamp only: after a change to
+:mod:`ridecli.solvers.lanes`, :mod:`ridecli.solvers.forces` or :mod:`ridecli.solvers.power`
+alone, delete ``__pycache__/kernel.*`` (an installation replaces every file).
 """
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
+
 import numba
 import numpy as np
 from numba import types
-from numba.core import event
 
 from ridecli.dampers import KERNEL_POWER
-from ridecli.solvers.lanes import gather, model_runs, power_parameters, products
-from ridecli.solvers.power import power
+from ridecli.solvers.compiling import compile_both
+from ridecli.solvers.forces import power_force, power_parameters, table_force
+from ridecli.solvers.lanes import gather, model_runs, products
 
 #: A state component beyond this magnitude counts as divergence [m] or [rad] or [m/s].
 DIVERGENCE_LIMIT = 1e3
@@ -48,43 +58,10 @@ MAX_LANES = 64
 #: a group is padded to a multiple of it, since its remainder would run as scalar code.
 VECTOR_LANES = 8
 
-#: Smallest positive normal double: the argument of :func:`power` is kept at or above it.
-_TINY = 2.2250738585072014e-308
-
 #: Stage times of RK4 as fractions of the step, and the weight of each stage's slope in the
 #: next stage's state (the last stage's is unused).
 _STAGE_TIME = (0.0, 0.5, 0.5, 1.0)
 _STAGE_STEP = (0.5, 0.5, 1.0, 0.0)
-
-
-@numba.njit(forceinline=True, error_model="numpy")
-def _power_force(rate, gain_extension, gain_compression, exponent, bleed, inverse_bleed):
-    """Eq. (5) with its bleed band (``dampers.PowerLawDamper``) at relative velocity
-    ``rate`` [m/s]; [N]. ``gain_*`` are ``c1 (1 +- c2)``; below the bleed velocity
-    ``bleed^c3 * speed / bleed = bleed^(c3 - 1) speed``, the linear part."""
-    speed = abs(rate)
-    low = bleed if bleed > _TINY else _TINY  # selects, not max(): vectorisable
-    profile = power(speed if speed > low else low, exponent)
-    profile = profile * (speed * inverse_bleed) if speed < bleed else profile
-    gain = gain_extension if rate > 0.0 else gain_compression
-    return gain * profile if speed > 0.0 else 0.0
-
-
-@numba.njit(inline="always")
-def _table_force(parameters, b, j, count, v):
-    """Force of the tabulated law ``j`` of system ``b`` at relative velocity v [m/s]
-    (``dampers.TableDamper``): [N].
-
-    ``parameters[b, j, :count]`` velocities, ``parameters[b, j, count:2 count]`` forces;
-    evaluated from the segment end nearer to v = 0 so that F v >= 0 holds in floating point.
-    """
-    k = 0
-    while k < count - 2 and v > parameters[b, j, k + 1]:
-        k += 1
-    rise = parameters[b, j, count + k + 1] - parameters[b, j, count + k]
-    slope = rise / (parameters[b, j, k + 1] - parameters[b, j, k])
-    anchor = k if parameters[b, j, k] >= 0.0 else k + 1
-    return parameters[b, j, count + anchor] + slope * (v - parameters[b, j, anchor])
 
 
 @numba.njit(inline="always")
@@ -122,14 +99,14 @@ def _acceleration(work, n, runs, uniform, gain_extension, gain_compression, expo
     force = work.shape[0] - uniform.size - 1  # the first force's row
     for j in range(uniform.size):
         for lane in range(width):  # a tabulated law's lane has zero gains here
-            work[force + j, lane] = _power_force(
+            work[force + j, lane] = power_force(
                 rate[j, lane], gain_extension[j, lane], gain_compression[j, lane],
                 exponent[j, lane], bleed[j, lane], inverse_bleed[j, lane])
         if not uniform[j]:
             for lane in range(width):
                 if code[j, lane] != KERNEL_POWER:
-                    work[force + j, lane] = _table_force(parameters, system[lane], j,
-                                                         count[system[lane], j], rate[j, lane])
+                    work[force + j, lane] = table_force(parameters, system[lane], j,
+                                                        count[system[lane], j], rate[j, lane])
     products(slope, stage * n, work, acceleration_runs, width)
 
 
@@ -140,10 +117,10 @@ def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_pu
              acc_out, mon_sum, mon_sumsq, lift_count, status, history, z_end, v_end):
     """RK4 over the systems ``first`` to ``last``, as lanes; arguments as :func:`integrate`.
 
-    ``single`` (a compile-time constant, so compiled twice): 1 when ``first == last``, where
-    every loop over the lanes has one iteration known to the compiler, which then removes
-    them (a run-time width of 1 made a single system 2.6 times slower than scalar code; the
-    second compilation costs about 6 s of CPU once).
+    ``single`` (a compile-time constant: one of :data:`KERNELS` each): 1 when ``first ==
+    last``, where every loop over the lanes has one iteration known to the compiler, which
+    then removes them (a run-time width of 1 made a single system 2.6 times slower than
+    scalar code).
     """
     numba.literally(single)
     batch, n = z_start.shape
@@ -291,15 +268,45 @@ def _record(record, work, n, slope, runs, scale, lift, system, alive, keep, tota
                     history[b, n + monitors + i, record] = work[2 * n + i, lane]
 
 
-@numba.njit(parallel=True)
-def integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par, nl_count,
-              profiles, dx, road_of, speed, start, z_start, v_start, dt, first_step, n_steps,
-              n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag, groups,
-              acc_out, mon_sum, mon_sumsq, lift_count, status, history, z_end, v_end):
+@numba.njit(nogil=True, error_model="numpy")
+def _alone(first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
+           nl_count, profiles, dx, road_of, speed, start, z_start, v_start, dt, first_step,
+           n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag, groups,
+           acc_out, mon_sum, mon_sumsq, lift_count, status, history, z_end, v_end):
+    """The systems ``first`` to ``last`` each alone (one lane: scalar code)."""
+    for b in range(first, last + 1):
+        _advance(1, b, b, rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
+                 nl_count, profiles, dx, road_of, speed, start, z_start, v_start, dt,
+                 first_step, n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale,
+                 lift_flag, acc_out, mon_sum, mon_sumsq, lift_count, status, history, z_end,
+                 v_end)
+
+
+@numba.njit(nogil=True, error_model="numpy")
+def _grouped(first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
+             nl_count, profiles, dx, road_of, speed, start, z_start, v_start, dt, first_step,
+             n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag, groups,
+             acc_out, mon_sum, mon_sumsq, lift_count, status, history, z_end, v_end):
+    """The systems ``first`` to ``last`` as one vector group (a group of one system too:
+    padded, it gives the bits of the system alone)."""
+    _advance(0, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
+             nl_count, profiles, dx, road_of, speed, start, z_start, v_start, dt, first_step,
+             n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag, acc_out,
+             mon_sum, mon_sumsq, lift_count, status, history, z_end, v_end)
+
+
+#: The two compiled kernels, each cached on disk and compiled apart (:func:`load`); they
+#: release the GIL, so that :func:`integrate` runs their groups on threads (numba's thread
+#: count), which costs less to compile than numba's own parallel loop (11 s of CPU each
+#: against 16 s).
+KERNELS = (_alone, _grouped)
+
+
+def integrate(*arguments):
     """RK4 over all systems, in ``groups`` groups of consecutive systems advanced in
-    parallel (:func:`group_count`): single systems, or groups of a multiple of
-    :data:`VECTOR_LANES` systems but the last; see :func:`ridecli.solvers.time.simulate` for
-    the other arguments.
+    parallel on numba's thread count (:func:`group_count`): single systems, or groups of a
+    multiple of :data:`VECTOR_LANES` systems but the last; the arguments are
+    :data:`SIGNATURE`'s, see :func:`ridecli.solvers.time.simulate` for their meaning.
 
     ``history`` (B, n + monitors + contacts, n_recorded) receives, when its last axis is not
     empty, the coordinates, each monitor's deflection [m] and the road under each contact [m]
@@ -313,23 +320,18 @@ def integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
     method's bounded memory). Column 0 of ``acc_out`` and ``history`` is the record
     ``max(first_step - n_skip, 0)``.
     """
-    batch = z_start.shape[0]
-    size = 1 if groups == batch else -(-batch // (groups * VECTOR_LANES)) * VECTOR_LANES
-    for group in numba.prange(groups):
-        first = group * size
-        last = min(first + size, batch) - 1
-        if first == last:
-            _advance(1, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code,
-                     nl_par, nl_count, profiles, dx, road_of, speed, start, z_start, v_start,
-                     dt, first_step, n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale,
-                     lift_flag, acc_out, mon_sum, mon_sumsq, lift_count, status, history,
-                     z_end, v_end)
-        else:
-            _advance(0, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code,
-                     nl_par, nl_count, profiles, dx, road_of, speed, start, z_start, v_start,
-                     dt, first_step, n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale,
-                     lift_flag, acc_out, mon_sum, mon_sumsq, lift_count, status, history,
-                     z_end, v_end)
+    groups, batch = arguments[INPUTS - 1], arguments[INPUTS].shape[0]
+    alone = groups == batch
+    size = 1 if alone else -(-batch // (groups * VECTOR_LANES)) * VECTOR_LANES
+    kernel = _alone if alone else _grouped
+    edges = [(first, min(first + size, batch) - 1) for first in range(0, batch, size)]
+    threads = min(numba.get_num_threads(), len(edges))
+    if threads == 1:
+        for first, last in edges:
+            kernel(first, last, *arguments)
+        return
+    with ThreadPoolExecutor(threads) as pool:  # each group's outputs are its own rows
+        list(pool.map(lambda edge: kernel(*edge, *arguments), edges))
 
 
 _INDEX = types.int64[::1]
@@ -350,8 +352,12 @@ SIGNATURE = (
     _REAL2, _REAL2,  # z_end, v_end
 )
 
+#: The signature of :data:`KERNELS`: the first and last system, then :data:`SIGNATURE`.
+KERNEL_SIGNATURE = (types.int64, types.int64) + SIGNATURE
+
 try:
-    integrate.enable_caching()
+    for _kernel in KERNELS:
+        _kernel.enable_caching()
     CACHED = True
 except RuntimeError:  # numba found no writable cache directory, not even the user's
     CACHED = False
@@ -391,25 +397,9 @@ def arguments(values):
     return converted
 
 
-class _Announcer(event.Listener):
-    """Calls ``announce`` once, when numba starts compiling after its cache missed."""
-
-    def __init__(self, announce):
-        self.announce = announce
-        self.done = False
-
-    def on_start(self, event):
-        """A dispatcher begins compiling: the first time, announce it."""
-        if not self.done:
-            self.done = True
-            self.announce()
-
-    def on_end(self, event):
-        """Nothing to do when a compilation ends."""
-
-
 def load(announce):
-    """Load :func:`integrate` for :data:`SIGNATURE` from the disk cache, or compile it.
+    """Load :data:`KERNELS` for their signature from the disk cache, or compile them, the two
+    at once on a cache miss (:func:`ridecli.solvers.compiling.compile_both`).
 
     Parameters
     ----------
@@ -424,9 +414,6 @@ def load(announce):
     """
     if _state["loaded"]:
         return False
-    announcer = _Announcer(announce)
-    with event.install_listener("numba:compile", announcer):
-        integrate.compile(SIGNATURE)
-    integrate.disable_compile()  # any other argument types are a bug of the caller
+    compiled = compile_both(_grouped, _alone, KERNEL_SIGNATURE, announce, apart=CACHED)
     _state["loaded"] = True
-    return announcer.done
+    return compiled

@@ -22,8 +22,6 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from ridecli.dampers import KERNEL_POWER
-
 #: Terms of one run: one loop over the lanes adds this many products to its output.
 TERMS = 4
 
@@ -111,33 +109,6 @@ def products(out, offset, source, runs, width):
                               + values[run, 1, lane] * source[s1, lane]
                               + values[run, 2, lane] * source[s2, lane]
                               + values[run, 3, lane] * source[s3, lane])
-
-
-@numba.njit
-def power_parameters(nl_code, nl_par, system):
-    """Per damper and lane: whether every lane has eq. (5) (``uniform``, (m,)), and its
-    ``c1 (1 + c2)``, ``c1 (1 - c2)``, ``c3``, bleed velocity and its inverse, (m, lanes)."""
-    m = nl_code.shape[1]
-    width = system.size
-    uniform = np.ones(m, dtype=np.bool_)
-    gain_extension = np.zeros((m, width))
-    gain_compression = np.zeros((m, width))
-    exponent = np.ones((m, width))
-    bleed = np.zeros((m, width))
-    inverse_bleed = np.zeros((m, width))
-    for j in range(m):
-        for lane in range(width):
-            b = system[lane]
-            if nl_code[b, j] != KERNEL_POWER:
-                uniform[j] = False
-                continue
-            c1, c2, velocity = nl_par[b, j, 0], nl_par[b, j, 1], nl_par[b, j, 3]
-            gain_extension[j, lane] = c1 * (1.0 + c2)
-            gain_compression[j, lane] = c1 * (1.0 - c2)
-            exponent[j, lane] = nl_par[b, j, 2]
-            bleed[j, lane] = velocity
-            inverse_bleed[j, lane] = 1.0 / velocity if velocity > 0.0 else 0.0
-    return uniform, gain_extension, gain_compression, exponent, bleed, inverse_bleed
 
 
 @numba.njit

@@ -112,7 +112,8 @@ def test_warmup_loads_the_kernel_for_its_one_signature():
     seconds = time_solver.warmup()
     assert seconds >= 0.0
     assert kernel.load(lambda: pytest.fail("announced without compiling")) is False
-    assert [tuple(signature) for signature in kernel.integrate.signatures] == [kernel.SIGNATURE]
+    for compiled in kernel.KERNELS:
+        assert [tuple(signature) for signature in compiled.signatures] == [kernel.KERNEL_SIGNATURE]
 
 
 def _read_only_copy(destination):
@@ -152,5 +153,6 @@ def test_kernel_cache_in_the_user_directory_when_the_package_is_read_only(tmp_pa
     assert [run.returncode for run in runs] == [0, 0], runs[-1].stderr
     assert runs[0].stderr.count(ANNOUNCEMENT) == 1
     assert "compiling" not in runs[1].stderr
-    assert list((home / "cache" / "numba").rglob("kernel.integrate-*.nbc"))
+    for compiled in kernel.KERNELS:  # both, the one compiled by a second interpreter too
+        assert list((home / "cache" / "numba").rglob(f"kernel.{compiled.__name__}-*.nbc"))
     assert sorted(p.relative_to(package) for p in package.rglob("*")) == before

@@ -48,14 +48,14 @@ def test_power_at_the_extremes_of_the_float_range():
 
 
 def test_kernel_force_matches_the_damper_law_within_the_bound():
-    from ridecli.solvers.kernel import _power_force
+    from ridecli.solvers.forces import power_force
 
     @numba.njit(error_model="numpy")
     def forces(rates, c1, c2, c3, bleed):
         out = np.empty(rates.size)
         for i in range(rates.size):
-            out[i] = _power_force(rates[i], c1 * (1.0 + c2), c1 * (1.0 - c2), c3, bleed,
-                                  1.0 / bleed)
+            out[i] = power_force(rates[i], c1 * (1.0 + c2), c1 * (1.0 - c2), c3, bleed,
+                                 1.0 / bleed)
         return out
 
     law = PowerLawDamper.from_paper(36.54, 1.487, 0.5996, 1.0)  # the default front damper

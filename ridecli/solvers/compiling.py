@@ -1,0 +1,90 @@
+"""Compiling the time kernel's two variants at once, into numba's disk cache.
+
+Used by :func:`ridecli.solvers.kernel.load`. On a cache miss the first kernel is compiled in
+this process while a new interpreter compiles the second into the cache, from which this
+process then loads it: on a 2-core host the wall time of the slower of the two instead of
+their sum. If that interpreter fails, or no cache directory is writable, this process
+compiles the second itself, with the same result.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+from numba.core import event
+
+
+class _Announcer(event.Listener):
+    """Calls ``announce`` once, when numba starts compiling after its cache missed."""
+
+    def __init__(self, announce):
+        self.announce = announce
+        self.done = False
+
+    def on_start(self, event):
+        """A dispatcher begins compiling: the first time, announce it."""
+        if not self.done:
+            self.done = True
+            self.announce()
+
+    def on_end(self, event):
+        """Nothing to do when a compilation ends."""
+
+
+def _compile_apart(kernel):
+    """A new interpreter compiling ``kernel`` of :mod:`ridecli.solvers.kernel` into the disk
+    cache, its output discarded."""
+    root = str(Path(__file__).resolve().parents[2])  # the directory holding this ridecli
+    code = (f"import sys; sys.path.insert(0, {root!r}); from ridecli.solvers import kernel; "
+            f"kernel.{kernel.py_func.__name__}.compile(kernel.KERNEL_SIGNATURE)")
+    return subprocess.Popen([sys.executable, "-c", code], stdin=subprocess.DEVNULL,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def compile_both(first, second, signature, announce, apart=True):
+    """Load the dispatchers ``first`` and ``second`` for ``signature`` from numba's cache, or
+    compile them; then refuse any other signature.
+
+    Parameters
+    ----------
+    first, second : numba dispatcher
+        Cached dispatchers of :mod:`ridecli.solvers.kernel` (``second`` by its name there).
+    signature : tuple
+        Their one signature.
+    announce : callable
+        Called without arguments just before the first compile, only when a cache missed.
+    apart : bool
+        Whether, when the first one's cache misses, a new interpreter compiles the second
+        meanwhile (only useful with a writable cache).
+
+    Returns
+    -------
+    bool
+        Whether anything was compiled.
+    """
+    others = []  # the other interpreter, started when the first kernel's cache missed
+    compiling_first = [True]
+
+    def compiling():
+        announce()
+        if apart and compiling_first[0]:
+            others.append(_compile_apart(second))
+
+    announcer = _Announcer(compiling)
+    try:
+        with event.install_listener("numba:compile", announcer):
+            first.compile(signature)
+            compiling_first[0] = False
+            for process in others:
+                process.wait()
+            second.compile(signature)  # from the cache the other interpreter filled
+    finally:
+        for process in others:  # interrupted: not left compiling
+            if process.poll() is None:
+                process.kill()
+                process.wait()
+    for dispatcher in (first, second):
+        dispatcher.disable_compile()  # any other argument types are a bug of the caller
+    return announcer.done
