@@ -6,7 +6,7 @@ kernel evaluates per stage (the accelerations, the dampers' relative velocities)
 (the occupant's acceleration, the monitors' deflections) is a sparse product over the rows
 of a lane array, evaluated as runs of :data:`TERMS` terms (:func:`term_runs`,
 :func:`products`): one loop over the lanes per run instead of one per matrix entry, the sum
-held in a register, so that a step of the truck runs about 120 lane loops instead of 450.
+held in a register, so that a step of the truck runs about 150 lane loops instead of 450.
 
 The terms of each output are added in the order of their source rows, from +0.0, skipping
 the sources whose coefficient is zero on every lane and padding the last run with zero

@@ -1,0 +1,58 @@
+"""Compiling the kernel's two variants at once (ridecli/solvers/compiling.py), on small
+dispatchers standing in for them: the announcement comes once, a second interpreter is started
+only when the first variant compiles, and when it fails this process compiles the second
+variant itself. (The real kernels compiled from an empty cache, by a new interpreter too, are
+tests/unit/test_imports.py's read-only-package test.)"""
+
+import subprocess
+import sys
+
+import numba
+from numba import types
+
+from ridecli.solvers import compiling
+
+
+def _dispatchers():
+    """Two fresh dispatchers, neither compiled."""
+
+    @numba.njit
+    def first(x):
+        return x + 1.0
+
+    @numba.njit
+    def second(x):
+        return x * 2.0
+
+    return first, second
+
+
+def _failing(started):
+    """A stand-in for the second interpreter that fails at once, recording its kernel."""
+
+    def start(kernel):
+        started.append(kernel)
+        return subprocess.Popen([sys.executable, "-c", "raise SystemExit(1)"])
+
+    return start
+
+
+def test_a_failed_second_interpreter_leaves_the_second_variant_to_this_process(monkeypatch):
+    first, second = _dispatchers()
+    started, announced = [], []
+    monkeypatch.setattr(compiling, "_compile_apart", _failing(started))
+    compiled = compiling.compile_both(first, second, (types.float64,),
+                                      lambda: announced.append(1))
+    assert compiled and announced == [1]  # once, for both
+    assert started == [second]  # started when the first compiled, for the second
+    assert first(1.0) == 2.0 and second(1.0) == 2.0  # both compiled, here
+    assert len(first.signatures) == len(second.signatures) == 1
+
+
+def test_no_second_interpreter_without_a_cache_to_share(monkeypatch):
+    first, second = _dispatchers()
+    started = []
+    monkeypatch.setattr(compiling, "_compile_apart", _failing(started))
+    assert compiling.compile_both(first, second, (types.float64,), lambda: None, apart=False)
+    assert started == []
+    assert second(2.0) == 4.0
