@@ -19,8 +19,9 @@ the dense sums' bits); the damper law's power is written out in vectorisable ari
 tested), and nothing is allocated inside the time loop.
 
 Note: numba's cache is checked against this file's time stamp only: after a change to
-:mod:`ridecli.solvers.lanes`, :mod:`ridecli.solvers.forces` or :mod:`ridecli.solvers.power`
-alone, delete ``__pycache__/kernel.*`` (an installation replaces every file).
+:mod:`ridecli.solvers.lanes`, :mod:`ridecli.solvers.forces`, :mod:`ridecli.solvers.recording`
+or :mod:`ridecli.solvers.power` alone, delete ``__pycache__/kernel.*`` (an installation
+replaces every file).
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ from ridecli.dampers import KERNEL_POWER
 from ridecli.solvers.compiling import compile_both
 from ridecli.solvers.forces import power_force, power_parameters, table_force
 from ridecli.solvers.lanes import gather, model_runs, products
+from ridecli.solvers.recording import record, stop_diverged
 
 #: A state component beyond this magnitude counts as divergence [m] or [rad] or [m/s].
 DIVERGENCE_LIMIT = 1e3
@@ -177,9 +179,9 @@ def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_pu
                           bleed, inverse_bleed, code, nl_par, nl_count, system, rate, slope,
                           stage, width)
             if stage == 0 and step >= n_skip:
-                _record(step - n_skip - record_first, work, n, slope, runs, scale, lift,
-                        system, alive, keep, total, total_square, lifted, lifts, observed,
-                        acc_out, history, width)
+                record(step - n_skip - record_first, work, n, slope, runs, scale, lift,
+                       system, alive, keep, total, total_square, lifted, lifts, observed,
+                       acc_out, history, width)
             ahead = _STAGE_STEP[stage] * dt
             for c in range(n):
                 for lane in range(width):
@@ -199,7 +201,7 @@ def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_pu
                 within = (abs(z[c, lane]) < DIVERGENCE_LIMIT
                           and abs(v[c, lane]) < DIVERGENCE_LIMIT)
                 bad[lane] |= not within
-        if _stop_diverged(step, bad, alive, system, status, z, v):
+        if stop_diverged(step, bad, alive, system, status, z, v):
             break
     for lane in range(width):
         if alive[lane]:
@@ -211,61 +213,6 @@ def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_pu
             for c in range(n):
                 z_end[b, c] = z[c, lane]
                 v_end[b, c] = v[c, lane]
-
-
-@numba.njit(inline="always")
-def _stop_diverged(step, bad, alive, system, status, z, v):
-    """Lanes whose state left the bounds: status = the step after which it did, state reset to
-    rest (so that the other lanes go on); True when no lane is alive any more."""
-    any_alive = False
-    for lane in range(system.size):
-        if bad[lane]:
-            if alive[lane]:
-                status[system[lane]] = step + 1
-                alive[lane] = False
-            for c in range(z.shape[0]):
-                z[c, lane] = 0.0
-                v[c, lane] = 0.0
-        any_alive |= alive[lane]
-    return not any_alive
-
-
-@numba.njit(inline="always")
-def _record(record, work, n, slope, runs, scale, lift, system, alive, keep, total,
-            total_square, lifted, lifts, observed, acc_out, history, width):
-    """The occupant's acceleration, the monitors' sums and, if kept, the history of step
-    ``record`` (after the transient) of each lane, from the step's first stage; ``observed``
-    (1 + monitors, lanes) receives the occupant's acceleration and the monitors'
-    deflections."""
-    monitors = scale.shape[0]
-    products(observed, 0, slope, runs[3], width)
-    products(observed, 1, work, runs[2], width)
-    for lane in range(width):
-        lifted[lane] = False
-        if alive[lane]:
-            acc_out[system[lane], record] = observed[0, lane]
-    for k in range(monitors):
-        if keep:
-            for lane in range(width):
-                if alive[lane]:
-                    history[system[lane], n + k, record] = observed[1 + k, lane]
-        for lane in range(width):
-            scaled = observed[1 + k, lane] * scale[k, lane]
-            total[k, lane] += scaled
-            total_square[k, lane] += scaled * scaled
-            lifted[lane] |= lift[k, lane] and scaled > 1.0
-    for lane in range(width):
-        if lifted[lane]:
-            lifts[lane] += 1
-    if keep:
-        contacts = history.shape[1] - n - monitors
-        for lane in range(width):
-            if alive[lane]:
-                b = system[lane]
-                for c in range(n):
-                    history[b, c, record] = work[c, lane]
-                for i in range(contacts):
-                    history[b, n + monitors + i, record] = work[2 * n + i, lane]
 
 
 @numba.njit(nogil=True, error_model="numpy")
