@@ -3,12 +3,14 @@
 Used by :func:`ridecli.solvers.kernel.load`. On a cache miss the first kernel is compiled in
 this process while a new interpreter compiles the second into the cache, from which this
 process then loads it: on a 2-core host the wall time of the slower of the two instead of
-their sum. If that interpreter fails, or no cache directory is writable, this process
-compiles the second itself, with the same result.
+their sum. If that interpreter fails, or no cache directory is writable, or no core is idle
+for it (:func:`_spare_core`), this process compiles the second itself, with the same
+result.
 """
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -43,6 +45,21 @@ def _compile_apart(kernel):
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
 
+def _spare_core():
+    """Whether a core is idle for a second interpreter: at least two cores for this process
+    and a load average (the last minute's) below their count less one. On a busy host the
+    two compiles would share the same cores, and the second interpreter's own start (about
+    1.5 s of CPU) made it slower than one after the other: 28 s of wall time against 23 s
+    at a load average of 3 on 2 cores, 13 s against 19 s at 2."""
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    if not cores or cores < 2:
+        return False
+    try:
+        return os.getloadavg()[0] <= cores - 1
+    except (AttributeError, OSError):  # no load average on this platform
+        return True
+
+
 def compile_both(first, second, signature, announce, apart=True):
     """Load the dispatchers ``first`` and ``second`` for ``signature`` from numba's cache, or
     compile them; then refuse any other signature.
@@ -57,7 +74,7 @@ def compile_both(first, second, signature, announce, apart=True):
         Called without arguments just before the first compile, only when a cache missed.
     apart : bool
         Whether, when the first one's cache misses, a new interpreter compiles the second
-        meanwhile (only useful with a writable cache).
+        meanwhile (only useful with a writable cache), if a core is idle for it.
 
     Returns
     -------
@@ -69,7 +86,7 @@ def compile_both(first, second, signature, announce, apart=True):
 
     def compiling():
         announce()
-        if apart and compiling_first[0]:
+        if apart and compiling_first[0] and _spare_core():
             others.append(_compile_apart(second))
 
     announcer = _Announcer(compiling)

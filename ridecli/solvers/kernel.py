@@ -3,11 +3,11 @@
 Imported only by :mod:`ridecli.solvers.time` when a simulation runs, so that nothing else
 pays for numba. The kernel (:data:`KERNELS`: one for systems alone, one for vector groups)
 is compiled for one signature, :data:`SIGNATURE` (every argument a C-contiguous, writeable
-array or a scalar), the two at once in two processes (:func:`load`), and cached on disk:
-beside this module in
-``__pycache__`` when that directory is writable, otherwise in numba's user-wide cache
-directory (``$XDG_CACHE_HOME/numba``, default ``~/.cache/numba``), which numba falls back to
-by itself, or in ``NUMBA_CACHE_DIR`` when the user set it. No writable directory at all: the
+array or a scalar), the two at once in two processes when a core is idle (:func:`load`),
+and cached on disk: beside this module in ``__pycache__`` when that directory is writable,
+otherwise in numba's user-wide cache directory (``$XDG_CACHE_HOME/numba``, default
+``~/.cache/numba``), which numba falls back to by itself, or in ``NUMBA_CACHE_DIR`` when the
+user set it. No writable directory at all: the
 kernel still runs, compiled in every process.
 
 Layout (issue 13): the systems of a batch are split into groups, run on threads; a group's

@@ -41,6 +41,7 @@ def test_a_failed_second_interpreter_leaves_the_second_variant_to_this_process(m
     first, second = _dispatchers()
     started, announced = [], []
     monkeypatch.setattr(compiling, "_compile_apart", _failing(started))
+    monkeypatch.setattr(compiling, "_spare_core", lambda: True)
     compiled = compiling.compile_both(first, second, (types.float64,),
                                       lambda: announced.append(1))
     assert compiled and announced == [1]  # once, for both
@@ -49,10 +50,24 @@ def test_a_failed_second_interpreter_leaves_the_second_variant_to_this_process(m
     assert len(first.signatures) == len(second.signatures) == 1
 
 
-def test_no_second_interpreter_without_a_cache_to_share(monkeypatch):
-    first, second = _dispatchers()
+def test_no_second_interpreter_without_a_cache_to_share_or_an_idle_core(monkeypatch):
     started = []
     monkeypatch.setattr(compiling, "_compile_apart", _failing(started))
+    monkeypatch.setattr(compiling, "_spare_core", lambda: True)
+    first, second = _dispatchers()
     assert compiling.compile_both(first, second, (types.float64,), lambda: None, apart=False)
+    monkeypatch.setattr(compiling, "_spare_core", lambda: False)
+    first, second = _dispatchers()
+    assert compiling.compile_both(first, second, (types.float64,), lambda: None)
     assert started == []
     assert second(2.0) == 4.0
+
+
+def test_a_core_is_spare_below_the_cores_less_one_of_load(monkeypatch):
+    monkeypatch.setattr(compiling.os, "sched_getaffinity", lambda pid: {0, 1}, raising=False)
+    for load, spare in ((0.5, True), (1.0, True), (1.6, False), (3.0, False)):
+        monkeypatch.setattr(compiling.os, "getloadavg", lambda load=load: (load, 0.0, 0.0))
+        assert compiling._spare_core() is spare, load
+    monkeypatch.setattr(compiling.os, "sched_getaffinity", lambda pid: {0}, raising=False)
+    monkeypatch.setattr(compiling.os, "getloadavg", lambda: (0.0, 0.0, 0.0))
+    assert compiling._spare_core() is False  # one core: nothing to share
