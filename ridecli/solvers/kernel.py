@@ -1,29 +1,42 @@
 """The compiled RK4 kernel of the time method (numba), loaded or compiled at first use.
 
 Imported only by :mod:`ridecli.solvers.time` when a simulation runs, so that nothing else
-pays for numba. The kernel is compiled for one signature, :data:`SIGNATURE` (every argument
-a C-contiguous, writeable array or a scalar), and cached on disk: beside this module in
-``__pycache__`` when that directory is writable, otherwise in numba's user-wide cache
-directory (``$XDG_CACHE_HOME/numba``, default ``~/.cache/numba``), which numba falls back to
-by itself, or in ``NUMBA_CACHE_DIR`` when the user set it. No writable directory at all: the
+pays for numba. The kernel (:data:`KERNELS`: one for systems alone, one for vector groups)
+is compiled for one signature, :data:`SIGNATURE` (every argument a C-contiguous, writeable
+array or a scalar), the two at once in two processes when a core is idle (:func:`load`),
+and cached on disk: beside this module in ``__pycache__`` when that directory is writable,
+otherwise in numba's user-wide cache directory (``$XDG_CACHE_HOME/numba``, default
+``~/.cache/numba``), which numba falls back to by itself, or in ``NUMBA_CACHE_DIR`` when the
+user set it. No writable directory at all: the
 kernel still runs, compiled in every process.
 
-Layout (issue 13): the systems of a batch are split into groups, one thread each; a group's
+Layout (issue 13): the systems of a batch are split into groups, run on threads; a group's
 systems are the lanes of vectors (structure of arrays, :data:`MAX_LANES`), so that each
-operation of the model is one vector instruction for 4 systems; the damper law's power is
-written out in vectorisable arithmetic (:mod:`ridecli.solvers.power`, its error bound stated
-and tested), and nothing is allocated inside the time loop.
+operation of the model is one vector instruction for 4 systems; every linear combination is
+a sparse product in runs of four terms over one lane array (:mod:`ridecli.solvers.lanes`,
+the dense sums' bits); the damper law's power is written out in vectorisable arithmetic
+(:mod:`ridecli.solvers.forces`, :mod:`ridecli.solvers.power`, its error bound stated and
+tested), and nothing is allocated inside the time loop.
+
+Note: numba's cache is checked against this file's time stamp only: after a change to
+:mod:`ridecli.solvers.lanes`, :mod:`ridecli.solvers.forces`, :mod:`ridecli.solvers.recording`
+or :mod:`ridecli.solvers.power` alone, delete ``__pycache__/kernel.*`` (an installation
+replaces every file).
 """
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
+
 import numba
 import numpy as np
 from numba import types
-from numba.core import event
 
 from ridecli.dampers import KERNEL_POWER
-from ridecli.solvers.power import power
+from ridecli.solvers.compiling import compile_both
+from ridecli.solvers.forces import power_force, power_parameters, table_force
+from ridecli.solvers.lanes import gather, model_runs, products
+from ridecli.solvers.recording import record, stop_diverged
 
 #: A state component beyond this magnitude counts as divergence [m] or [rad] or [m/s].
 DIVERGENCE_LIMIT = 1e3
@@ -36,49 +49,21 @@ DIVERGENCE_LIMIT = 1e3
 #: operations a system alone would: no operation mixes lanes, and no library call differs
 #: between the vector and the scalar code (:mod:`ridecli.solvers.power`; LLVM does not fuse
 #: multiply-adds here), so a system's results do not depend on the others of its group.
-MAX_LANES = 32
+#: Each of the ~450 lane loops of a step has a fixed cost (its loop set-up and the runtime
+#: checks that the arrays do not overlap), which wider groups share: on one core a 40-design
+#: batch ran at 6.0 M system-steps/s as one group of 40 against 5.0 M as 24 + 16, and 96 and
+#: 128 designs as groups of 48 and 64 at 6.1 M (interleaved runs, 2026-12-17); the arrays of
+#: a 64-lane group (~120 kB) stay in the core's L2 cache.
+MAX_LANES = 64
 
 #: Lanes of one iteration of LLVM's vector loops (2 x 4 doubles on AVX2 and AVX-512 hosts):
 #: a group is padded to a multiple of it, since its remainder would run as scalar code.
 VECTOR_LANES = 8
 
-#: Smallest positive normal double: the argument of :func:`power` is kept at or above it.
-_TINY = 2.2250738585072014e-308
-
 #: Stage times of RK4 as fractions of the step, and the weight of each stage's slope in the
 #: next stage's state (the last stage's is unused).
 _STAGE_TIME = (0.0, 0.5, 0.5, 1.0)
 _STAGE_STEP = (0.5, 0.5, 1.0, 0.0)
-
-
-@numba.njit(inline="always")
-def _power_force(rate, gain_extension, gain_compression, exponent, bleed, inverse_bleed):
-    """Eq. (5) with its bleed band (``dampers.PowerLawDamper``) at relative velocity
-    ``rate`` [m/s]; [N]. ``gain_*`` are ``c1 (1 +- c2)``; below the bleed velocity
-    ``bleed^c3 * speed / bleed = bleed^(c3 - 1) speed``, the linear part."""
-    speed = abs(rate)
-    profile = power(max(speed, bleed, _TINY), exponent)
-    if speed < bleed:
-        profile *= speed * inverse_bleed
-    gain = gain_extension if rate > 0.0 else gain_compression
-    return gain * profile if speed > 0.0 else 0.0
-
-
-@numba.njit(inline="always")
-def _table_force(parameters, b, j, count, v):
-    """Force of the tabulated law ``j`` of system ``b`` at relative velocity v [m/s]
-    (``dampers.TableDamper``): [N].
-
-    ``parameters[b, j, :count]`` velocities, ``parameters[b, j, count:2 count]`` forces;
-    evaluated from the segment end nearer to v = 0 so that F v >= 0 holds in floating point.
-    """
-    k = 0
-    while k < count - 2 and v > parameters[b, j, k + 1]:
-        k += 1
-    rise = parameters[b, j, count + k + 1] - parameters[b, j, count + k]
-    slope = rise / (parameters[b, j, k + 1] - parameters[b, j, k])
-    anchor = k if parameters[b, j, k] >= 0.0 else k + 1
-    return parameters[b, j, count + anchor] + slope * (v - parameters[b, j, anchor])
 
 
 @numba.njit(inline="always")
@@ -101,102 +86,45 @@ def _road(profiles, offset, dx, road, start, speed, time, n, work):
 
 
 @numba.njit(inline="always")
-def _acceleration(work, n, rows, columns, values, nl_rows, nl_road, nl_push, uniform,
-                  gain_extension, gain_compression, exponent, bleed, inverse_bleed, code,
-                  parameters, count, system, rate, force, out, stage):
+def _acceleration(work, n, runs, uniform, gain_extension, gain_compression, exponent, bleed,
+                  inverse_bleed, code, parameters, count, system, rate, slope, stage, width):
     """Acceleration of every coordinate of every lane from the state in ``work``:
-    M^-1 (-K z - C v + K_r q + C_r q' - G_nl^T F_nl), into ``out[stage]`` (n, lanes).
+    M^-1 (-K z - C v + K_r q + C_r q' - G_nl^T F_nl), into rows ``stage n ..`` of ``slope``.
 
-    ``work`` (2n + 2 contacts, lanes) holds ``[z, v, q, q']``; ``rows``, ``columns``,
-    ``values``: the matrix over them as triplets, since the truck's 2 x 7 x 7 + 2 x 7 x 2
-    dense entries hold only 54 nonzeros; ``nl_rows``, ``nl_road``, ``nl_push``: rows of G and
-    E and M^-1 G^T of each nonlinear damper; then each damper's eq. (5) parameters per lane
-    (evaluated on all lanes at once), ``uniform[j]`` when every lane has that law (otherwise
-    the lanes of another law are evaluated again, one by one), the law code of each lane, and
-    the tabulated laws of the systems ``system`` of the lanes.
+    ``work`` (2n + 2 contacts + m + 1, lanes) holds ``[z, v, q, q']``, then receives each
+    nonlinear damper's force ``F_nl`` at the relative velocity ``rate`` (m, lanes) of its
+    rows of G and E (``runs``: :func:`ridecli.solvers.lanes.model_runs`), by eq. (5) on all
+    lanes at once with the parameters per lane, ``uniform[j]`` when every lane has that law
+    (otherwise the lanes of another law are evaluated again, one by one: the law code of
+    each lane, and the tabulated laws of the systems ``system`` of the lanes).
     """
-    width = system.size
-    contacts = nl_road.shape[1]
-    for a in range(n):
-        for lane in range(width):
-            out[stage, a, lane] = 0.0
-    for t in range(rows.size):
-        row = rows[t]
-        column = columns[t]
-        for lane in range(width):
-            out[stage, row, lane] += values[t, lane] * work[column, lane]
+    acceleration_runs, rate_runs = runs[0], runs[1]
+    products(rate, 0, work, rate_runs, width)
+    force = work.shape[0] - uniform.size - 1  # the first force's row
     for j in range(uniform.size):
-        for lane in range(width):
-            rate[lane] = 0.0
-        for c in range(n):
-            for lane in range(width):
-                rate[lane] += nl_rows[j, c, lane] * work[n + c, lane]
-        for i in range(contacts):
-            for lane in range(width):
-                rate[lane] -= nl_road[j, i, lane] * work[2 * n + contacts + i, lane]
         for lane in range(width):  # a tabulated law's lane has zero gains here
-            force[lane] = _power_force(rate[lane], gain_extension[j, lane],
-                                       gain_compression[j, lane], exponent[j, lane],
-                                       bleed[j, lane], inverse_bleed[j, lane])
+            work[force + j, lane] = power_force(
+                rate[j, lane], gain_extension[j, lane], gain_compression[j, lane],
+                exponent[j, lane], bleed[j, lane], inverse_bleed[j, lane])
         if not uniform[j]:
             for lane in range(width):
                 if code[j, lane] != KERNEL_POWER:
-                    force[lane] = _table_force(parameters, system[lane], j,
-                                               count[system[lane], j], rate[lane])
-        for a in range(n):
-            for lane in range(width):
-                out[stage, a, lane] -= nl_push[j, a, lane] * force[lane]
-
-
-@numba.njit
-def _lanes(array, system):
-    """``array`` (B, ...) gathered for the systems of a group: (product of ..., lanes)."""
-    flat = array.reshape(array.shape[0], -1)
-    out = np.empty((flat.shape[1], system.size), dtype=array.dtype)
-    for lane in range(system.size):
-        for k in range(flat.shape[1]):
-            out[k, lane] = flat[system[lane], k]
-    return out
-
-
-@numba.njit
-def _power_parameters(nl_code, nl_par, system):
-    """Per damper and lane: whether every lane has eq. (5) (``uniform``, (m,)), and its
-    ``c1 (1 + c2)``, ``c1 (1 - c2)``, ``c3``, bleed velocity and its inverse, (m, lanes)."""
-    m = nl_code.shape[1]
-    width = system.size
-    uniform = np.ones(m, dtype=np.bool_)
-    gain_extension = np.zeros((m, width))
-    gain_compression = np.zeros((m, width))
-    exponent = np.ones((m, width))
-    bleed = np.zeros((m, width))
-    inverse_bleed = np.zeros((m, width))
-    for j in range(m):
-        for lane in range(width):
-            b = system[lane]
-            if nl_code[b, j] != KERNEL_POWER:
-                uniform[j] = False
-                continue
-            c1, c2, velocity = nl_par[b, j, 0], nl_par[b, j, 1], nl_par[b, j, 3]
-            gain_extension[j, lane] = c1 * (1.0 + c2)
-            gain_compression[j, lane] = c1 * (1.0 - c2)
-            exponent[j, lane] = nl_par[b, j, 2]
-            bleed[j, lane] = velocity
-            inverse_bleed[j, lane] = 1.0 / velocity if velocity > 0.0 else 0.0
-    return uniform, gain_extension, gain_compression, exponent, bleed, inverse_bleed
+                    work[force + j, lane] = table_force(parameters, system[lane], j,
+                                                        count[system[lane], j], rate[j, lane])
+    products(slope, stage * n, work, acceleration_runs, width)
 
 
 @numba.njit(error_model="numpy")
 def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code,
-             nl_par, nl_count, profiles, offset, dx, road_of, speed, start, z_start, v_start,
-             dt, first_step, n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale,
-             lift_flag, acc_out, mon_sum, mon_sumsq, lift_count, status, history, z_end, v_end):
+             nl_par, nl_count, profiles, offset, dx, road_of, speed, start, z_start, v_start, dt,
+             first_step, n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag,
+             acc_out, mon_sum, mon_sumsq, lift_count, status, history, z_end, v_end):
     """RK4 over the systems ``first`` to ``last``, as lanes; arguments as :func:`integrate`.
 
-    ``single`` (a compile-time constant, so compiled twice): 1 when ``first == last``, where
-    every loop over the lanes has one iteration known to the compiler, which then removes
-    them (a run-time width of 1 made a single system 2.6 times slower than scalar code; the
-    second compilation costs about 6 s of CPU once).
+    ``single`` (a compile-time constant: one of :data:`KERNELS` each): 1 when ``first ==
+    last``, where every loop over the lanes has one iteration known to the compiler, which
+    then removes them (a run-time width of 1 made a single system 2.6 times slower than
+    scalar code).
     """
     numba.literally(single)
     batch, n = z_start.shape
@@ -215,31 +143,26 @@ def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_pu
     for lane in range(width):
         system[lane] = min(first + lane, last)
         alive[lane] = first + lane <= last and status[system[lane]] == 0  # refused: not run
-    lane_values = _lanes(values, system)
-    lane_nl_rows = _lanes(nl_rows, system).reshape(m, n, width)
-    lane_nl_road = _lanes(nl_road, system).reshape(m, contacts, width)
-    lane_nl_push = _lanes(nl_push, system).reshape(m, n, width)
+    runs = model_runs(rows, columns, values, nl_rows, nl_road, nl_push, acc_row, mon_rows,
+                      mon_road, system, contacts)
     uniform, gain_extension, gain_compression, exponent, bleed, inverse_bleed = (
-        _power_parameters(nl_code, nl_par, system))
-    code = _lanes(nl_code, system)
-    road = _lanes(road_of.reshape(batch, 1), system)[0]
-    lane_speed = _lanes(speed.reshape(batch, 1), system)[0]
-    lane_start = _lanes(start, system)
-    occupant = _lanes(acc_row, system)
-    monitor_rows = _lanes(mon_rows, system).reshape(monitors, n, width)
-    monitor_road = _lanes(mon_road, system).reshape(monitors, contacts, width)
-    scale = _lanes(mon_scale, system)
-    lift = _lanes(lift_flag, system)
-    z = _lanes(z_start, system)
-    v = _lanes(v_start, system)
-    work = np.empty((2 * n + 2 * contacts, width))
-    slope = np.empty((4, n, width))  # the accelerations of the four stages
+        power_parameters(nl_code, nl_par, system))
+    code = gather(nl_code, system)
+    road = gather(road_of.reshape(batch, 1), system)[0]
+    lane_speed = gather(speed.reshape(batch, 1), system)[0]
+    lane_start = gather(start, system)
+    scale = gather(mon_scale, system)
+    lift = gather(lift_flag, system)
+    z = gather(z_start, system)
+    v = gather(v_start, system)
+    work = np.zeros((2 * n + 2 * contacts + m + 1, width))  # its last row stays zero
+    slope = np.zeros((4 * n + 1, width))  # the accelerations of the four stages, then zeros
     rate_slope = np.empty((4, n, width))  # and their velocities
-    rate = np.empty(width)
-    force = np.empty(width)
+    rate = np.empty((m, width))
+    observed = np.empty((1 + monitors, width))  # the occupant's acceleration, the monitors'
     # the sums go on from the previous call's (zeros at the first), as one call's would
-    total = _lanes(mon_sum, system)
-    total_square = _lanes(mon_sumsq, system)
+    total = gather(mon_sum, system)
+    total_square = gather(mon_sumsq, system)
     record_first = max(first_step - n_skip, 0)  # the record of acc_out's first column
     lifts = np.zeros(width, dtype=np.int64)
     lifted = np.empty(width, dtype=np.bool_)
@@ -254,20 +177,20 @@ def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_pu
             if stage != 2:  # stages 2 and 3 share the road at t + dt / 2
                 _road(profiles, offset, dx, road, lane_start, lane_speed,
                       t + _STAGE_TIME[stage] * dt, n, work)
-            _acceleration(work, n, rows, columns, lane_values, lane_nl_rows, lane_nl_road,
-                          lane_nl_push, uniform, gain_extension, gain_compression, exponent,
-                          bleed, inverse_bleed, code, nl_par, nl_count, system, rate, force,
-                          slope, stage)
+            _acceleration(work, n, runs, uniform, gain_extension, gain_compression, exponent,
+                          bleed, inverse_bleed, code, nl_par, nl_count, system, rate, slope,
+                          stage, width)
             if stage == 0 and step >= n_skip:
-                _record(step - n_skip - record_first, work, n, slope, occupant, monitor_rows,
-                        monitor_road, scale, lift, system, alive, keep, total, total_square,
-                        lifted, lifts, rate, acc_out, history)
+                record(step - n_skip - record_first, work, n, slope, runs, scale, lift,
+                       system, alive, keep, total, total_square, lifted, lifts, observed,
+                       acc_out, history, width)
             ahead = _STAGE_STEP[stage] * dt
             for c in range(n):
                 for lane in range(width):
-                    rate_slope[stage, c, lane] = work[n + c, lane]
-                    work[c, lane] = z[c, lane] + ahead * work[n + c, lane]
-                    work[n + c, lane] = v[c, lane] + ahead * slope[stage, c, lane]
+                    velocity = work[n + c, lane]
+                    rate_slope[stage, c, lane] = velocity
+                    work[c, lane] = z[c, lane] + ahead * velocity
+                    work[n + c, lane] = v[c, lane] + ahead * slope[stage * n + c, lane]
         sixth = dt / 6.0
         for lane in range(width):
             bad[lane] = False
@@ -275,12 +198,12 @@ def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_pu
             for lane in range(width):
                 z[c, lane] += sixth * (rate_slope[0, c, lane] + 2.0 * rate_slope[1, c, lane]
                                        + 2.0 * rate_slope[2, c, lane] + rate_slope[3, c, lane])
-                v[c, lane] += sixth * (slope[0, c, lane] + 2.0 * slope[1, c, lane]
-                                       + 2.0 * slope[2, c, lane] + slope[3, c, lane])
+                v[c, lane] += sixth * (slope[c, lane] + 2.0 * slope[n + c, lane]
+                                       + 2.0 * slope[2 * n + c, lane] + slope[3 * n + c, lane])
                 within = (abs(z[c, lane]) < DIVERGENCE_LIMIT
                           and abs(v[c, lane]) < DIVERGENCE_LIMIT)
                 bad[lane] |= not within
-        if _stop_diverged(step, bad, alive, system, status, z, v):
+        if stop_diverged(step, bad, alive, system, status, z, v):
             break
     for lane in range(width):
         if alive[lane]:
@@ -294,82 +217,47 @@ def _advance(single, first, last, rows, columns, values, nl_rows, nl_road, nl_pu
                 v_end[b, c] = v[c, lane]
 
 
-@numba.njit(inline="always")
-def _stop_diverged(step, bad, alive, system, status, z, v):
-    """Lanes whose state left the bounds: status = the step after which it did, state reset to
-    rest (so that the other lanes go on); True when no lane is alive any more."""
-    any_alive = False
-    for lane in range(system.size):
-        if bad[lane]:
-            if alive[lane]:
-                status[system[lane]] = step + 1
-                alive[lane] = False
-            for c in range(z.shape[0]):
-                z[c, lane] = 0.0
-                v[c, lane] = 0.0
-        any_alive |= alive[lane]
-    return not any_alive
+@numba.njit(nogil=True, error_model="numpy")
+def _alone(first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
+           nl_count, profiles, offset, dx, road_of, speed, start, z_start, v_start, dt,
+           first_step, n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag, groups,
+           acc_out, mon_sum, mon_sumsq, lift_count, status, history, z_end, v_end):
+    """The systems ``first`` to ``last`` each alone (one lane: scalar code)."""
+    for b in range(first, last + 1):
+        _advance(1, b, b, rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
+                 nl_count, profiles, offset, dx, road_of, speed, start, z_start, v_start, dt,
+                 first_step, n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale,
+                 lift_flag, acc_out, mon_sum, mon_sumsq, lift_count, status, history, z_end,
+                 v_end)
 
 
-@numba.njit(inline="always")
-def _record(record, work, n, slope, occupant, monitor_rows, monitor_road, scale, lift,
-            system, alive, keep, total, total_square, lifted, lifts, value, acc_out, history):
-    """The occupant's acceleration, the monitors' sums and, if kept, the history of step
-    ``record`` (after the transient) of each lane, from the step's first stage; ``value``
-    (lanes,) is scratch."""
-    width = system.size
-    contacts = monitor_road.shape[1]
-    monitors = scale.shape[0]
-    for lane in range(width):
-        value[lane] = 0.0
-        lifted[lane] = False
-    for c in range(n):
-        for lane in range(width):
-            value[lane] += occupant[c, lane] * slope[0, c, lane]
-    for lane in range(width):
-        if alive[lane]:
-            acc_out[system[lane], record] = value[lane]
-    for k in range(monitors):
-        for lane in range(width):
-            value[lane] = 0.0
-        for c in range(n):
-            for lane in range(width):
-                value[lane] += monitor_rows[k, c, lane] * work[c, lane]
-        for i in range(contacts):
-            for lane in range(width):
-                value[lane] -= monitor_road[k, i, lane] * work[2 * n + i, lane]
-        if keep:
-            for lane in range(width):
-                if alive[lane]:
-                    history[system[lane], n + k, record] = value[lane]
-        for lane in range(width):
-            scaled = value[lane] * scale[k, lane]
-            total[k, lane] += scaled
-            total_square[k, lane] += scaled * scaled
-            lifted[lane] |= lift[k, lane] and scaled > 1.0
-    for lane in range(width):
-        if lifted[lane]:
-            lifts[lane] += 1
-    if keep:
-        for lane in range(width):
-            if alive[lane]:
-                b = system[lane]
-                for c in range(n):
-                    history[b, c, record] = work[c, lane]
-                for i in range(contacts):
-                    history[b, n + monitors + i, record] = work[2 * n + i, lane]
+@numba.njit(nogil=True, error_model="numpy")
+def _grouped(first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
+             nl_count, profiles, offset, dx, road_of, speed, start, z_start, v_start, dt,
+             first_step, n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag,
+             groups,
+             acc_out, mon_sum, mon_sumsq, lift_count, status, history, z_end, v_end):
+    """The systems ``first`` to ``last`` as one vector group (a group of one system too:
+    padded, it gives the bits of the system alone)."""
+    _advance(0, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
+             nl_count, profiles, offset, dx, road_of, speed, start, z_start, v_start, dt,
+             first_step, n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag,
+             acc_out,
+             mon_sum, mon_sumsq, lift_count, status, history, z_end, v_end)
 
 
-@numba.njit(parallel=True)
-def integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par, nl_count,
-              profiles, offset, dx, road_of, speed, start, z_start, v_start, dt, first_step,
-              n_steps, n_skip, acc_row, mon_rows, mon_road, mon_scale, lift_flag, groups,
-              acc_out, mon_sum, mon_sumsq, lift_count, status, history, z_end, v_end):
+#: The two compiled kernels, each cached on disk and compiled apart (:func:`load`); they
+#: release the GIL, so that :func:`integrate` runs their groups on threads (numba's thread
+#: count), which costs less to compile than numba's own parallel loop (11 s of CPU each
+#: against 16 s).
+KERNELS = (_alone, _grouped)
+
+
+def integrate(*arguments):
     """RK4 over all systems, in ``groups`` groups of consecutive systems advanced in
-    parallel (:func:`group_count`): single systems, or groups of a multiple of
-    :data:`VECTOR_LANES` systems but the last; see :func:`ridecli.solvers.time.simulate` for
-    the other arguments. ``profiles`` may be a window of the whole profiles whose column 0 is
-    their sample ``offset``: it must hold every sample the steps' contacts cross.
+    parallel on numba's thread count (:func:`group_count`): single systems, or groups of a
+    multiple of :data:`VECTOR_LANES` systems but the last; the arguments are
+    :data:`SIGNATURE`'s, see :func:`ridecli.solvers.time.simulate` for their meaning.
 
     ``history`` (B, n + monitors + contacts, n_recorded) receives, when its last axis is not
     empty, the coordinates, each monitor's deflection [m] and the road under each contact [m]
@@ -381,25 +269,21 @@ def integrate(rows, columns, values, nl_rows, nl_road, nl_push, nl_code, nl_par,
     ``lift_count``. Calling it over consecutive step ranges, each call starting from the
     previous one's end state, gives the bits of one call over all the steps (the time
     method's bounded memory). Column 0 of ``acc_out`` and ``history`` is the record
-    ``max(first_step - n_skip, 0)``.
+    ``max(first_step - n_skip, 0)``. ``profiles`` may be a window of the whole profiles whose
+    column 0 is their sample ``offset``: it must hold every sample the steps' contacts cross.
     """
-    batch = z_start.shape[0]
-    size = 1 if groups == batch else -(-batch // (groups * VECTOR_LANES)) * VECTOR_LANES
-    for group in numba.prange(groups):
-        first = group * size
-        last = min(first + size, batch) - 1
-        if first == last:
-            _advance(1, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code,
-                     nl_par, nl_count, profiles, offset, dx, road_of, speed, start, z_start,
-                     v_start, dt, first_step, n_steps, n_skip, acc_row, mon_rows, mon_road,
-                     mon_scale, lift_flag, acc_out, mon_sum, mon_sumsq, lift_count, status,
-                     history, z_end, v_end)
-        else:
-            _advance(0, first, last, rows, columns, values, nl_rows, nl_road, nl_push, nl_code,
-                     nl_par, nl_count, profiles, offset, dx, road_of, speed, start, z_start,
-                     v_start, dt, first_step, n_steps, n_skip, acc_row, mon_rows, mon_road,
-                     mon_scale, lift_flag, acc_out, mon_sum, mon_sumsq, lift_count, status,
-                     history, z_end, v_end)
+    groups, batch = arguments[INPUTS - 1], arguments[INPUTS].shape[0]
+    alone = groups == batch
+    size = 1 if alone else -(-batch // (groups * VECTOR_LANES)) * VECTOR_LANES
+    kernel = _alone if alone else _grouped
+    edges = [(first, min(first + size, batch) - 1) for first in range(0, batch, size)]
+    threads = min(numba.get_num_threads(), len(edges))
+    if threads == 1:
+        for first, last in edges:
+            kernel(first, last, *arguments)
+        return
+    with ThreadPoolExecutor(threads) as pool:  # each group's outputs are its own rows
+        list(pool.map(lambda edge: kernel(*edge, *arguments), edges))
 
 
 _INDEX = types.int64[::1]
@@ -421,8 +305,12 @@ SIGNATURE = (
     _REAL2, _REAL2,  # z_end, v_end
 )
 
+#: The signature of :data:`KERNELS`: the first and last system, then :data:`SIGNATURE`.
+KERNEL_SIGNATURE = (types.int64, types.int64) + SIGNATURE
+
 try:
-    integrate.enable_caching()
+    for _kernel in KERNELS:
+        _kernel.enable_caching()
     CACHED = True
 except RuntimeError:  # numba found no writable cache directory, not even the user's
     CACHED = False
@@ -462,25 +350,9 @@ def arguments(values):
     return converted
 
 
-class _Announcer(event.Listener):
-    """Calls ``announce`` once, when numba starts compiling after its cache missed."""
-
-    def __init__(self, announce):
-        self.announce = announce
-        self.done = False
-
-    def on_start(self, event):
-        """A dispatcher begins compiling: the first time, announce it."""
-        if not self.done:
-            self.done = True
-            self.announce()
-
-    def on_end(self, event):
-        """Nothing to do when a compilation ends."""
-
-
 def load(announce):
-    """Load :func:`integrate` for :data:`SIGNATURE` from the disk cache, or compile it.
+    """Load :data:`KERNELS` for their signature from the disk cache, or compile them, the two
+    at once on a cache miss (:func:`ridecli.solvers.compiling.compile_both`).
 
     Parameters
     ----------
@@ -495,9 +367,6 @@ def load(announce):
     """
     if _state["loaded"]:
         return False
-    announcer = _Announcer(announce)
-    with event.install_listener("numba:compile", announcer):
-        integrate.compile(SIGNATURE)
-    integrate.disable_compile()  # any other argument types are a bug of the caller
+    compiled = compile_both(_grouped, _alone, KERNEL_SIGNATURE, announce, apart=CACHED)
     _state["loaded"] = True
-    return announcer.done
+    return compiled
