@@ -154,7 +154,9 @@ def test_verbose_adds_timings_and_version_prints_it():
 
 
 def test_help_imports_no_numeric_or_config_module():
-    code = ("import sys\nfrom ridecli.cli import main\nsys.argv = ['ride', '--help']\n"
+    # main() ends the process by os._exit: made a SystemExit here, to list the modules after it
+    code = ("import os, sys\nfrom ridecli.cli import main\nsys.argv = ['ride', '--help']\n"
+            "def end(code):\n    raise SystemExit(code)\nos._exit = end\n"
             "try:\n    main()\nexcept SystemExit:\n    pass\n"
             "print(sorted({'numpy', 'numba', 'matplotlib', 'pydantic', 'scipy'} & "
             "set(sys.modules)))")
