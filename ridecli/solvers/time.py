@@ -354,8 +354,9 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
     first_step = 0
     # one call for a kept record, else one per block: the transient with the first block
     for end in calls:
-        inputs[9] = None  # the previous window let go before the next is drawn
-        inputs[9:11] = windows.covering(*reach(first_step, end))[::-1]  # window, offset
+        if first_step:  # the first call's window is in inputs already
+            inputs[9] = None  # the previous window let go before the next is drawn
+            inputs[9:11] = windows.covering(*reach(first_step, end))[::-1]  # window, offset
         inputs[15:17] = state  # z and v, the previous call's end
         inputs[18:20] = first_step, end
         acceleration = np.zeros((batch.size, end - max(first_step, settings.skipped)))
