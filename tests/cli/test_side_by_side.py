@@ -5,13 +5,10 @@ result. Real processes for the signal; children are found in /proc."""
 
 import json
 import signal
-import subprocess
-import sys
-import time
 
 import pytest
-from conftest import ROOT, SHORT, ride
-from test_signals import _children, _survivors
+from conftest import SHORT, ride
+from test_signals import _start_until_checkpoint, _survivors
 
 OPTIMISE = ["optimise", "--algo", "all", "--final-realisations", "2", *SHORT]
 
@@ -37,19 +34,10 @@ def test_sigterm_stops_every_lane_and_the_run_resumes(tmp_path):
     # the signal lands while both lanes run
     budget = ["--budget", "400"]
     with open(tmp_path / "stderr", "w") as log:
-        process = subprocess.Popen([sys.executable, "-m", "ridecli", *OPTIMISE, *budget, "--out",
-                                    str(out)],
-                                   cwd=ROOT, stdout=subprocess.DEVNULL, stderr=log)
+        # CS runs in the spawned lane (DIRECT, the longest, here): its first checkpoint means
+        # both lanes run
+        process, children = _start_until_checkpoint([*OPTIMISE, *budget], out, "cs", log, 1)
         try:
-            # CS runs in the spawned lane (DIRECT, the longest, here): its first checkpoint
-            # means both lanes run; spawning and one iteration take seconds, 120 s bounds a
-            # loaded machine
-            deadline = time.monotonic() + 120
-            while not (out / "checkpoints" / "cs.npz").exists() and time.monotonic() < deadline:
-                assert process.poll() is None, "the run ended before CS's first checkpoint"
-                time.sleep(0.02)
-            children = _children(process.pid)
-            assert children, "no spawned lane"
             process.send_signal(signal.SIGTERM)
             process.wait(timeout=60)  # the lane is killed, not waited for: 60 s is ample
         finally:

@@ -39,21 +39,33 @@ def _alive(pid):
 
 def _start(out, budget, stderr):
     """``ride optimise --algo pso --workers 2`` into ``out``, once its first checkpoint and its
-    two workers exist: (process, its children). Its stderr goes to the file ``stderr`` (a pipe
-    would stay open as long as an orphaned worker holds it)."""
-    process = subprocess.Popen(
-        [sys.executable, "-m", "ridecli", "optimise", "--algo", "pso", "--workers", "2",
-         "--budget", str(budget), "--final-realisations", "2", *SHORT, "--out", str(out)],
-        cwd=ROOT, stdout=subprocess.DEVNULL, stderr=stderr)
-    # spawning two workers (numpy, scipy, numba imports) and one iteration: seconds; 120 s
-    # bounds a loaded machine
-    deadline = time.monotonic() + 120
-    while not (out / "checkpoints" / "pso.npz").exists() and time.monotonic() < deadline:
-        assert process.poll() is None, "the run ended before its first checkpoint"
-        time.sleep(0.02)
-    children = _children(process.pid)
-    assert len(children) >= 2, children  # two workers (and the resource tracker)
-    return process, children
+    two workers exist: (process, its children)."""
+    return _start_until_checkpoint(
+        ["optimise", "--algo", "pso", "--workers", "2", "--budget", str(budget),
+         "--final-realisations", "2", *SHORT], out, "pso", stderr, 2)
+
+
+def _start_until_checkpoint(arguments, out, algorithm, stderr, children):
+    """``ride ARGUMENTS --out OUT``, once ``algorithm``'s first checkpoint and at least
+    ``children`` child processes exist: (process, its children); killed if it never gets
+    there. Its stderr goes to the file ``stderr`` (a pipe would stay open as long as an
+    orphaned worker holds it)."""
+    process = subprocess.Popen([sys.executable, "-m", "ridecli", *arguments, "--out", str(out)],
+                               cwd=ROOT, stdout=subprocess.DEVNULL, stderr=stderr)
+    try:
+        # spawning the workers or lanes (numpy, scipy, numba imports) and one iteration:
+        # seconds; 120 s bounds a loaded machine
+        deadline = time.monotonic() + 120
+        checkpoint = out / "checkpoints" / f"{algorithm}.npz"
+        while not checkpoint.exists() and time.monotonic() < deadline:
+            assert process.poll() is None, f"the run ended before {algorithm}'s first checkpoint"
+            time.sleep(0.02)
+        found = _children(process.pid)
+        assert len(found) >= children, found  # the workers or lanes (and the resource tracker)
+    except BaseException:
+        process.kill()
+        raise
+    return process, found
 
 
 def _survivors(pids, timeout=15):
