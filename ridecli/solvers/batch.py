@@ -157,15 +157,15 @@ def build_batch(vehicles, speeds, damping="nonlinear", assemblies=None):
     n_speeds = speeds.size
     repeat = np.repeat
 
-    def stack(name):
-        values = np.stack([getattr(a, name) for a in assemblies])
+    def stack(name):  # (np.array stacks arrays of one shape as np.stack, without its wrapper)
+        values = np.array([getattr(a, name) for a in assemblies])
         return values if n_speeds == 1 else repeat(values, n_speeds, axis=0)
 
     laws = []
     for vehicle, assembly in zip(vehicles, assemblies, strict=True):
         design_laws = [vehicle.links[j].damper for j in assembly.nonlinear]
         laws.extend([design_laws] * n_speeds)
-    wheel_load = repeat(np.stack([static_wheel_loads(v) for v in vehicles]), n_speeds, axis=0)
+    wheel_load = repeat(np.array([static_wheel_loads(v) for v in vehicles]), n_speeds, axis=0)
     speed = np.tile(speeds, len(vehicles))
     road_x = stack("road_x")
     return SystemBatch(

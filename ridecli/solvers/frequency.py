@@ -124,7 +124,9 @@ def integrate_spectrum(density, nodes, weights, f_high):
     """
     # row by row, not ``density @ weights``: BLAS gemv rounds a row by its position in the
     # matrix (seen: 1 ulp on an AMD EPYC), so a design's value would depend on its batch
-    total = np.sum(density * weights, axis=-1)
+    # (the ufuncs' own reductions: np.sum and np.clip call them, after Python wrappers that
+    # cost as much as the arithmetic on a one-design batch's rows)
+    total = _add_reduce(density * weights, axis=-1)
     last, before = density[..., -1], density[..., -2]
     with np.errstate(divide="ignore", invalid="ignore"):
         slope = np.log(last / before) / np.log(nodes[-1] / nodes[-2])
@@ -132,11 +134,14 @@ def integrate_spectrum(density, nodes, weights, f_high):
         tail = np.where((slope < -1) & (last > 0), at_edge * f_high / (-slope - 1), 0.0)
     # np.nan_to_num's values (NaN -> 0, +-inf -> +-the largest float) without its Python
     # overhead, which was a tenth of a one-design statlin evaluation
-    return total + np.clip(np.where(np.isnan(tail), 0.0, tail), -_LARGEST, _LARGEST)
+    return total + np.minimum(np.maximum(np.where(tail != tail, 0.0, tail), -_LARGEST),
+                              _LARGEST)
 
 
 #: The largest finite float, which :func:`integrate_spectrum` puts for an infinite tail.
 _LARGEST = np.finfo(float).max
+
+_add_reduce = np.add.reduce
 
 
 @dataclass

@@ -193,8 +193,9 @@ class LowRankSolver:
             The nonlinear links' damping [N s/m].
         """
         last_coefficients, found = self.last
-        if last_coefficients is not None and np.array_equal(last_coefficients, coefficients):
-            return found  # the solution at the iteration's last coefficients
+        if (last_coefficients is not None and last_coefficients.shape == coefficients.shape
+                and (last_coefficients == coefficients).all()):
+            return found  # the solution at the iteration's last coefficients (np.array_equal)
         update = self.rate * (coefficients - self.start).T[:, :, None]  # W, (m, B, nf)
         scaled = self.compliance * update[None]  # S W
         rhs = self.start_deflection

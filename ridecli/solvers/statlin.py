@@ -21,6 +21,8 @@ from ridecli.solvers import frequency, low_rank
 #: RMS damper velocity at which the iteration starts (a typical suspension velocity) [m/s].
 START_VELOCITY = 0.1
 
+_largest = np.maximum.reduce  # np.max's reduction, without its Python wrapper
+
 
 @dataclass(frozen=True)
 class StatlinSettings:
@@ -122,8 +124,9 @@ def _secant_step(previous, current):
     step = x - x_old
     with np.errstate(divide="ignore", invalid="ignore"):
         slope = np.where(np.abs(step) > 1e-14, (g - g_old) / step, 0.0)
-    # np.nan_to_num's NaN -> 0 (an infinite slope is clipped alike), without its overhead
-    slope = np.clip(np.where(np.isnan(slope), 0.0, slope), -0.9, 0.9)
+    # np.nan_to_num's NaN -> 0 (an infinite slope is clipped alike), and np.clip's values,
+    # without their Python overhead
+    slope = np.minimum(np.maximum(np.where(slope != slope, 0.0, slope), -0.9), 0.9)
     return x + (g - x) / (1.0 - slope)
 
 
@@ -179,7 +182,7 @@ def solve(batch, road, settings=StatlinSettings(), nodes=None, start_modes=None,
         iterations += 1
         sigma = solver.velocity_std(c_eq)
         target, mean_force = _linearise(batch, sigma, power_laws)
-        converged = np.max(np.abs(np.log(target / c_eq)), axis=1) < settings.tolerance
+        converged = _largest(np.abs(np.log(target / c_eq)), axis=1) < settings.tolerance
         active &= ~converged  # a converged system keeps its coefficients from now on
         if not active.any():
             break
