@@ -223,7 +223,7 @@ class PowerLaws:
         # limit is used there (the usual case, no law still, skips these steps: they change
         # nothing then)
         still = sigma < 1e-150
-        any_still = bool(np.any(still))
+        any_still = bool(still.any())  # (the method: np.any's wrapper costs as much)
         if any_still:
             sigma = np.where(self.bleed, np.where(still, 1.0, sigma), np.maximum(sigma, 1e-150))
         two_var = 2.0 * sigma**2

@@ -142,6 +142,7 @@ def integrate_spectrum(density, nodes, weights, f_high):
 _LARGEST = np.finfo(float).max
 
 _add_reduce = np.add.reduce
+_largest = np.maximum.reduce  # np.max's reduction, without its Python wrapper
 
 
 @dataclass
@@ -288,11 +289,13 @@ def responses(batch, solution, duration, mean_deflection=None):
     tyre_links = [link for link, _ in batch.tyres]
     # every variance in one integration (K, B, nf): the seat's three, the working spaces',
     # the tyre forces'
+    # (transposed views and [None] rows: np.stack and np.moveaxis cost more than the
+    # arithmetic of a one-design batch)
+    by_link = solution.deflection.transpose(2, 0, 1)  # (L, B, nf)
     transfers = np.concatenate((
-        np.stack((acceleration * paper, acceleration * wk, acceleration)),
-        np.moveaxis(solution.deflection[:, :, [link for _, link in suspension]], 2, 0),
-        np.moveaxis(batch.stiffness[:, tyre_links, None]
-                    * solution.deflection[:, :, tyre_links].transpose(0, 2, 1), 1, 0)))
+        (acceleration * paper)[None], (acceleration * wk)[None], acceleration[None],
+        by_link[[link for _, link in suspension]],
+        batch.stiffness.T[tyre_links, :, None] * by_link[tyre_links]))
     sigma = np.sqrt(solution.variances(transfers))
     out = {"aw_seat": sigma[0], "aw_seat_wk": sigma[1], "seat_rms": sigma[2]}
     # Gaussian a_w: E[a^4] = 3 sigma^4, so VDV = (3 sigma^4 T)^(1/4) (ISO 2631-1 clause 6.3.2)
@@ -309,9 +312,10 @@ def responses(batch, solution, duration, mean_deflection=None):
         ratios.setdefault(axle, []).append(sigma[first_tyre + column]
                                            / batch.wheel_load[:, column])
     for axle, values in ratios.items():
-        out[f"dtl_{axle}"] = np.max(values, axis=0)
+        out[f"dtl_{axle}"] = _largest(np.array(values), axis=0)
     # Gaussian tyre force: P(F_dyn > W) = Q(1/DTL); the worst tyre's fraction of time
-    worst = np.max(np.concatenate([np.stack(v) for v in ratios.values()]), axis=0)
+    worst = _largest(np.array([value for values in ratios.values() for value in values]),
+                     axis=0)
     with np.errstate(divide="ignore"):  # no excitation (a flat road): DTL 0, no lift-off
         out["lift_off"] = special.ndtr(-1.0 / worst)
     return out

@@ -53,7 +53,7 @@ def _power_laws(batch):
         return None
     values = np.array([[(law.c1, law.c2, law.c3, law.v_bleed) for law in laws]
                        for laws in batch.laws], dtype=float).reshape(batch.size, -1, 4)
-    return PowerLaws(*np.moveaxis(values, 2, 0))
+    return PowerLaws(*values.transpose(2, 0, 1))  # (np.moveaxis's view, without its wrapper)
 
 
 def _linearise(batch, sigma, power_laws=None):
