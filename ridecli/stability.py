@@ -249,11 +249,11 @@ def check_damped(batch, link_damping, link_names=(), modes=None):
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = np.where(oscillating & (magnitude > 0), -values.real / magnitude, np.inf)
     ratio = np.where(np.isfinite(ratio), ratio, np.inf)  # overflowed: left to the solve's check
-    for b in range(batch.size):
+    # the systems with an undamped mode, found at once (a loop over every system cost 0.1 ms
+    # a 40-design statlin batch)
+    for b in np.flatnonzero(ratio.min(axis=1) < UNDAMPED_RATIO):
         index = int(np.argmin(ratio[b]))
         zeta = ratio[b, index]
-        if zeta >= UNDAMPED_RATIO:
-            continue
         shape = shapes[b, :, index]
         deflection = np.abs(batch.geometry[b] @ shape)
         moving = np.flatnonzero(deflection >= 0.1 * deflection.max())

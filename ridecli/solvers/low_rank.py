@@ -176,7 +176,7 @@ class LowRankSolver:
         # b, None when no nonlinear link meets the road (the suspensions: b = 0)
         self.link_road = (_components(self.phase @ batch.road_selection[:, links, :]
                                       .transpose(0, 2, 1))
-                          if np.any(batch.road_selection[:, links, :]) else None)
+                          if batch.road_selection[:, links, :].any() else None)
         # G_t and |i w|^2 G_t, (B, nf) each (remembered with the road, which keeps its id)
         _, self.road_psd, self.velocity_psd = frequency.remembered(
             ("road psd", id(road), batch.speed.tobytes(), self.frequency.tobytes()),

@@ -1,12 +1,19 @@
 """Issue 13's trims of a statlin evaluation's numpy calls, against the plain versions they
 replaced, written here: the secant step with ``np.nan_to_num`` and ``np.clip``, the batch
 stacked by ``np.stack``, the low-rank solver's last-coefficient check by ``np.array_equal``.
-Each must give the same bits."""
+Each must give the same bits. And the undamped-mode check, which now loops over the flagged
+systems only, still names the right one."""
+
+from dataclasses import replace
 
 import numpy as np
+import pytest
 
+from ridecli import stability
+from ridecli.errors import SimulationError
 from ridecli.solvers import low_rank, statlin
 from ridecli.solvers.batch import build_batch
+from ridecli.vehicle import assemble, static_wheel_loads
 
 
 def _secant_with_clip(previous, current):
@@ -41,8 +48,6 @@ def test_secant_step_equals_the_clip_formula():
 def test_batch_arrays_equal_np_stack(truck):
     designs = [truck, truck]
     batch = build_batch(designs, [10.0, 20.0], "nonlinear")
-    from ridecli.vehicle import assemble, static_wheel_loads
-
     assemblies = [assemble(vehicle, "nonlinear") for vehicle in designs]
     for name in ("mass", "geometry", "road_selection", "stiffness", "damping", "occupant_row"):
         stacked = np.repeat(np.stack([getattr(a, name) for a in assemblies]), 2, axis=0)
@@ -64,3 +69,12 @@ def test_last_coefficients_reused_only_when_equal(truck, class_c_road):
     moved[0, 0] = np.nextafter(moved[0, 0], np.inf)  # one ulp: a new solution
     assert solver.link_deflection(moved)[0] is not first
     assert solver.link_deflection(start.c_eq)[0] is not first
+
+
+def test_undamped_mode_of_a_later_design_is_named(quarter_car):
+    undamped = replace(quarter_car, links=tuple(replace(link, damping=0.0)
+                                                for link in quarter_car.links))
+    batch = build_batch([quarter_car, quarter_car, undamped], [20.0], "equivalent")
+    stability.check_damped(batch.subset([0, 1]), batch.damping[:2])  # damped: passes
+    with pytest.raises(SimulationError, match="design 2 at 72 km/h has an undamped mode"):
+        stability.check_damped(batch, batch.damping, batch.link_names)
