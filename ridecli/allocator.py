@@ -3,11 +3,13 @@
 A statlin batch of 40 designs makes and frees arrays of a few megabytes each at every step
 (the ``(B, 2n, nf)`` resolvent, modal amplitudes and their products: 40 x 14 x 352 complex
 values are 3.2 MB). glibc's ``malloc`` maps such blocks afresh from the kernel and returns them
-on ``free`` (its threshold for that adapts only to the sizes freed so far, and the top of its
-heap is trimmed above twice that), so every step paid the kernel's page faults for new memory:
-about a third of a batch's CPU time, most of it system time (89,000 minor faults in a
-2-second benchmark; 25,000 with the thresholds below, and no change of any result: the
-allocator decides where an array lives, never the arithmetic on it).
+on ``free``: its threshold for that adapts only to the largest block freed so far, and the top
+of its heap is trimmed above twice that. In a process that has freed nothing larger, every
+step paid the kernel's page faults for new memory: 29 % of a 40-design batch's CPU time in a
+fresh interpreter (0.50 against 0.36 ms per design; 153,000 minor faults against 25,300), and
+no change of any result: the allocator decides where an array lives, never the arithmetic on
+it. A process whose thresholds had already adapted (the spawned lane of ``ride optimise --algo
+all``) faulted no more without these settings.
 """
 
 from __future__ import annotations
