@@ -8,8 +8,8 @@ of its heap is trimmed above twice that. In a process that has freed nothing lar
 step paid the kernel's page faults for new memory: 29 % of a 40-design batch's CPU time in a
 fresh interpreter (0.50 against 0.36 ms per design, 2-3 % of that from other trims; 153,000
 minor faults against 25,300), and no change of any result: the allocator decides where an
-array lives, never the arithmetic on it. A process whose thresholds had already adapted (the spawned lane of ``ride optimise --algo
-all``) faulted no more without these settings.
+array lives, never the arithmetic on it. A process whose thresholds had already adapted (the
+spawned lane of ``ride optimise --algo all``) faulted no more without these settings.
 """
 
 from __future__ import annotations
