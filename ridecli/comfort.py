@@ -98,12 +98,26 @@ def weighted_history(acceleration, sample_rate, weighting="wk", spectrum=None):
     response = wk_response(frequency) if weighting == "wk" else paper_weighting(frequency)
     if spectrum is None:
         spectrum = np.fft.rfft(acceleration, axis=-1)
+    return _weighted(spectrum, response, n)
+
+
+def _weighted(spectrum, response, n):
+    """The history of ``n`` samples whose rfft is ``spectrum`` times ``response``."""
     return np.fft.irfft(spectrum * response, n=n, axis=-1)
+
+
+def fourth_power_sum(weighted):
+    """Sum of ``weighted**4`` along the last axis, a^4 taken as (a^2)^2: within 2 ulp of
+    numpy's ``pow`` (itself not the same to the bit on every CPU: its vector path rounds
+    differently from its scalar one), at a tenth of its cost; ``pow`` was two thirds of a
+    whole record's seat statistics (issue 13)."""
+    square = weighted * weighted
+    return np.sum(square * square, axis=-1)
 
 
 def vibration_dose_value(weighted, sample_rate):
     """VDV = (integral a_w^4 dt)^(1/4), ISO 2631-1 clause 6.3.2 [m/s^1.75]."""
-    return (np.sum(weighted**4, axis=-1) / sample_rate) ** 0.25
+    return (fourth_power_sum(weighted) / sample_rate) ** 0.25
 
 
 #: Integration time of the running RMS for the MTVV, ISO 2631-1:1997 clause 6.3.1 [s].
@@ -183,10 +197,22 @@ def band_mean_square(signal_values, sample_rate, weight_function, spectrum=None)
     n = signal_values.shape[-1]
     if spectrum is None:
         spectrum = np.fft.rfft(signal_values, axis=-1)
+    frequency = np.fft.rfftfreq(n, 1.0 / sample_rate)
+    return _weighted_power(one_sided_power(spectrum, n), np.abs(weight_function(frequency)))
+
+
+def one_sided_power(spectrum, n):
+    """One-sided periodogram times the bin width of a record of ``n`` samples whose rfft is
+    ``spectrum``, ``P_k`` of :func:`band_mean_square` [the signal's unit squared]."""
     power = np.abs(spectrum) ** 2 / n**2
     power[..., 1 : (n + 1) // 2] *= 2.0  # one-sided: fold the negative frequencies
-    frequency = np.fft.rfftfreq(n, 1.0 / sample_rate)
-    return np.sum(power * np.abs(weight_function(frequency)) ** 2, axis=-1)
+    return power
+
+
+def _weighted_power(power, weight):
+    """``sum_k W_k^2 P_k`` (eq. 15) of a periodogram ``power`` and a weighting's magnitude
+    ``weight`` at its bins."""
+    return np.sum(power * weight**2, axis=-1)
 
 
 def seat_statistics(acceleration, sample_rate):
@@ -207,15 +233,17 @@ def seat_statistics(acceleration, sample_rate):
         [m/s^2], ``vdv`` (clause 6.3.2) [m/s^1.75], ``crest_factor`` (clause 6.2.1) [-], each
         (B,); the crest factor is NaN without motion (0 / 0).
     """
+    n = acceleration.shape[-1]
     spectrum = np.fft.rfft(acceleration, axis=-1)  # one FFT for the three statistics
-    weighted = weighted_history(acceleration, sample_rate, "wk", spectrum)
+    frequency = np.fft.rfftfreq(n, 1.0 / sample_rate)
+    response = wk_response(frequency)  # once for the weighted history and aw_seat_wk
+    weighted = _weighted(spectrum, response, n)
+    power = one_sided_power(spectrum, n)  # once for both periodogram sums
     with np.errstate(invalid="ignore"):  # no motion (a flat road): peak / RMS is 0 / 0, NaN
         crest = crest_factor(weighted)
     return {
-        "aw_seat": np.sqrt(band_mean_square(acceleration, sample_rate, paper_weighting,
-                                            spectrum)),
-        "aw_seat_wk": np.sqrt(band_mean_square(acceleration, sample_rate, wk_weighting,
-                                               spectrum)),
+        "aw_seat": np.sqrt(_weighted_power(power, np.abs(paper_weighting(frequency)))),
+        "aw_seat_wk": np.sqrt(_weighted_power(power, np.abs(response))),
         "seat_rms": np.sqrt(np.mean(acceleration**2, axis=1)),
         "vdv": vibration_dose_value(weighted, sample_rate),
         "crest_factor": crest,
@@ -317,10 +345,10 @@ class SeatStream:
         self.count += n
         used = n if periodogram is None else periodogram
         self.periodogram_count += used
-        head = block[:, :used]
-        spectrum = np.fft.rfft(head, axis=-1)  # one FFT for both periodogram sums
-        self.paper_sum += used * band_mean_square(head, rate, paper_weighting, spectrum)
-        self.wk_sum += used * band_mean_square(head, rate, wk_weighting, spectrum)
+        power = one_sided_power(np.fft.rfft(block[:, :used], axis=-1), used)  # both sums'
+        frequency = np.fft.rfftfreq(used, 1.0 / rate)
+        self.paper_sum += used * _weighted_power(power, paper_weighting(frequency))
+        self.wk_sum += used * _weighted_power(power, wk_weighting(frequency))
         self.square_sum += np.sum(block**2, axis=1)
         if self.pending is None:  # the filter at rest on the first sample
             self.pending = np.repeat(block[:, :1], self.memory, axis=1)
@@ -342,11 +370,8 @@ class SeatStream:
                           mode="edge")
         weighted = weighted_history(extended, self.sample_rate, "wk")
         kept = weighted[:, self.memory:self.memory + ready]
-        square = kept * kept
-        self.weighted_square_sum += np.sum(square, axis=1)
-        # a^4 as (a^2)^2: within 2 ulp of pow's, at a tenth of its cost (pow was a third of
-        # a streamed record's responses)
-        self.weighted_fourth_sum += np.sum(square * square, axis=1)
+        self.weighted_square_sum += np.sum(kept * kept, axis=1)
+        self.weighted_fourth_sum += fourth_power_sum(kept)
         self.weighted_peak = np.maximum(self.weighted_peak, np.max(np.abs(kept), axis=1))
         self.pending = self.pending[:, ready:]
 

@@ -1,0 +1,89 @@
+"""The seat statistics (ridecli/comfort.py) give the values of their plain formulas.
+
+Source: the statistics written out in this test as plain numpy, each weighting and
+periodogram computed where it is used and the fourth power by ``**4`` (the code before
+issue 13 computed them so): the weighted history by FFT (ISO 2631-1:1997 Annex A.2),
+the periodogram sums of eq. (15) over eq. (17)'s and Wk's weightings, the RMS, the crest
+factor (clause 6.2.1) and the VDV (clause 6.3.2). The code computes each weighting and
+the periodogram once, and a^4 as (a^2)^2; everything but the VDV must be equal to the bit.
+"""
+
+import numpy as np
+
+from ridecli.comfort import SeatStream, paper_weighting, seat_statistics, wk_response
+
+RATE = 1000.0  # [Hz]
+
+# VDV: each (a^2)^2 lies within 2 ulp (4.4e-16 relative) of pow's a^4; a sum of positive
+# terms keeps that relative bound (plus its own rounding, the same in both), and the fourth
+# root quarters it, to which its own rounding adds 1.1e-16: 1e-15 leaves room for both.
+VDV_RELATIVE = 1e-15
+
+
+def _plain_power(record):
+    """One-sided periodogram times the bin width of each row."""
+    n = record.shape[1]
+    power = np.abs(np.fft.rfft(record, axis=-1)) ** 2 / n**2
+    power[..., 1 : (n + 1) // 2] *= 2.0
+    return power
+
+
+def _plain_band(record, weight):
+    """Eq. (15)'s mean square of each row over the weighting ``weight`` (of frequency)."""
+    frequency = np.fft.rfftfreq(record.shape[1], 1.0 / RATE)
+    return np.sum(_plain_power(record) * np.abs(weight(frequency)) ** 2, axis=-1)
+
+
+def _plain_statistics(record):
+    n = record.shape[1]
+    frequency = np.fft.rfftfreq(n, 1.0 / RATE)
+    weighted = np.fft.irfft(np.fft.rfft(record, axis=-1) * wk_response(frequency), n=n,
+                            axis=-1)
+    with np.errstate(invalid="ignore"):
+        crest = np.max(np.abs(weighted), axis=-1) / np.sqrt(np.mean(weighted**2, axis=-1))
+    return {
+        "aw_seat": np.sqrt(_plain_band(record, paper_weighting)),
+        "aw_seat_wk": np.sqrt(_plain_band(record, lambda f: np.abs(wk_response(f)))),
+        "seat_rms": np.sqrt(np.mean(record**2, axis=1)),
+        "vdv": (np.sum(weighted**4, axis=-1) / RATE) ** 0.25,
+        "crest_factor": crest,
+    }
+
+
+def _records(samples):
+    """Five seat records: random ones of three scales, a sine and no motion [m/s^2]."""
+    rng = np.random.default_rng(3)
+    sine = np.sin(2 * np.pi * 4.0 * np.arange(samples) / RATE)
+    return np.vstack([rng.standard_normal((3, samples)) * [[0.01], [0.5], [20.0]], sine,
+                      np.zeros(samples)])
+
+
+def test_whole_record_statistics_are_their_plain_formulas():
+    # even and odd lengths (the periodogram's fold), one with the factor 11 of 55 s at 1 kHz
+    for samples in (4096, 9973, 55000):
+        records = _records(samples)
+        found, expected = seat_statistics(records, RATE), _plain_statistics(records)
+        assert found.keys() == expected.keys()
+        for key in ("aw_seat", "aw_seat_wk", "seat_rms", "crest_factor"):
+            assert np.array_equal(found[key], expected[key], equal_nan=True), (samples, key)
+        assert np.allclose(found["vdv"], expected["vdv"], rtol=VDV_RELATIVE, atol=0.0)
+
+
+def test_streamed_periodogram_sums_are_their_plain_formulas():
+    """Welch's sums of a streamed record: each block's eq. (15) mean square weighted by its
+    length, over the first ``periodogram`` samples of the block."""
+    records = _records(7000)
+    blocks = [(0, 4000, 4000), (4000, 7000, 2880)]  # first, end, periodogram samples
+    stream = SeatStream(records.shape[0], RATE)
+    paper, wk, square = (np.zeros(records.shape[0]) for _ in range(3))
+    for first, end, used in blocks:
+        stream.add(np.ascontiguousarray(records[:, first:end]), used)
+        head = records[:, first:first + used]
+        paper += used * _plain_band(head, paper_weighting)
+        wk += used * _plain_band(head, lambda f: np.abs(wk_response(f)))
+        square += np.sum(records[:, first:end] ** 2, axis=1)
+    found = stream.finish()
+    used = sum(block[2] for block in blocks)
+    assert np.array_equal(found["aw_seat"], np.sqrt(paper / used))
+    assert np.array_equal(found["aw_seat_wk"], np.sqrt(wk / used))
+    assert np.array_equal(found["seat_rms"], np.sqrt(square / 7000))
