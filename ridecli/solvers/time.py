@@ -27,36 +27,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from ridecli import budget, stability
-from ridecli.comfort import (
-    WK_LOOKAHEAD,
-    WK_MEMORY,
-    SeatStream,
-    fast_length,
-    fast_length_below,
-    seat_statistics,
-)
+from ridecli.comfort import SeatStream, seat_statistics
 from ridecli.errors import SimulationError
 from ridecli.road_stream import ProfileStream, whole_windows
-
-#: Bytes one recorded sample of one system costs from the kernel to its responses: the float64
-#: record (8) and the spectra and weighted histories the responses compute from it (complex
-#: rfft and its weighted copy, weighted history and its powers): a peak of 43 bytes measured
-#: with tracemalloc (truck, 55 s at 1 kHz); 96 leaves room for the Welch spectra. Held for
-#: the whole record up to :data:`BLOCK` samples, for one block (and the weighting's overlap)
-#: beyond: :func:`held_samples`.
-BYTES_PER_SAMPLE = 96
-
-#: Shortest block [samples]: a record up to :func:`block_length` (2^16 samples at 1 kHz; the
-#: default 55 s at any step, every committed result) has the responses of the whole record;
-#: a longer one's are accumulated block by block (:class:`ridecli.comfort.SeatStream`) in
-#: blocks of at most that length, and unless its histories or the record itself are asked
-#: for it is integrated block by block too, so that memory does not grow with the duration
-#: (issue 13).
-BLOCK = 2**16
-
-#: Shortest block as a multiple of the Wk weighting's overlap (memory and lookahead), so that
-#: weighting the overlap again with each block costs at most a third more FFT work [-].
-BLOCK_OVERLAPS = 3
+from ridecli.solvers.blocks import BLOCK as BLOCK  # re-exported: its place before the split
+from ridecli.solvers.blocks import (
+    BYTES_PER_SAMPLE,
+    _block_edges,
+    block_length,
+    held_samples,
+    in_blocks,
+    integrate_calls,
+    streams,
+)
 
 #: Seconds the kernel takes to compile on a cache miss, for the announcement: loading it
 #: with the cache cleared took 20.3 s of CPU against 0.7 s from the cache (2-core host,
@@ -131,33 +114,6 @@ class TimeSettings:
         return int(round(self.transient / self.time_step))
 
 
-def streams(n_record, sample_rate):
-    """Whether a record of ``n_record`` samples has its responses accumulated block by block:
-    longer than one block at its sample rate (:func:`block_length`)."""
-    return n_record > block_length(sample_rate)
-
-
-def _overlap(sample_rate):
-    """Samples of record the Wk weighting of a streamed block sees beside it."""
-    return int(np.ceil(WK_MEMORY * sample_rate)) + int(np.ceil(WK_LOOKAHEAD * sample_rate))
-
-
-def block_length(sample_rate):
-    """Longest block of a streamed record [samples]: :data:`BLOCK`, or
-    :data:`BLOCK_OVERLAPS` times the weighting's overlap at high sample rates (above
-    1.07 kHz) rounded up to a length of prime factors 2, 3 and 5."""
-    return max(BLOCK, fast_length(BLOCK_OVERLAPS * _overlap(sample_rate)))
-
-
-def in_blocks(settings, histories=False, records=False):
-    """Whether :func:`simulate` integrates a run of these settings block by block: its record
-    streams (:func:`streams`) and neither its histories nor the record are kept. Then a
-    :class:`ridecli.road_stream.ProfileStream` is drawn window by window, in memory that does
-    not grow with the duration (:func:`profile_span`)."""
-    n_record = settings.steps - settings.skipped
-    return not (histories or records) and streams(n_record, 1.0 / settings.time_step)
-
-
 def profile_span(batch, settings):
     """Longest stretch of road one kernel call of :func:`simulate` crosses [m]: the batch's
     wheelbase and the fastest system's distance over the longest call (the transient and
@@ -167,24 +123,6 @@ def profile_span(batch, settings):
     longest = (settings.skipped + block_length(1.0 / settings.time_step)) * settings.time_step
     fastest, slowest = np.max(batch.speed), np.min(batch.speed)
     return float(wheelbase + fastest * longest + (fastest - slowest) * settings.duration)
-
-
-def held_samples(n_record, sample_rate, histories=False, records=False):
-    """Samples of each system's seat record held at once: the whole record when it is kept
-    (``histories`` or ``records``) or does not stream (:func:`streams`), else a block and the
-    Wk weighting's overlap, never more than the record."""
-    if histories or records or not streams(n_record, sample_rate):
-        return n_record
-    return min(n_record, block_length(sample_rate) + _overlap(sample_rate))
-
-
-def _block_edges(n_record, sample_rate):
-    """The record's sample at each block's start and the last one's end: the whole record,
-    or blocks of :func:`block_length` (of prime factors 2, 3 and 5, fast for the FFTs of their
-    periodograms), the last one the rest (at most a block)."""
-    if not streams(n_record, sample_rate):
-        return [0, n_record]
-    return [*range(0, n_record, block_length(sample_rate)), n_record]
 
 
 def required_length(batch, settings):
@@ -350,29 +288,9 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
         lift_flag, kernel.group_count(batch.size)))
     del window  # inputs holds it, and lets it go before the next is drawn
     seat = SeatStream(batch.size, rate) if stream else None
-    finite = np.ones(batch.size, dtype=bool)
-    first_step = 0
-    # one call for a kept record, else one per block: the transient with the first block
-    for end in calls:
-        if first_step:  # the first call's window is in inputs already
-            inputs[9] = None  # the previous window let go before the next is drawn
-            inputs[9:11] = windows.covering(*reach(first_step, end))[::-1]  # window, offset
-        inputs[15:17] = state  # z and v, the previous call's end
-        inputs[18:20] = first_step, end
-        acceleration = np.zeros((batch.size, end - max(first_step, settings.skipped)))
-        following = np.zeros_like(state)
-        kernel.integrate(*inputs, acceleration, mon_sum, mon_sumsq, lift_count, status,
-                         history, following[0], following[1])
-        state, first_step = following, end
-        finite &= np.all(np.isfinite(acceleration), axis=1)
-        if stream:  # the same blocks whether the record is kept (one call) or not
-            blocks = zip(edges[:-1], edges[1:], strict=True) if kept else [(0, None)]
-            with np.errstate(over="ignore", invalid="ignore"):  # refused below, or failed
-                for first, last in blocks:
-                    block = np.ascontiguousarray(acceleration[:, first:last])
-                    # the last block's periodograms over up to ~1 % fewer samples (a fast
-                    # FFT length, docs/model.md); a whole block's over all of it
-                    seat.add(block, fast_length_below(block.shape[1]))
+    acceleration, finite = integrate_calls(
+        kernel, inputs, (mon_sum, mon_sumsq, lift_count, status, history), state, calls,
+        settings.skipped, windows, reach, seat, kept, edges)
     for b in np.flatnonzero((status != 0) | ~finite):
         if reasons[b] is None:
             reasons[b] = _divergence(batch, b, status[b], settings)

@@ -14,6 +14,7 @@ from ridecli import road as road_module
 from ridecli.responses import RunSettings, road_profiles
 from ridecli.road import OrnsteinUhlenbeckRoad, RoadSpectrum, SpectralRoad
 from ridecli.road_stream import ProfileStream
+from ridecli.solvers import blocks
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
 from tests.validation.test_kernel_lanes import _designs
@@ -100,8 +101,8 @@ def test_a_streamed_road_gives_the_whole_roads_bits(truck, small_pieces, monkeyp
     batch = build_batch(vehicles, speeds, "nonlinear")
     length = time_solver.required_length(batch, settings)
     whole = _run(vehicles, speeds, road_profiles(rough, length, DX, 11, 2), road_of, settings)
-    monkeypatch.setattr(time_solver, "BLOCK", 700)
-    monkeypatch.setattr(time_solver, "BLOCK_OVERLAPS", 0)
+    monkeypatch.setattr(blocks, "BLOCK", 700)
+    monkeypatch.setattr(blocks, "BLOCK_OVERLAPS", 0)
     blocked = _run(vehicles, speeds, road_profiles(rough, length, DX, 11, 2), road_of,
                    settings)
     calls = []
@@ -135,8 +136,8 @@ def test_evaluate_streams_an_ou_road_only(truck, class_c_road, monkeypatch):
     ProfileStream of an OU road, with the values of the profiles of ``time_profiles`` passed
     whole, and so does ``frozen_profiles`` (the studies' common roads); the spectral road
     (one inverse FFT) and a kept record (histories) get the whole profiles."""
-    monkeypatch.setattr(time_solver, "BLOCK", 700)
-    monkeypatch.setattr(time_solver, "BLOCK_OVERLAPS", 0)
+    monkeypatch.setattr(blocks, "BLOCK", 700)
+    monkeypatch.setattr(blocks, "BLOCK_OVERLAPS", 0)
     handed = []
     simulate = time_solver.simulate
 

@@ -15,7 +15,7 @@ import pytest
 from ridecli import comfort
 from ridecli.responses import road_profiles
 from ridecli.road import OrnsteinUhlenbeckRoad, RoadSpectrum
-from ridecli.solvers import frequency
+from ridecli.solvers import blocks, frequency
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
 from tests.validation.test_kernel_lanes import _designs
@@ -56,8 +56,8 @@ def test_blocks_give_the_bits_of_one_call(truck, monkeypatch):
     settings = time_solver.TimeSettings(3.0, 1.0, 1e-3)  # 2000 recorded samples
     designs = _designs(truck, 9)
     _, whole = _simulate(designs, settings, rough, records=True)
-    monkeypatch.setattr(time_solver, "BLOCK", 700)
-    monkeypatch.setattr(time_solver, "BLOCK_OVERLAPS", 0)  # blocks shorter than the overlap
+    monkeypatch.setattr(blocks, "BLOCK", 700)
+    monkeypatch.setattr(blocks, "BLOCK_OVERLAPS", 0)  # blocks shorter than the overlap
     monkeypatch.setattr(time_solver, "SeatStream", _Blocks)
     _, blocked = _simulate(designs, settings, rough)
     assert "acceleration" not in blocked
