@@ -71,7 +71,8 @@ def compile_both(first, second, signature, announce, apart=True):
     signature : tuple
         Their one signature.
     announce : callable
-        Called without arguments just before the first compile, only when a cache missed.
+        Called just before the first compile, only when a cache missed, with whether the two
+        compile at once in two processes (``apart`` and a core idle for it).
     apart : bool
         Whether, when the first one's cache misses, a new interpreter compiles the second
         meanwhile (only useful with a writable cache), if a core is idle for it.
@@ -85,8 +86,9 @@ def compile_both(first, second, signature, announce, apart=True):
     compiling_first = [True]
 
     def compiling():
-        announce()
-        if apart and compiling_first[0] and _spare_core():
+        together = apart and compiling_first[0] and _spare_core()
+        announce(together)
+        if together:
             others.append(_compile_apart(second))
 
     announcer = _Announcer(compiling)

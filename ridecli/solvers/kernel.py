@@ -357,8 +357,9 @@ def load(announce):
     Parameters
     ----------
     announce : callable
-        Called without arguments just before compiling, only when the cache missed (numba's
-        ``numba:compile`` event, which it sends after the cache lookup failed).
+        Called just before compiling, only when the cache missed (numba's ``numba:compile``
+        event, which it sends after the cache lookup failed), with whether the two kernels
+        compile at once in two processes.
 
     Returns
     -------

@@ -41,11 +41,13 @@ from ridecli.solvers.blocks import (
     streams,
 )
 
-#: Seconds the kernel takes to compile on a cache miss, for the announcement: loading it
-#: with the cache cleared took 20.3 s of CPU against 0.7 s from the cache (2-core host,
-#: 2026-12-16; 11.0 s before the kernel advanced systems as vector lanes and compiled the
-#: single-system case apart); slower hosts take several times this [s].
-COMPILE_SECONDS = 20
+#: Seconds the kernel takes to compile on a cache miss, for the announcement, by whether its
+#: two variants compile at once in two processes (only with a core idle:
+#: :mod:`ridecli.solvers.compiling`) or one after the other in this one, wall time on the
+#: 2-core host (2026-12-17; 0.4-0.7 s from the cache): 13 s in two processes with a core idle
+#: (19-20 s in one then); 18.0-19.4 s in one at a load average of 1.4-2.3 (where two took
+#: 24.6 and 26.2 s, and are not started). Slower or busier hosts take longer [s].
+COMPILE_SECONDS = {True: 13, False: 20}
 
 
 def _print_to_stderr(message):
@@ -63,9 +65,9 @@ def _kernel():
     """The kernel module, its compiled function loaded from the cache or compiled now."""
     from ridecli.solvers import kernel
 
-    def announce():
+    def announce(together):
         once = "once per install" if kernel.CACHED else "in every run (no writable cache directory)"
-        on_compile(f"compiling the simulation kernel, {once}: ~{COMPILE_SECONDS} s")
+        on_compile(f"compiling the simulation kernel, {once}: ~{COMPILE_SECONDS[together]} s")
 
     kernel.load(announce)
     return kernel

@@ -42,9 +42,8 @@ def test_a_failed_second_interpreter_leaves_the_second_variant_to_this_process(m
     started, announced = [], []
     monkeypatch.setattr(compiling, "_compile_apart", _failing(started))
     monkeypatch.setattr(compiling, "_spare_core", lambda: True)
-    compiled = compiling.compile_both(first, second, (types.float64,),
-                                      lambda: announced.append(1))
-    assert compiled and announced == [1]  # once, for both
+    compiled = compiling.compile_both(first, second, (types.float64,), announced.append)
+    assert compiled and announced == [True]  # once, for both, compiled at once
     assert started == [second]  # started when the first compiled, for the second
     assert first(1.0) == 2.0 and second(1.0) == 2.0  # both compiled, here
     assert len(first.signatures) == len(second.signatures) == 1
@@ -55,10 +54,13 @@ def test_no_second_interpreter_without_a_cache_to_share_or_an_idle_core(monkeypa
     monkeypatch.setattr(compiling, "_compile_apart", _failing(started))
     monkeypatch.setattr(compiling, "_spare_core", lambda: True)
     first, second = _dispatchers()
-    assert compiling.compile_both(first, second, (types.float64,), lambda: None, apart=False)
+    announced = []
+    assert compiling.compile_both(first, second, (types.float64,), announced.append,
+                                  apart=False)
     monkeypatch.setattr(compiling, "_spare_core", lambda: False)
     first, second = _dispatchers()
-    assert compiling.compile_both(first, second, (types.float64,), lambda: None)
+    assert compiling.compile_both(first, second, (types.float64,), announced.append)
+    assert announced == [False, False]  # announced as compiled one after the other
     assert started == []
     assert second(2.0) == 4.0
 
@@ -71,3 +73,19 @@ def test_a_core_is_spare_below_the_cores_less_one_of_load(monkeypatch):
     monkeypatch.setattr(compiling.os, "sched_getaffinity", lambda pid: {0}, raising=False)
     monkeypatch.setattr(compiling.os, "getloadavg", lambda: (0.0, 0.0, 0.0))
     assert compiling._spare_core() is False  # one core: nothing to share
+
+
+def test_the_announcement_names_the_time_of_the_way_it_compiles(monkeypatch):
+    """Two processes at once take COMPILE_SECONDS[True] (13 s measured), one after the other
+    COMPILE_SECONDS[False] (20 s): the announcement says the figure of the way chosen."""
+    from ridecli.solvers import kernel
+    from ridecli.solvers import time as time_solver
+
+    said = []
+    monkeypatch.setattr(time_solver, "on_compile", said.append)
+    for together in (True, False):
+        monkeypatch.setattr(kernel, "load", lambda announce, together=together: announce(together))
+        time_solver._kernel()
+    assert said[0].endswith(f": ~{time_solver.COMPILE_SECONDS[True]} s")
+    assert said[1].endswith(f": ~{time_solver.COMPILE_SECONDS[False]} s")
+    assert time_solver.COMPILE_SECONDS[True] < time_solver.COMPILE_SECONDS[False]
