@@ -87,7 +87,8 @@ def run(vehicle, road, dx, baseline, repeats=7):
     first_call = time.perf_counter() - start
     ours_single = median_time(lambda: simulate(single), repeats)
     batch = build_batch(designs(vehicle, 40, np.random.default_rng(0)), [SPEED], "nonlinear")
-    ours_batch = median_time(lambda: simulate(batch), 3) / 40
+    # as many repeats as the single run: a median of 3 moved with one slow call on a shared host
+    ours_batch = median_time(lambda: simulate(batch), repeats) / 40
     ours_statlin, statlin_error = _statlin_one(vehicle, road, repeats * 3)
     per_design, direct_per_design, agreement = statlin_batch_figures(
         designs(vehicle, STATLIN_DESIGNS, np.random.default_rng(0)), SPEED, road, repeats)
