@@ -352,28 +352,35 @@ class SeatStream:
         self.square_sum += np.sum(block**2, axis=1)
         if self.pending is None:  # the filter at rest on the first sample
             self.pending = np.repeat(block[:, :1], self.memory, axis=1)
-        self.pending = np.concatenate((self.pending, block), axis=1)
-        ready = self.pending.shape[1] - self.memory - self.lookahead
+        ready = self.pending.shape[1] + n - self.memory - self.lookahead
         if ready > 0:
-            self._weigh(ready)
+            self._weigh(ready, block)
+        else:
+            self.pending = np.concatenate((self.pending, block), axis=1)
 
-    def _weigh(self, ready):
-        """Weight the next ``ready`` samples of ``pending`` and keep what later ones need.
+    def _weigh(self, ready, block=None):
+        """Weight the next ``ready`` samples of ``pending`` followed by ``block`` and keep what
+        later ones need.
 
-        The FFT runs over ``pending`` extended by its last value to a length of factors 2, 3
-        and 5 (:func:`fast_length`; a length with a large prime factor costs pocketfft up to
+        The FFT runs over them extended by their last value to a length of factors 2, 3 and
+        5 (:func:`fast_length`; a length with a large prime factor costs pocketfft up to
         three times as much): the extension lies beyond the lookahead, as the record's
         continuation would, and what it changes in the kept samples is the weighting's tail
-        the lookahead already bounds."""
-        samples = self.pending.shape[1]
-        extended = np.pad(self.pending, ((0, 0), (0, fast_length(samples) - samples)),
-                          mode="edge")
+        the lookahead already bounds. They are written once, into the extended array (a
+        joined copy and a padded one cost a tenth of a streamed record's statistics)."""
+        held = self.pending.shape[1]
+        samples = held + (0 if block is None else block.shape[1])
+        extended = np.empty((self.pending.shape[0], fast_length(samples)))
+        extended[:, :held] = self.pending
+        if block is not None:
+            extended[:, held:samples] = block
+        extended[:, samples:] = extended[:, samples - 1:samples]  # the last value, held
         weighted = weighted_history(extended, self.sample_rate, "wk")
         kept = weighted[:, self.memory:self.memory + ready]
         self.weighted_square_sum += np.sum(kept * kept, axis=1)
         self.weighted_fourth_sum += fourth_power_sum(kept)
         self.weighted_peak = np.maximum(self.weighted_peak, np.max(np.abs(kept), axis=1))
-        self.pending = self.pending[:, ready:]
+        self.pending = extended[:, ready:samples]
 
     def finish(self):
         """The responses of the whole record, as :func:`seat_statistics` returns them."""

@@ -10,7 +10,16 @@ the periodogram once, and a^4 as (a^2)^2; everything but the VDV must be equal t
 
 import numpy as np
 
-from ridecli.comfort import SeatStream, paper_weighting, seat_statistics, wk_response
+from ridecli.comfort import (
+    WK_LOOKAHEAD,
+    WK_MEMORY,
+    SeatStream,
+    fast_length,
+    paper_weighting,
+    seat_statistics,
+    weighted_history,
+    wk_response,
+)
 
 RATE = 1000.0  # [Hz]
 
@@ -87,3 +96,45 @@ def test_streamed_periodogram_sums_are_their_plain_formulas():
     assert np.array_equal(found["aw_seat"], np.sqrt(paper / used))
     assert np.array_equal(found["aw_seat_wk"], np.sqrt(wk / used))
     assert np.array_equal(found["seat_rms"], np.sqrt(square / 7000))
+
+
+def _plain_overlap_save(blocks):
+    """The streamed Wk-weighted history's sums by overlap-save, as the code before issue 13's
+    single copy wrote it: the record joined to what is pending, padded with its last value
+    to a fast FFT length, weighted, its ready part kept (docstring of SeatStream)."""
+    memory, lookahead = int(np.ceil(WK_MEMORY * RATE)), int(np.ceil(WK_LOOKAHEAD * RATE))
+    pending = np.repeat(blocks[0][:, :1], memory, axis=1)
+    square, fourth, peak = (np.zeros(blocks[0].shape[0]) for _ in range(3))
+    # each block held until a lookahead follows it, then the rest at the end
+    for block, ahead in [(block, lookahead) for block in blocks] + [(None, 0)]:
+        if block is not None:
+            pending = np.concatenate((pending, block), axis=1)
+        ready = pending.shape[1] - memory - ahead
+        if ready <= 0:
+            continue
+        samples = pending.shape[1]
+        extended = np.pad(pending, ((0, 0), (0, fast_length(samples) - samples)), mode="edge")
+        kept = weighted_history(extended, RATE, "wk")[:, memory:memory + ready]
+        kept_square = kept * kept
+        square += np.sum(kept_square, axis=1)
+        fourth += np.sum(kept_square * kept_square, axis=1)
+        peak = np.maximum(peak, np.max(np.abs(kept), axis=1))
+        pending = pending[:, ready:]
+    return square, fourth, peak
+
+
+def test_streamed_weighted_sums_are_a_plain_overlap_save():
+    """VDV and crest factor of a record in three blocks (one shorter than the lookahead, so
+    that it is only held) equal the plain overlap-save's to the bit."""
+    records = _records(40_000)
+    edges = (0, 25_000, 27_000, 40_000)
+    blocks = [np.ascontiguousarray(records[:, a:b]) for a, b in zip(edges, edges[1:], strict=False)]
+    stream = SeatStream(records.shape[0], RATE)
+    for block in blocks:
+        stream.add(block)
+    found = stream.finish()
+    square, fourth, peak = _plain_overlap_save(blocks)
+    assert np.array_equal(found["vdv"], (fourth / RATE) ** 0.25)
+    with np.errstate(invalid="ignore"):  # the record without motion: 0 / 0
+        assert np.array_equal(found["crest_factor"], peak / np.sqrt(square / 40_000),
+                              equal_nan=True)
