@@ -106,18 +106,27 @@ def _weighted(spectrum, response, n):
     return np.fft.irfft(spectrum * response, n=n, axis=-1)
 
 
-def fourth_power_sum(weighted):
+def fourth_power_sum(weighted, square=None):
     """Sum of ``weighted**4`` along the last axis, a^4 taken as (a^2)^2: within 2 ulp of
     numpy's ``pow`` (itself not the same to the bit on every CPU: its vector path rounds
     differently from its scalar one), at a tenth of its cost; ``pow`` was two thirds of a
-    whole record's seat statistics (issue 13)."""
-    square = weighted * weighted
+    whole record's seat statistics (issue 13). ``square``: ``weighted * weighted`` when the
+    caller has it already."""
+    if square is None:
+        square = weighted * weighted
     return np.sum(square * square, axis=-1)
 
 
-def vibration_dose_value(weighted, sample_rate):
-    """VDV = (integral a_w^4 dt)^(1/4), ISO 2631-1 clause 6.3.2 [m/s^1.75]."""
-    return (fourth_power_sum(weighted) / sample_rate) ** 0.25
+def peak_magnitude(values):
+    """``max |values|`` along the last axis, as the larger of the maximum and the negated
+    minimum (the same value, without the array of magnitudes)."""
+    return np.maximum(np.max(values, axis=-1), -np.min(values, axis=-1))
+
+
+def vibration_dose_value(weighted, sample_rate, square=None):
+    """VDV = (integral a_w^4 dt)^(1/4), ISO 2631-1 clause 6.3.2 [m/s^1.75]; ``square`` as
+    :func:`fourth_power_sum`'s."""
+    return (fourth_power_sum(weighted, square) / sample_rate) ** 0.25
 
 
 #: Integration time of the running RMS for the MTVV, ISO 2631-1:1997 clause 6.3.1 [s].
@@ -166,10 +175,11 @@ def maximum_transient_vibration_value(weighted, sample_rate):
     return np.max(running_rms(weighted, sample_rate), axis=-1)
 
 
-def crest_factor(weighted):
-    """Crest factor: peak over RMS of the weighted acceleration, ISO 2631-1 clause 6.2.1 [-]."""
-    rms = np.sqrt(np.mean(weighted**2, axis=-1))
-    return np.max(np.abs(weighted), axis=-1) / rms
+def crest_factor(weighted, square=None):
+    """Crest factor: peak over RMS of the weighted acceleration, ISO 2631-1 clause 6.2.1 [-];
+    ``square``: ``weighted**2`` when the caller has it already."""
+    rms = np.sqrt(np.mean(weighted**2 if square is None else square, axis=-1))
+    return peak_magnitude(weighted) / rms
 
 
 def band_mean_square(signal_values, sample_rate, weight_function, spectrum=None):
@@ -239,13 +249,14 @@ def seat_statistics(acceleration, sample_rate):
     response = wk_response(frequency)  # once for the weighted history and aw_seat_wk
     weighted = _weighted(spectrum, response, n)
     power = one_sided_power(spectrum, n)  # once for both periodogram sums
+    square = weighted * weighted  # once for the crest factor's RMS and the VDV
     with np.errstate(invalid="ignore"):  # no motion (a flat road): peak / RMS is 0 / 0, NaN
-        crest = crest_factor(weighted)
+        crest = crest_factor(weighted, square)
     return {
         "aw_seat": np.sqrt(_weighted_power(power, np.abs(paper_weighting(frequency)))),
         "aw_seat_wk": np.sqrt(_weighted_power(power, np.abs(response))),
         "seat_rms": np.sqrt(np.mean(acceleration**2, axis=1)),
-        "vdv": vibration_dose_value(weighted, sample_rate),
+        "vdv": vibration_dose_value(weighted, sample_rate, square),
         "crest_factor": crest,
     }
 
@@ -377,9 +388,10 @@ class SeatStream:
         extended[:, samples:] = extended[:, samples - 1:samples]  # the last value, held
         weighted = weighted_history(extended, self.sample_rate, "wk")
         kept = weighted[:, self.memory:self.memory + ready]
-        self.weighted_square_sum += np.sum(kept * kept, axis=1)
-        self.weighted_fourth_sum += fourth_power_sum(kept)
-        self.weighted_peak = np.maximum(self.weighted_peak, np.max(np.abs(kept), axis=1))
+        square = kept * kept
+        self.weighted_square_sum += np.sum(square, axis=1)
+        self.weighted_fourth_sum += fourth_power_sum(kept, square)
+        self.weighted_peak = np.maximum(self.weighted_peak, peak_magnitude(kept))
         self.pending = extended[:, ready:samples]
 
     def finish(self):
