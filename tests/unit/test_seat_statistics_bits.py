@@ -9,7 +9,9 @@ the periodogram once, and a^4 as (a^2)^2; everything but the VDV must be equal t
 """
 
 import numpy as np
+import pytest
 
+from ridecli import comfort
 from ridecli.comfort import (
     WK_LOOKAHEAD,
     WK_MEMORY,
@@ -123,9 +125,12 @@ def _plain_overlap_save(blocks):
     return square, fourth, peak
 
 
-def test_streamed_weighted_sums_are_a_plain_overlap_save():
+@pytest.mark.parametrize("rows", [comfort.STREAM_ROWS, 2])
+def test_streamed_weighted_sums_are_a_plain_overlap_save(rows, monkeypatch):
     """VDV and crest factor of a record in three blocks (one shorter than the lookahead, so
-    that it is only held) equal the plain overlap-save's to the bit."""
+    that it is only held) equal the plain overlap-save's to the bit, its 5 rows weighted
+    together or in groups of 2, 2 and 1."""
+    monkeypatch.setattr(comfort, "STREAM_ROWS", rows)
     records = _records(40_000)
     edges = (0, 25_000, 27_000, 40_000)
     blocks = [np.ascontiguousarray(records[:, a:b]) for a, b in zip(edges, edges[1:], strict=False)]
