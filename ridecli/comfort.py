@@ -98,10 +98,10 @@ def weighted_history(acceleration, sample_rate, weighting="wk", spectrum=None):
     response = wk_response(frequency) if weighting == "wk" else paper_weighting(frequency)
     if spectrum is None:
         spectrum = np.fft.rfft(acceleration, axis=-1)
-    return _weighted(spectrum, response, n)
+    return history_from_spectrum(spectrum, response, n)
 
 
-def _weighted(spectrum, response, n):
+def history_from_spectrum(spectrum, response, n):
     """The history of ``n`` samples whose rfft is ``spectrum`` times ``response``."""
     return np.fft.irfft(spectrum * response, n=n, axis=-1)
 
@@ -208,7 +208,7 @@ def band_mean_square(signal_values, sample_rate, weight_function, spectrum=None)
     if spectrum is None:
         spectrum = np.fft.rfft(signal_values, axis=-1)
     frequency = np.fft.rfftfreq(n, 1.0 / sample_rate)
-    return _weighted_power(one_sided_power(spectrum, n), np.abs(weight_function(frequency)))
+    return weighted_mean_square(one_sided_power(spectrum, n), np.abs(weight_function(frequency)))
 
 
 def one_sided_power(spectrum, n):
@@ -219,7 +219,7 @@ def one_sided_power(spectrum, n):
     return power
 
 
-def _weighted_power(power, weight):
+def weighted_mean_square(power, weight):
     """``sum_k W_k^2 P_k`` (eq. 15) of a periodogram ``power`` and a weighting's magnitude
     ``weight`` at its bins."""
     return np.sum(power * weight**2, axis=-1)
@@ -247,14 +247,14 @@ def seat_statistics(acceleration, sample_rate):
     spectrum = np.fft.rfft(acceleration, axis=-1)  # one FFT for the three statistics
     frequency = np.fft.rfftfreq(n, 1.0 / sample_rate)
     response = wk_response(frequency)  # once for the weighted history and aw_seat_wk
-    weighted = _weighted(spectrum, response, n)
+    weighted = history_from_spectrum(spectrum, response, n)
     power = one_sided_power(spectrum, n)  # once for both periodogram sums
     square = weighted * weighted  # once for the crest factor's RMS and the VDV
     with np.errstate(invalid="ignore"):  # no motion (a flat road): peak / RMS is 0 / 0, NaN
         crest = crest_factor(weighted, square)
     return {
-        "aw_seat": np.sqrt(_weighted_power(power, np.abs(paper_weighting(frequency)))),
-        "aw_seat_wk": np.sqrt(_weighted_power(power, np.abs(response))),
+        "aw_seat": np.sqrt(weighted_mean_square(power, np.abs(paper_weighting(frequency)))),
+        "aw_seat_wk": np.sqrt(weighted_mean_square(power, np.abs(response))),
         "seat_rms": np.sqrt(np.mean(acceleration**2, axis=1)),
         "vdv": vibration_dose_value(weighted, sample_rate, square),
         "crest_factor": crest,
@@ -306,118 +306,3 @@ def fast_length_below(samples):
             five *= 5
         seven *= 7
     return best
-
-
-#: Rows of a streamed block weighted together (:class:`SeatStream`): their spectra and
-#: weighted histories (about 700 kB a row at 1 kHz) stay in the core's cache between the
-#: steps; a 120 s run of 40 designs cost 912 ms of CPU against 964 ms weighted all at once
-#: (medians of 7 interleaved runs, one core, 2026-12-17) [-].
-STREAM_ROWS = 8
-
-
-class SeatStream:
-    """The seat responses of :func:`seat_statistics` from a record given block by block, in
-    memory bounded by a block (the time method's long records, issue 13).
-
-    - ``aw_seat``, ``aw_seat_wk``: the mean of the blocks' periodograms weighted by their
-      lengths (Welch's method with a rectangular window and no overlap), each block's mean
-      square by :func:`band_mean_square` (Parseval, eq. 15), over the whole block or the
-      samples from its start that :meth:`add` is given;
-    - ``seat_rms``: the running sum of squares;
-    - ``vdv``, ``crest_factor``: from the Wk-weighted history, each block weighted by FFT
-      together with :data:`WK_MEMORY` of record before it and :data:`WK_LOOKAHEAD` after it,
-      of which the block's part is kept (overlap-save). Before the record the filter rests
-      on its first sample (held constant, to which Wk's gain is 0), so that no step enters
-      at the start; the whole record's FFT instead joins its end to its start, and the jump
-      there puts a spurious peak in its first samples.
-
-    Parameters
-    ----------
-    systems : int
-        Rows of every block.
-    sample_rate : float
-        [Hz]
-    """
-
-    def __init__(self, systems, sample_rate):
-        self.sample_rate = sample_rate
-        self.memory = int(np.ceil(WK_MEMORY * sample_rate))
-        self.lookahead = int(np.ceil(WK_LOOKAHEAD * sample_rate))
-        self.pending = None  # memory, then samples not yet weighted; set by the first block
-        self.count = 0
-        self.periodogram_count = 0  # the samples of the periodograms
-        self.paper_sum = np.zeros(systems)
-        self.wk_sum = np.zeros(systems)
-        self.square_sum = np.zeros(systems)
-        self.weighted_square_sum = np.zeros(systems)
-        self.weighted_fourth_sum = np.zeros(systems)
-        self.weighted_peak = np.zeros(systems)
-
-    def add(self, block, periodogram=None):
-        """Account for the next block of the record, (systems, n) [m/s^2]; its periodograms
-        (``aw_seat``, ``aw_seat_wk``) over its first ``periodogram`` samples (default all:
-        the time solver passes :func:`fast_length_below`, so that no periodogram's FFT has
-        a large prime factor, which costs pocketfft up to 9 times as much)."""
-        n = block.shape[1]
-        rate = self.sample_rate
-        self.count += n
-        used = n if periodogram is None else periodogram
-        self.periodogram_count += used
-        power = one_sided_power(np.fft.rfft(block[:, :used], axis=-1), used)  # both sums'
-        frequency = np.fft.rfftfreq(used, 1.0 / rate)
-        self.paper_sum += used * _weighted_power(power, paper_weighting(frequency))
-        self.wk_sum += used * _weighted_power(power, wk_weighting(frequency))
-        self.square_sum += np.sum(block**2, axis=1)
-        if self.pending is None:  # the filter at rest on the first sample
-            self.pending = np.repeat(block[:, :1], self.memory, axis=1)
-        ready = self.pending.shape[1] + n - self.memory - self.lookahead
-        if ready > 0:
-            self._weigh(ready, block)
-        else:
-            self.pending = np.concatenate((self.pending, block), axis=1)
-
-    def _weigh(self, ready, block=None):
-        """Weight the next ``ready`` samples of ``pending`` followed by ``block`` and keep what
-        later ones need.
-
-        The FFT runs over them extended by their last value to a length of factors 2, 3 and
-        5 (:func:`fast_length`; a length with a large prime factor costs pocketfft up to
-        three times as much): the extension lies beyond the lookahead, as the record's
-        continuation would, and what it changes in the kept samples is the weighting's tail
-        the lookahead already bounds. They are written once, into the extended array (a
-        joined copy and a padded one cost a tenth of a streamed record's statistics)."""
-        held = self.pending.shape[1]
-        samples = held + (0 if block is None else block.shape[1])
-        extended = np.empty((self.pending.shape[0], fast_length(samples)))
-        extended[:, :held] = self.pending
-        if block is not None:
-            extended[:, held:samples] = block
-        extended[:, samples:] = extended[:, samples - 1:samples]  # the last value, held
-        length = extended.shape[1]
-        response = wk_response(np.fft.rfftfreq(length, 1.0 / self.sample_rate))
-        for first in range(0, extended.shape[0], STREAM_ROWS):  # each row's own values
-            rows = slice(first, first + STREAM_ROWS)
-            spectrum = np.fft.rfft(extended[rows], axis=-1)
-            kept = _weighted(spectrum, response, length)[:, self.memory:self.memory + ready]
-            square = kept * kept
-            self.weighted_square_sum[rows] += np.sum(square, axis=1)
-            self.weighted_fourth_sum[rows] += fourth_power_sum(kept, square)
-            self.weighted_peak[rows] = np.maximum(self.weighted_peak[rows],
-                                                  peak_magnitude(kept))
-        self.pending = extended[:, ready:samples]
-
-    def finish(self):
-        """The responses of the whole record, as :func:`seat_statistics` returns them."""
-        ready = self.pending.shape[1] - self.memory
-        if ready > 0:
-            self._weigh(ready)
-        count = self.count
-        with np.errstate(invalid="ignore"):  # no motion: peak / RMS is 0 / 0, NaN
-            crest = self.weighted_peak / np.sqrt(self.weighted_square_sum / count)
-        return {
-            "aw_seat": np.sqrt(self.paper_sum / self.periodogram_count),
-            "aw_seat_wk": np.sqrt(self.wk_sum / self.periodogram_count),
-            "seat_rms": np.sqrt(self.square_sum / count),
-            "vdv": (self.weighted_fourth_sum / self.sample_rate) ** 0.25,  # clause 6.3.2
-            "crest_factor": crest,  # clause 6.2.1
-        }

@@ -1,7 +1,7 @@
 """The blocks of a time-domain record and the kernel's calls over them (issue 13).
 
 A record longer than one block (:func:`block_length`) has its seat responses accumulated
-block by block by :class:`ridecli.comfort.SeatStream`; unless the histories or the record
+block by block by :class:`ridecli.seat_stream.SeatStream`; unless the histories or the record
 itself are asked for, it is also integrated block by block (the kernel resumes from the
 previous block's state, giving the bits of one call: :func:`integrate_calls`), so that
 memory does not grow with the duration (docs/model.md). Moved from
@@ -25,7 +25,7 @@ BYTES_PER_SAMPLE = 96
 
 #: Shortest block [samples]: a record up to :func:`block_length` (2^16 samples at 1 kHz; the
 #: default 55 s at any step, every committed result) has the responses of the whole record;
-#: a longer one's are accumulated block by block (:class:`ridecli.comfort.SeatStream`) in
+#: a longer one's are accumulated block by block (:class:`ridecli.seat_stream.SeatStream`) in
 #: blocks of at most that length, and unless its histories or the record itself are asked
 #: for it is integrated block by block too, so that memory does not grow with the duration
 #: (issue 13).

@@ -11,7 +11,7 @@ The state is started at the quasi-static deflection ``K z0 = K_r q(0)``, at rest
 is discarded before any statistic is accumulated.
 
 A record longer than one block (:func:`block_length`) has its seat responses accumulated
-block by block by :class:`ridecli.comfort.SeatStream`; unless the histories or the record
+block by block by :class:`ridecli.seat_stream.SeatStream`; unless the histories or the record
 itself are asked for, it is also integrated block by block (the kernel resumes from the
 previous block's state, giving the bits of one call), so that memory does not grow with the
 duration (docs/model.md). Which statistics a record gets depends on its length and sample
@@ -27,9 +27,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ridecli import budget, stability
-from ridecli.comfort import SeatStream, seat_statistics
+from ridecli.comfort import seat_statistics
 from ridecli.errors import SimulationError
 from ridecli.road_stream import ProfileStream, whole_windows
+from ridecli.seat_stream import SeatStream
 from ridecli.solvers.blocks import BLOCK as BLOCK  # re-exported: its place before the split
 from ridecli.solvers.blocks import (
     BYTES_PER_SAMPLE,
@@ -207,7 +208,7 @@ def simulate(batch, profiles, dx, road_of, settings, failures="raise", histories
         ``acceleration`` (B, n_recorded) occupant acceleration after the transient [m/s^2],
         for a record of at most one block or with ``histories`` or ``records``;
         ``seat``: the responses of :func:`ridecli.comfort.seat_statistics` of a longer one,
-        accumulated block by block (:class:`ridecli.comfort.SeatStream`);
+        accumulated block by block (:class:`ridecli.seat_stream.SeatStream`);
         ``monitor_mean``, ``monitor_rms`` (B, n_monitors); ``lift_off`` (B,) [-];
         ``monitors``: list of (kind, name); ``sample_rate`` [Hz]; ``failed`` (B,) bool and
         ``reasons`` (list of str or None): systems without a result (zeros in their rows);

@@ -1,4 +1,5 @@
-"""The seat statistics (ridecli/comfort.py) give the values of their plain formulas.
+"""The seat statistics (ridecli/comfort.py, ridecli/seat_stream.py) give the values of their
+plain formulas.
 
 Source: the statistics written out in this test as plain numpy, each weighting and
 periodogram computed where it is used and the fourth power by ``**4`` (the code before
@@ -11,11 +12,10 @@ the periodogram once, and a^4 as (a^2)^2; everything but the VDV must be equal t
 import numpy as np
 import pytest
 
-from ridecli import comfort
+from ridecli import seat_stream
 from ridecli.comfort import (
     WK_LOOKAHEAD,
     WK_MEMORY,
-    SeatStream,
     fast_length,
     paper_weighting,
     seat_statistics,
@@ -85,7 +85,7 @@ def test_streamed_periodogram_sums_are_their_plain_formulas():
     length, over the first ``periodogram`` samples of the block."""
     records = _records(7000)
     blocks = [(0, 4000, 4000), (4000, 7000, 2880)]  # first, end, periodogram samples
-    stream = SeatStream(records.shape[0], RATE)
+    stream = seat_stream.SeatStream(records.shape[0], RATE)
     paper, wk, square = (np.zeros(records.shape[0]) for _ in range(3))
     for first, end, used in blocks:
         stream.add(np.ascontiguousarray(records[:, first:end]), used)
@@ -125,16 +125,16 @@ def _plain_overlap_save(blocks):
     return square, fourth, peak
 
 
-@pytest.mark.parametrize("rows", [comfort.STREAM_ROWS, 2])
+@pytest.mark.parametrize("rows", [seat_stream.STREAM_ROWS, 2])
 def test_streamed_weighted_sums_are_a_plain_overlap_save(rows, monkeypatch):
     """VDV and crest factor of a record in three blocks (one shorter than the lookahead, so
     that it is only held) equal the plain overlap-save's to the bit, its 5 rows weighted
     together or in groups of 2, 2 and 1."""
-    monkeypatch.setattr(comfort, "STREAM_ROWS", rows)
+    monkeypatch.setattr(seat_stream, "STREAM_ROWS", rows)
     records = _records(40_000)
     edges = (0, 25_000, 27_000, 40_000)
     blocks = [np.ascontiguousarray(records[:, a:b]) for a, b in zip(edges, edges[1:], strict=False)]
-    stream = SeatStream(records.shape[0], RATE)
+    stream = seat_stream.SeatStream(records.shape[0], RATE)
     for block in blocks:
         stream.add(block)
     found = stream.finish()

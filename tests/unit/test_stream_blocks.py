@@ -6,7 +6,7 @@ computed here by numpy's FFT and Parseval (SeatStream's accumulated aw)."""
 
 import numpy as np
 
-from ridecli import comfort
+from ridecli import comfort, seat_stream
 from ridecli.solvers import time as time_solver
 
 
@@ -52,7 +52,7 @@ def test_periodograms_over_the_samples_given():
     by the samples used; the RMS still counts every sample."""
     rate = 1000.0
     record = np.random.default_rng(8).standard_normal((1, 65_536 + 48_032))
-    stream = comfort.SeatStream(1, rate)
+    stream = seat_stream.SeatStream(1, rate)
     stream.add(record[:, :65_536], 65_536)
     stream.add(record[:, 65_536:], comfort.fast_length_below(48_032))
     found = stream.finish()

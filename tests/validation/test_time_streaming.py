@@ -12,7 +12,7 @@ import tracemalloc
 import numpy as np
 import pytest
 
-from ridecli import comfort
+from ridecli import comfort, seat_stream
 from ridecli.responses import road_profiles
 from ridecli.road import OrnsteinUhlenbeckRoad, RoadSpectrum
 from ridecli.solvers import blocks, frequency
@@ -32,7 +32,7 @@ def _simulate(vehicles, settings, road, damping="nonlinear", **options):
 
 
 class _Blocks:
-    """Stands in for comfort.SeatStream: keeps the blocks the solver hands over."""
+    """Stands in for seat_stream.SeatStream: keeps the blocks the solver hands over."""
 
     lengths = []  # of the blocks of every instance
 
@@ -95,7 +95,7 @@ def _weighted_at_rest(record):
 
 def _stream(record, blocks):
     """SeatStream's responses of ``record`` given in ``blocks`` nearly equal blocks."""
-    stream = comfort.SeatStream(record.shape[0], RATE)
+    stream = seat_stream.SeatStream(record.shape[0], RATE)
     for block in np.array_split(record, blocks, axis=1):
         stream.add(block)
     return stream.finish()
