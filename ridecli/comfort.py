@@ -98,12 +98,35 @@ def weighted_history(acceleration, sample_rate, weighting="wk", spectrum=None):
     response = wk_response(frequency) if weighting == "wk" else paper_weighting(frequency)
     if spectrum is None:
         spectrum = np.fft.rfft(acceleration, axis=-1)
+    return history_from_spectrum(spectrum, response, n)
+
+
+def history_from_spectrum(spectrum, response, n):
+    """The history of ``n`` samples whose rfft is ``spectrum`` times ``response``."""
     return np.fft.irfft(spectrum * response, n=n, axis=-1)
 
 
-def vibration_dose_value(weighted, sample_rate):
-    """VDV = (integral a_w^4 dt)^(1/4), ISO 2631-1 clause 6.3.2 [m/s^1.75]."""
-    return (np.sum(weighted**4, axis=-1) / sample_rate) ** 0.25
+def fourth_power_sum(weighted, square=None):
+    """Sum of ``weighted**4`` along the last axis, a^4 taken as (a^2)^2: within 2 ulp of
+    numpy's ``pow`` (itself not the same to the bit on every CPU: its vector path rounds
+    differently from its scalar one), at a tenth of its cost; ``pow`` was two thirds of a
+    whole record's seat statistics (issue 13). ``square``: ``weighted * weighted`` when the
+    caller has it already."""
+    if square is None:
+        square = weighted * weighted
+    return np.sum(square * square, axis=-1)
+
+
+def peak_magnitude(values):
+    """``max |values|`` along the last axis, as the larger of the maximum and the negated
+    minimum (the same value, without the array of magnitudes)."""
+    return np.maximum(np.max(values, axis=-1), -np.min(values, axis=-1))
+
+
+def vibration_dose_value(weighted, sample_rate, square=None):
+    """VDV = (integral a_w^4 dt)^(1/4), ISO 2631-1 clause 6.3.2 [m/s^1.75]; ``square`` as
+    :func:`fourth_power_sum`'s."""
+    return (fourth_power_sum(weighted, square) / sample_rate) ** 0.25
 
 
 #: Integration time of the running RMS for the MTVV, ISO 2631-1:1997 clause 6.3.1 [s].
@@ -152,10 +175,11 @@ def maximum_transient_vibration_value(weighted, sample_rate):
     return np.max(running_rms(weighted, sample_rate), axis=-1)
 
 
-def crest_factor(weighted):
-    """Crest factor: peak over RMS of the weighted acceleration, ISO 2631-1 clause 6.2.1 [-]."""
-    rms = np.sqrt(np.mean(weighted**2, axis=-1))
-    return np.max(np.abs(weighted), axis=-1) / rms
+def crest_factor(weighted, square=None):
+    """Crest factor: peak over RMS of the weighted acceleration, ISO 2631-1 clause 6.2.1 [-];
+    ``square``: ``weighted**2`` when the caller has it already."""
+    rms = np.sqrt(np.mean(weighted**2 if square is None else square, axis=-1))
+    return peak_magnitude(weighted) / rms
 
 
 def band_mean_square(signal_values, sample_rate, weight_function, spectrum=None):
@@ -183,10 +207,22 @@ def band_mean_square(signal_values, sample_rate, weight_function, spectrum=None)
     n = signal_values.shape[-1]
     if spectrum is None:
         spectrum = np.fft.rfft(signal_values, axis=-1)
+    frequency = np.fft.rfftfreq(n, 1.0 / sample_rate)
+    return weighted_mean_square(one_sided_power(spectrum, n), np.abs(weight_function(frequency)))
+
+
+def one_sided_power(spectrum, n):
+    """One-sided periodogram times the bin width of a record of ``n`` samples whose rfft is
+    ``spectrum``, ``P_k`` of :func:`band_mean_square` [the signal's unit squared]."""
     power = np.abs(spectrum) ** 2 / n**2
     power[..., 1 : (n + 1) // 2] *= 2.0  # one-sided: fold the negative frequencies
-    frequency = np.fft.rfftfreq(n, 1.0 / sample_rate)
-    return np.sum(power * np.abs(weight_function(frequency)) ** 2, axis=-1)
+    return power
+
+
+def weighted_mean_square(power, weight):
+    """``sum_k W_k^2 P_k`` (eq. 15) of a periodogram ``power`` and a weighting's magnitude
+    ``weight`` at its bins."""
+    return np.sum(power * weight**2, axis=-1)
 
 
 def seat_statistics(acceleration, sample_rate):
@@ -207,17 +243,20 @@ def seat_statistics(acceleration, sample_rate):
         [m/s^2], ``vdv`` (clause 6.3.2) [m/s^1.75], ``crest_factor`` (clause 6.2.1) [-], each
         (B,); the crest factor is NaN without motion (0 / 0).
     """
+    n = acceleration.shape[-1]
     spectrum = np.fft.rfft(acceleration, axis=-1)  # one FFT for the three statistics
-    weighted = weighted_history(acceleration, sample_rate, "wk", spectrum)
+    frequency = np.fft.rfftfreq(n, 1.0 / sample_rate)
+    response = wk_response(frequency)  # once for the weighted history and aw_seat_wk
+    weighted = history_from_spectrum(spectrum, response, n)
+    power = one_sided_power(spectrum, n)  # once for both periodogram sums
+    square = weighted * weighted  # once for the crest factor's RMS and the VDV
     with np.errstate(invalid="ignore"):  # no motion (a flat road): peak / RMS is 0 / 0, NaN
-        crest = crest_factor(weighted)
+        crest = crest_factor(weighted, square)
     return {
-        "aw_seat": np.sqrt(band_mean_square(acceleration, sample_rate, paper_weighting,
-                                            spectrum)),
-        "aw_seat_wk": np.sqrt(band_mean_square(acceleration, sample_rate, wk_weighting,
-                                               spectrum)),
+        "aw_seat": np.sqrt(weighted_mean_square(power, np.abs(paper_weighting(frequency)))),
+        "aw_seat_wk": np.sqrt(weighted_mean_square(power, np.abs(response))),
         "seat_rms": np.sqrt(np.mean(acceleration**2, axis=1)),
-        "vdv": vibration_dose_value(weighted, sample_rate),
+        "vdv": vibration_dose_value(weighted, sample_rate, square),
         "crest_factor": crest,
     }
 
@@ -267,101 +306,3 @@ def fast_length_below(samples):
             five *= 5
         seven *= 7
     return best
-
-
-class SeatStream:
-    """The seat responses of :func:`seat_statistics` from a record given block by block, in
-    memory bounded by a block (the time method's long records, issue 13).
-
-    - ``aw_seat``, ``aw_seat_wk``: the mean of the blocks' periodograms weighted by their
-      lengths (Welch's method with a rectangular window and no overlap), each block's mean
-      square by :func:`band_mean_square` (Parseval, eq. 15), over the whole block or the
-      samples from its start that :meth:`add` is given;
-    - ``seat_rms``: the running sum of squares;
-    - ``vdv``, ``crest_factor``: from the Wk-weighted history, each block weighted by FFT
-      together with :data:`WK_MEMORY` of record before it and :data:`WK_LOOKAHEAD` after it,
-      of which the block's part is kept (overlap-save). Before the record the filter rests
-      on its first sample (held constant, to which Wk's gain is 0), so that no step enters
-      at the start; the whole record's FFT instead joins its end to its start, and the jump
-      there puts a spurious peak in its first samples.
-
-    Parameters
-    ----------
-    systems : int
-        Rows of every block.
-    sample_rate : float
-        [Hz]
-    """
-
-    def __init__(self, systems, sample_rate):
-        self.sample_rate = sample_rate
-        self.memory = int(np.ceil(WK_MEMORY * sample_rate))
-        self.lookahead = int(np.ceil(WK_LOOKAHEAD * sample_rate))
-        self.pending = None  # memory, then samples not yet weighted; set by the first block
-        self.count = 0
-        self.periodogram_count = 0  # the samples of the periodograms
-        self.paper_sum = np.zeros(systems)
-        self.wk_sum = np.zeros(systems)
-        self.square_sum = np.zeros(systems)
-        self.weighted_square_sum = np.zeros(systems)
-        self.weighted_fourth_sum = np.zeros(systems)
-        self.weighted_peak = np.zeros(systems)
-
-    def add(self, block, periodogram=None):
-        """Account for the next block of the record, (systems, n) [m/s^2]; its periodograms
-        (``aw_seat``, ``aw_seat_wk``) over its first ``periodogram`` samples (default all:
-        the time solver passes :func:`fast_length_below`, so that no periodogram's FFT has
-        a large prime factor, which costs pocketfft up to 9 times as much)."""
-        n = block.shape[1]
-        rate = self.sample_rate
-        self.count += n
-        used = n if periodogram is None else periodogram
-        self.periodogram_count += used
-        head = block[:, :used]
-        spectrum = np.fft.rfft(head, axis=-1)  # one FFT for both periodogram sums
-        self.paper_sum += used * band_mean_square(head, rate, paper_weighting, spectrum)
-        self.wk_sum += used * band_mean_square(head, rate, wk_weighting, spectrum)
-        self.square_sum += np.sum(block**2, axis=1)
-        if self.pending is None:  # the filter at rest on the first sample
-            self.pending = np.repeat(block[:, :1], self.memory, axis=1)
-        self.pending = np.concatenate((self.pending, block), axis=1)
-        ready = self.pending.shape[1] - self.memory - self.lookahead
-        if ready > 0:
-            self._weigh(ready)
-
-    def _weigh(self, ready):
-        """Weight the next ``ready`` samples of ``pending`` and keep what later ones need.
-
-        The FFT runs over ``pending`` extended by its last value to a length of factors 2, 3
-        and 5 (:func:`fast_length`; a length with a large prime factor costs pocketfft up to
-        three times as much): the extension lies beyond the lookahead, as the record's
-        continuation would, and what it changes in the kept samples is the weighting's tail
-        the lookahead already bounds."""
-        samples = self.pending.shape[1]
-        extended = np.pad(self.pending, ((0, 0), (0, fast_length(samples) - samples)),
-                          mode="edge")
-        weighted = weighted_history(extended, self.sample_rate, "wk")
-        kept = weighted[:, self.memory:self.memory + ready]
-        square = kept * kept
-        self.weighted_square_sum += np.sum(square, axis=1)
-        # a^4 as (a^2)^2: within 2 ulp of pow's, at a tenth of its cost (pow was a third of
-        # a streamed record's responses)
-        self.weighted_fourth_sum += np.sum(square * square, axis=1)
-        self.weighted_peak = np.maximum(self.weighted_peak, np.max(np.abs(kept), axis=1))
-        self.pending = self.pending[:, ready:]
-
-    def finish(self):
-        """The responses of the whole record, as :func:`seat_statistics` returns them."""
-        ready = self.pending.shape[1] - self.memory
-        if ready > 0:
-            self._weigh(ready)
-        count = self.count
-        with np.errstate(invalid="ignore"):  # no motion: peak / RMS is 0 / 0, NaN
-            crest = self.weighted_peak / np.sqrt(self.weighted_square_sum / count)
-        return {
-            "aw_seat": np.sqrt(self.paper_sum / self.periodogram_count),
-            "aw_seat_wk": np.sqrt(self.wk_sum / self.periodogram_count),
-            "seat_rms": np.sqrt(self.square_sum / count),
-            "vdv": (self.weighted_fourth_sum / self.sample_rate) ** 0.25,  # clause 6.3.2
-            "crest_factor": crest,  # clause 6.2.1
-        }

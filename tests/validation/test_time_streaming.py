@@ -12,10 +12,10 @@ import tracemalloc
 import numpy as np
 import pytest
 
-from ridecli import comfort
+from ridecli import comfort, seat_stream
 from ridecli.responses import road_profiles
 from ridecli.road import OrnsteinUhlenbeckRoad, RoadSpectrum
-from ridecli.solvers import frequency
+from ridecli.solvers import blocks, frequency
 from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
 from tests.validation.test_kernel_lanes import _designs
@@ -32,7 +32,7 @@ def _simulate(vehicles, settings, road, damping="nonlinear", **options):
 
 
 class _Blocks:
-    """Stands in for comfort.SeatStream: keeps the blocks the solver hands over."""
+    """Stands in for seat_stream.SeatStream: keeps the blocks the solver hands over."""
 
     lengths = []  # of the blocks of every instance
 
@@ -56,8 +56,8 @@ def test_blocks_give_the_bits_of_one_call(truck, monkeypatch):
     settings = time_solver.TimeSettings(3.0, 1.0, 1e-3)  # 2000 recorded samples
     designs = _designs(truck, 9)
     _, whole = _simulate(designs, settings, rough, records=True)
-    monkeypatch.setattr(time_solver, "BLOCK", 700)
-    monkeypatch.setattr(time_solver, "BLOCK_OVERLAPS", 0)  # blocks shorter than the overlap
+    monkeypatch.setattr(blocks, "BLOCK", 700)
+    monkeypatch.setattr(blocks, "BLOCK_OVERLAPS", 0)  # blocks shorter than the overlap
     monkeypatch.setattr(time_solver, "SeatStream", _Blocks)
     _, blocked = _simulate(designs, settings, rough)
     assert "acceleration" not in blocked
@@ -95,7 +95,7 @@ def _weighted_at_rest(record):
 
 def _stream(record, blocks):
     """SeatStream's responses of ``record`` given in ``blocks`` nearly equal blocks."""
-    stream = comfort.SeatStream(record.shape[0], RATE)
+    stream = seat_stream.SeatStream(record.shape[0], RATE)
     for block in np.array_split(record, blocks, axis=1):
         stream.add(block)
     return stream.finish()
