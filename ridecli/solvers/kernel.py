@@ -26,6 +26,7 @@ replaces every file).
 
 from __future__ import annotations
 
+import threading
 from concurrent.futures import ThreadPoolExecutor
 
 import numba
@@ -317,6 +318,10 @@ except RuntimeError:  # numba found no writable cache directory, not even the us
 
 _state = {"loaded": False}
 
+#: Held while :func:`load` runs: a second thread waits for the first's load instead of
+#: compiling the signature again after the first refused every further compile.
+_loading = threading.Lock()
+
 #: Number of leading arguments of :data:`SIGNATURE` that are inputs; the outputs follow.
 INPUTS = 27
 
@@ -365,9 +370,11 @@ def load(announce):
     -------
     bool
         Whether it compiled in this call (False: loaded from the cache, or already loaded).
+        Safe from several threads at once: the others wait for the first.
     """
-    if _state["loaded"]:
-        return False
-    compiled = compile_both(_grouped, _alone, KERNEL_SIGNATURE, announce, apart=CACHED)
-    _state["loaded"] = True
-    return compiled
+    with _loading:
+        if _state["loaded"]:
+            return False
+        compiled = compile_both(_grouped, _alone, KERNEL_SIGNATURE, announce, apart=CACHED)
+        _state["loaded"] = True
+        return compiled

@@ -89,3 +89,30 @@ def test_the_announcement_names_the_time_of_the_way_it_compiles(monkeypatch):
     assert said[0].endswith(f": ~{time_solver.COMPILE_SECONDS[True]} s")
     assert said[1].endswith(f": ~{time_solver.COMPILE_SECONDS[False]} s")
     assert time_solver.COMPILE_SECONDS[True] < time_solver.COMPILE_SECONDS[False]
+
+
+def test_threads_loading_the_kernel_at_once_compile_it_once(monkeypatch):
+    """Two threads in ``kernel.load`` at once: the second waits for the first's load instead
+    of compiling again (which raised "compilation disabled" once the first had refused any
+    further compile: a simulation on one thread while another warmed the kernel up)."""
+    import threading
+    import time
+
+    from ridecli.solvers import kernel
+
+    calls = []
+
+    def compile_both(*arguments, **options):
+        calls.append(threading.get_ident())
+        time.sleep(0.05)  # still loading when the other thread asks (it starts at once)
+        return True
+
+    monkeypatch.setattr(kernel, "_state", {"loaded": False})
+    monkeypatch.setattr(kernel, "compile_both", compile_both)
+    threads = [threading.Thread(target=kernel.load, args=(lambda together: None,))
+               for _ in range(2)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    assert len(calls) == 1 and kernel._state["loaded"]
