@@ -8,6 +8,8 @@ duration is :mod:`ridecli.bench_memory`'s.
   accumulated during the simulation, a shorter one after it: only the two together compare
   across durations), fitted as ``offset + slope T``; linear when every point is within
   :data:`LINEAR_WITHIN` of the fit;
+- long drives: the same over 120, 240 and 480 s, every record streamed, fitted alike (stated
+  beside the duration figure, whose verdict it does not change);
 - designs: 1, 8, 20, 40 and 80 designs of 30 s, fitted as ``overhead + per_design N`` over
   the batches of whole vectors (8 systems and more: the kernel pads a group to a multiple of
   8, and one system alone runs as scalar code, whose cost is stated beside the fit); the
@@ -29,6 +31,12 @@ LINEAR_WITHIN = 0.10
 
 #: Simulated durations of the duration figure [s].
 DURATIONS = (15.0, 30.0, 60.0, 120.0)
+
+#: Simulated durations of the long drives' figure [s]: each record longer than the kernel's
+#: block of 2^16 samples, so all of them streamed (seat statistics accumulated block by block),
+#: the regime of long drives; timed in fewer rounds, each round costing ~15 s of CPU.
+LONG_DURATIONS = (120.0, 240.0, 480.0)
+LONG_REPEATS = 3
 
 #: Batch sizes of the designs figure; the smallest batch of whole vectors fitted.
 COUNTS = (1, 8, 20, 40, 80)
@@ -90,6 +98,16 @@ def _measure(vehicle, road, dx, repeats):
           + f"; fit {by_duration.slope * 1e3:.2f} ms per simulated second, "
           f"{by_duration.offset * 1e3:+.1f} ms per call (worst deviation {by_duration.worst:.1%})")
 
+    cost = interleaved_cpu_times([BatchCase(vehicle, 40, road, dx, duration).evaluate
+                                  for duration in LONG_DURATIONS], min(repeats, LONG_REPEATS))
+    by_long_duration = linear_fit(LONG_DURATIONS, cost)
+    print("  against simulated duration, long drives (every record streamed): "
+          + ", ".join(f"{d:g} s: {c * 1e3:.0f} ms"
+                      for d, c in zip(LONG_DURATIONS, cost, strict=True))
+          + f"; fit {by_long_duration.slope * 1e3:.2f} ms per simulated second, "
+          f"{by_long_duration.offset * 1e3:+.1f} ms per call (worst deviation "
+          f"{by_long_duration.worst:.1%})")
+
     cost = interleaved_cpu_times([BatchCase(vehicle, count, road, dx, 30.0).run
                                   for count in COUNTS], repeats)
     vectors = np.asarray(COUNTS) >= VECTOR
@@ -112,5 +130,6 @@ def _measure(vehicle, road, dx, repeats):
              for (label, case), cost in zip(cases.items(), seconds, strict=True)}
     print("  against model size (40 designs, 30 s): " + ", ".join(
         f"{label} {rate / 1e6:.2f} M" for label, rate in rates.items()) + " system-steps/s")
-    return {"by_duration": by_duration, "by_designs": by_designs, "one_design_alone": alone,
+    return {"by_duration": by_duration, "by_long_duration": by_long_duration,
+            "by_designs": by_designs, "one_design_alone": alone,
             "per_call": call, "by_model": rates}

@@ -74,9 +74,12 @@ def _share(key):
 
 
 def _duration(f):
-    fit = f["by_duration"]
+    fit, long = f["by_duration"], f.get("by_long_duration")
+    streamed = ("" if long is None else
+                f"; long drives, streamed, 120-480 s: {long.slope * 1e3:.2f} ms per s, worst "
+                f"{long.worst:.1%} off")
     return (f"{fit.slope * 1e3:.2f} ms per simulated s, {fit.offset * 1e3:+.1f} ms per call "
-            f"(worst {fit.worst:.1%} off)", fit.linear)
+            f"(worst {fit.worst:.1%} off){streamed}", fit.linear)
 
 
 def _designs(f):

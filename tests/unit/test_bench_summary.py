@@ -37,6 +37,7 @@ def figures():
             "statlin_batch_direct": 2.0e-3, "statlin_error": 1.1e-6, "reproduce": 10.0,
             "optimise": 6.0, "suite": 50.0, "suite_passed": False,
             "by_duration": LinearFit(0.0074, 0.00776, 0.045),
+            "by_long_duration": LinearFit(0.02, 0.0085, 0.03),
             "by_designs": LinearFit(0.0258, 0.00515, 0.2),
             "one_design_alone": 0.024, "per_call": 0.0024,
             "by_model": {"quarter car (2 DOF)": 16.8e6, "truck (7 DOF)": 5.2e6},
@@ -69,6 +70,9 @@ def test_every_verdict_of_a_synthetic_run():
     assert rows["test suite (--suite)"].now == "50.0 s = 0.83 B, FAILED"
     assert rows["one 60 s nonlinear run"].now == "50.0 ms, 1200x"
     assert rows["ride reproduce, warm"].issue == "38-58 s, 0.44 B"
+    assert rows["cost against duration, 40 designs with responses, one core"].now == (
+        "7.76 ms per simulated s, +7.4 ms per call (worst 4.5% off); long drives, streamed, "
+        "120-480 s: 8.50 ms per s, worst 3.0% off")
     assert rows["peak memory, one design, no histories"].now == (
         "60 s 8 MB, 600 s 25 MB, 3600 s 361 MB; 112.0 kB per simulated s (apart: drawing the "
         "whole road 1/20/140 MB, then simulating over it streamed 3/0/18 MB)")
