@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ridecli.allocator import keep_freed_memory
 from ridecli.dampers import PowerLawDamper, PowerLaws
 from ridecli.errors import SimulationError
 from ridecli.solvers import frequency, low_rank
@@ -159,6 +160,7 @@ def solve(batch, road, settings=StatlinSettings(), nodes=None, start_modes=None,
         ``c_eq`` (B, m) [N s/m], ``mean_force`` (B, m) [N], ``sigma_v`` (B, m) [m/s],
         ``mean_deflection`` (B, L) [m], ``iterations`` (the most any system needed).
     """
+    keep_freed_memory()  # each step's megabyte arrays reused, not mapped afresh (allocator)
     links = list(batch.nonlinear)
     # initial guess: the coefficients at a typical suspension velocity of 0.1 m/s RMS
     start = starting_point(batch) if start is None else start
