@@ -117,9 +117,13 @@ class DaskExecutor:
         logging.getLogger("distributed").setLevel(logging.CRITICAL)
         try:
             if scheduler is None:
+                # no dashboard; the scheduler's HTTP routes (which it serves even so) on a
+                # free port: on its default, 8787, a second cluster on this host (another
+                # run's, or its dashboard) made distributed warn on stderr
                 self.cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1,
                                             threads_per_worker=1, processes=True,
                                             host="127.0.0.1", dashboard_address=None,
+                                            scheduler_kwargs={"dashboard_address": ":0"},
                                             silence_logs=logging.CRITICAL)
                 address = self.cluster.scheduler_address
             else:

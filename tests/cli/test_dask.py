@@ -222,6 +222,23 @@ def test_readme_cluster_examples_run_on_a_scheduler(cluster, tmp_path):
 
 
 @pytest.mark.slow
+def test_a_local_cluster_beside_another_on_this_host_writes_nothing_to_stderr():
+    """Port 8787 held (another cluster's scheduler or dashboard, as a test beside this one may
+    start): the run's stderr stays empty; distributed's scheduler served its HTTP routes on
+    8787 even without a dashboard and warned "Port 8787 is already in use" there."""
+    from conftest import ride_process
+
+    with socket.socket() as holder:
+        with contextlib.suppress(OSError):  # held by another process already: the same case
+            holder.bind(("127.0.0.1", 8787))
+            holder.listen()
+        run = ride_process("-q", "pareto", *map(str, PARETO), "--executor", "dask", "--workers",
+                           "1", "--json")
+    assert run.returncode == 0, run.stderr
+    assert run.stderr == ""
+
+
+@pytest.mark.slow
 def test_ctrl_c_on_a_local_cluster_exits_130_in_one_line(tmp_path):
     """Ctrl-C mid-run stops the local cluster and says how to continue, nothing else."""
     from conftest import interrupt_when
