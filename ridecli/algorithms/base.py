@@ -198,6 +198,7 @@ class Evaluator:
         self.best = None  # (x, objective, violation)
         self.best_feasible = np.nan
         self._started = time.perf_counter()
+        self._prefetched = {}  # bytes of a design -> its objective and constraints
 
     def verify_replay(self):
         """Re-evaluate the checkpoint's last batch and the batch of its Deb-best design, and
@@ -237,6 +238,43 @@ class Evaluator:
         """Evaluations left in the budget."""
         return self.budget - self.nfev
 
+    def prefetch(self, designs):
+        """Evaluate, in one batch, designs the algorithm is about to ask for one at a time
+        (k, n_var), without counting them: a later call with a design equal to the bit is
+        served from them, and counted and journaled then as any other. Those of an earlier
+        prefetch that were not asked for are dropped. Nothing is evaluated while the replay
+        serves the calls, nor beyond the budget.
+
+        Since a design's values do not depend on the batch it is evaluated in, a served
+        design gets the values a call of its own would give (tests/unit/test_direct_points.py).
+        """
+        self._prefetched = {}
+        designs = np.array(designs, dtype=float, ndmin=2)[: self.remaining]
+        if len(self.journal.designs) < len(self.replay.designs) or len(designs) == 0:
+            return
+        objectives, constraints = self._evaluate(designs)
+        for design, objective, limits in zip(designs, objectives, constraints, strict=True):
+            self._prefetched[design.tobytes()] = (objective, limits)
+
+    def _evaluate(self, designs):
+        """Objectives (k,) and constraints (k, m) of ``designs`` by the executor; its wall
+        time goes to the journal."""
+        start = time.perf_counter()
+        objectives, constraints = self.executor.evaluate(self.problem, designs)
+        objectives = np.asarray(objectives, dtype=float).reshape(len(designs))
+        constraints = np.asarray(constraints, dtype=float).reshape(len(designs), -1)
+        self.journal.seconds += time.perf_counter() - start
+        return objectives, constraints
+
+    def _served(self, designs):
+        """Objectives and constraints of ``designs`` if every one was prefetched, else None."""
+        keys = [design.tobytes() for design in designs]
+        if not self._prefetched or not all(key in self._prefetched for key in keys):
+            return None
+        found = [self._prefetched.pop(key) for key in keys]
+        return (np.array([objective for objective, _ in found]),
+                np.array([limits for _, limits in found]).reshape(len(designs), -1))
+
     def __call__(self, designs):
         """Evaluate a batch (k, n_var); returns objectives (k,) and violations (k,)."""
         designs = np.array(designs, dtype=float, ndmin=2)  # a copy: callers update theirs
@@ -251,12 +289,10 @@ class Evaluator:
                     "written by another version, config or seed")
             objectives = self.replay.objectives[index]
             constraints = self.replay.constraints[index]
+        elif (served := self._served(designs)) is not None:
+            objectives, constraints = served
         else:
-            start = time.perf_counter()
-            objectives, constraints = self.executor.evaluate(self.problem, designs)
-            objectives = np.asarray(objectives, dtype=float).reshape(len(designs))
-            constraints = np.asarray(constraints, dtype=float).reshape(len(designs), -1)
-            self.journal.seconds += time.perf_counter() - start
+            objectives, constraints = self._evaluate(designs)
         self.journal.designs.append(designs)
         self.journal.objectives.append(objectives)
         self.journal.constraints.append(constraints)

@@ -6,6 +6,12 @@ The evaluator still keeps the best design by Deb's rules, so the reported design
 feasible one seen, not the best penalised one. Every function call counts against the budget;
 the run stops when the budget is spent (DIRECT's own volume and length tolerances are set
 below any reachable value so that they do not end it earlier).
+
+scipy asks for one design per call, but the designs of a rectangle are fixed when it asks for
+the first: :class:`~ridecli.algorithms.direct_points.DirectPoints` predicts them, and the
+evaluator evaluates them in one batch (:meth:`~ridecli.algorithms.base.Evaluator.prefetch`),
+which costs less per design. The calls, their count and their values are those of the
+unbatched run, to the bit.
 """
 
 from __future__ import annotations
@@ -40,11 +46,20 @@ class Direct:
     def run(self, evaluator, rng):
         """Run DIRECT until the budget is spent; returns the stop message."""
 
-        def penalised(x):
-            objective, violation = evaluator(x[None, :])
-            return float(objective[0] + self.penalty * violation[0])
-
         from scipy import optimize  # here: the config imports this module for its defaults
+
+        from ridecli.algorithms.direct_points import DirectPoints
+
+        points = DirectPoints(evaluator.lower, evaluator.upper)
+
+        def penalised(x):
+            rectangle = points.request(x)
+            if rectangle is not None:
+                evaluator.prefetch(rectangle)
+            objective, violation = evaluator(x[None, :])
+            value = float(objective[0] + self.penalty * violation[0])
+            points.record(value)
+            return value
 
         outcome = optimize.direct(
             penalised, list(zip(evaluator.lower, evaluator.upper, strict=True)),
