@@ -18,21 +18,9 @@ predicting for the rest of the run.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 import numpy as np
-
-#: DIRECT's deepest level of division (scipy's ``maxdeep``): more thirds are never needed.
-MAXIMUM_DEPTH = 600
-
-
-def _thirds():
-    """``1/3^k`` as DIRECT computes them (``DIRInit``: the power of three by repeated
-    multiplication, then its reciprocal)."""
-    thirds = [1.0]
-    power = 3.0
-    for _ in range(MAXIMUM_DEPTH):
-        thirds.append(1.0 / power)
-        power = power * 3.0
-    return thirds
 
 
 class DirectPoints:
@@ -56,14 +44,23 @@ class DirectPoints:
         # DIRpreprc's scaling: x = (u + lower/(upper - lower)) * (upper - lower) (DIRinfcn)
         self._scale = upper - lower
         self._shift = lower / self._scale
-        self._thirds = _thirds()
+        self._thirds = [1.0]  # 1/3^k, k = 0, 1, ... as far as needed (see _third)
+        self._power = 3.0  # 3^len(self._thirds)
         self._centres = []  # unit coordinates of each rectangle's centre
         self._lengths = []  # each rectangle's side levels (side 1/3^level)
         self._first = {}  # bytes of a rectangle's next first request -> the rectangle
-        self._pending = None  # (rectangle, dimensions, designs, values) being sampled
+        self._pending = None  # the _Sampling of the rectangle being sampled
         self._started = False
         self.predicted = 0
         self.lost = False
+
+    def _third(self, level):
+        """``1/3^level`` as DIRECT computes it (``DIRInit``: the power of three by repeated
+        multiplication, then its reciprocal)."""
+        while len(self._thirds) <= level:
+            self._thirds.append(1.0 / self._power)
+            self._power = self._power * 3.0
+        return self._thirds[level]
 
     def _design(self, unit):
         return (unit + self._shift) * self._scale
@@ -73,7 +70,7 @@ class DirectPoints:
         lengths = self._lengths[rectangle]
         level = int(lengths.min())
         unit = self._centres[rectangle].copy()
-        unit[int(np.argmin(lengths))] += self._thirds[level + 1]
+        unit[int(np.argmin(lengths))] += self._third(level + 1)
         self._first[self._design(unit).tobytes()] = rectangle
 
     def request(self, design):
@@ -109,7 +106,7 @@ class DirectPoints:
         lengths = self._lengths[rectangle]
         level = int(lengths.min())
         dimensions = np.flatnonzero(lengths == level)  # DIRGet_I: the longest sides
-        delta = self._thirds[level + 1]  # DIRSamplepoints' delta, thirds(level + 1)
+        delta = self._third(level + 1)  # DIRSamplepoints' delta, thirds(level + 1)
         centre = self._centres[rectangle]
         units = []
         for dimension in dimensions:  # DIRSamplepoints: c + delta, then c - delta
@@ -171,13 +168,14 @@ def _insert(order, dimension, index, smallest):
     order.append(entry)
 
 
+@dataclass
 class _Sampling:
-    """A rectangle being sampled: its index (None: DIRECT's first point), the dimensions it
-    is cut along, the designs in request order, their values so far, their unit points."""
+    """A rectangle being sampled: its index (None: DIRECT's first point, the centre), the
+    dimensions it is cut along, its designs in request order, their values so far and its
+    points in unit coordinates."""
 
-    def __init__(self, rectangle, dimensions, designs, values, units=()):
-        self.rectangle = rectangle
-        self.dimensions = dimensions
-        self.designs = designs
-        self.values = values
-        self.units = list(units)
+    rectangle: int | None
+    dimensions: np.ndarray | None
+    designs: list
+    values: list
+    units: list = field(default_factory=list)

@@ -164,7 +164,17 @@ def test_direct_on_the_suspension_problem_is_the_plain_run_to_the_bit():
 
     budget = 60
     problem = api.suspension_problem().problem
+    batches = []
+
+    class Counted:
+        lower, upper = problem.lower, problem.upper
+
+        def evaluate(self, designs):
+            batches.append(len(designs))
+            return problem.evaluate(designs)
+
     plain = _run(_plain_direct, problem, budget)
-    batched = _run(lambda evaluator: Direct().run(evaluator, None), problem, budget)
+    batched = _run(lambda evaluator: Direct().run(evaluator, None), Counted(), budget)
     assert _same_journal(plain, batched)
     assert batched.nfev == plain.nfev == budget and batched.nit == plain.nit
+    assert sum(batches) == budget and len(batches) < budget // 2  # batched, none wasted
