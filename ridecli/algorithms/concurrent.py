@@ -29,9 +29,10 @@ from ridecli.algorithms import executors
 from ridecli.algorithms.base import CheckpointError, Journal, minimize
 from ridecli.errors import RideError
 
-#: Cost of an evaluation of a one-design-per-call algorithm over one of a batch (measured:
-#: DIRECT's 2000 single calls take 4.7 s, a batched algorithm's 2000 evaluations 0.9 s).
-SINGLE_CALL_COST = 5.0
+#: Cost of an evaluation of a one-design-per-call algorithm over one of a batch (measured,
+#: with DIRECT's rectangles evaluated in one batch each, ridecli.algorithms.direct_points:
+#: DIRECT's 2000 evaluations 2.15 s of Table 3's wall time, a batched algorithm's 0.93-1.07 s).
+SINGLE_CALL_COST = 2.2
 
 #: How long the end of a spawned lane's progress messages is waited for [s]; they are only
 #: progress, and a lane that ended has sent them within milliseconds.

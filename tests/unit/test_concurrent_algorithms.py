@@ -30,9 +30,9 @@ def _jobs(setup, names=PAPER_ALGORITHMS):
 
 
 def test_lanes_take_the_longest_run_first(setup):
-    jobs = _jobs(setup)  # cs, direct, ga, pso; DIRECT costs 5 batched algorithms' budgets
+    jobs = _jobs(setup)  # cs, direct, ga, pso; DIRECT costs 2.2 batched algorithms' budgets
     assert concurrent.lanes(jobs, 1) == [[0, 1, 2, 3]]  # one lane: the order given
-    # by hand: DIRECT (5) to lane 0, then cs, ga, pso (1 each) to the less loaded lane 1
+    # by hand: DIRECT (2.2) to lane 0, then cs, ga, pso (1 each) to the less loaded lane 1
     assert concurrent.lanes(jobs, 2) == [[1], [0, 2, 3]]
     # three lanes: DIRECT, then cs to lane 1, ga to lane 2, pso to lane 1 (ties: lowest)
     assert concurrent.lanes(jobs, 3) == [[1], [0, 3], [2]]
