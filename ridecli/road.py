@@ -85,7 +85,7 @@ class OrnsteinUhlenbeckRoad:
         n = np.asarray(n, dtype=float)
         return s.gq_n0 * s.n0**2 / (n**2 + s.nq**2)
 
-    def generate(self, length, dx, rng, count=1):
+    def generate(self, length, dx, rng, count=1, recursion=None):
         """Exact discretisation of the OU process, started in its stationary distribution.
 
         ``q_{k+1} = rho q_k + sqrt(var (1 - rho^2)) xi_k`` with ``rho = exp(-2 pi nq dx)`` holds
@@ -100,6 +100,8 @@ class OrnsteinUhlenbeckRoad:
         rng : numpy.random.Generator
         count : int
             Number of independent profiles.
+        recursion : callable, optional
+            As :meth:`pieces`' (the same bits whichever computes them).
 
         Returns
         -------
@@ -110,7 +112,7 @@ class OrnsteinUhlenbeckRoad:
         profiles = np.empty((count, samples))
         for row in profiles:  # into the output piece by piece: no copy of the whole road
             first = 0
-            for piece in self.pieces(samples, dx, rng):
+            for piece in self.pieces(samples, dx, rng, recursion):
                 row[first:first + piece.size] = piece
                 first += piece.size
         return profiles

@@ -12,10 +12,11 @@ from ridecli.solvers import time as time_solver
 from ridecli.solvers.batch import build_batch
 
 
-def road_profiles(road, length, dx, seed, realisations):
+def road_profiles(road, length, dx, seed, realisations, recursion=None):
     """Independent road profiles, realisation ``r`` from child ``r`` of ``SeedSequence(seed)``.
 
-    A realisation does not depend on how many others are drawn.
+    A realisation does not depend on how many others are drawn. ``recursion``: an OU road's
+    (:meth:`ridecli.road.OrnsteinUhlenbeckRoad.pieces`; the same bits whichever computes them).
 
     Returns
     -------
@@ -29,11 +30,12 @@ def road_profiles(road, length, dx, seed, realisations):
         f"{dx:g} m x 8 bytes x {2 * realisations + 2} copies while drawn", "shorten the road "
         "(road.length, run.duration or the speeds), raise road.dx or draw fewer run.realisations")
     children = np.random.SeedSequence(seed).spawn(realisations)
+    options = {} if recursion is None else {"recursion": recursion}
     if realisations == 1:  # the drawn array itself: no copy
-        return road.generate(length, dx, np.random.default_rng(children[0]), 1)
+        return road.generate(length, dx, np.random.default_rng(children[0]), 1, **options)
     profiles = None
     for row, child in enumerate(children):
-        profile = road.generate(length, dx, np.random.default_rng(child), 1)[0]
+        profile = road.generate(length, dx, np.random.default_rng(child), 1, **options)[0]
         if profiles is None:
             profiles = np.empty((realisations, profile.size))
         profiles[row] = profile
@@ -53,8 +55,12 @@ def time_profiles(vehicles, road, settings, dx=0.01, length=None):
     """
     if isinstance(road, EventRoad):  # the leading contact starts ahead of the trailing one
         road = road.placed(vehicles[0])
+    recursion = None
+    if streamable(road):  # the compiled recursion: the time method loads numba anyway, and
+        # the Python one cost 0.2 s per million samples (ride optimise's time check: 0.8 M)
+        from ridecli.solvers.recursion import first_order_recursion as recursion
     return road_profiles(road, _profile_length(vehicles, settings, length), dx, settings.seed,
-                         settings.realisations)
+                         settings.realisations, recursion)
 
 
 def frozen_profiles(vehicles, road, settings, dx=0.01, length=None):

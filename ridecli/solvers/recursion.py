@@ -3,7 +3,8 @@ while the time method runs (:mod:`ridecli.road_stream`): the time method has num
 already, where scipy.signal's lfilter would cost its import (about 70 MB of resident memory
 and half a second) and the Python recursion 0.2 s per million samples.
 
-Imported only by :mod:`ridecli.road_stream` when a streamed profile is drawn.
+Imported by :mod:`ridecli.road_stream` when a streamed profile is drawn, and by
+:func:`ridecli.road_realisations.time_profiles` for the time method's whole profiles.
 """
 
 from __future__ import annotations
