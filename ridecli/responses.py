@@ -200,7 +200,7 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
         batch = build_batch(repeated, settings.speeds, settings.damping)
         batch.design = batch.design // realisations  # messages name the caller's design
         if profiles is None:
-            profiles = time_profiles(vehicles, road, settings, dx, length)
+            profiles = time_profiles(vehicles, road, settings, dx, length, compiled=True)
         road_of = np.tile(np.repeat(np.arange(realisations), speeds), designs)
         chunks, psd, failed, reasons, series = [], [], [], [], []
         for start in range(0, batch.size, chunk):

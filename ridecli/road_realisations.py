@@ -42,11 +42,19 @@ def road_profiles(road, length, dx, seed, realisations, recursion=None):
     return profiles
 
 
-def time_profiles(vehicles, road, settings, dx=0.01, length=None):
+def time_profiles(vehicles, road, settings, dx=0.01, length=None, compiled=False):
     """The road profiles a time-method evaluation of these designs drives over.
 
     Pass them to :func:`evaluate` (``profiles=``) to run other designs or damper models over the
     same roads (common random numbers): equal to what :func:`evaluate` draws itself.
+
+    Parameters
+    ----------
+    compiled : bool
+        Draw an OU road's recursion by numba's compiled function (the same bits), for callers
+        that run the time kernel and so load numba anyway: the Python recursion costs 0.2 s
+        per million samples (``ride optimise``'s time check draws 0.8 M); without it, numba's
+        import (0.4 s) is left to those that need it (``ride road``).
 
     Returns
     -------
@@ -56,8 +64,7 @@ def time_profiles(vehicles, road, settings, dx=0.01, length=None):
     if isinstance(road, EventRoad):  # the leading contact starts ahead of the trailing one
         road = road.placed(vehicles[0])
     recursion = None
-    if streamable(road):  # the compiled recursion: the time method loads numba anyway, and
-        # the Python one cost 0.2 s per million samples (ride optimise's time check: 0.8 M)
+    if compiled and streamable(road):
         from ridecli.solvers.recursion import first_order_recursion as recursion
     return road_profiles(road, _profile_length(vehicles, settings, length), dx, settings.seed,
                          settings.realisations, recursion)
@@ -78,7 +85,8 @@ def frozen_profiles(vehicles, road, settings, dx=0.01, length=None):
     if streamable(road) and time_solver.in_blocks(settings.time_settings):
         return ProfileStream(road, _profile_length(vehicles, settings, length), dx,
                              settings.seed, settings.realisations)
-    return time_profiles(vehicles, road, settings, dx, length)
+    return time_profiles(vehicles, road, settings, dx, length,
+                         compiled=settings.method == "time")
 
 
 def _profile_length(vehicles, settings, length):

@@ -94,6 +94,14 @@ def test_frf_without_out_loads_neither_the_kernel_nor_the_plots():
     assert not loaded & {*NEVER_ON_START, *SCIPY_EXTRAS}
 
 
+@pytest.mark.slow
+def test_road_export_loads_neither_the_kernel_nor_the_plots(tmp_path):
+    """``ride road`` draws the profile ride simulate drives over without numba: the compiled
+    recursion is only for callers that run the kernel (it cost ``ride road`` 0.4 s)."""
+    loaded = loaded_after(command("-q", "road", "--out", str(tmp_path / "road")))
+    assert not loaded & {*NEVER_ON_START, *SCIPY_EXTRAS}
+
+
 def test_first_order_recursion_is_lfilter_bit_for_bit(monkeypatch):
     rng = np.random.default_rng(4)
     for shape in [(1, 1), (1, 2), (3, 20_001)]:

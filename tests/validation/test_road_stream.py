@@ -235,18 +235,14 @@ def test_whole_profiles_are_converted_as_the_kernel_takes_them(truck, class_c_ro
 def test_the_time_methods_whole_profiles_have_the_python_recursions_bits(truck, class_c_road,
                                                                          small_pieces,
                                                                          monkeypatch, limit):
-    """time_profiles draws an OU road's whole profiles with the compiled recursion; they are
-    the profiles of the Python recursion (and of lfilter, which a profile above
-    PYTHON_RECURSION_LIMIT used: the limit lowered here) to the bit, over many pieces."""
+    """time_profiles(compiled=True) draws an OU road's whole profiles with the compiled
+    recursion; they are the profiles of the Python recursion (and of lfilter, which a profile
+    above PYTHON_RECURSION_LIMIT uses: the limit lowered here) to the bit, over many pieces."""
     from ridecli.road_realisations import time_profiles
 
     monkeypatch.setattr(road_module, "PYTHON_RECURSION_LIMIT", limit)
     settings = _settings(4.0)  # two realisations
-    compiled = time_profiles([truck], class_c_road, settings, DX)
-    pieces = road_module.OrnsteinUhlenbeckRoad.pieces
-    monkeypatch.setattr(road_module.OrnsteinUhlenbeckRoad, "pieces",
-                        lambda self, samples, dx, rng, recursion=None: pieces(self, samples,
-                                                                              dx, rng))
+    compiled = time_profiles([truck], class_c_road, settings, DX, compiled=True)
     plain = time_profiles([truck], class_c_road, settings, DX)
     assert compiled.shape == plain.shape and compiled.shape[1] > 5 * 1000  # many pieces
     assert np.array_equal(compiled, plain)
