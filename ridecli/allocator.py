@@ -10,6 +10,9 @@ fresh interpreter (0.50 against 0.36 ms per design, 2-3 % of that from other tri
 minor faults against 25,300), and no change of any result: the allocator decides where an
 array lives, never the arithmetic on it. A process whose thresholds had already adapted (the
 spawned lane of ``ride optimise --algo all``) faulted no more without these settings.
+
+Applied by the solvers that make those arrays, :func:`ridecli.solvers.statlin.solve` and
+:func:`ridecli.solvers.frequency.solve`, at their first call in a process.
 """
 
 from __future__ import annotations

@@ -19,7 +19,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ridecli import budget, stability
-from ridecli.allocator import keep_freed_memory
 from ridecli.errors import ConfigError, SimulationError
 from ridecli.events import EventRoad
 from ridecli.response_keys import (  # noqa: F401  (re-exported: imported from here)
@@ -249,7 +248,6 @@ def evaluate(vehicles, road, settings, dx=0.01, length=None, profiles=None, node
                 power.reshape(designs, realisations, speeds, -1), 1, 2)
         return Evaluation(settings.speeds, samples, info)
 
-    keep_freed_memory()  # megabyte arrays at every step: reused, not mapped afresh
     batch = build_batch(vehicles, settings.speeds, settings.damping, assemblies)
     info = {"realisations": 1}
     start = statlin.starting_point(batch)

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ridecli import budget
+from ridecli.allocator import keep_freed_memory
 from ridecli.comfort import PAPER_WEIGHTING_EDGES, WK_EDGES, paper_weighting, wk_weighting
 from ridecli.errors import SimulationError
 from ridecli.road import temporal_psd
@@ -217,6 +218,7 @@ def solve(batch, road, damping=None, grid=FrequencyGrid(), nodes=None, phase=del
     -------
     LinearSolution
     """
+    keep_freed_memory()  # the solution's megabyte arrays reused, not mapped afresh (allocator)
     stiffness, damping_matrix, road_stiffness, road_damping = batch.matrices(damping)
     frequency, weights = nodes if nodes is not None else batch_quadrature(batch, damping, grid)
     n, r, links = batch.mass.shape[1], batch.delays.shape[1], batch.geometry.shape[1]
