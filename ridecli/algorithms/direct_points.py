@@ -50,7 +50,6 @@ class DirectPoints:
         self._lengths = []  # each rectangle's side levels (side 1/3^level)
         self._first = {}  # bytes of a rectangle's next first request -> the rectangle
         self._pending = None  # the _Sampling of the rectangle being sampled
-        self._started = False
         self.predicted = 0
         self.lost = False
 
@@ -79,8 +78,7 @@ class DirectPoints:
         if self.lost:
             return None
         design = np.asarray(design, dtype=float)
-        if not self._started:
-            self._started = True
+        if not self._centres:  # the first request
             centre = np.full(design.size, 0.5)  # DIRInit's first point, the cube's centre
             self._centres.append(centre)
             self._lengths.append(np.zeros(design.size, dtype=np.int64))
