@@ -86,27 +86,28 @@ def run(vehicle, road, dx, repeats=5):
         return _measure(vehicle, road, dx, repeats)
 
 
+def _against_duration(vehicle, road, dx, durations, repeats, what):
+    """CPU time of 40 designs simulated with their responses over each of ``durations`` [s],
+    printed in a line that names the figure by ``what``; the :class:`LinearFit`."""
+    cost = interleaved_cpu_times([BatchCase(vehicle, 40, road, dx, duration).evaluate
+                                  for duration in durations], repeats)
+    fit = linear_fit(durations, cost)
+    print(f"  against simulated duration{what}: "
+          + ", ".join(f"{d:g} s: {c * 1e3:.0f} ms" for d, c in zip(durations, cost, strict=True))
+          + f"; fit {fit.slope * 1e3:.2f} ms per simulated second, "
+          f"{fit.offset * 1e3:+.1f} ms per call (worst deviation {fit.worst:.1%})")
+    return fit
+
+
 def _measure(vehicle, road, dx, repeats):
     BatchCase(vehicle, 1, road, dx, 0.02, 0.0).run()  # the kernel loaded
     print("cost against the work asked, one core (CPU time, numba on 1 thread), truck at "
           "60 km/h:")
-    cost = interleaved_cpu_times([BatchCase(vehicle, 40, road, dx, duration).evaluate
-                                  for duration in DURATIONS], repeats)
-    by_duration = linear_fit(DURATIONS, cost)
-    print("  against simulated duration (40 designs, simulation and responses): "
-          + ", ".join(f"{d:g} s: {c * 1e3:.0f} ms" for d, c in zip(DURATIONS, cost, strict=True))
-          + f"; fit {by_duration.slope * 1e3:.2f} ms per simulated second, "
-          f"{by_duration.offset * 1e3:+.1f} ms per call (worst deviation {by_duration.worst:.1%})")
-
-    cost = interleaved_cpu_times([BatchCase(vehicle, 40, road, dx, duration).evaluate
-                                  for duration in LONG_DURATIONS], min(repeats, LONG_REPEATS))
-    by_long_duration = linear_fit(LONG_DURATIONS, cost)
-    print("  against simulated duration, long drives (every record streamed): "
-          + ", ".join(f"{d:g} s: {c * 1e3:.0f} ms"
-                      for d, c in zip(LONG_DURATIONS, cost, strict=True))
-          + f"; fit {by_long_duration.slope * 1e3:.2f} ms per simulated second, "
-          f"{by_long_duration.offset * 1e3:+.1f} ms per call (worst deviation "
-          f"{by_long_duration.worst:.1%})")
+    by_duration = _against_duration(
+        vehicle, road, dx, DURATIONS, repeats, " (40 designs, simulation and responses)")
+    by_long_duration = _against_duration(
+        vehicle, road, dx, LONG_DURATIONS, min(repeats, LONG_REPEATS),
+        ", long drives (every record streamed)")
 
     cost = interleaved_cpu_times([BatchCase(vehicle, count, road, dx, 30.0).run
                                   for count in COUNTS], repeats)
