@@ -6,6 +6,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 import traceback
 from dataclasses import dataclass
@@ -26,6 +27,9 @@ SHORT = ["--set", "run.duration=8", "--set", "run.transient=2"]
 
 #: Whether this run leaves out the tests marked ``slow`` (a StashKey of the pytest config).
 LEAVES_OUT_SLOW = pytest.StashKey[bool]()
+
+#: The controller's thread loading or compiling the kernel (a StashKey of the pytest config).
+WARM_UP = pytest.StashKey[threading.Thread]()
 
 
 def _default_selection(config):
@@ -55,12 +59,59 @@ def pytest_configure(config):
     config.stash[LEAVES_OUT_SLOW] = (worker["ride_leaves_out_slow"] if worker is not None
                                      else _default_selection(config))
     if worker is None and not config.option.collectonly:
-        # Compile (or load) the kernel once, here, before any worker starts: otherwise every
-        # xdist worker of a clean checkout compiles it at the same time, and the one-line
-        # announcement lands in whichever test first simulates.
-        from ridecli.solvers import time as time_solver
+        distributed = (getattr(config.option, "dist", "no") != "no"  # pytest-xdist's test
+                       and bool(getattr(config.option, "tx", None)))
+        config.stash[WARM_UP] = _warm_up_kernel(with_workers=distributed)
 
+
+def pytest_unconfigure(config):
+    """Wait for the kernel's compile, if it still runs (a run of a few tests, or stopped by
+    ``-x``): the cache is then whole, and the second interpreter not left compiling."""
+    warm_up = config.stash.get(WARM_UP, None)
+    if warm_up is not None:
+        warm_up.join()
+
+
+def _warm_up_kernel(with_workers):
+    """Load the kernel, or compile it once, here in the controller: otherwise the one-line
+    announcement lands in whichever test first simulates.
+
+    With pytest-xdist workers (which run every test; this process runs none) a compile goes
+    on in a thread while they start, collect and run the tests that need no kernel (in a
+    clean checkout it took 13-20 s of wall time before any worker started, a core partly
+    idle); a worker that needs the kernel meanwhile waits for the compile's cache lock
+    (:func:`ridecli.solvers.compiling.cache_lock`) and then loads the cache. The workers are
+    started only once the compile holds that lock (its announcement) or the load is done.
+    Without workers the tests run in this process and the kernel is loaded before them.
+
+    Returns
+    -------
+    threading.Thread or None
+        The thread compiling or loading the kernel (None: loaded already).
+    """
+    from ridecli.solvers import time as time_solver
+
+    if not with_workers:
         time_solver.warmup()
+        return None
+    holding = threading.Event()  # the compile holds the lock, or the load is over
+    announce = time_solver.on_compile
+
+    def announced(message):
+        announce(message)
+        holding.set()
+
+    def warm_up():
+        try:
+            time_solver.warmup()
+        finally:
+            holding.set()
+
+    time_solver.on_compile = announced  # this process runs no test that reads it
+    thread = threading.Thread(target=warm_up, name="kernel warm-up", daemon=True)
+    thread.start()
+    holding.wait()
+    return thread
 
 
 @pytest.hookimpl(optionalhook=True)

@@ -6,16 +6,29 @@ process then loads it: on a 2-core host the wall time of the slower of the two i
 their sum. If that interpreter fails, or no cache directory is writable, or no core is idle
 for it (:func:`_spare_core`), this process compiles the second itself, with the same
 result.
+
+Processes that load the kernels at the same time (two ``ride`` commands started at once on a
+fresh install, the workers of a test run) take turns (:func:`cache_lock`): the first
+compiles, the others wait for it and then load what it wrote to the cache.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import subprocess
 import sys
 from pathlib import Path
 
 from numba.core import event
+
+try:
+    import fcntl
+except ImportError:  # no flock on this platform: each process compiles on its own
+    fcntl = None
+
+#: The lock file :func:`cache_lock` holds, in the kernels' cache directory.
+LOCK_NAME = "kernel.compile.lock"
 
 
 class _Announcer(event.Listener):
@@ -60,9 +73,38 @@ def _spare_core():
         return True
 
 
+@contextlib.contextmanager
+def cache_lock(directory):
+    """Hold an exclusive ``fcntl.flock`` on :data:`LOCK_NAME` in the cache ``directory`` for
+    the ``with`` block, waiting while another process holds it: that process is loading or
+    compiling the same cache, and once it is done this one loads what it wrote instead of
+    compiling it again.
+
+    Without a directory (``None``: no disk cache), a lock file that cannot be made there, or a
+    file system or platform without ``flock``, nothing is locked: each process then compiles
+    on its own, as it must without a shared cache.
+    """
+    descriptor = None
+    if directory is not None and fcntl is not None:
+        try:
+            descriptor = os.open(os.path.join(directory, LOCK_NAME), os.O_RDWR | os.O_CREAT,
+                                 0o644)
+            fcntl.flock(descriptor, fcntl.LOCK_EX)  # released when the descriptor closes
+        except OSError:  # not writable, or no lock support (e.g. some network file systems)
+            if descriptor is not None:
+                os.close(descriptor)
+            descriptor = None
+    try:
+        yield
+    finally:
+        if descriptor is not None:
+            os.close(descriptor)
+
+
 def compile_both(first, second, signature, announce, apart=True):
     """Load the dispatchers ``first`` and ``second`` for ``signature`` from numba's cache, or
-    compile them; then refuse any other signature.
+    compile them, holding the cache's :func:`cache_lock` (another process loading them waits,
+    then loads what this one compiled); then refuse any other signature.
 
     Parameters
     ----------
@@ -92,18 +134,19 @@ def compile_both(first, second, signature, announce, apart=True):
             others.append(_compile_apart(second))
 
     announcer = _Announcer(compiling)
-    try:
-        with event.install_listener("numba:compile", announcer):
-            first.compile(signature)
-            compiling_first[0] = False
-            for process in others:
-                process.wait()
-            second.compile(signature)  # from the cache the other interpreter filled
-    finally:
-        for process in others:  # interrupted: not left compiling
-            if process.poll() is None:
-                process.kill()
-                process.wait()
+    with cache_lock(getattr(first._cache, "_cache_path", None)):  # None: no disk cache
+        try:
+            with event.install_listener("numba:compile", announcer):
+                first.compile(signature)
+                compiling_first[0] = False
+                for process in others:
+                    process.wait()
+                second.compile(signature)  # from the cache the other interpreter filled
+        finally:
+            for process in others:  # interrupted: not left compiling
+                if process.poll() is None:
+                    process.kill()
+                    process.wait()
     for dispatcher in (first, second):
         dispatcher.disable_compile()  # any other argument types are a bug of the caller
     return announcer.done
