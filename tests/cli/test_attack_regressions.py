@@ -90,9 +90,11 @@ def test_resuming_a_reproduce_json_of_the_wrong_shape_is_one_line(case, tmp_path
 
 def test_a_damaged_reproduce_json_does_not_stop_a_new_run(tmp_path, monkeypatch):
     """A fresh run over a reproduce.json that is not a mapping replaces it (stages skipped
-    here: only the check of the earlier record is under test)."""
+    here: only the check of the earlier record is under test; in one lane, since a spawned
+    lane would run its stages for real, 4 s)."""
     folder = _write(tmp_path / "paper", pipeline.MANIFEST, [1, 2])
     monkeypatch.setattr(pipeline, "_stage", lambda *arguments: None)
+    monkeypatch.setattr(optimisation, "lanes", lambda *arguments: 1)
     record = pipeline.reproduce(pipeline.load(quick=True), folder, False)
     assert record["complete"]
     assert json.loads((folder / pipeline.MANIFEST).read_text())["complete"]
