@@ -89,6 +89,7 @@ def _warm_up_kernel(with_workers):
     threading.Thread or None
         The thread compiling or loading the kernel (None: loaded already).
     """
+    from ridecli.solvers import compiling
     from ridecli.solvers import time as time_solver
 
     if not with_workers:
@@ -108,6 +109,10 @@ def _warm_up_kernel(with_workers):
             holding.set()
 
     time_solver.on_compile = announced  # this process runs no test that reads it
+    # The two kernels compile at once in two processes whatever the load average: the
+    # workers wait for them (one after the other, a worker waiting for the second left a
+    # core idle: 20 s of compile at a load of 2.8, the workers blocked from 22 s to 39 s).
+    compiling._spare_core = lambda: True
     thread = threading.Thread(target=warm_up, name="kernel warm-up", daemon=True)
     thread.start()
     holding.wait()
