@@ -61,7 +61,8 @@ def pytest_configure(config):
     if worker is None and not config.option.collectonly:
         distributed = (getattr(config.option, "dist", "no") != "no"  # pytest-xdist's test
                        and bool(getattr(config.option, "tx", None)))
-        config.stash[WARM_UP] = _warm_up_kernel(with_workers=distributed)
+        config.stash[WARM_UP] = _warm_up_kernel(
+            beside_workers=distributed and config.stash[LEAVES_OUT_SLOW])
 
 
 def pytest_unconfigure(config):
@@ -72,17 +73,20 @@ def pytest_unconfigure(config):
         warm_up.join()
 
 
-def _warm_up_kernel(with_workers):
+def _warm_up_kernel(beside_workers):
     """Load the kernel, or compile it once, here in the controller: otherwise the one-line
     announcement lands in whichever test first simulates.
 
-    With pytest-xdist workers (which run every test; this process runs none) a compile goes
-    on in a thread while they start, collect and run the tests that need no kernel (in a
-    clean checkout it took 13-20 s of wall time before any worker started, a core partly
-    idle); a worker that needs the kernel meanwhile waits for the compile's cache lock
-    (:func:`ridecli.solvers.compiling.cache_lock`) and then loads the cache. The workers are
-    started only once the compile holds that lock (its announcement) or the load is done.
-    Without workers the tests run in this process and the kernel is loaded before them.
+    ``beside_workers`` (pytest-xdist's workers run every test, this process none; the
+    default selection): a compile goes on in a thread while the workers start, collect and
+    run the tests that need no kernel (in a clean checkout it took 13-20 s of wall time
+    before any worker started, a core partly idle). A worker that needs the kernel
+    meanwhile waits for the compile's cache lock
+    (:func:`ridecli.solvers.compiling.cache_lock`), then loads the cache. The workers start
+    once the compile holds that lock (its announcement) or the load is over. Otherwise the
+    kernel is loaded before any test: without workers the tests run in this process (some
+    replace the kernel's loading), and the slow tests hold deadlines (e.g. test_dask's 30 s
+    for a cluster whose workers load the kernel) that a compile would eat into.
 
     Returns
     -------
@@ -92,7 +96,7 @@ def _warm_up_kernel(with_workers):
     from ridecli.solvers import compiling
     from ridecli.solvers import time as time_solver
 
-    if not with_workers:
+    if not beside_workers:
         time_solver.warmup()
         return None
     holding = threading.Event()  # the compile holds the lock, or the load is over
@@ -110,8 +114,8 @@ def _warm_up_kernel(with_workers):
 
     time_solver.on_compile = announced  # this process runs no test that reads it
     # The two kernels compile at once in two processes whatever the load average: the
-    # workers wait for them (one after the other, a worker waiting for the second left a
-    # core idle: 20 s of compile at a load of 2.8, the workers blocked from 22 s to 39 s).
+    # workers that wait for the compile leave it their cores (one after the other, a core
+    # would be idle while every worker waits).
     compiling._spare_core = lambda: True
     thread = threading.Thread(target=warm_up, name="kernel warm-up", daemon=True)
     thread.start()

@@ -370,7 +370,9 @@ def load(announce):
     -------
     bool
         Whether it compiled in this call (False: loaded from the cache, or already loaded).
-        Safe from several threads at once: the others wait for the first.
+        Safe from several threads at once: the others wait for the first; and from several
+        processes at once: the others wait for the cache's lock, then load what the first
+        compiled (:func:`ridecli.solvers.compiling.cache_lock`).
     """
     with _loading:
         if _state["loaded"]:
