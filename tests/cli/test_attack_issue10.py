@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from conftest import ride
 
 import ridecli
 
@@ -85,8 +86,8 @@ def test_sweep_design_as_a_mapping():
 
 
 def test_reproduce_refuses_a_mismatched_optimise_config_before_any_stage(tmp_path):
-    done = _ride("reproduce", "--quick", "--vehicle", str(CONFIGS / "quarter-car.yaml"),
-                 "--out", str(tmp_path / "paper"))
+    done = ride("reproduce", "--quick", "--vehicle", CONFIGS / "quarter-car.yaml",
+                "--out", tmp_path / "paper")  # in this process: the CLI's check, no interpreter's
     assert done.returncode == 1
     assert "suspension.rear" in done.stderr
     assert "[1/5]" not in done.stderr
