@@ -43,9 +43,16 @@ SPEED_COUNT_LIMIT = 1000
 
 
 class Strict(BaseModel):
-    """Base model: unknown keys are errors."""
+    """Base model: unknown keys are errors.
 
-    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+    Each model's validator is built at its first validation (``defer_build``), not when this
+    package is imported: a command pays only for the sections it validates (``import
+    ridecli.config`` 0.349 s against 0.387 s, floor 0.284 s; ``ride simulate --method
+    frequency`` unchanged at 0.70 s: medians of 9 and 7 interleaved new interpreters,
+    /tmp/lead/cfgimp.py, 2026-12-17). Messages and values are the same.
+    """
+
+    model_config = ConfigDict(extra="forbid", populate_by_name=True, defer_build=True)
 
 
 class FieldsError(ValueError):
