@@ -48,8 +48,8 @@ class Strict(BaseModel):
     Each model's validator is built at its first validation (``defer_build``), not when this
     package is imported: a command pays only for the sections it validates (``import
     ridecli.config`` 0.349 s against 0.387 s, floor 0.284 s; ``ride simulate --method
-    frequency`` unchanged at 0.70 s: medians of 9 and 7 interleaved new interpreters,
-    /tmp/lead/cfgimp.py, 2026-12-17). Messages and values are the same.
+    frequency`` unchanged at 0.70 s: medians of 9 and 7 new interpreters, alternating with
+    the previous commit, 2026-12-17). Messages and values are the same.
     """
 
     model_config = ConfigDict(extra="forbid", populate_by_name=True, defer_build=True)
