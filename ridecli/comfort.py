@@ -225,9 +225,26 @@ def weighted_mean_square(power, weight):
     return np.sum(power * weight**2, axis=-1)
 
 
+#: Rows of a record whose statistics are computed together (:func:`seat_statistics`,
+#: :class:`ridecli.seat_stream.SeatStream`): their spectra, weighted histories and powers
+#: (about 2 MB for 2 rows of 86,400 samples) stay in the core's cache between the passes,
+#: where 40 rows at once stream every pass from memory. Each row's FFT and sums are its own,
+#: so the chunks give the bits of the whole array. 40 records of 55,000 samples cost 48.5 ms
+#: of CPU against 63.8 ms 8 rows at a time, a streamed one of 235,000 334 against 388 ms
+#: (medians of 11 interleaved rounds, one core, 2026-12-17; issue 13) [-].
+STATISTICS_ROWS = 2
+
+
+def row_chunks(rows, chunk=None):
+    """Slices of ``rows`` rows, :data:`STATISTICS_ROWS` (or ``chunk``) at a time."""
+    chunk = STATISTICS_ROWS if chunk is None else chunk
+    return [slice(first, first + chunk) for first in range(0, rows, chunk)]
+
+
 def seat_statistics(acceleration, sample_rate):
     """The time method's seat responses from whole records (each record's own periodogram and
-    its Wk-weighted history by FFT over the record).
+    its Wk-weighted history by FFT over the record), a few rows at a time
+    (:func:`row_chunks`).
 
     Parameters
     ----------
@@ -244,21 +261,24 @@ def seat_statistics(acceleration, sample_rate):
         (B,); the crest factor is NaN without motion (0 / 0).
     """
     n = acceleration.shape[-1]
-    spectrum = np.fft.rfft(acceleration, axis=-1)  # one FFT for the three statistics
     frequency = np.fft.rfftfreq(n, 1.0 / sample_rate)
     response = wk_response(frequency)  # once for the weighted history and aw_seat_wk
-    weighted = history_from_spectrum(spectrum, response, n)
-    power = one_sided_power(spectrum, n)  # once for both periodogram sums
-    square = weighted * weighted  # once for the crest factor's RMS and the VDV
-    with np.errstate(invalid="ignore"):  # no motion (a flat road): peak / RMS is 0 / 0, NaN
-        crest = crest_factor(weighted, square)
-    return {
-        "aw_seat": np.sqrt(weighted_mean_square(power, np.abs(paper_weighting(frequency)))),
-        "aw_seat_wk": np.sqrt(weighted_mean_square(power, np.abs(response))),
-        "seat_rms": np.sqrt(np.mean(acceleration**2, axis=1)),
-        "vdv": vibration_dose_value(weighted, sample_rate, square),
-        "crest_factor": crest,
-    }
+    paper, wk = np.abs(paper_weighting(frequency)), np.abs(response)
+    keys = ("aw_seat", "aw_seat_wk", "seat_rms", "vdv", "crest_factor")
+    out = {key: np.empty(acceleration.shape[0]) for key in keys}
+    for rows in row_chunks(acceleration.shape[0]):
+        record = acceleration[rows]
+        spectrum = np.fft.rfft(record, axis=-1)  # one FFT for the three statistics
+        weighted = history_from_spectrum(spectrum, response, n)
+        power = one_sided_power(spectrum, n)  # once for both periodogram sums
+        square = weighted * weighted  # once for the crest factor's RMS and the VDV
+        with np.errstate(invalid="ignore"):  # no motion (a flat road): peak / RMS is 0 / 0
+            out["crest_factor"][rows] = crest_factor(weighted, square)
+        out["aw_seat"][rows] = np.sqrt(weighted_mean_square(power, paper))
+        out["aw_seat_wk"][rows] = np.sqrt(weighted_mean_square(power, wk))
+        out["seat_rms"][rows] = np.sqrt(np.mean(record**2, axis=1))
+        out["vdv"][rows] = vibration_dose_value(weighted, sample_rate, square)
+    return out
 
 
 #: Record before a streamed block that its Wk weighting sees (the filter's memory) [s]: the

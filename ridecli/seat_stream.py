@@ -14,16 +14,10 @@ from ridecli.comfort import (
     one_sided_power,
     paper_weighting,
     peak_magnitude,
+    row_chunks,
     weighted_mean_square,
     wk_response,
-    wk_weighting,
 )
-
-#: Rows of a streamed block weighted together (:class:`SeatStream`): their spectra and
-#: weighted histories (about 700 kB a row at 1 kHz) stay in the core's cache between the
-#: steps; a 120 s run of 40 designs cost 912 ms of CPU against 964 ms weighted all at once
-#: (medians of 7 interleaved runs, one core, 2026-12-17) [-].
-STREAM_ROWS = 8
 
 
 class SeatStream:
@@ -41,6 +35,9 @@ class SeatStream:
       on its first sample (held constant, to which Wk's gain is 0), so that no step enters
       at the start; the whole record's FFT instead joins its end to its start, and the jump
       there puts a spurious peak in its first samples.
+
+    Each step runs over a few rows at a time (:func:`ridecli.comfort.row_chunks`), with the
+    weightings at each FFT length computed once.
 
     Parameters
     ----------
@@ -63,6 +60,18 @@ class SeatStream:
         self.weighted_square_sum = np.zeros(systems)
         self.weighted_fourth_sum = np.zeros(systems)
         self.weighted_peak = np.zeros(systems)
+        self.weights = {}  # FFT length: the weightings at its bins (paper, |Wk| or Wk)
+
+    def _weights(self, length, periodogram):
+        """The paper's and Wk's weighting magnitudes at the bins of a periodogram of
+        ``length`` samples, or Wk's complex response at those of a weighting's FFT."""
+        key = (length, periodogram)
+        if key not in self.weights:
+            frequency = np.fft.rfftfreq(length, 1.0 / self.sample_rate)
+            response = wk_response(frequency)
+            self.weights[key] = ((np.abs(paper_weighting(frequency)), np.abs(response))
+                                 if periodogram else response)
+        return self.weights[key]
 
     def add(self, block, periodogram=None):
         """Account for the next block of the record, (systems, n) [m/s^2]; its periodograms
@@ -70,15 +79,15 @@ class SeatStream:
         the time solver passes :func:`fast_length_below`, so that no periodogram's FFT has
         a large prime factor, which costs pocketfft up to 9 times as much)."""
         n = block.shape[1]
-        rate = self.sample_rate
         self.count += n
         used = n if periodogram is None else periodogram
         self.periodogram_count += used
-        power = one_sided_power(np.fft.rfft(block[:, :used], axis=-1), used)  # both sums'
-        frequency = np.fft.rfftfreq(used, 1.0 / rate)
-        self.paper_sum += used * weighted_mean_square(power, paper_weighting(frequency))
-        self.wk_sum += used * weighted_mean_square(power, wk_weighting(frequency))
-        self.square_sum += np.sum(block**2, axis=1)
+        paper, wk = self._weights(used, True)
+        for rows in row_chunks(block.shape[0]):
+            power = one_sided_power(np.fft.rfft(block[rows, :used], axis=-1), used)
+            self.paper_sum[rows] += used * weighted_mean_square(power, paper)
+            self.wk_sum[rows] += used * weighted_mean_square(power, wk)
+            self.square_sum[rows] += np.sum(block[rows] ** 2, axis=1)
         if self.pending is None:  # the filter at rest on the first sample
             self.pending = np.repeat(block[:, :1], self.memory, axis=1)
         ready = self.pending.shape[1] + n - self.memory - self.lookahead
@@ -95,29 +104,32 @@ class SeatStream:
         5 (:func:`fast_length`; a length with a large prime factor costs pocketfft up to
         three times as much): the extension lies beyond the lookahead, as the record's
         continuation would, and what it changes in the kept samples is the weighting's tail
-        the lookahead already bounds. They are written once, into the extended array (a
-        joined copy and a padded one cost a tenth of a streamed record's statistics)."""
+        the lookahead already bounds. Each chunk of rows is written once, into one extended
+        array that the chunks share (a joined copy and a padded one cost a tenth of a
+        streamed record's statistics)."""
         held = self.pending.shape[1]
         samples = held + (0 if block is None else block.shape[1])
-        extended = np.empty((self.pending.shape[0], fast_length(samples)))
-        extended[:, :held] = self.pending
-        if block is not None:
-            extended[:, held:samples] = block
-        extended[:, samples:] = extended[:, samples - 1:samples]  # the last value, held
-        length = extended.shape[1]
-        response = wk_response(np.fft.rfftfreq(length, 1.0 / self.sample_rate))
-        for first in range(0, extended.shape[0], STREAM_ROWS):  # each row's own values
-            rows = slice(first, first + STREAM_ROWS)
-            spectrum = np.fft.rfft(extended[rows], axis=-1)
-            weighted = history_from_spectrum(spectrum, response, length)
+        length = fast_length(samples)
+        response = self._weights(length, False)
+        systems = self.pending.shape[0]
+        chunks = row_chunks(systems)
+        buffer = np.empty((min(systems, chunks[0].stop), length))
+        following = np.empty((systems, samples - ready))
+        for rows in chunks:  # each row's own values
+            extended = buffer[:min(rows.stop, systems) - rows.start]
+            extended[:, :held] = self.pending[rows]
+            if block is not None:
+                extended[:, held:samples] = block[rows]
+            extended[:, samples:] = extended[:, samples - 1:samples]  # the last value, held
+            weighted = history_from_spectrum(np.fft.rfft(extended, axis=-1), response, length)
             kept = weighted[:, self.memory:self.memory + ready]
             square = kept * kept
             self.weighted_square_sum[rows] += np.sum(square, axis=1)
             self.weighted_fourth_sum[rows] += fourth_power_sum(kept, square)
             self.weighted_peak[rows] = np.maximum(self.weighted_peak[rows],
                                                   peak_magnitude(kept))
-        self.pending = extended[:, ready:samples]
-
+            following[rows] = extended[:, ready:samples]
+        self.pending = following
     def finish(self):
         """The responses of the whole record, as :func:`seat_statistics` returns them."""
         ready = self.pending.shape[1] - self.memory

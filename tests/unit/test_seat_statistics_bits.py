@@ -12,7 +12,7 @@ the periodogram once, and a^4 as (a^2)^2; everything but the VDV must be equal t
 import numpy as np
 import pytest
 
-from ridecli import seat_stream
+from ridecli import comfort, seat_stream
 from ridecli.comfort import (
     WK_LOOKAHEAD,
     WK_MEMORY,
@@ -69,7 +69,10 @@ def _records(samples):
                       np.zeros(samples)])
 
 
-def test_whole_record_statistics_are_their_plain_formulas():
+@pytest.mark.parametrize("rows", [comfort.STATISTICS_ROWS, 8])
+def test_whole_record_statistics_are_their_plain_formulas(rows, monkeypatch):
+    """Computed a few rows at a time (5 rows in chunks of 2, 2 and 1, or all at once)."""
+    monkeypatch.setattr(comfort, "STATISTICS_ROWS", rows)
     # even and odd lengths (the periodogram's fold), one with the factor 11 of 55 s at 1 kHz
     for samples in (4096, 9973, 55000):
         records = _records(samples)
@@ -125,12 +128,12 @@ def _plain_overlap_save(blocks):
     return square, fourth, peak
 
 
-@pytest.mark.parametrize("rows", [seat_stream.STREAM_ROWS, 2])
+@pytest.mark.parametrize("rows", [comfort.STATISTICS_ROWS, 8])
 def test_streamed_weighted_sums_are_a_plain_overlap_save(rows, monkeypatch):
     """VDV and crest factor of a record in three blocks (one shorter than the lookahead, so
     that it is only held) equal the plain overlap-save's to the bit, its 5 rows weighted
     together or in groups of 2, 2 and 1."""
-    monkeypatch.setattr(seat_stream, "STREAM_ROWS", rows)
+    monkeypatch.setattr(comfort, "STATISTICS_ROWS", rows)
     records = _records(40_000)
     edges = (0, 25_000, 27_000, 40_000)
     blocks = [np.ascontiguousarray(records[:, a:b]) for a, b in zip(edges, edges[1:], strict=False)]
