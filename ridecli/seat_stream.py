@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ridecli.comfort import (
@@ -18,6 +20,19 @@ from ridecli.comfort import (
     weighted_mean_square,
     wk_response,
 )
+
+
+@functools.lru_cache(maxsize=16)
+def _weights(length, sample_rate, periodogram):
+    """The paper's and Wk's weighting magnitudes at the bins of a periodogram of ``length``
+    samples, or Wk's complex response at those of a weighting's FFT: computed once per
+    length in a process (a streamed record's few lengths recur in every record; computed
+    afresh they cost 8 % of its statistics). Shared: never written to."""
+    frequency = np.fft.rfftfreq(length, 1.0 / sample_rate)
+    response = wk_response(frequency)
+    if periodogram:
+        return np.abs(paper_weighting(frequency)), np.abs(response)
+    return response
 
 
 class SeatStream:
@@ -37,7 +52,7 @@ class SeatStream:
       there puts a spurious peak in its first samples.
 
     Each step runs over a few rows at a time (:func:`ridecli.comfort.row_chunks`), with the
-    weightings at each FFT length computed once.
+    weightings at each FFT length computed once (:func:`_weights`).
 
     Parameters
     ----------
@@ -60,41 +75,59 @@ class SeatStream:
         self.weighted_square_sum = np.zeros(systems)
         self.weighted_fourth_sum = np.zeros(systems)
         self.weighted_peak = np.zeros(systems)
-        self.weights = {}  # FFT length: the weightings at its bins (paper, |Wk| or Wk)
-
-    def _weights(self, length, periodogram):
-        """The paper's and Wk's weighting magnitudes at the bins of a periodogram of
-        ``length`` samples, or Wk's complex response at those of a weighting's FFT."""
-        key = (length, periodogram)
-        if key not in self.weights:
-            frequency = np.fft.rfftfreq(length, 1.0 / self.sample_rate)
-            response = wk_response(frequency)
-            self.weights[key] = ((np.abs(paper_weighting(frequency)), np.abs(response))
-                                 if periodogram else response)
-        return self.weights[key]
 
     def add(self, block, periodogram=None):
         """Account for the next block of the record, (systems, n) [m/s^2]; its periodograms
         (``aw_seat``, ``aw_seat_wk``) over its first ``periodogram`` samples (default all:
         the time solver passes :func:`fast_length_below`, so that no periodogram's FFT has
-        a large prime factor, which costs pocketfft up to 9 times as much)."""
+        a large prime factor, which costs pocketfft up to 9 times as much).
+
+        When the periodograms' samples are longer than the weighting's overlap (memory and
+        lookahead), the middle of their Wk-weighted history comes from the periodograms'
+        FFT: it weights those samples as if they were periodic, and a sample at least
+        :data:`WK_MEMORY` after their start and :data:`WK_LOOKAHEAD` before their end sees
+        only them within those spans, the truncation every weighted sample has. The samples
+        around their start, with what was pending, are weighted by FFT over about
+        ``2 (memory + lookahead)`` samples (:meth:`_weigh`), those around their end with the
+        next block's start (or at :meth:`finish`): a block's weighting costs an inverse FFT
+        of its periodograms' length and a pair of FFTs of twice the overlap, where weighting
+        the block with its overlap cost a pair over 1.31 blocks (issue 13)."""
         n = block.shape[1]
         self.count += n
         used = n if periodogram is None else periodogram
         self.periodogram_count += used
-        paper, wk = self._weights(used, True)
+        if self.pending is None:  # the filter at rest on the first sample
+            self.pending = np.repeat(block[:, :1], self.memory, axis=1)
+        overlap = self.memory + self.lookahead
+        middle = used > overlap  # weighted from the periodograms' FFT
+        if middle:  # what is pending, then the block's first memory
+            self._weigh(self.pending.shape[1], block[:, :overlap])
+        paper, wk = _weights(used, self.sample_rate, True)
+        response = _weights(used, self.sample_rate, False) if middle else None
         for rows in row_chunks(block.shape[0]):
-            power = one_sided_power(np.fft.rfft(block[rows, :used], axis=-1), used)
+            spectrum = np.fft.rfft(block[rows, :used], axis=-1)
+            power = one_sided_power(spectrum, used)
             self.paper_sum[rows] += used * weighted_mean_square(power, paper)
             self.wk_sum[rows] += used * weighted_mean_square(power, wk)
             self.square_sum[rows] += np.sum(block[rows] ** 2, axis=1)
-        if self.pending is None:  # the filter at rest on the first sample
-            self.pending = np.repeat(block[:, :1], self.memory, axis=1)
-        ready = self.pending.shape[1] + n - self.memory - self.lookahead
+            if middle:
+                weighted = history_from_spectrum(spectrum, response, used)
+                self._accumulate(rows, weighted[:, self.memory:used - self.lookahead])
+        if middle:  # the end's memory and lookahead (and beyond the periodograms) pending
+            self.pending = block[:, used - overlap:].copy()
+            return
+        ready = self.pending.shape[1] + n - overlap
         if ready > 0:
             self._weigh(ready, block)
         else:
             self.pending = np.concatenate((self.pending, block), axis=1)
+
+    def _accumulate(self, rows, kept):
+        """Add weighted samples ``kept`` of ``rows`` to the VDV's and crest factor's sums."""
+        square = kept * kept
+        self.weighted_square_sum[rows] += np.sum(square, axis=1)
+        self.weighted_fourth_sum[rows] += fourth_power_sum(kept, square)
+        self.weighted_peak[rows] = np.maximum(self.weighted_peak[rows], peak_magnitude(kept))
 
     def _weigh(self, ready, block=None):
         """Weight the next ``ready`` samples of ``pending`` followed by ``block`` and keep what
@@ -110,7 +143,7 @@ class SeatStream:
         held = self.pending.shape[1]
         samples = held + (0 if block is None else block.shape[1])
         length = fast_length(samples)
-        response = self._weights(length, False)
+        response = _weights(length, self.sample_rate, False)
         systems = self.pending.shape[0]
         chunks = row_chunks(systems)
         buffer = np.empty((min(systems, chunks[0].stop), length))
@@ -122,14 +155,10 @@ class SeatStream:
                 extended[:, held:samples] = block[rows]
             extended[:, samples:] = extended[:, samples - 1:samples]  # the last value, held
             weighted = history_from_spectrum(np.fft.rfft(extended, axis=-1), response, length)
-            kept = weighted[:, self.memory:self.memory + ready]
-            square = kept * kept
-            self.weighted_square_sum[rows] += np.sum(square, axis=1)
-            self.weighted_fourth_sum[rows] += fourth_power_sum(kept, square)
-            self.weighted_peak[rows] = np.maximum(self.weighted_peak[rows],
-                                                  peak_magnitude(kept))
+            self._accumulate(rows, weighted[:, self.memory:self.memory + ready])
             following[rows] = extended[:, ready:samples]
         self.pending = following
+
     def finish(self):
         """The responses of the whole record, as :func:`seat_statistics` returns them."""
         ready = self.pending.shape[1] - self.memory

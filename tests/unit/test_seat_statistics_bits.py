@@ -103,46 +103,66 @@ def test_streamed_periodogram_sums_are_their_plain_formulas():
     assert np.array_equal(found["seat_rms"], np.sqrt(square / 7000))
 
 
-def _plain_overlap_save(blocks):
-    """The streamed Wk-weighted history's sums by overlap-save, as the code before issue 13's
-    single copy wrote it: the record joined to what is pending, padded with its last value
-    to a fast FFT length, weighted, its ready part kept (docstring of SeatStream)."""
+def _plain_weighting(extended, ready, memory):
+    """The Wk-weighted samples ``memory`` to ``memory + ready`` of ``extended`` by one FFT
+    over it padded with its last value to a fast length (overlap-save)."""
+    samples = extended.shape[1]
+    padded = np.pad(extended, ((0, 0), (0, fast_length(samples) - samples)), mode="edge")
+    return weighted_history(padded, RATE, "wk")[:, memory:memory + ready]
+
+
+def _plain_stream_weighting(blocks, used):
+    """The streamed Wk-weighted history's sums as SeatStream's docstrings state them, each
+    step written out plainly: a block whose periodograms (its first ``used`` samples) are
+    longer than the overlap has the middle of those from their own FFT (weighted as if
+    periodic) and its start weighted with what was pending by overlap-save, the rest
+    pending; any other block is joined to what is pending and weighted up to a lookahead
+    before its end; at the end what is left, padded with its last value."""
     memory, lookahead = int(np.ceil(WK_MEMORY * RATE)), int(np.ceil(WK_LOOKAHEAD * RATE))
+    overlap = memory + lookahead
     pending = np.repeat(blocks[0][:, :1], memory, axis=1)
-    square, fourth, peak = (np.zeros(blocks[0].shape[0]) for _ in range(3))
-    # each block held until a lookahead follows it, then the rest at the end
-    for block, ahead in [(block, lookahead) for block in blocks] + [(None, 0)]:
-        if block is not None:
-            pending = np.concatenate((pending, block), axis=1)
-        ready = pending.shape[1] - memory - ahead
-        if ready <= 0:
+    parts = []  # the weighted samples, in the order the sums take them
+    for block, count in zip(blocks, used, strict=True):
+        if count > overlap:
+            joined = np.concatenate((pending, block[:, :overlap]), axis=1)
+            parts.append(_plain_weighting(joined, pending.shape[1], memory))
+            parts.append(weighted_history(block[:, :count], RATE, "wk")[
+                :, memory:count - lookahead])
+            pending = block[:, count - overlap:]
             continue
-        samples = pending.shape[1]
-        extended = np.pad(pending, ((0, 0), (0, fast_length(samples) - samples)), mode="edge")
-        kept = weighted_history(extended, RATE, "wk")[:, memory:memory + ready]
+        pending = np.concatenate((pending, block), axis=1)
+        ready = pending.shape[1] - overlap
+        if ready > 0:
+            parts.append(_plain_weighting(pending, ready, memory))
+            pending = pending[:, ready:]
+    parts.append(_plain_weighting(pending, pending.shape[1] - memory, memory))
+    square, fourth, peak = (np.zeros(blocks[0].shape[0]) for _ in range(3))
+    for kept in parts:
         kept_square = kept * kept
         square += np.sum(kept_square, axis=1)
         fourth += np.sum(kept_square * kept_square, axis=1)
         peak = np.maximum(peak, np.max(np.abs(kept), axis=1))
-        pending = pending[:, ready:]
     return square, fourth, peak
 
 
 @pytest.mark.parametrize("rows", [comfort.STATISTICS_ROWS, 8])
-def test_streamed_weighted_sums_are_a_plain_overlap_save(rows, monkeypatch):
-    """VDV and crest factor of a record in three blocks (one shorter than the lookahead, so
-    that it is only held) equal the plain overlap-save's to the bit, its 5 rows weighted
-    together or in groups of 2, 2 and 1."""
+def test_streamed_weighted_sums_are_their_plain_steps(rows, monkeypatch):
+    """VDV and crest factor of a record in five blocks equal the plain steps' to the bit:
+    a first block shorter than the overlap (only held), two whose periodograms cover more
+    than the overlap (one over all its samples, one over 36 000 of 38 000), one shorter than
+    the overlap between them (weighted with what is pending) and a last whole one; the 5
+    rows weighted together or in groups of 2, 2 and 1."""
     monkeypatch.setattr(comfort, "STATISTICS_ROWS", rows)
-    records = _records(40_000)
-    edges = (0, 25_000, 27_000, 40_000)
+    records = _records(100_000)
+    edges = (0, 3_000, 33_000, 35_000, 73_000, 100_000)
+    used = (3_000, 30_000, 2_000, 36_000, 27_000)
     blocks = [np.ascontiguousarray(records[:, a:b]) for a, b in zip(edges, edges[1:], strict=False)]
     stream = seat_stream.SeatStream(records.shape[0], RATE)
-    for block in blocks:
-        stream.add(block)
+    for block, count in zip(blocks, used, strict=True):
+        stream.add(block, count)
     found = stream.finish()
-    square, fourth, peak = _plain_overlap_save(blocks)
+    square, fourth, peak = _plain_stream_weighting(blocks, used)
     assert np.array_equal(found["vdv"], (fourth / RATE) ** 0.25)
     with np.errstate(invalid="ignore"):  # the record without motion: 0 / 0
-        assert np.array_equal(found["crest_factor"], peak / np.sqrt(square / 40_000),
+        assert np.array_equal(found["crest_factor"], peak / np.sqrt(square / 100_000),
                               equal_nan=True)

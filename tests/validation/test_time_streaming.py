@@ -147,6 +147,25 @@ def test_wk_overlap_leaves_the_weighted_history_exact():
                        atol=0.0)
 
 
+
+def test_periodogram_ffts_weighting_leaves_the_weighted_history_exact():
+    """White noise of 100 s in blocks longer than the overlaps (the middle of each weighted
+    from its periodograms' FFT), the last one's periodograms over 28 800 of its 29 000
+    samples: VDV and crest factor equal those of the one FFT of _weighted_at_rest to the
+    1e-5 stated for the overlaps' truncation; white noise has more of its power near the
+    Nyquist frequency, where the response's 1/k tail comes from, than a seat record."""
+    record = np.random.default_rng(4).standard_normal((2, 100_000))
+    stream = seat_stream.SeatStream(record.shape[0], RATE)
+    for first, last, used in ((0, 40_000, 40_000), (40_000, 71_000, 31_000),
+                              (71_000, 100_000, 28_800)):
+        stream.add(np.ascontiguousarray(record[:, first:last]), used)
+    streamed = stream.finish()
+    weighted = _weighted_at_rest(record)
+    assert np.allclose(streamed["vdv"], comfort.vibration_dose_value(weighted, RATE),
+                       rtol=1e-5, atol=0.0)
+    assert np.allclose(streamed["crest_factor"], comfort.crest_factor(weighted), rtol=1e-5,
+                       atol=0.0)
+
 def _exact_aw_and_error(truck, road, record_seconds):
     """The frequency method's aw (paper weighting) of the linear model at 60 km/h and the
     standard error of one realisation's estimate over ``record_seconds``: for a Gaussian
