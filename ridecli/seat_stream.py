@@ -76,11 +76,14 @@ class SeatStream:
         self.weighted_fourth_sum = np.zeros(systems)
         self.weighted_peak = np.zeros(systems)
 
-    def add(self, block, periodogram=None):
+    def add(self, block, periodogram=None, last=False):
         """Account for the next block of the record, (systems, n) [m/s^2]; its periodograms
         (``aw_seat``, ``aw_seat_wk``) over its first ``periodogram`` samples (default all:
         the time solver passes :func:`fast_length_below`, so that no periodogram's FFT has
-        a large prime factor, which costs pocketfft up to 9 times as much).
+        a large prime factor, which costs pocketfft up to 9 times as much). ``last``: the
+        record ends with it, so that it is weighted to its end at once, with what is
+        pending (one pair of FFTs, where its middle, its start and its end in
+        :meth:`finish` cost an inverse FFT and two pairs).
 
         When the periodograms' samples are longer than the weighting's overlap (memory and
         lookahead), the middle of their Wk-weighted history comes from the periodograms'
@@ -99,7 +102,7 @@ class SeatStream:
         if self.pending is None:  # the filter at rest on the first sample
             self.pending = np.repeat(block[:, :1], self.memory, axis=1)
         overlap = self.memory + self.lookahead
-        middle = used > overlap  # weighted from the periodograms' FFT
+        middle = used > overlap and not last  # weighted from the periodograms' FFT
         if middle:  # what is pending, then the block's first memory
             self._weigh(self.pending.shape[1], block[:, :overlap])
         paper, wk = _weights(used, self.sample_rate, True)
@@ -116,7 +119,7 @@ class SeatStream:
         if middle:  # the end's memory and lookahead (and beyond the periodograms) pending
             self.pending = block[:, used - overlap:].copy()
             return
-        ready = self.pending.shape[1] + n - overlap
+        ready = self.pending.shape[1] + n - (self.memory if last else overlap)
         if ready > 0:
             self._weigh(ready, block)
         else:

@@ -139,9 +139,10 @@ def integrate_calls(kernel, inputs, outputs, state, calls, skipped, windows, rea
         if seat is not None:  # the same blocks whether the record is kept (one call) or not
             blocks = zip(edges[:-1], edges[1:], strict=True) if kept else [(0, None)]
             with np.errstate(over="ignore", invalid="ignore"):  # refused below, or failed
-                for first, last in blocks:
-                    block = np.ascontiguousarray(acceleration[:, first:last])
+                for start, stop in blocks:
+                    block = np.ascontiguousarray(acceleration[:, start:stop])
                     # the last block's periodograms over up to ~1 % fewer samples (a fast
                     # FFT length, docs/model.md); a whole block's over all of it
-                    seat.add(block, fast_length_below(block.shape[1]))
+                    seat.add(block, fast_length_below(block.shape[1]),
+                             last=stop == edges[-1] if kept else end == calls[-1])
     return acceleration, finite

@@ -111,19 +111,21 @@ def _plain_weighting(extended, ready, memory):
     return weighted_history(padded, RATE, "wk")[:, memory:memory + ready]
 
 
-def _plain_stream_weighting(blocks, used):
+def _plain_stream_weighting(blocks, used, last):
     """The streamed Wk-weighted history's sums as SeatStream's docstrings state them, each
     step written out plainly: a block whose periodograms (its first ``used`` samples) are
     longer than the overlap has the middle of those from their own FFT (weighted as if
     periodic) and its start weighted with what was pending by overlap-save, the rest
     pending; any other block is joined to what is pending and weighted up to a lookahead
-    before its end; at the end what is left, padded with its last value."""
+    before its end, the record's end when ``last`` (given as the last block's); at the end
+    what is left, padded with its last value."""
     memory, lookahead = int(np.ceil(WK_MEMORY * RATE)), int(np.ceil(WK_LOOKAHEAD * RATE))
     overlap = memory + lookahead
     pending = np.repeat(blocks[0][:, :1], memory, axis=1)
     parts = []  # the weighted samples, in the order the sums take them
-    for block, count in zip(blocks, used, strict=True):
-        if count > overlap:
+    ends = [False] * (len(blocks) - 1) + [last]
+    for block, count, end in zip(blocks, used, ends, strict=True):
+        if count > overlap and not end:
             joined = np.concatenate((pending, block[:, :overlap]), axis=1)
             parts.append(_plain_weighting(joined, pending.shape[1], memory))
             parts.append(weighted_history(block[:, :count], RATE, "wk")[
@@ -131,11 +133,12 @@ def _plain_stream_weighting(blocks, used):
             pending = block[:, count - overlap:]
             continue
         pending = np.concatenate((pending, block), axis=1)
-        ready = pending.shape[1] - overlap
+        ready = pending.shape[1] - (memory if end else overlap)
         if ready > 0:
             parts.append(_plain_weighting(pending, ready, memory))
             pending = pending[:, ready:]
-    parts.append(_plain_weighting(pending, pending.shape[1] - memory, memory))
+    if pending.shape[1] > memory:
+        parts.append(_plain_weighting(pending, pending.shape[1] - memory, memory))
     square, fourth, peak = (np.zeros(blocks[0].shape[0]) for _ in range(3))
     for kept in parts:
         kept_square = kept * kept
@@ -145,23 +148,25 @@ def _plain_stream_weighting(blocks, used):
     return square, fourth, peak
 
 
-@pytest.mark.parametrize("rows", [comfort.STATISTICS_ROWS, 8])
-def test_streamed_weighted_sums_are_their_plain_steps(rows, monkeypatch):
+@pytest.mark.parametrize(("rows", "last"), [(comfort.STATISTICS_ROWS, True), (8, True),
+                                           (comfort.STATISTICS_ROWS, False)])
+def test_streamed_weighted_sums_are_their_plain_steps(rows, last, monkeypatch):
     """VDV and crest factor of a record in five blocks equal the plain steps' to the bit:
     a first block shorter than the overlap (only held), two whose periodograms cover more
     than the overlap (one over all its samples, one over 36 000 of 38 000), one shorter than
-    the overlap between them (weighted with what is pending) and a last whole one; the 5
-    rows weighted together or in groups of 2, 2 and 1."""
+    the overlap between them (weighted with what is pending) and a last whole one, given as
+    the record's last (weighted to the end at once) or not (its end weighted by finish);
+    the 5 rows weighted together or in groups of 2, 2 and 1."""
     monkeypatch.setattr(comfort, "STATISTICS_ROWS", rows)
     records = _records(100_000)
     edges = (0, 3_000, 33_000, 35_000, 73_000, 100_000)
     used = (3_000, 30_000, 2_000, 36_000, 27_000)
     blocks = [np.ascontiguousarray(records[:, a:b]) for a, b in zip(edges, edges[1:], strict=False)]
     stream = seat_stream.SeatStream(records.shape[0], RATE)
-    for block, count in zip(blocks, used, strict=True):
-        stream.add(block, count)
+    for index, (block, count) in enumerate(zip(blocks, used, strict=True)):
+        stream.add(block, count, last=last and index == len(blocks) - 1)
     found = stream.finish()
-    square, fourth, peak = _plain_stream_weighting(blocks, used)
+    square, fourth, peak = _plain_stream_weighting(blocks, used, last)
     assert np.array_equal(found["vdv"], (fourth / RATE) ** 0.25)
     with np.errstate(invalid="ignore"):  # the record without motion: 0 / 0
         assert np.array_equal(found["crest_factor"], peak / np.sqrt(square / 100_000),

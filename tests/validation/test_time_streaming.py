@@ -35,13 +35,15 @@ class _Blocks:
     """Stands in for seat_stream.SeatStream: keeps the blocks the solver hands over."""
 
     lengths = []  # of the blocks of every instance
+    lasts = []  # whether each was given as the record's last
 
     def __init__(self, systems, sample_rate):
         self.blocks = []
 
-    def add(self, block, periodogram=None):
+    def add(self, block, periodogram=None, last=False):
         self.blocks.append(block.copy())
         self.lengths.append(block.shape[1])
+        self.lasts.append(last)
 
     def finish(self):
         return {"record": np.concatenate(self.blocks, axis=1)}
@@ -62,6 +64,7 @@ def test_blocks_give_the_bits_of_one_call(truck, monkeypatch):
     _, blocked = _simulate(designs, settings, rough)
     assert "acceleration" not in blocked
     assert _Blocks.lengths == [700, 700, 600]
+    assert _Blocks.lasts == [False, False, True]
     assert np.array_equal(blocked["seat"]["record"], whole["acceleration"])
     for key in ("monitor_mean", "monitor_rms", "lift_off"):
         assert np.array_equal(blocked[key], whole[key]), key
