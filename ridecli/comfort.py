@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 #: Comfort reactions of ISO 2631-1:1997 Annex C.2.3 as (lower, upper, label) [m/s^2].
@@ -241,6 +243,20 @@ def row_chunks(rows, chunk=None):
     return [slice(first, first + chunk) for first in range(0, rows, chunk)]
 
 
+@functools.lru_cache(maxsize=16)
+def weightings(length, sample_rate):
+    """Wk's complex response (Annex A.2) and the magnitudes of the paper's weighting (eq. 17)
+    and of Wk at the bins of an rfft of ``length`` samples, computed once per length in a
+    process: a run's few lengths recur in every record and block, and computed afresh they
+    cost 8 % of a streamed record's statistics (issue 13). Shared: never written to."""
+    frequency = np.fft.rfftfreq(length, 1.0 / sample_rate)
+    response = wk_response(frequency)
+    shared = (response, np.abs(paper_weighting(frequency)), np.abs(response))
+    for values in shared:
+        values.flags.writeable = False
+    return shared
+
+
 def seat_statistics(acceleration, sample_rate):
     """The time method's seat responses from whole records (each record's own periodogram and
     its Wk-weighted history by FFT over the record), a few rows at a time
@@ -261,9 +277,7 @@ def seat_statistics(acceleration, sample_rate):
         (B,); the crest factor is NaN without motion (0 / 0).
     """
     n = acceleration.shape[-1]
-    frequency = np.fft.rfftfreq(n, 1.0 / sample_rate)
-    response = wk_response(frequency)  # once for the weighted history and aw_seat_wk
-    paper, wk = np.abs(paper_weighting(frequency)), np.abs(response)
+    response, paper, wk = weightings(n, sample_rate)  # once for the history and both aw
     keys = ("aw_seat", "aw_seat_wk", "seat_rms", "vdv", "crest_factor")
     out = {key: np.empty(acceleration.shape[0]) for key in keys}
     for rows in row_chunks(acceleration.shape[0]):

@@ -3,8 +3,6 @@
 
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 
 from ridecli.comfort import (
@@ -14,25 +12,11 @@ from ridecli.comfort import (
     fourth_power_sum,
     history_from_spectrum,
     one_sided_power,
-    paper_weighting,
     peak_magnitude,
     row_chunks,
     weighted_mean_square,
-    wk_response,
+    weightings,
 )
-
-
-@functools.lru_cache(maxsize=16)
-def _weights(length, sample_rate, periodogram):
-    """The paper's and Wk's weighting magnitudes at the bins of a periodogram of ``length``
-    samples, or Wk's complex response at those of a weighting's FFT: computed once per
-    length in a process (a streamed record's few lengths recur in every record; computed
-    afresh they cost 8 % of its statistics). Shared: never written to."""
-    frequency = np.fft.rfftfreq(length, 1.0 / sample_rate)
-    response = wk_response(frequency)
-    if periodogram:
-        return np.abs(paper_weighting(frequency)), np.abs(response)
-    return response
 
 
 class SeatStream:
@@ -52,7 +36,7 @@ class SeatStream:
       there puts a spurious peak in its first samples.
 
     Each step runs over a few rows at a time (:func:`ridecli.comfort.row_chunks`), with the
-    weightings at each FFT length computed once (:func:`_weights`).
+    weightings at each FFT length computed once (:func:`ridecli.comfort.weightings`).
 
     Parameters
     ----------
@@ -105,8 +89,7 @@ class SeatStream:
         middle = used > overlap and not last  # weighted from the periodograms' FFT
         if middle:  # what is pending, then the block's first memory
             self._weigh(self.pending.shape[1], block[:, :overlap])
-        paper, wk = _weights(used, self.sample_rate, True)
-        response = _weights(used, self.sample_rate, False) if middle else None
+        response, paper, wk = weightings(used, self.sample_rate)
         for rows in row_chunks(block.shape[0]):
             spectrum = np.fft.rfft(block[rows, :used], axis=-1)
             power = one_sided_power(spectrum, used)
@@ -146,7 +129,7 @@ class SeatStream:
         held = self.pending.shape[1]
         samples = held + (0 if block is None else block.shape[1])
         length = fast_length(samples)
-        response = _weights(length, self.sample_rate, False)
+        response = weightings(length, self.sample_rate)[0]
         systems = self.pending.shape[0]
         chunks = row_chunks(systems)
         buffer = np.empty((min(systems, chunks[0].stop), length))
