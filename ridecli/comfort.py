@@ -233,14 +233,14 @@ def weighted_mean_square(power, weight):
 #: where 40 rows at once stream every pass from memory. Each row's FFT and sums are its own,
 #: so the chunks give the bits of the whole array. 40 records of 55,000 samples cost 48.5 ms
 #: of CPU against 63.8 ms 8 rows at a time, a streamed one of 235,000 334 against 388 ms
-#: (medians of 11 interleaved rounds, one core, 2026-12-17; issue 13) [-].
+#: (medians of 11 interleaved rounds, one core, 2026-12-17, each block then weighted over
+#: itself and its overlap; issue 13) [-].
 STATISTICS_ROWS = 2
 
 
-def row_chunks(rows, chunk=None):
-    """Slices of ``rows`` rows, :data:`STATISTICS_ROWS` (or ``chunk``) at a time."""
-    chunk = STATISTICS_ROWS if chunk is None else chunk
-    return [slice(first, first + chunk) for first in range(0, rows, chunk)]
+def row_chunks(rows):
+    """Slices of ``rows`` rows, :data:`STATISTICS_ROWS` at a time."""
+    return [slice(first, first + STATISTICS_ROWS) for first in range(0, rows, STATISTICS_ROWS)]
 
 
 @functools.lru_cache(maxsize=16)

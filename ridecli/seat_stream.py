@@ -28,12 +28,13 @@ class SeatStream:
       square by :func:`band_mean_square` (Parseval, eq. 15), over the whole block or the
       samples from its start that :meth:`add` is given;
     - ``seat_rms``: the running sum of squares;
-    - ``vdv``, ``crest_factor``: from the Wk-weighted history, each block weighted by FFT
-      together with :data:`WK_MEMORY` of record before it and :data:`WK_LOOKAHEAD` after it,
-      of which the block's part is kept (overlap-save). Before the record the filter rests
-      on its first sample (held constant, to which Wk's gain is 0), so that no step enters
-      at the start; the whole record's FFT instead joins its end to its start, and the jump
-      there puts a spurious peak in its first samples.
+    - ``vdv``, ``crest_factor``: from the Wk-weighted history, each weighted sample seeing
+      :data:`WK_MEMORY` of record before it and :data:`WK_LOOKAHEAD` after it: the middle
+      of a block from its periodograms' FFT, the rest by FFT over the samples with that
+      record beside them, of which their part is kept (overlap-save; :meth:`add`). Before
+      the record the filter rests on its first sample (held constant, to which Wk's gain is
+      0), so that no step enters at the start; the whole record's FFT instead joins its end
+      to its start, and the jump there puts a spurious peak in its first samples.
 
     Each step runs over a few rows at a time (:func:`ridecli.comfort.row_chunks`), with the
     weightings at each FFT length computed once (:func:`ridecli.comfort.weightings`).
