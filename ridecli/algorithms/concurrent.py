@@ -161,7 +161,7 @@ def _started():
 
 
 def run(problem, jobs, count=1, executor=None, progress=None, verify_replay=False,
-        before=None):
+        before=None, meanwhile=None):
     """Run every job, in ``count`` lanes.
 
     Parameters
@@ -183,6 +183,13 @@ def run(problem, jobs, count=1, executor=None, progress=None, verify_replay=Fals
         Called in this process before any job starts; with spawned lanes, while they start
         (each imports the modules and unpickles the problem meanwhile), so that its work
         overlaps theirs. If it raises, no job has started: the lanes are stopped.
+    meanwhile : callable, optional
+        With spawned lanes: ``meanwhile(results)`` is called in this process once its own jobs
+        are done, while a spawned lane still runs, with the results so far (job name ->
+        :class:`~.base.Result`); it returns whether it did some work (it is then called again
+        at once, with the results come meanwhile) or not (this process then waits up to 0.1 s
+        for a lane), so that work needing only some of the results overlaps the rest. If it
+        raises, the lanes are stopped.
 
     Returns
     -------
@@ -212,12 +219,14 @@ def run(problem, jobs, count=1, executor=None, progress=None, verify_replay=Fals
             job = jobs[index]
             results[job.name] = _minimize(problem, job, executor,
                                           _local(job, progress, messages), verify_replay)
-        pending = set(spawned)
+        pending, busy = set(spawned), True
         while pending:
-            done, pending = wait(pending, timeout=0.1, return_when=FIRST_COMPLETED)
+            done, pending = wait(pending, timeout=0 if busy else 0.1,
+                                 return_when=FIRST_COMPLETED)
             messages.drain()
             for future in done:
                 results[spawned[future]] = future.result()
+            busy = bool(pending) and meanwhile is not None and bool(meanwhile(dict(results)))
         while messages.ends < len(spawned) and messages.drain(block=True):
             pass  # the spawned lanes' last progress messages
     except BrokenProcessPool:

@@ -73,7 +73,8 @@ def optimise_command(
         try:
             with report.timed("optimise"):
                 run_result = optimisation.optimise(setup, names, out, resume is not None,
-                                                   report.optimiser)
+                                                   report.optimiser,
+                                                   plots.prepare if out is not None else None)
         except KeyboardInterrupt as error:
             report.close()
             where = (f"the checkpoints in {out} keep every finished iteration; continue with: "

@@ -38,6 +38,13 @@ def png(figure):
     return buffer.getvalue()
 
 
+def prepare():
+    """Import matplotlib's figure and Agg canvas now (about 0.3 s), e.g. while a study waits,
+    instead of with the first figure drawn."""
+    import matplotlib.backends.backend_agg  # noqa: F401
+    import matplotlib.figure  # noqa: F401
+
+
 def aw_against_speed_figure(result):
     """Seat aw of each damper model against speed, +-1 SE (the paper's Figure 7).
 

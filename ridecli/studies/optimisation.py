@@ -24,6 +24,7 @@ from ridecli.studies import active_bounds as bounds
 from ridecli.studies import conditions, execution
 from ridecli.studies.designs import best_design
 from ridecli.studies.events import stationary_road
+from ridecli.studies.optimisation_checks import TimeChecks
 from ridecli.studies.optimisation_results import OptimisationResult, OptimiseResult
 from ridecli.studies.problem import SuspensionProblem, distinct_details
 from ridecli.studies.results import snake
@@ -115,7 +116,7 @@ def lanes(setup, algorithms):
     return max(1, min(os.cpu_count() or 1, len(algorithms)))
 
 
-def optimise(setup, algorithms, directory=None, resume=False, progress=None):
+def optimise(setup, algorithms, directory=None, resume=False, progress=None, prepare=None):
     """Run the algorithms on the setup's problem, each with the same budget.
 
     Parameters
@@ -130,6 +131,10 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
         Continue from the checkpoints in ``directory``.
     progress : callable, optional
         ``progress(name, nfev, budget, best, best_feasible)`` after every iteration.
+    prepare : callable, optional
+        Called once, with spawned lanes, while this process waits for them with nothing else
+        to do (``ride optimise`` imports matplotlib for its convergence plot); without them not
+        at all.
 
     Returns
     -------
@@ -148,6 +153,8 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
     # the time-domain problem before the optimisers (a term it cannot form is refused now);
     # with spawned lanes while they start
     checked = [] if count > 1 else [final_problem(setup)]
+    # with spawned lanes, the best designs found so far are checked while this process waits
+    checks = TimeChecks(lambda: checked[0], prepare) if count > 1 else None
     executor = execution.executor(setup, problem, setup.optimise.workers, "optimise")
     budget = setup.optimise.budget
     jobs = []
@@ -164,12 +171,13 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
     try:
         results = concurrent.run(problem, jobs, count, executor, progress, verify_replay=True,
                                  before=None if checked else (
-                                     lambda: checked.append(final_problem(setup))))
+                                     lambda: checked.append(final_problem(setup))),
+                                 meanwhile=checks)
     except BaseException:
         executor.close(abort=True)  # Ctrl-C, SIGTERM or an error: no worker outlives it
         raise
     executor.close()
-    return table3(setup, problem, results, checked[0])
+    return table3(setup, problem, results, checked[0], checks)
 
 
 def final_problem(setup):
@@ -241,11 +249,13 @@ def _active_bounds(problem, results, names):
                                                columns)]
 
 
-def table3(setup, problem, results, final):
+def table3(setup, problem, results, final, checks=None):
     """The result of an optimisation run
     (:class:`ridecli.studies.optimisation_results.OptimiseResult`): Table 3, the original and
     each algorithm's best design by the optimiser's method and re-evaluated
-    in the time domain over ``final_realisations`` roads by ``final`` (:func:`final_problem`)."""
+    in the time domain over ``final_realisations`` roads by ``final`` (:func:`final_problem`),
+    the designs ``checks`` (a :class:`~ridecli.studies.optimisation_checks.TimeChecks`) checked
+    already taken from it."""
     optimise = setup.optimise
     names = list(results)
     designs = np.vstack([problem.original] + [results[name].x for name in names])
@@ -255,7 +265,7 @@ def table3(setup, problem, results, final):
         if isinstance(final, SimulationError):
             raise final
         # a design RK4 cannot run: a note; each distinct design simulated once
-        checked = distinct_details(final, designs)
+        checked = (distinct_details if checks is None else checks.details)(final, designs)
         reasons = checked["reasons"]
         per_realisation = checked["per_realisation"]  # on each road, (n, R)
     except SimulationError as error:
