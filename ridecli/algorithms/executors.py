@@ -50,12 +50,13 @@ def _install(problem, parent=None):
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
     _PROBLEM = problem
-    try:
-        import numba
-
-        numba.set_num_threads(1)  # the processes share the cores; no oversubscription
-    except ImportError:  # pragma: no cover - numba is a dependency
-        pass
+    # the processes share the cores, no oversubscription: numba takes its thread count from
+    # the variable when it is imported, so that a process that never simulates in the time
+    # domain (a statlin problem's) does not import it (0.13-0.18 s of CPU)
+    if "numba" in sys.modules:
+        sys.modules["numba"].set_num_threads(1)
+    else:
+        os.environ["NUMBA_NUM_THREADS"] = "1"
 
 
 def _evaluate(designs):

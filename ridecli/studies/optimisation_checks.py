@@ -2,12 +2,16 @@
 (issue 13).
 
 With spawned lanes (:mod:`ridecli.algorithms.concurrent`) this process ends its own runs
-before the lanes end theirs, and waits. :class:`TimeChecks` fills that wait: it checks the
-best designs of the runs finished so far, then runs ``prepare`` once (``ride optimise``'s
-matplotlib import), so that only the designs of the last runs are left to check once every
-run has ended. A design's values do not depend on the rest of its batch (the time method's
-frozen roads and independent systems, :func:`~ridecli.studies.problem.distinct_details`), so
-the designs checked in groups give the bits of the whole batch checked at once
+before the lanes end theirs, and waits. :class:`TimeChecks` fills that wait: it runs
+``prepare`` once (``ride optimise``'s matplotlib import), then checks the best designs of the
+runs finished so far, so that only the designs of the last runs are left to check once every
+run has ended. ``prepare`` comes first since designs checked together cost less than one by
+one (the kernel's vector groups: one design's 8 roads alone 0.30 s of CPU, two designs' 16
+together 0.32 s), and meanwhile more runs end.
+
+A design's values do not depend on the rest of its batch (the time method's frozen roads and
+independent systems, :func:`~ridecli.studies.problem.distinct_details`), so the designs
+checked in groups give the bits of the whole batch checked at once
 (tests/unit/test_optimisation_checks.py).
 """
 
@@ -32,7 +36,7 @@ class TimeChecks:
         (:func:`ridecli.studies.optimisation.final_problem`; called when first needed, so that
         it may be built after this object).
     prepare : callable, optional
-        Called once while waiting, after the designs come so far are checked.
+        Called once, at the first wait.
     """
 
     def __init__(self, final, prepare=None):
@@ -42,9 +46,13 @@ class TimeChecks:
         self.refused = False  # an early check raised: the whole batch is checked at the end
 
     def __call__(self, results):
-        """Check the best designs among ``results`` (name -> Result) not checked yet, or else
-        ``prepare``; returns whether there was anything to do (``concurrent.run``'s
-        ``meanwhile``)."""
+        """``prepare`` the first time, then check the best designs among ``results`` (name ->
+        Result) not checked yet; returns whether there was anything to do
+        (``concurrent.run``'s ``meanwhile``)."""
+        if self.prepare is not None:
+            prepare, self.prepare = self.prepare, None
+            prepare()
+            return True
         final = self.final()
         designs = [] if self.refused or isinstance(final, SimulationError) else [
             np.asarray(result.x, dtype=float) for result in results.values()]
@@ -55,10 +63,6 @@ class TimeChecks:
             except SimulationError:  # as the whole batch would meet it: at the end, by table3
                 self.refused = True
                 self.rows.clear()
-            return True
-        if self.prepare is not None:
-            prepare, self.prepare = self.prepare, None
-            prepare()
             return True
         return False
 

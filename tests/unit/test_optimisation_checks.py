@@ -58,10 +58,10 @@ def test_designs_checked_as_they_come_give_the_whole_batch(final):
     corner, upper, inside, third = _designs(final)
     prepared = []
     checks = TimeChecks(lambda: final, lambda: prepared.append(len(checks.rows)))
+    assert checks(_results(corner)) is True and prepared == [0]  # prepare first
     assert checks(_results(corner)) is True  # one design alone: its 4 systems alone
     assert checks(_results(corner, upper, inside)) is True  # the two not checked yet
-    assert len(checks.rows) == 3 and prepared == []
-    assert checks(_results(corner, upper, inside)) is True and prepared == [3]  # then prepare
+    assert len(checks.rows) == 3 and prepared == [0]
     assert checks(_results(corner, upper, inside)) is False  # nothing left to do
     # Table 3's batch: the original first, repeats, and a design not checked yet
     designs = np.array([final.original, inside, corner, third, corner, upper])
@@ -77,7 +77,7 @@ def test_an_early_check_refused_leaves_the_whole_batch_to_the_end(final, monkeyp
         raise SimulationError("refused")
 
     monkeypatch.setattr(optimisation_checks, "distinct_details", refuse)
-    checks = TimeChecks(lambda: final)
+    checks = TimeChecks(lambda: final)  # nothing to prepare
     assert checks(_results(corner)) is True and checks.refused and checks.rows == {}
     assert checks(_results(corner, upper)) is False  # no further early check
     assert calls == [1]
@@ -90,7 +90,7 @@ def test_no_early_check_when_the_time_problem_could_not_be_built():
     prepared = []
     checks = TimeChecks(lambda: SimulationError("the original diverged"),
                         lambda: prepared.append(True))
-    assert checks(_results(np.zeros(3))) is True and prepared == [True]
+    assert checks(_results(np.zeros(3))) is True and prepared == [True]  # prepare still
     assert checks(_results(np.zeros(3))) is False and checks.rows == {}
 
 
