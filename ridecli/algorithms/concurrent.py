@@ -156,10 +156,6 @@ class _Messages:
         self.queue.close()
 
 
-def _started():
-    """A spawned lane's first task: none (submitted to start its interpreter early)."""
-
-
 def run(problem, jobs, count=1, executor=None, progress=None, verify_replay=False,
         before=None, meanwhile=None):
     """Run every job, in ``count`` lanes.
@@ -180,9 +176,10 @@ def run(problem, jobs, count=1, executor=None, progress=None, verify_replay=Fals
     verify_replay : bool
         See :func:`~.base.minimize`.
     before : callable, optional
-        Called in this process before any job starts; with spawned lanes, while they start
-        (each imports the modules and unpickles the problem meanwhile), so that its work
-        overlaps theirs. If it raises, no job has started: the lanes are stopped.
+        Called in this process before its own jobs start; with spawned lanes, while they start
+        and run theirs, so that its work overlaps theirs. If it raises, no job of this
+        process has started and the lanes are killed at once: their runs may have made
+        checkpoints meanwhile.
     meanwhile : callable, optional
         With spawned lanes: ``meanwhile(results)`` is called in this process once its own jobs
         are done, while a spawned lane still runs, with the results so far (job name ->
@@ -209,12 +206,10 @@ def run(problem, jobs, count=1, executor=None, progress=None, verify_replay=Fals
                                initargs=(problem, os.getpid(), messages.queue))
     results = {}
     try:
-        if before is not None:
-            for _ in plan[1:]:  # one task each: the pool spawns a lane per task it is given
-                pool.submit(_started)
-            before()
         spawned = {pool.submit(_run, jobs[index], verify_replay): jobs[index].name
                    for lane in plan[1:] for index in lane}
+        if before is not None:
+            before()
         for index in plan[0]:
             job = jobs[index]
             results[job.name] = _minimize(problem, job, executor,

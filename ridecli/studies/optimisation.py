@@ -9,6 +9,7 @@ While a run is unfinished its directory holds ``run.json`` (the resolved setting
 from __future__ import annotations
 
 import os
+import shutil
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -150,9 +151,18 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None, pre
     manifest_path = Path(directory) / MANIFEST if folder is not None and not resume else None
     problem = build_problem(setup)
     count = lanes(setup, algorithms)
-    # the time-domain problem before the optimisers (a term it cannot form is refused now);
-    # with spawned lanes while they start
+    # the time-domain problem before the optimisers of this process (a term it cannot form
+    # is refused now); with spawned lanes while they start and run
     checked = [] if count > 1 else [final_problem(setup)]
+    refused = []  # with spawned lanes: the time-domain problem raised
+
+    def before():
+        try:
+            checked.append(final_problem(setup))
+        except Exception:
+            refused.append(True)
+            raise
+
     # with spawned lanes, the best designs found so far are checked while this process waits
     checks = TimeChecks(lambda: checked[0], prepare) if count > 1 else None
     executor = execution.executor(setup, problem, setup.optimise.workers, "optimise")
@@ -170,14 +180,22 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None, pre
             Checkpoint(path, stamp, manifest_path, record), None if path is None else str(path)))
     try:
         results = concurrent.run(problem, jobs, count, executor, progress, verify_replay=True,
-                                 before=None if checked else (
-                                     lambda: checked.append(final_problem(setup))),
-                                 meanwhile=checks)
+                                 before=None if checked else before, meanwhile=checks)
     except BaseException:
         executor.close(abort=True)  # Ctrl-C, SIGTERM or an error: no worker outlives it
+        # a new run refused: the spawned lanes' checkpoints would only ask for a --resume
+        # that the same refusal stops
+        if refused and manifest_path is not None:
+            remove_checkpoints(directory)
         raise
     executor.close()
     return table3(setup, problem, results, checked[0], checks)
+
+
+def remove_checkpoints(directory):
+    """Remove a run's checkpoints and ``run.json`` from ``directory``."""
+    shutil.rmtree(Path(directory) / CHECKPOINTS, ignore_errors=True)
+    (Path(directory) / MANIFEST).unlink(missing_ok=True)
 
 
 def final_problem(setup):

@@ -5,14 +5,13 @@ operating-condition set, ``conditions.csv``, with a design ``active-bounds.csv``
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 from ridecli import config as configuration
 from ridecli.output import storage
 from ridecli.studies import active_bounds as bounds
 from ridecli.studies import conditions
-from ridecli.studies.optimisation import CHECKPOINTS, MANIFEST
+from ridecli.studies.optimisation import remove_checkpoints
 from ridecli.studies.results import csv_columns
 
 CONVERGENCE_COLUMNS = [("algorithm", "algorithm"), ("iteration", "iteration"),
@@ -70,5 +69,4 @@ def write_outputs(run, directory, convergence_png):
         files["active-bounds.csv"] = storage.csv_text(
             run.active_bounds, csv_columns({"design": None, **bounds.UNITS}))
     directories.commit(directory, "optimise", files)
-    shutil.rmtree(directory / CHECKPOINTS, ignore_errors=True)
-    (directory / MANIFEST).unlink(missing_ok=True)
+    remove_checkpoints(directory)

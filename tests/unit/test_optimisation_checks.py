@@ -1,7 +1,10 @@
 """Table 3's time-domain check made as the best designs come in
 (ridecli/studies/optimisation_checks.py, issue 13), against the check of the whole batch at
-once (``distinct_details``, as before), to the bit; and ``concurrent.run``'s ``meanwhile``,
-which calls it while the spawned lanes run."""
+once (``distinct_details``, as before), to the bit; ``concurrent.run``'s ``meanwhile``,
+which calls it while the spawned lanes run; and a run refused by its time-domain problem,
+built while the spawned lanes run, leaves none of their checkpoints."""
+
+import time
 
 import numpy as np
 import pytest
@@ -9,7 +12,7 @@ import pytest
 from ridecli import studies
 from ridecli.algorithms import ALGORITHMS, concurrent
 from ridecli.algorithms.base import Result
-from ridecli.errors import SimulationError
+from ridecli.errors import ConfigError, SimulationError
 from ridecli.studies import optimisation, optimisation_checks
 from ridecli.studies.optimisation_checks import TimeChecks
 from ridecli.studies.problem import distinct_details
@@ -124,3 +127,23 @@ def test_meanwhile_sees_this_process_runs_while_the_spawned_lane_runs():
     assert waits.seen and all(seen == ["pso"] for seen in waits.seen)
     for name in ("pso", "ga"):
         assert _bits(side[name].x) == _bits(serial[name].x), name
+
+
+@pytest.mark.slow
+def test_a_run_refused_by_its_time_problem_leaves_no_checkpoint(tmp_path, monkeypatch):
+    setup = studies.load_setup(sections=("vehicle", "road", "run", "optimise"),
+                               options=[("test", "optimise", ("budget",), 400)])
+    out = tmp_path / "run"
+
+    def refuse(setup):  # once the spawned lane has made a checkpoint (it runs meanwhile)
+        deadline = time.monotonic() + 60  # a lane starts within seconds even on a busy host
+        while not (out / optimisation.CHECKPOINTS / "ga.npz").exists():
+            assert time.monotonic() < deadline, "the spawned lane made no checkpoint"
+            time.sleep(0.01)
+        raise ConfigError("objective.terms: refused")
+
+    monkeypatch.setattr(optimisation, "final_problem", refuse)
+    with pytest.raises(ConfigError, match="refused"):
+        optimisation.optimise(setup, ["pso", "ga"], out)  # pso here, ga spawned
+    assert not (out / optimisation.CHECKPOINTS).exists()
+    assert not (out / optimisation.MANIFEST).exists()

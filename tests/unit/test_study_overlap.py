@@ -1,12 +1,14 @@
 """Stages overlapped across processes (issue 13), against the same work in this process alone:
 
 - ``concurrent.run``'s ``before`` (``ride optimise`` builds its time-domain problem while the
-  spawned lanes start): an error there stops the run before any job started;
+  spawned lanes start and run): an error there stops every lane before this process's jobs
+  started;
 - ``beside.Shared`` (``ride reproduce``'s sweep, every other speed in the process beside):
   the sweep's result to the bit of the sweep in this process.
 """
 
 import copy
+import multiprocessing
 
 import numpy as np
 import pytest
@@ -32,7 +34,7 @@ def _refuse():
 
 
 @pytest.mark.slow
-def test_an_error_before_the_jobs_stops_every_lane_before_any_job(tmp_path):
+def test_an_error_before_the_jobs_stops_every_lane_before_this_process_jobs(tmp_path):
     setup = studies.load_setup(sections=("vehicle", "road", "run", "optimise"))
     problem = optimisation.build_problem(setup)
     jobs = [concurrent.Job(name, optimisation.make_algorithm(name, setup.optimise.algorithms),
@@ -40,7 +42,10 @@ def test_an_error_before_the_jobs_stops_every_lane_before_any_job(tmp_path):
                            on_iteration=Started(tmp_path, name)) for name in ("pso", "ga")]
     with pytest.raises(ValueError, match="refused before the optimisers"):
         concurrent.run(problem, jobs, 2, before=_refuse)
-    assert list(tmp_path.iterdir()) == []  # neither lane ran an iteration
+    # pso, this process's, never started; ga's spawned lane may have run some iterations,
+    # and is gone
+    assert not (tmp_path / "pso").exists()
+    assert multiprocessing.active_children() == []
     order = []
     results = concurrent.run(problem, jobs[:1], 1, before=lambda: order.append("before"))
     assert order == ["before"] and results["pso"].nfev == 40
