@@ -8,6 +8,7 @@ import time
 
 import numpy as np
 import pytest
+from test_distinct_details import SHORT  # a short drive: the time method's paths, cheaply
 
 from ridecli import studies
 from ridecli.algorithms import ALGORITHMS, concurrent
@@ -16,9 +17,6 @@ from ridecli.errors import ConfigError, SimulationError
 from ridecli.studies import optimisation, optimisation_checks
 from ridecli.studies.optimisation_checks import TimeChecks
 from ridecli.studies.problem import distinct_details
-
-#: A short drive: the time method's code paths at a fraction of the default's cost.
-SHORT = [("test", "run", ("duration",), 4.0), ("test", "run", ("transient",), 1.0)]
 
 
 @pytest.fixture(scope="module")
