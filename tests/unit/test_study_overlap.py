@@ -40,12 +40,13 @@ def test_an_error_before_the_jobs_stops_every_lane_before_this_process_jobs(tmp_
     jobs = [concurrent.Job(name, optimisation.make_algorithm(name, setup.optimise.algorithms),
                            40, np.random.SeedSequence([0, ALGORITHMS[name].seed_index]),
                            on_iteration=Started(tmp_path, name)) for name in ("pso", "ga")]
+    earlier = set(multiprocessing.active_children())  # another test's lanes may be ending
     with pytest.raises(ValueError, match="refused before the optimisers"):
         concurrent.run(problem, jobs, 2, before=_refuse)
     # pso, this process's, never started; ga's spawned lane may have run some iterations,
     # and is gone
     assert not (tmp_path / "pso").exists()
-    assert multiprocessing.active_children() == []
+    assert set(multiprocessing.active_children()) <= earlier
     order = []
     results = concurrent.run(problem, jobs[:1], 1, before=lambda: order.append("before"))
     assert order == ["before"] and results["pso"].nfev == 40
