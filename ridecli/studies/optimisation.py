@@ -133,9 +133,9 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None, pre
     progress : callable, optional
         ``progress(name, nfev, budget, best, best_feasible)`` after every iteration.
     prepare : callable, optional
-        Called once, with spawned lanes, while this process waits for them with nothing else
-        to do (``ride optimise`` imports matplotlib for its convergence plot); without them not
-        at all.
+        Called once, with spawned lanes, when this process first waits for them, before it
+        checks the designs found so far (``ride optimise`` imports matplotlib for its
+        convergence plot); without them not at all.
 
     Returns
     -------
