@@ -9,6 +9,7 @@ While a run is unfinished its directory holds ``run.json`` (the resolved setting
 from __future__ import annotations
 
 import os
+import shutil
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -24,6 +25,7 @@ from ridecli.studies import active_bounds as bounds
 from ridecli.studies import conditions, execution
 from ridecli.studies.designs import best_design
 from ridecli.studies.events import stationary_road
+from ridecli.studies.optimisation_checks import TimeChecks
 from ridecli.studies.optimisation_results import OptimisationResult, OptimiseResult
 from ridecli.studies.problem import SuspensionProblem, distinct_details
 from ridecli.studies.results import snake
@@ -115,7 +117,7 @@ def lanes(setup, algorithms):
     return max(1, min(os.cpu_count() or 1, len(algorithms)))
 
 
-def optimise(setup, algorithms, directory=None, resume=False, progress=None):
+def optimise(setup, algorithms, directory=None, resume=False, progress=None, prepare=None):
     """Run the algorithms on the setup's problem, each with the same budget.
 
     Parameters
@@ -130,6 +132,10 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
         Continue from the checkpoints in ``directory``.
     progress : callable, optional
         ``progress(name, nfev, budget, best, best_feasible)`` after every iteration.
+    prepare : callable, optional
+        Called once, with spawned lanes, when this process first waits for them, before it
+        checks the designs found so far (``ride optimise`` imports matplotlib for its
+        convergence plot); without them not at all.
 
     Returns
     -------
@@ -145,9 +151,20 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
     manifest_path = Path(directory) / MANIFEST if folder is not None and not resume else None
     problem = build_problem(setup)
     count = lanes(setup, algorithms)
-    # the time-domain problem before the optimisers (a term it cannot form is refused now);
-    # with spawned lanes while they start
+    # the time-domain problem before the optimisers of this process (a term it cannot form
+    # is refused now); with spawned lanes while they start and run
     checked = [] if count > 1 else [final_problem(setup)]
+    refused = []  # with spawned lanes: the time-domain problem raised
+
+    def before():
+        try:
+            checked.append(final_problem(setup))
+        except Exception:
+            refused.append(True)
+            raise
+
+    # with spawned lanes, the best designs found so far are checked while this process waits
+    checks = TimeChecks(lambda: checked[0], prepare) if count > 1 else None
     executor = execution.executor(setup, problem, setup.optimise.workers, "optimise")
     budget = setup.optimise.budget
     jobs = []
@@ -163,13 +180,22 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None):
             Checkpoint(path, stamp, manifest_path, record), None if path is None else str(path)))
     try:
         results = concurrent.run(problem, jobs, count, executor, progress, verify_replay=True,
-                                 before=None if checked else (
-                                     lambda: checked.append(final_problem(setup))))
+                                 before=None if checked else before, meanwhile=checks)
     except BaseException:
         executor.close(abort=True)  # Ctrl-C, SIGTERM or an error: no worker outlives it
+        # a new run refused: the spawned lanes' checkpoints would only ask for a --resume
+        # that the same refusal stops
+        if refused and manifest_path is not None:
+            remove_checkpoints(directory)
         raise
     executor.close()
-    return table3(setup, problem, results, checked[0])
+    return table3(setup, problem, results, checked[0], checks)
+
+
+def remove_checkpoints(directory):
+    """Remove a run's checkpoints and ``run.json`` from ``directory``."""
+    shutil.rmtree(Path(directory) / CHECKPOINTS, ignore_errors=True)
+    (Path(directory) / MANIFEST).unlink(missing_ok=True)
 
 
 def final_problem(setup):
@@ -241,11 +267,13 @@ def _active_bounds(problem, results, names):
                                                columns)]
 
 
-def table3(setup, problem, results, final):
+def table3(setup, problem, results, final, checks=None):
     """The result of an optimisation run
     (:class:`ridecli.studies.optimisation_results.OptimiseResult`): Table 3, the original and
     each algorithm's best design by the optimiser's method and re-evaluated
-    in the time domain over ``final_realisations`` roads by ``final`` (:func:`final_problem`)."""
+    in the time domain over ``final_realisations`` roads by ``final`` (:func:`final_problem`),
+    the designs ``checks`` (a :class:`~ridecli.studies.optimisation_checks.TimeChecks`) checked
+    already taken from it."""
     optimise = setup.optimise
     names = list(results)
     designs = np.vstack([problem.original] + [results[name].x for name in names])
@@ -255,7 +283,7 @@ def table3(setup, problem, results, final):
         if isinstance(final, SimulationError):
             raise final
         # a design RK4 cannot run: a note; each distinct design simulated once
-        checked = distinct_details(final, designs)
+        checked = (distinct_details if checks is None else checks.details)(final, designs)
         reasons = checked["reasons"]
         per_realisation = checked["per_realisation"]  # on each road, (n, R)
     except SimulationError as error:
