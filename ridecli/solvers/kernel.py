@@ -328,11 +328,16 @@ INPUTS = 27
 
 def group_count(batch):
     """Groups :func:`integrate` splits ``batch`` systems into: one per system when there are at
-    most 4 per thread (numba's thread count; one system alone runs as scalar code, as fast as
-    4 padded to a vector group), otherwise as many groups for each thread, of at most
-    :data:`MAX_LANES` systems, each a multiple of :data:`VECTOR_LANES` but the last."""
+    most 3 per thread (numba's thread count), otherwise as many groups for each thread, of at
+    most :data:`MAX_LANES` systems, each a multiple of :data:`VECTOR_LANES` but the last.
+
+    One system alone runs as scalar code, in 0.036 s of CPU per 60 s of the truck's driving,
+    a vector group of up to 8 in 0.125 s (medians of 7, 2026-12-17, 1 to 8 systems either
+    way): alone is cheaper in CPU up to 3 systems, and in wall time on 2 threads up to 6 (3 a
+    thread); 8 systems (a time check's 8 roads) cost 0.128 s as one group against 0.283 s
+    alone."""
     threads = numba.get_num_threads()
-    if batch <= 4 * threads:
+    if batch <= 3 * threads:
         return batch
     groups = threads * -(-batch // (threads * MAX_LANES))  # as many for each thread
     return -(-batch // (-(-batch // (groups * VECTOR_LANES)) * VECTOR_LANES))  # none empty

@@ -58,7 +58,7 @@ def _lanes_count():
     """Enough designs for two vector groups on this host's threads: one of exactly
     VECTOR_LANES systems and one padded beyond it."""
     threads = kernel.numba.get_num_threads()
-    return max(4 * threads + 1, 2 * kernel.VECTOR_LANES + 1)
+    return max(3 * threads + 1, 2 * kernel.VECTOR_LANES + 1)
 
 
 def test_a_system_in_a_vector_group_equals_it_alone(truck, class_c_road):
@@ -73,9 +73,9 @@ def test_histories_of_a_vector_group_equal_each_system_alone(truck, class_c_road
 
 
 def test_a_few_systems_each_alone_cover_the_batch(truck, class_c_road):
-    """Up to 4 systems per thread run one per group (the scalar path): each exactly once,
+    """Up to 3 systems per thread run one per group (the scalar path): each exactly once,
     up to the largest such batch (a wrong group size left systems out or failed there)."""
-    most = 4 * kernel.numba.get_num_threads()
+    most = 3 * kernel.numba.get_num_threads()
     for count in sorted({2, 3, most - 1, most}):
         assert kernel.group_count(count) == count
         designs = _designs(truck, count)
