@@ -6,8 +6,9 @@ before the lanes end theirs, and waits. :class:`TimeChecks` fills that wait: it 
 ``prepare`` once (``ride optimise``'s matplotlib import), then checks the best designs of the
 runs finished so far, so that only the designs of the last runs are left to check once every
 run has ended. ``prepare`` comes first since designs checked together cost less than one by
-one (the kernel's vector groups: one design's 8 roads alone 0.30 s of CPU, two designs' 16
-together 0.32 s), and meanwhile more runs end.
+one (the kernel's vector groups: two designs' 16 roads together cost 0.32 s of CPU, one
+design's 8 roads 0.30 s when its 8 systems ran alone and 0.13 s as one vector group, as
+:func:`ridecli.solvers.kernel.group_count` now runs them), and meanwhile more runs end.
 
 A design's values do not depend on the rest of its batch (the time method's frozen roads and
 independent systems, :func:`~ridecli.studies.problem.distinct_details`), so the designs
