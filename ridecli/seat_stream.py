@@ -12,18 +12,11 @@ from ridecli.comfort import (
     fourth_power_sum,
     history_from_spectrum,
     one_sided_power,
-    paper_weighting,
     peak_magnitude,
+    row_chunks,
     weighted_mean_square,
-    wk_response,
-    wk_weighting,
+    weightings,
 )
-
-#: Rows of a streamed block weighted together (:class:`SeatStream`): their spectra and
-#: weighted histories (about 700 kB a row at 1 kHz) stay in the core's cache between the
-#: steps; a 120 s run of 40 designs cost 912 ms of CPU against 964 ms weighted all at once
-#: (medians of 7 interleaved runs, one core, 2026-12-17) [-].
-STREAM_ROWS = 8
 
 
 class SeatStream:
@@ -35,12 +28,16 @@ class SeatStream:
       square by :func:`band_mean_square` (Parseval, eq. 15), over the whole block or the
       samples from its start that :meth:`add` is given;
     - ``seat_rms``: the running sum of squares;
-    - ``vdv``, ``crest_factor``: from the Wk-weighted history, each block weighted by FFT
-      together with :data:`WK_MEMORY` of record before it and :data:`WK_LOOKAHEAD` after it,
-      of which the block's part is kept (overlap-save). Before the record the filter rests
-      on its first sample (held constant, to which Wk's gain is 0), so that no step enters
-      at the start; the whole record's FFT instead joins its end to its start, and the jump
-      there puts a spurious peak in its first samples.
+    - ``vdv``, ``crest_factor``: from the Wk-weighted history, each weighted sample seeing
+      :data:`WK_MEMORY` of record before it and :data:`WK_LOOKAHEAD` after it: the middle
+      of a block from its periodograms' FFT, the rest by FFT over the samples with that
+      record beside them, of which their part is kept (overlap-save; :meth:`add`). Before
+      the record the filter rests on its first sample (held constant, to which Wk's gain is
+      0), so that no step enters at the start; the whole record's FFT instead joins its end
+      to its start, and the jump there puts a spurious peak in its first samples.
+
+    Each step runs over a few rows at a time (:func:`ridecli.comfort.row_chunks`), with the
+    weightings at each FFT length computed once (:func:`ridecli.comfort.weightings`).
 
     Parameters
     ----------
@@ -64,28 +61,60 @@ class SeatStream:
         self.weighted_fourth_sum = np.zeros(systems)
         self.weighted_peak = np.zeros(systems)
 
-    def add(self, block, periodogram=None):
+    def add(self, block, periodogram=None, last=False):
         """Account for the next block of the record, (systems, n) [m/s^2]; its periodograms
         (``aw_seat``, ``aw_seat_wk``) over its first ``periodogram`` samples (default all:
         the time solver passes :func:`fast_length_below`, so that no periodogram's FFT has
-        a large prime factor, which costs pocketfft up to 9 times as much)."""
+        a large prime factor, which costs pocketfft up to 9 times as much). ``last``: the
+        record ends with it, so that it is weighted to its end at once, with what is
+        pending (one pair of FFTs, where its middle, its start and its end in
+        :meth:`finish` cost an inverse FFT and two pairs).
+
+        When the periodograms' samples are longer than the weighting's overlap (memory and
+        lookahead), the middle of their Wk-weighted history comes from the periodograms'
+        FFT: it weights those samples as if they were periodic, and a sample at least
+        :data:`WK_MEMORY` after their start and :data:`WK_LOOKAHEAD` before their end sees
+        only them within those spans, the truncation every weighted sample has. The samples
+        around their start, with what was pending, are weighted by FFT over about
+        ``2 (memory + lookahead)`` samples (:meth:`_weigh`), those around their end with the
+        next block's start (or at :meth:`finish`): a block's weighting costs an inverse FFT
+        of its periodograms' length and a pair of FFTs of twice the overlap, where weighting
+        the block with its overlap cost a pair over 1.31 blocks (issue 13)."""
         n = block.shape[1]
-        rate = self.sample_rate
         self.count += n
         used = n if periodogram is None else periodogram
         self.periodogram_count += used
-        power = one_sided_power(np.fft.rfft(block[:, :used], axis=-1), used)  # both sums'
-        frequency = np.fft.rfftfreq(used, 1.0 / rate)
-        self.paper_sum += used * weighted_mean_square(power, paper_weighting(frequency))
-        self.wk_sum += used * weighted_mean_square(power, wk_weighting(frequency))
-        self.square_sum += np.sum(block**2, axis=1)
         if self.pending is None:  # the filter at rest on the first sample
             self.pending = np.repeat(block[:, :1], self.memory, axis=1)
-        ready = self.pending.shape[1] + n - self.memory - self.lookahead
+        overlap = self.memory + self.lookahead
+        middle = used > overlap and not last  # weighted from the periodograms' FFT
+        if middle:  # what is pending, then the block's first memory
+            self._weigh(self.pending.shape[1], block[:, :overlap])
+        response, paper, wk = weightings(used, self.sample_rate)
+        for rows in row_chunks(block.shape[0]):
+            spectrum = np.fft.rfft(block[rows, :used], axis=-1)
+            power = one_sided_power(spectrum, used)
+            self.paper_sum[rows] += used * weighted_mean_square(power, paper)
+            self.wk_sum[rows] += used * weighted_mean_square(power, wk)
+            self.square_sum[rows] += np.sum(block[rows] ** 2, axis=1)
+            if middle:
+                weighted = history_from_spectrum(spectrum, response, used)
+                self._accumulate(rows, weighted[:, self.memory:used - self.lookahead])
+        if middle:  # the end's memory and lookahead (and beyond the periodograms) pending
+            self.pending = block[:, used - overlap:].copy()
+            return
+        ready = self.pending.shape[1] + n - (self.memory if last else overlap)
         if ready > 0:
             self._weigh(ready, block)
         else:
             self.pending = np.concatenate((self.pending, block), axis=1)
+
+    def _accumulate(self, rows, kept):
+        """Add weighted samples ``kept`` of ``rows`` to the VDV's and crest factor's sums."""
+        square = kept * kept
+        self.weighted_square_sum[rows] += np.sum(square, axis=1)
+        self.weighted_fourth_sum[rows] += fourth_power_sum(kept, square)
+        self.weighted_peak[rows] = np.maximum(self.weighted_peak[rows], peak_magnitude(kept))
 
     def _weigh(self, ready, block=None):
         """Weight the next ``ready`` samples of ``pending`` followed by ``block`` and keep what
@@ -95,28 +124,27 @@ class SeatStream:
         5 (:func:`fast_length`; a length with a large prime factor costs pocketfft up to
         three times as much): the extension lies beyond the lookahead, as the record's
         continuation would, and what it changes in the kept samples is the weighting's tail
-        the lookahead already bounds. They are written once, into the extended array (a
-        joined copy and a padded one cost a tenth of a streamed record's statistics)."""
+        the lookahead already bounds. Each chunk of rows is written once, into one extended
+        array that the chunks share (a joined copy and a padded one cost a tenth of a
+        streamed record's statistics)."""
         held = self.pending.shape[1]
         samples = held + (0 if block is None else block.shape[1])
-        extended = np.empty((self.pending.shape[0], fast_length(samples)))
-        extended[:, :held] = self.pending
-        if block is not None:
-            extended[:, held:samples] = block
-        extended[:, samples:] = extended[:, samples - 1:samples]  # the last value, held
-        length = extended.shape[1]
-        response = wk_response(np.fft.rfftfreq(length, 1.0 / self.sample_rate))
-        for first in range(0, extended.shape[0], STREAM_ROWS):  # each row's own values
-            rows = slice(first, first + STREAM_ROWS)
-            spectrum = np.fft.rfft(extended[rows], axis=-1)
-            weighted = history_from_spectrum(spectrum, response, length)
-            kept = weighted[:, self.memory:self.memory + ready]
-            square = kept * kept
-            self.weighted_square_sum[rows] += np.sum(square, axis=1)
-            self.weighted_fourth_sum[rows] += fourth_power_sum(kept, square)
-            self.weighted_peak[rows] = np.maximum(self.weighted_peak[rows],
-                                                  peak_magnitude(kept))
-        self.pending = extended[:, ready:samples]
+        length = fast_length(samples)
+        response = weightings(length, self.sample_rate)[0]
+        systems = self.pending.shape[0]
+        chunks = row_chunks(systems)
+        buffer = np.empty((min(systems, chunks[0].stop), length))
+        following = np.empty((systems, samples - ready))
+        for rows in chunks:  # each row's own values
+            extended = buffer[:min(rows.stop, systems) - rows.start]
+            extended[:, :held] = self.pending[rows]
+            if block is not None:
+                extended[:, held:samples] = block[rows]
+            extended[:, samples:] = extended[:, samples - 1:samples]  # the last value, held
+            weighted = history_from_spectrum(np.fft.rfft(extended, axis=-1), response, length)
+            self._accumulate(rows, weighted[:, self.memory:self.memory + ready])
+            following[rows] = extended[:, ready:samples]
+        self.pending = following
 
     def finish(self):
         """The responses of the whole record, as :func:`seat_statistics` returns them."""

@@ -156,12 +156,8 @@ class _Messages:
         self.queue.close()
 
 
-def _started():
-    """A spawned lane's first task: none (submitted to start its interpreter early)."""
-
-
 def run(problem, jobs, count=1, executor=None, progress=None, verify_replay=False,
-        before=None):
+        before=None, meanwhile=None):
     """Run every job, in ``count`` lanes.
 
     Parameters
@@ -180,9 +176,17 @@ def run(problem, jobs, count=1, executor=None, progress=None, verify_replay=Fals
     verify_replay : bool
         See :func:`~.base.minimize`.
     before : callable, optional
-        Called in this process before any job starts; with spawned lanes, while they start
-        (each imports the modules and unpickles the problem meanwhile), so that its work
-        overlaps theirs. If it raises, no job has started: the lanes are stopped.
+        Called in this process before its own jobs start; with spawned lanes, while they start
+        and run theirs, so that its work overlaps theirs. If it raises, no job of this
+        process has started and the lanes are killed at once: their runs may have made
+        checkpoints meanwhile.
+    meanwhile : callable, optional
+        With spawned lanes: ``meanwhile(results)`` is called in this process once its own jobs
+        are done, while a spawned lane still runs, with the results so far (job name ->
+        :class:`~.base.Result`); it returns whether it did some work (it is then called again
+        at once, with the results come meanwhile) or not (this process then waits up to 0.1 s
+        for a lane), so that work needing only some of the results overlaps the rest. If it
+        raises, the lanes are stopped.
 
     Returns
     -------
@@ -202,22 +206,22 @@ def run(problem, jobs, count=1, executor=None, progress=None, verify_replay=Fals
                                initargs=(problem, os.getpid(), messages.queue))
     results = {}
     try:
-        if before is not None:
-            for _ in plan[1:]:  # one task each: the pool spawns a lane per task it is given
-                pool.submit(_started)
-            before()
         spawned = {pool.submit(_run, jobs[index], verify_replay): jobs[index].name
                    for lane in plan[1:] for index in lane}
+        if before is not None:
+            before()
         for index in plan[0]:
             job = jobs[index]
             results[job.name] = _minimize(problem, job, executor,
                                           _local(job, progress, messages), verify_replay)
-        pending = set(spawned)
+        pending, busy = set(spawned), True
         while pending:
-            done, pending = wait(pending, timeout=0.1, return_when=FIRST_COMPLETED)
+            done, pending = wait(pending, timeout=0 if busy else 0.1,
+                                 return_when=FIRST_COMPLETED)
             messages.drain()
             for future in done:
                 results[spawned[future]] = future.result()
+            busy = bool(pending) and meanwhile is not None and bool(meanwhile(dict(results)))
         while messages.ends < len(spawned) and messages.drain(block=True):
             pass  # the spawned lanes' last progress messages
     except BrokenProcessPool:

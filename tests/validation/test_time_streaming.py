@@ -35,13 +35,15 @@ class _Blocks:
     """Stands in for seat_stream.SeatStream: keeps the blocks the solver hands over."""
 
     lengths = []  # of the blocks of every instance
+    lasts = []  # whether each was given as the record's last
 
     def __init__(self, systems, sample_rate):
         self.blocks = []
 
-    def add(self, block, periodogram=None):
+    def add(self, block, periodogram=None, last=False):
         self.blocks.append(block.copy())
         self.lengths.append(block.shape[1])
+        self.lasts.append(last)
 
     def finish(self):
         return {"record": np.concatenate(self.blocks, axis=1)}
@@ -62,6 +64,7 @@ def test_blocks_give_the_bits_of_one_call(truck, monkeypatch):
     _, blocked = _simulate(designs, settings, rough)
     assert "acceleration" not in blocked
     assert _Blocks.lengths == [700, 700, 600]
+    assert _Blocks.lasts == [False, False, True]
     assert np.array_equal(blocked["seat"]["record"], whole["acceleration"])
     for key in ("monitor_mean", "monitor_rms", "lift_off"):
         assert np.array_equal(blocked[key], whole[key]), key
@@ -146,6 +149,25 @@ def test_wk_overlap_leaves_the_weighted_history_exact():
     assert np.allclose(streamed["crest_factor"], comfort.crest_factor(weighted), rtol=1e-5,
                        atol=0.0)
 
+
+
+def test_periodogram_ffts_weighting_leaves_the_weighted_history_exact():
+    """White noise of 100 s in blocks longer than the overlaps (the middle of each weighted
+    from its periodograms' FFT), the last one's periodograms over 28 800 of its 29 000
+    samples: VDV and crest factor equal those of the one FFT of _weighted_at_rest to the
+    1e-5 stated for the overlaps' truncation; white noise has more of its power near the
+    Nyquist frequency, where the response's 1/k tail comes from, than a seat record."""
+    record = np.random.default_rng(4).standard_normal((2, 100_000))
+    stream = seat_stream.SeatStream(record.shape[0], RATE)
+    for first, last, used in ((0, 40_000, 40_000), (40_000, 71_000, 31_000),
+                              (71_000, 100_000, 28_800)):
+        stream.add(np.ascontiguousarray(record[:, first:last]), used)
+    streamed = stream.finish()
+    weighted = _weighted_at_rest(record)
+    assert np.allclose(streamed["vdv"], comfort.vibration_dose_value(weighted, RATE),
+                       rtol=1e-5, atol=0.0)
+    assert np.allclose(streamed["crest_factor"], comfort.crest_factor(weighted), rtol=1e-5,
+                       atol=0.0)
 
 def _exact_aw_and_error(truck, road, record_seconds):
     """The frequency method's aw (paper weighting) of the linear model at 60 km/h and the
