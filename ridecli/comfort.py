@@ -243,18 +243,23 @@ def row_chunks(rows):
     return [slice(first, first + STATISTICS_ROWS) for first in range(0, rows, STATISTICS_ROWS)]
 
 
-@functools.lru_cache(maxsize=16)
-def weightings(length, sample_rate):
+def weightings_at(length, sample_rate):
     """Wk's complex response (Annex A.2) and the magnitudes of the paper's weighting (eq. 17)
-    and of Wk at the bins of an rfft of ``length`` samples, computed once per length in a
-    process: a run's few lengths recur in every record and block, and computed afresh they
-    cost 8 % of a streamed record's statistics (issue 13). Shared: never written to."""
+    and of Wk at the bins of an rfft of ``length`` samples, read-only: computed afresh, they
+    cost 8 % of a streamed record's statistics, whose few lengths recur in every block
+    (:class:`ridecli.seat_stream.SeatStream` keeps its own for the record's life, so that
+    what a record holds does not depend on the records before it; issue 13)."""
     frequency = np.fft.rfftfreq(length, 1.0 / sample_rate)
     response = wk_response(frequency)
     shared = (response, np.abs(paper_weighting(frequency)), np.abs(response))
     for values in shared:
         values.flags.writeable = False
     return shared
+
+
+#: :func:`weightings_at` computed once per length in a process, for whole records (one
+#: length a run, recurring in every batch).
+weightings = functools.lru_cache(maxsize=16)(weightings_at)
 
 
 def seat_statistics(acceleration, sample_rate):

@@ -15,7 +15,7 @@ from ridecli.comfort import (
     peak_magnitude,
     row_chunks,
     weighted_mean_square,
-    weightings,
+    weightings_at,
 )
 
 
@@ -37,7 +37,7 @@ class SeatStream:
       to its start, and the jump there puts a spurious peak in its first samples.
 
     Each step runs over a few rows at a time (:func:`ridecli.comfort.row_chunks`), with the
-    weightings at each FFT length computed once (:func:`ridecli.comfort.weightings`).
+    weightings at each FFT length computed once for the record (:meth:`weightings`).
 
     Parameters
     ----------
@@ -60,6 +60,7 @@ class SeatStream:
         self.weighted_square_sum = np.zeros(systems)
         self.weighted_fourth_sum = np.zeros(systems)
         self.weighted_peak = np.zeros(systems)
+        self.weighting_cache = {}  # FFT length -> comfort.weightings_at, for this record
 
     def add(self, block, periodogram=None, last=False):
         """Account for the next block of the record, (systems, n) [m/s^2]; its periodograms
@@ -90,7 +91,7 @@ class SeatStream:
         middle = used > overlap and not last  # weighted from the periodograms' FFT
         if middle:  # what is pending, then the block's first memory
             self._weigh(self.pending.shape[1], block[:, :overlap])
-        response, paper, wk = weightings(used, self.sample_rate)
+        response, paper, wk = self.weightings(used)
         for rows in row_chunks(block.shape[0]):
             spectrum = np.fft.rfft(block[rows, :used], axis=-1)
             power = one_sided_power(spectrum, used)
@@ -108,6 +109,14 @@ class SeatStream:
             self._weigh(ready, block)
         else:
             self.pending = np.concatenate((self.pending, block), axis=1)
+
+    def weightings(self, length):
+        """:func:`ridecli.comfort.weightings_at` at ``length``, computed once for this record
+        (its blocks' few FFT lengths recur), and let go with it: a process-wide cache would
+        hold every length of every record's last block."""
+        if length not in self.weighting_cache:
+            self.weighting_cache[length] = weightings_at(length, self.sample_rate)
+        return self.weighting_cache[length]
 
     def _accumulate(self, rows, kept):
         """Add weighted samples ``kept`` of ``rows`` to the VDV's and crest factor's sums."""
@@ -130,7 +139,7 @@ class SeatStream:
         held = self.pending.shape[1]
         samples = held + (0 if block is None else block.shape[1])
         length = fast_length(samples)
-        response = weightings(length, self.sample_rate)[0]
+        response = self.weightings(length)[0]
         systems = self.pending.shape[0]
         chunks = row_chunks(systems)
         buffer = np.empty((min(systems, chunks[0].stop), length))

@@ -21,8 +21,9 @@ from ridecli.studies.problem import distinct_details
 
 @pytest.fixture(scope="module")
 def final():
-    # 4 roads: one design alone is 4 systems (the kernel's systems alone), the 4 designs of
-    # the whole batch 16 (vector groups on up to 3 threads): both kernel paths meet here
+    # 4 roads: one design alone is 4 systems (each run alone on 2 threads or more:
+    # kernel.group_count), the 4 designs of the whole batch 16 (vector groups on up to 5
+    # threads): both kernel paths meet here on this 2-core host
     setup = studies.load_setup(
         sections=("vehicle", "road", "run", "optimise"),
         options=[*SHORT, ("test", "optimise", ("final_realisations",), 4)])

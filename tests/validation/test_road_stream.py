@@ -206,14 +206,16 @@ def _traced_peak(truck, road, duration):
 
 @pytest.mark.slow
 def test_a_long_drive_with_its_road_does_not_grow(truck, class_c_road):
-    """Peak memory of a 905 s drive, road included, within 1.25 times that of a 155 s one
-    (both streamed): drawn whole, the road alone would add 8 bytes per 1 cm, 1.2 MB per 155 s
-    and 7.2 MB over 905 s, above the short drive's whole peak; the 25 % is the last block's
-    length (the blocks' lengths differ with the duration) and Python's own allocations."""
-    _traced_peak(truck, class_c_road, 155.0)  # imports and the kernel loaded, untraced next
-    short = _traced_peak(truck, class_c_road, 155.0)
+    """Peak memory of a 905 s drive, road included, within 1.1 times that of a 184.104 s one
+    (both streamed, their records 13 and 2 blocks of 2^16 samples and the same last block of
+    48 032, whose length sets what the last block's weighting holds: 7.2 to 10.9 MB from 155 to
+    200 s, measured): drawn whole, the road alone would add 8 bytes per 1 cm, 12 MB over 905 s,
+    above the short drive's whole peak; the 10 % is Python's own allocations (the long drive
+    measured 0.96 times the short)."""
+    _traced_peak(truck, class_c_road, 184.104)  # imports and the kernel loaded, untraced next
+    short = _traced_peak(truck, class_c_road, 184.104)
     long = _traced_peak(truck, class_c_road, 905.0)
-    assert long < 1.25 * short, (short, long)
+    assert long < 1.1 * short, (short, long)
     assert 8.0 * 900 * 60 / 3.6 / DX > 0.5 * short  # the whole road would show
 
 
