@@ -78,8 +78,10 @@ def optimise_command(
         except KeyboardInterrupt as error:
             report.close()
             where = (f"the checkpoints in {out} keep every finished iteration; continue with: "
-                     f"ride optimise --resume {out}") if out is not None else (
-                     "nothing was saved (no --out)")
+                     f"ride optimise --resume {out}") if out is not None and (
+                     Path(out) / optimisation.MANIFEST).exists() else (
+                     "nothing was saved (no --out)" if out is None else
+                     f"nothing was saved in {out} (before the first checkpoint); run it again")
             typer.echo(f"interrupted: {where}", err=True)
             raise typer.Exit(interrupt_code(error)) from None
         report.close()
