@@ -303,7 +303,11 @@ def seat_statistics(acceleration, sample_rate):
 #: Record before a streamed block that its Wk weighting sees (the filter's memory) [s]: the
 #: slowest pole of Wk, the 0.4 Hz Butterworth high-pass, decays as exp(-2 pi 0.4 t / sqrt 2),
 #: below 3e-13 after it; what is left is the 1/k tail of the sampled response's Nyquist edge
-#: (|h_k| ~ 3e-4 / k at 1 kHz), an error below 1e-5 of the weighted RMS.
+#: (|h_k| ~ 3e-4 / k at 1 kHz), an error below 1e-5 of the weighted RMS. That bound is for
+#: 1 kHz: at 500 Hz and below, white noise (energy up to the Nyquist edge) put the streamed
+#: VDV and crest factor up to 1.3e-4 off one FFT of the record held at rest, seat-like records
+#: within 1.2e-6 (a review's measurement, 2026-12-17; tests/validation/
+#: test_seat_stream_odd_lengths.py holds seat-like records at 500 Hz and 2 kHz to 1e-5).
 WK_MEMORY = 16.384
 
 #: Record after a streamed block that its Wk weighting sees [s]: the non-causal half of the
