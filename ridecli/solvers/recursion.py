@@ -13,7 +13,7 @@ import numba
 import numpy as np
 
 
-@numba.njit(cache=True)
+@numba.njit
 def first_order_recursion(x, rho):
     """``y_0 = x_0``, ``y_k = x_k + rho y_(k-1)`` of a 1-D array, bit for bit as
     :func:`ridecli.road.first_order_recursion` (the same operations in the same order; no
@@ -40,3 +40,9 @@ def first_order_recursion(x, rho):
             previous = x[k] + rho * previous
         y[k] = previous
     return y
+
+
+try:  # on disk, as the kernel's (ridecli.solvers.kernel); numba.njit(cache=True) would raise
+    first_order_recursion.enable_caching()
+except RuntimeError:  # numba found no writable cache directory, not even the user's: compiled
+    pass  # in each process that draws a profile (0.2 s of CPU)

@@ -5,6 +5,7 @@ The import checks run in a new interpreter each: this test process has long impo
 everything.
 """
 
+import json
 import os
 import shutil
 import stat
@@ -170,3 +171,36 @@ def test_kernel_cache_in_the_user_directory_when_the_package_is_read_only(tmp_pa
     for compiled in kernel.KERNELS:  # both, the one compiled by a second interpreter too
         assert list((home / "cache" / "numba").rglob(f"kernel.{compiled.__name__}-*.nbc"))
     assert sorted(p.relative_to(package) for p in package.rglob("*")) == before
+
+
+@pytest.mark.slow
+def test_a_read_only_install_without_any_writable_cache_still_simulates(tmp_path):
+    """No cache beside the package, none in the user's cache directory (a regular file stands
+    where numba would make it, which root cannot write into either), no NUMBA_CACHE_DIR:
+    numba's cache=True raised at import ("cannot cache function"), a traceback; the kernel
+    and the road's recursion now compile in the process, with the announcement that says so."""
+    package = _read_only_copy(tmp_path / "site")
+    home = tmp_path / "home"
+    home.mkdir()
+    (home / "cache").write_bytes(b"")  # XDG_CACHE_HOME/numba cannot be made
+    environment = {key: value for key, value in os.environ.items()
+                   if not key.startswith("NUMBA_")}
+    environment.update(PYTHONPATH=str(tmp_path / "site"), HOME=str(home),
+                       XDG_CACHE_HOME=str(home / "cache"), PYTHONDONTWRITEBYTECODE="1")
+    command = [sys.executable, "-m", "ridecli", "simulate", "--set", "run.duration=3",
+               "--set", "run.transient=1", "--json"]
+    try:
+        run = subprocess.run(command, capture_output=True, text=True, cwd=home,
+                             env=environment, timeout=600)
+    finally:
+        for path in [package, *package.rglob("*")]:
+            path.chmod(path.stat().st_mode | stat.S_IWUSR)
+    assert run.returncode == 0, run.stderr
+    assert "Traceback" not in run.stderr
+    assert "in every run (no writable cache directory)" in run.stderr
+    # the same run by this checkout, its kernel from the cache: compiled in the process, the
+    # kernel computes the same bits
+    cached = subprocess.run(command, capture_output=True, text=True, cwd=home, timeout=600,
+                            env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert cached.returncode == 0, cached.stderr
+    assert json.loads(run.stdout)["rows"] == json.loads(cached.stdout)["rows"]
