@@ -18,6 +18,7 @@ import contextlib
 import os
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 from numba.core import event
@@ -29,6 +30,10 @@ except ImportError:  # no flock on this platform: each process compiles on its o
 
 #: The lock file :func:`cache_lock` holds, in the kernels' cache directory.
 LOCK_NAME = "kernel.compile.lock"
+
+#: How long a process waits for the lock before it says that it waits [s]: loading both
+#: kernels from the cache holds it for about 0.1-0.3 s, a compile for 10-25 s.
+WAIT_PATIENCE = 1.0
 
 
 class _Announcer(event.Listener):
@@ -74,11 +79,15 @@ def _spare_core():
 
 
 @contextlib.contextmanager
-def cache_lock(directory):
+def cache_lock(directory, waiting=None, patience=WAIT_PATIENCE):
     """Hold an exclusive ``fcntl.flock`` on :data:`LOCK_NAME` in the cache ``directory`` for
     the ``with`` block, waiting while another process holds it: that process is loading or
     compiling the same cache, and once it is done this one loads what it wrote instead of
     compiling it again.
+
+    ``waiting`` (optional) is called once if the lock is still held by another process after
+    ``patience`` seconds [s]: a load from the cache holds it well under that, so only a
+    compile makes this process say why it waits.
 
     Without a directory (``None``: no disk cache), a lock file that cannot be made there, or a
     file system or platform without ``flock``, nothing is locked: each process then compiles
@@ -89,7 +98,7 @@ def cache_lock(directory):
         try:
             descriptor = os.open(os.path.join(directory, LOCK_NAME), os.O_RDWR | os.O_CREAT,
                                  0o644)
-            fcntl.flock(descriptor, fcntl.LOCK_EX)  # released when the descriptor closes
+            _take(descriptor, waiting, patience)  # released when the descriptor closes
         except OSError:  # not writable, or no lock support (e.g. some network file systems)
             if descriptor is not None:
                 os.close(descriptor)
@@ -101,7 +110,24 @@ def cache_lock(directory):
             os.close(descriptor)
 
 
-def compile_both(first, second, signature, announce, apart=True):
+def _take(descriptor, waiting, patience):
+    """``flock`` ``descriptor`` exclusively: trying every 20 ms for ``patience`` seconds, then
+    calling ``waiting`` (if given) and waiting for it without a limit."""
+    deadline = time.monotonic() + patience
+    while True:
+        try:
+            fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            return
+        except BlockingIOError:
+            if time.monotonic() >= deadline:
+                break
+            time.sleep(0.02)
+    if waiting is not None:
+        waiting()
+    fcntl.flock(descriptor, fcntl.LOCK_EX)
+
+
+def compile_both(first, second, signature, announce, apart=True, waiting=None):
     """Load the dispatchers ``first`` and ``second`` for ``signature`` from numba's cache, or
     compile them, holding the cache's :func:`cache_lock` (another process loading them waits,
     then loads what this one compiled); then refuse any other signature.
@@ -118,6 +144,9 @@ def compile_both(first, second, signature, announce, apart=True):
     apart : bool
         Whether, when the first one's cache misses, a new interpreter compiles the second
         meanwhile (only useful with a writable cache), if a core is idle for it.
+    waiting : callable, optional
+        Called when another process has held the cache's lock for :data:`WAIT_PATIENCE`
+        (it is compiling them): this one waits to load what it compiles.
 
     Returns
     -------
@@ -134,7 +163,8 @@ def compile_both(first, second, signature, announce, apart=True):
             others.append(_compile_apart(second))
 
     announcer = _Announcer(compiling)
-    with cache_lock(getattr(first._cache, "_cache_path", None)):  # None: no disk cache
+    with cache_lock(getattr(first._cache, "_cache_path", None),  # None: no disk cache
+                    waiting):
         try:
             with event.install_listener("numba:compile", announcer):
                 first.compile(signature)

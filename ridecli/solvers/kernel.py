@@ -360,7 +360,7 @@ def arguments(values):
     return converted
 
 
-def load(announce):
+def load(announce, waiting=None):
     """Load :data:`KERNELS` for their signature from the disk cache, or compile them, the two
     at once on a cache miss (:func:`ridecli.solvers.compiling.compile_both`).
 
@@ -370,6 +370,9 @@ def load(announce):
         Called just before compiling, only when the cache missed (numba's ``numba:compile``
         event, which it sends after the cache lookup failed), with whether the two kernels
         compile at once in two processes.
+    waiting : callable, optional
+        Called when another process is compiling them (it has held the cache's lock for
+        :data:`ridecli.solvers.compiling.WAIT_PATIENCE`): this one waits, then loads them.
 
     Returns
     -------
@@ -382,6 +385,7 @@ def load(announce):
     with _loading:
         if _state["loaded"]:
             return False
-        compiled = compile_both(_grouped, _alone, KERNEL_SIGNATURE, announce, apart=CACHED)
+        compiled = compile_both(_grouped, _alone, KERNEL_SIGNATURE, announce, apart=CACHED,
+                                waiting=waiting)
         _state["loaded"] = True
         return compiled

@@ -57,8 +57,9 @@ def _print_to_stderr(message):
 
 
 #: Called with a one-line message just before the kernel compiles, only when its disk cache
-#: missed (once per installation, or every process without a writable cache directory);
-#: the CLI may replace it to route the message through its own output.
+#: missed (once per installation, or every process without a writable cache directory), or
+#: when this process waits for another one compiling it; the CLI may replace it to route the
+#: message through its own output.
 on_compile = _print_to_stderr
 
 
@@ -70,7 +71,11 @@ def _kernel():
         once = "once per install" if kernel.CACHED else "in every run (no writable cache directory)"
         on_compile(f"compiling the simulation kernel, {once}: ~{COMPILE_SECONDS[together]} s")
 
-    kernel.load(announce)
+    def waiting():
+        on_compile("waiting for another process compiling the simulation kernel (once per "
+                   f"install): up to ~{COMPILE_SECONDS[False]} s")
+
+    kernel.load(announce, waiting)
     return kernel
 
 

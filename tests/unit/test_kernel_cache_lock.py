@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 import textwrap
+import time
 from pathlib import Path
 
 import pytest
@@ -103,3 +104,53 @@ def test_two_processes_loading_at_once_compile_once(tmp_path):
     assert outputs[0][0].split("\n") == ["announced", "compiled 2.0 2.0", ""]
     assert outputs[1][0] == "loaded 2.0 2.0\n"  # waited, then loaded: no announcement
     assert (tmp_path / "__pycache__" / compiling.LOCK_NAME).exists()
+
+
+#: Holds the lock file argv[1] for argv[2] seconds, in a new interpreter; prints "held" once
+#: it holds it.
+HOLD_LOCK = textwrap.dedent("""
+    import fcntl, os, sys, time
+    descriptor = os.open(sys.argv[1], os.O_RDWR | os.O_CREAT)
+    fcntl.flock(descriptor, fcntl.LOCK_EX)
+    print("held", flush=True)
+    time.sleep(float(sys.argv[2]))
+""")
+
+
+def _held_by_another(path, seconds):
+    """A process holding the lock file ``path`` for ``seconds``, once it holds it."""
+    process = subprocess.Popen([sys.executable, "-c", HOLD_LOCK, str(path), str(seconds)],
+                               stdout=subprocess.PIPE, text=True)
+    assert process.stdout.readline() == "held\n"
+    return process
+
+
+def test_a_process_says_once_that_it_waits_for_another_ones_compile(tmp_path):
+    """Held past the patience (a compile): ``waiting`` is called once, and the lock is taken
+    only when the other process lets it go."""
+    holder = _held_by_another(tmp_path / compiling.LOCK_NAME, 1.0)
+    held = time.monotonic()
+    calls = []
+    with compiling.cache_lock(tmp_path, lambda: calls.append(time.monotonic() - held),
+                              patience=0.2):
+        taken = time.monotonic() - held
+    assert len(calls) == 1
+    # said after the patience, while the other held it; taken when it let go, 1 s after it
+    # said so (less the pipe's latency, well below 0.1 s)
+    assert 0.2 <= calls[0] < taken
+    assert taken >= 0.9
+    holder.wait()
+
+
+def test_a_short_hold_passes_without_a_word(tmp_path):
+    """Held for less than the patience (another process loading from the cache): the lock is
+    taken without calling ``waiting``; a free lock neither."""
+    holder = _held_by_another(tmp_path / compiling.LOCK_NAME, 0.3)
+    held = time.monotonic()
+    calls = []
+    with compiling.cache_lock(tmp_path, lambda: calls.append(True), patience=5.0):
+        assert time.monotonic() - held >= 0.2  # it did wait for the other (0.3 s, less latency)
+    with compiling.cache_lock(tmp_path, lambda: calls.append(True), patience=0.0):
+        pass
+    assert calls == []
+    holder.wait()
