@@ -84,11 +84,17 @@ def test_the_announcement_names_the_time_of_the_way_it_compiles(monkeypatch):
     said = []
     monkeypatch.setattr(time_solver, "on_compile", said.append)
     for together in (True, False):
-        monkeypatch.setattr(kernel, "load", lambda announce, together=together: announce(together))
+        monkeypatch.setattr(kernel, "load",
+                            lambda announce, waiting, together=together: announce(together))
         time_solver._kernel()
     assert said[0].endswith(f": ~{time_solver.COMPILE_SECONDS[True]} s")
     assert said[1].endswith(f": ~{time_solver.COMPILE_SECONDS[False]} s")
     assert time_solver.COMPILE_SECONDS[True] < time_solver.COMPILE_SECONDS[False]
+    # waiting for another process's compile: at most the time of one after the other
+    monkeypatch.setattr(kernel, "load", lambda announce, waiting: waiting())
+    time_solver._kernel()
+    assert said[2].startswith("waiting for another process compiling the simulation kernel")
+    assert said[2].endswith(f": up to ~{time_solver.COMPILE_SECONDS[False]} s")
 
 
 def test_threads_loading_the_kernel_at_once_compile_it_once(monkeypatch):
