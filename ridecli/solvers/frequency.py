@@ -256,6 +256,25 @@ def linear_solution(batch, frequency, weights, coordinates, phase, psd, f_high):
     return LinearSolution(frequency, weights, psd, coordinates, deflection, occupant, f_high)
 
 
+def linear_solution_of_rows(batch, frequency, weights, rows, inputs, psd, f_high):
+    """:func:`linear_solution`'s :class:`LinearSolution` of coordinates stored as rows, ``Z``
+    (B, n, nf), with the road inputs ``e`` as rows (B, r, nf), both C-contiguous.
+
+    The link and occupant responses are real matrices (``G``, ``E``, the occupant row) applied
+    to complex rows: products of the rows' (real, imaginary) pairs, a quarter of the arithmetic
+    of the complex products that :func:`linear_solution`'s layout needs, with the same values
+    (a zero imaginary part adds exact zeros). The coordinates and deflections are returned as
+    (B, nf, n) and (B, nf, L) views of the rows.
+    """
+    pairs = rows.view(float)  # (B, n, 2 nf): each value's real and imaginary parts
+    deflection = (batch.geometry @ pairs).view(complex)  # G Z, (B, L, nf)
+    deflection -= (batch.road_selection @ inputs.view(float)).view(complex)  # - E e
+    occupant = (batch.occupant_row[:, None, :] @ pairs).view(complex)[:, 0]
+    occupant *= -(2 * np.pi * frequency) ** 2
+    return LinearSolution(frequency, weights, psd, rows.transpose(0, 2, 1),
+                          deflection.transpose(0, 2, 1), occupant, f_high)
+
+
 def damper_velocity_std(solution, links):
     """Standard deviation of each listed link's relative velocity, (B, len(links)) [m/s]."""
     omega = 2 * np.pi * solution.frequency

@@ -93,9 +93,9 @@ def well_conditioned(condition):
     return condition < MAX_CONDITION
 
 
-def _pole_sums(resolvent, first, second):
-    """``sum_k first[i, k] resolvent[k, f] second[k, j]`` per system, (I, J, B, nf), each
-    component contiguous over the systems and frequencies.
+def _pole_sums(resolvent, first, second, out):
+    """``sum_k first[i, k] resolvent[k, f] second[k, j]`` per system, written to ``out``
+    (I, J, B, nf), each component contiguous over the systems and frequencies.
 
     One matrix product of the resolvent per system (never mixing systems, so that a system's
     values do not depend on its batch).
@@ -108,7 +108,21 @@ def _pole_sums(resolvent, first, second):
     # loops over axes of 2 (a (B, nf, J, I) layout) cost several times the arithmetic
     product = (outer.reshape(size, poles, -1).transpose(0, 2, 1)
                @ resolvent).reshape(size, columns, rows, -1)
-    return np.ascontiguousarray(product.transpose(2, 1, 0, 3))
+    out[...] = product.transpose(2, 1, 0, 3)
+
+
+#: Bytes of a (systems, 2n, nf) complex array processed at once: the chains of products and
+#: elementwise steps over the resolvent run a few systems at a time, so that each step finds
+#: the last one's arrays in the core's cache (a whole batch's are megabytes). Every step is a
+#: system's own (one matrix product per system), so the bits do not depend on the chunks.
+CHUNK_BYTES = 2**18
+
+
+def system_chunks(size, poles, frequencies):
+    """Slices of at most :data:`CHUNK_BYTES` worth of (2n, nf) complex arrays covering
+    ``size`` systems (at least one system each)."""
+    step = max(1, CHUNK_BYTES // (16 * poles * frequencies))
+    return [slice(start, min(start + step, size)) for start in range(0, size, step)]
 
 
 class LowRankSolver:
@@ -150,29 +164,38 @@ class LowRankSolver:
         road_stiffness, road_damping = batch.road_matrices(damping)
         # e(w), (B, nf, r), and the road inputs' displacements and rates, (B, 2r, nf): the
         # same for every design of an optimisation (remembered; read-only)
-        self.omega, self.phase, self.inputs = frequency.remembered(
+        self.omega, self.phase, self.inputs, self.rows = frequency.remembered(
             ("road inputs", batch.delays.shape, batch.delays.tobytes(),
              self.frequency.tobytes()), lambda: _road_inputs(self.frequency, batch.delays))
         # what the road inputs force in the modes, V^-1_v M^-1 [K_r, C_r], (B, 2n, 2r)
         self.modal_inputs = left @ np.concatenate((road_stiffness, road_damping), axis=-1)
-        # 1 / (i w - lambda_k): the start model's poles at each frequency, (B, 2n, nf),
-        # frequencies innermost (as every array here: numpy's loops over short axes cost
-        # several times the arithmetic); it is the one array of that size: every response is
-        # one matrix product of it (never einsum: 10-20 times slower on complex arrays)
-        self.resolvent = 1j * self.omega[None, None, :] - poles[:, :, None]
-        np.divide(1.0, self.resolvent, out=self.resolvent)
         links_geometry = batch.geometry[:, links, :]  # U^T, (B, m, n)
         self.right = right
         self.link_forcing = left @ links_geometry.transpose(0, 2, 1)  # V^-1_v M^-1 U, (B, 2n, m)
         link_modes = links_geometry @ right  # U^T V_z, (B, m, 2n)
+        self.rate = 1j * self.omega  # i w, (nf,)
+        poles_count, frequencies = right.shape[2], self.frequency.size
+        # 1 / (i w - lambda_k): the start model's poles at each frequency, (B, 2n, nf),
+        # frequencies innermost (as every array here: numpy's loops over short axes cost
+        # several times the arithmetic); it is the one array of that size: every response is
+        # one matrix product of it (never einsum: 10-20 times slower on complex arrays)
+        self.resolvent = np.empty((size, poles_count, frequencies), dtype=complex)
         # the start model's modal amplitudes diag(1 / (i w - lambda)) V^-1_v M^-1 r_0, (B, 2n, nf)
-        self.start_modal = self.modal_inputs @ self.inputs
-        np.multiply(self.resolvent, self.start_modal, out=self.start_modal)
+        self.start_modal = np.empty_like(self.resolvent)
         # a = U^T z_0 and S = U^T D_0^-1 U, stored unknown-first, (m, B, nf) and
         # (m, m, B, nf): each component contiguous over the systems and frequencies
-        self.start_deflection = np.ascontiguousarray(
-            (link_modes @ self.start_modal).transpose(1, 0, 2))
-        self.compliance = _pole_sums(self.resolvent, link_modes, self.link_forcing)  # S[j, l]
+        self.start_deflection = np.empty((m, size, frequencies), dtype=complex)
+        self.compliance = np.empty((m, m, size, frequencies), dtype=complex)  # S[j, l]
+        for chunk in system_chunks(size, poles_count, frequencies):
+            resolvent = np.subtract(self.rate[None, None, :], poles[chunk, :, None],
+                                    out=self.resolvent[chunk])
+            np.divide(1.0, resolvent, out=resolvent)
+            start_modal = np.matmul(self.modal_inputs[chunk], self.inputs[chunk],
+                                    out=self.start_modal[chunk])
+            np.multiply(resolvent, start_modal, out=start_modal)
+            self.start_deflection[:, chunk] = (link_modes[chunk] @ start_modal).transpose(1, 0, 2)
+            _pole_sums(resolvent, link_modes[chunk], self.link_forcing[chunk],
+                       self.compliance[:, :, chunk])
         # b, None when no nonlinear link meets the road (the suspensions: b = 0)
         self.link_road = (_components(self.phase @ batch.road_selection[:, links, :]
                                       .transpose(0, 2, 1))
@@ -181,7 +204,6 @@ class LowRankSolver:
         _, self.road_psd, self.velocity_psd = frequency.remembered(
             ("road psd", id(road), batch.speed.tobytes(), self.frequency.tobytes()),
             lambda: _road_spectra(road, self.frequency, batch.speed))
-        self.rate = 1j * self.omega  # i w, (nf,)
         self.last = (None, None)  # the last coefficients and their link_deflection
 
     def link_deflection(self, coefficients):
@@ -226,26 +248,30 @@ class LowRankSolver:
         """
         deflection, update = self.link_deflection(coefficients)
         correction = (update * deflection).transpose(1, 0, 2)  # W (X - b), (B, m, nf)
-        # modal amplitudes, then coordinates: products of at most 2n columns (OpenBLAS
-        # threads wider ones, which a loaded host pays for many times over)
-        # (in place: each (B, nf, 2n) temporary is megabytes a batch, and fresh memory costs
-        # more than the arithmetic)
-        forcing = self.link_forcing @ correction
-        np.multiply(self.resolvent, forcing, out=forcing)  # (this order: FMA rounds it)
-        np.subtract(self.start_modal, forcing, out=forcing)
-        coordinates = (self.right @ forcing).transpose(0, 2, 1)
-        return frequency.linear_solution(self.batch, self.frequency, self.weights,
-                                         coordinates, self.phase, self.road_psd.copy(),
-                                         self.f_high)
+        size, poles_count, frequencies = self.resolvent.shape
+        coordinates = np.empty((size, self.right.shape[1], frequencies), dtype=complex)
+        for chunk in system_chunks(size, poles_count, frequencies):
+            # modal amplitudes, then coordinates: products of at most 2n columns (OpenBLAS
+            # threads wider ones, which a loaded host pays for many times over), the
+            # elementwise steps in place
+            forcing = self.link_forcing[chunk] @ correction[chunk]
+            np.multiply(self.resolvent[chunk], forcing, out=forcing)  # (this order: FMA rounds it)
+            np.subtract(self.start_modal[chunk], forcing, out=forcing)
+            np.matmul(self.right[chunk], forcing, out=coordinates[chunk])
+        return frequency.linear_solution_of_rows(self.batch, self.frequency, self.weights,
+                                                 coordinates, self.rows, self.road_psd.copy(),
+                                                 self.f_high)
 
 
 def _road_inputs(nodes, delays):
-    """``w`` (nf,) [1/s], ``e(w)`` (B, nf, r) and the road inputs ``[e, i w e]`` (B, 2r, nf) at
-    the quadrature nodes [Hz] for contacts ``delays`` (B, r) [s] behind the leading one."""
+    """``w`` (nf,) [1/s], ``e(w)`` (B, nf, r), the road inputs ``[e, i w e]`` (B, 2r, nf) and
+    ``e`` as contiguous rows (B, r, nf) at the quadrature nodes [Hz] for contacts ``delays``
+    (B, r) [s] behind the leading one."""
     omega = 2 * np.pi * nodes
     phase = frequency.delay_phase(omega, delays)
     rates = phase.transpose(0, 2, 1)  # (B, r, nf)
-    return omega, phase, np.concatenate((rates, 1j * omega[None, None, :] * rates), axis=1)
+    return (omega, phase, np.concatenate((rates, 1j * omega[None, None, :] * rates), axis=1),
+            np.ascontiguousarray(rates))
 
 
 def _road_spectra(road, nodes, speed):
