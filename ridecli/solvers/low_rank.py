@@ -167,8 +167,15 @@ class LowRankSolver:
         self.omega, self.phase, self.inputs, self.rows = frequency.remembered(
             ("road inputs", batch.delays.shape, batch.delays.tobytes(),
              self.frequency.tobytes()), lambda: _road_inputs(self.frequency, batch.delays))
-        # what the road inputs force in the modes, V^-1_v M^-1 [K_r, C_r], (B, 2n, 2r)
-        self.modal_inputs = left @ np.concatenate((road_stiffness, road_damping), axis=-1)
+        # what the road inputs force in the modes, V^-1_v M^-1 [K_r, C_r], (B, 2n, 2r), and
+        # the inputs it multiplies; without damping at the contacts (the shipped vehicles'
+        # tyres), V^-1_v M^-1 K_r and e alone: the rates' terms are exact zeros, which change
+        # no sum
+        if road_damping.any():
+            self.modal_inputs = left @ np.concatenate((road_stiffness, road_damping), axis=-1)
+            forcing_inputs = self.inputs
+        else:
+            self.modal_inputs, forcing_inputs = left @ road_stiffness, self.rows
         links_geometry = batch.geometry[:, links, :]  # U^T, (B, m, n)
         self.right = right
         self.link_forcing = left @ links_geometry.transpose(0, 2, 1)  # V^-1_v M^-1 U, (B, 2n, m)
@@ -190,7 +197,7 @@ class LowRankSolver:
             resolvent = np.subtract(self.rate[None, None, :], poles[chunk, :, None],
                                     out=self.resolvent[chunk])
             np.divide(1.0, resolvent, out=resolvent)
-            start_modal = np.matmul(self.modal_inputs[chunk], self.inputs[chunk],
+            start_modal = np.matmul(self.modal_inputs[chunk], forcing_inputs[chunk],
                                     out=self.start_modal[chunk])
             np.multiply(resolvent, start_modal, out=start_modal)
             self.start_deflection[:, chunk] = (link_modes[chunk] @ start_modal).transpose(1, 0, 2)
@@ -304,12 +311,17 @@ def solve_components(matrix, rhs):
     size = rhs.shape[0]
     if size == 1:
         return rhs / matrix[0]
-    if size == 2:
-        determinant = matrix[0, 0] * matrix[1, 1] - matrix[0, 1] * matrix[1, 0]
+    if size == 2:  # (each product into a kept array: fresh temporaries cost as much)
+        determinant = matrix[0, 0] * matrix[1, 1]
+        other = matrix[0, 1] * matrix[1, 0]
+        np.subtract(determinant, other, out=determinant)
         found = np.empty(rhs.shape, dtype=np.result_type(matrix, rhs))
-        found[0] = rhs[0] * matrix[1, 1] - matrix[0, 1] * rhs[1]
-        found[1] = matrix[0, 0] * rhs[1] - matrix[1, 0] * rhs[0]
-        found *= 1.0 / determinant  # one complex division a system and frequency, not two
+        np.multiply(rhs[0], matrix[1, 1], out=found[0])
+        np.subtract(found[0], np.multiply(matrix[0, 1], rhs[1], out=other), out=found[0])
+        np.multiply(matrix[0, 0], rhs[1], out=found[1])
+        np.subtract(found[1], np.multiply(matrix[1, 0], rhs[0], out=other), out=found[1])
+        # one complex division a system and frequency, not two
+        found *= np.divide(1.0, determinant, out=determinant)
         return found
     stacked = np.moveaxis(matrix, (0, 1), (-2, -1))
     return np.moveaxis(np.linalg.solve(stacked, np.moveaxis(rhs, 0, -1)[..., None])[..., 0],
