@@ -151,8 +151,8 @@ class LowRankSolver:
         self.frequency, self.weights = nodes
         size, n = batch.mass.shape
         m, r = len(links), batch.delays.shape[1]
-        # the largest arrays: the (B, 2n, nf) resolvent and start modal amplitudes, the
-        # (B, nf, n, 2r + m) products of the solution, its (B, nf, n + L + r) responses and the
+        # the largest arrays: the (B, 2n, nf) resolvent and the solution's modal amplitudes,
+        # the (B, nf, n, 2r + m) products of the solution, its (B, nf, n + L + r) responses and the
         # (m, m, B, nf) update, 16 bytes each entry, doubled for temporaries
         budget.check_memory(
             "the frequency solution",
@@ -167,42 +167,45 @@ class LowRankSolver:
         self.omega, self.phase, self.inputs, self.rows = frequency.remembered(
             ("road inputs", batch.delays.shape, batch.delays.tobytes(),
              self.frequency.tobytes()), lambda: _road_inputs(self.frequency, batch.delays))
-        # what the road inputs force in the modes, V^-1_v M^-1 [K_r, C_r], (B, 2n, 2r), and
-        # the inputs it multiplies; without damping at the contacts (the shipped vehicles'
-        # tyres), V^-1_v M^-1 K_r and e alone: the rates' terms are exact zeros, which change
-        # no sum
-        if road_damping.any():
-            self.modal_inputs = left @ np.concatenate((road_stiffness, road_damping), axis=-1)
-            forcing_inputs = self.inputs
-        else:
-            self.modal_inputs, forcing_inputs = left @ road_stiffness, self.rows
+        # what the road inputs and the links force in the modes, V^-1_v M^-1 [K_r, C_r, U],
+        # (B, 2n, 2r + m), and the road inputs they multiply; without damping at the contacts
+        # (the shipped vehicles' tyres), V^-1_v M^-1 [K_r, U] and e alone: the rates' terms
+        # are exact zeros, which change no sum
         links_geometry = batch.geometry[:, links, :]  # U^T, (B, m, n)
+        link_columns = links_geometry.transpose(0, 2, 1)
+        if road_damping.any():
+            self.modal_forcing = left @ np.concatenate((road_stiffness, road_damping,
+                                                        link_columns), axis=-1)
+            self.road_terms = self.inputs
+        else:
+            self.modal_forcing = left @ np.concatenate((road_stiffness, link_columns), axis=-1)
+            self.road_terms = self.rows
         self.right = right
-        self.link_forcing = left @ links_geometry.transpose(0, 2, 1)  # V^-1_v M^-1 U, (B, 2n, m)
         link_modes = links_geometry @ right  # U^T V_z, (B, m, 2n)
         self.rate = 1j * self.omega  # i w, (nf,)
         poles_count, frequencies = right.shape[2], self.frequency.size
+        inputs_count = self.modal_forcing.shape[2] - m
         # 1 / (i w - lambda_k): the start model's poles at each frequency, (B, 2n, nf),
         # frequencies innermost (as every array here: numpy's loops over short axes cost
         # several times the arithmetic); it is the one array of that size: every response is
         # one matrix product of it (never einsum: 10-20 times slower on complex arrays)
         self.resolvent = np.empty((size, poles_count, frequencies), dtype=complex)
-        # the start model's modal amplitudes diag(1 / (i w - lambda)) V^-1_v M^-1 r_0, (B, 2n, nf)
-        self.start_modal = np.empty_like(self.resolvent)
-        # a = U^T z_0 and S = U^T D_0^-1 U, stored unknown-first, (m, B, nf) and
-        # (m, m, B, nf): each component contiguous over the systems and frequencies
-        self.start_deflection = np.empty((m, size, frequencies), dtype=complex)
-        self.compliance = np.empty((m, m, size, frequencies), dtype=complex)  # S[j, l]
+        # U^T D_0^-1 [K_r, C_r, U] per frequency, stored unknown-first, (m, 2r + m, B, nf):
+        # each component contiguous over the systems and frequencies; its last m columns are
+        # S = U^T D_0^-1 U
+        sums = np.empty((m, inputs_count + m, size, frequencies), dtype=complex)
         for chunk in system_chunks(size, poles_count, frequencies):
             resolvent = np.subtract(self.rate[None, None, :], poles[chunk, :, None],
                                     out=self.resolvent[chunk])
             np.divide(1.0, resolvent, out=resolvent)
-            start_modal = np.matmul(self.modal_inputs[chunk], forcing_inputs[chunk],
-                                    out=self.start_modal[chunk])
-            np.multiply(resolvent, start_modal, out=start_modal)
-            self.start_deflection[:, chunk] = (link_modes[chunk] @ start_modal).transpose(1, 0, 2)
-            _pole_sums(resolvent, link_modes[chunk], self.link_forcing[chunk],
-                       self.compliance[:, :, chunk])
+            _pole_sums(resolvent, link_modes[chunk], self.modal_forcing[chunk],
+                       sums[:, :, chunk])
+        self.compliance = sums[:, inputs_count:]  # S[j, l], (m, m, B, nf)
+        # a = U^T z_0 = U^T D_0^-1 r_0 (m, B, nf): the road inputs' columns applied to them
+        terms = self.road_terms.transpose(1, 0, 2)  # (2r, B, nf)
+        self.start_deflection = sums[:, 0] * terms[0]
+        for column in range(1, inputs_count):
+            self.start_deflection += sums[:, column] * terms[column]
         # b, None when no nonlinear link meets the road (the suspensions: b = 0)
         self.link_road = (_components(self.phase @ batch.road_selection[:, links, :]
                                       .transpose(0, 2, 1))
@@ -251,20 +254,26 @@ class LowRankSolver:
     def solution(self, coefficients):
         """The full :class:`frequency.LinearSolution` with the links at ``coefficients``.
 
-        ``z = D_0^-1 (r_0 - U W (X - b))``: the start amplitudes less the correction's.
+        ``z = V_z diag(1 / (i w - lambda)) V^-1_v M^-1 (r_0 - U W (X - b))``: one product of
+        the modes' forcing by the road inputs and the links' correction together.
         """
         deflection, update = self.link_deflection(coefficients)
-        correction = (update * deflection).transpose(1, 0, 2)  # W (X - b), (B, m, nf)
         size, poles_count, frequencies = self.resolvent.shape
+        inputs_count = self.road_terms.shape[1]
+        # [r_0; -W (X - b)], (B, 2r + m, nf): what V^-1_v M^-1 [K_r, C_r, U] multiplies
+        forcing_terms = np.empty((size, inputs_count + update.shape[0], frequencies),
+                                 dtype=complex)
+        forcing_terms[:, :inputs_count] = self.road_terms
+        np.multiply(update, deflection, out=forcing_terms[:, inputs_count:].transpose(1, 0, 2))
+        np.negative(forcing_terms[:, inputs_count:], out=forcing_terms[:, inputs_count:])
         coordinates = np.empty((size, self.right.shape[1], frequencies), dtype=complex)
         for chunk in system_chunks(size, poles_count, frequencies):
             # modal amplitudes, then coordinates: products of at most 2n columns (OpenBLAS
             # threads wider ones, which a loaded host pays for many times over), the
-            # elementwise steps in place
-            forcing = self.link_forcing[chunk] @ correction[chunk]
-            np.multiply(self.resolvent[chunk], forcing, out=forcing)  # (this order: FMA rounds it)
-            np.subtract(self.start_modal[chunk], forcing, out=forcing)
-            np.matmul(self.right[chunk], forcing, out=coordinates[chunk])
+            # elementwise step in place
+            modal = self.modal_forcing[chunk] @ forcing_terms[chunk]
+            np.multiply(self.resolvent[chunk], modal, out=modal)
+            np.matmul(self.right[chunk], modal, out=coordinates[chunk])
         return frequency.linear_solution_of_rows(self.batch, self.frequency, self.weights,
                                                  coordinates, self.rows, self.road_psd.copy(),
                                                  self.f_high)
