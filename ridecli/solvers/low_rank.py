@@ -200,7 +200,8 @@ class LowRankSolver:
             np.divide(1.0, resolvent, out=resolvent)
             _pole_sums(resolvent, link_modes[chunk], self.modal_forcing[chunk],
                        sums[:, :, chunk])
-        self.compliance = sums[:, inputs_count:]  # S[j, l], (m, m, B, nf)
+        # i w S, (m, m, B, nf): what each iteration scales by the coefficients' change
+        self.rated_compliance = sums[:, inputs_count:] * self.rate
         # a = U^T z_0 = U^T D_0^-1 r_0 (m, B, nf): the road inputs' columns applied to them
         terms = self.road_terms.transpose(1, 0, 2)  # (2r, B, nf)
         self.start_deflection = sums[:, 0] * terms[0]
@@ -217,7 +218,8 @@ class LowRankSolver:
         self.last = (None, None)  # the last coefficients and their link_deflection
 
     def link_deflection(self, coefficients):
-        """The nonlinear links' deflections ``X - b`` and ``W``, (m, B, nf) each.
+        """The nonlinear links' deflections ``X - b`` (m, B, nf) and the coefficients' change
+        from the start, ``dc`` (m, B) [N s/m] (``W = i w diag(dc)``).
 
         Parameters
         ----------
@@ -228,20 +230,23 @@ class LowRankSolver:
         if (last_coefficients is not None and last_coefficients.shape == coefficients.shape
                 and (last_coefficients == coefficients).all()):
             return found  # the solution at the iteration's last coefficients (np.array_equal)
-        update = self.rate * (coefficients - self.start).T[:, :, None]  # W, (m, B, nf)
-        scaled = self.compliance * update[None]  # S W
+        change = (coefficients - self.start).T  # dc, (m, B)
+        # S W = (i w S) diag(dc): real factors applied to the (real, imaginary) pairs
+        scaled = np.empty_like(self.rated_compliance)
+        np.multiply(self.rated_compliance.view(float), change[None, :, :, None],
+                    out=scaled.view(float))
         rhs = self.start_deflection
         if self.link_road is not None:
             rhs = rhs.copy()
-            for link in range(update.shape[0]):
+            for link in range(change.shape[0]):
                 rhs += scaled[:, link] * self.link_road[link]
-        for j in range(update.shape[0]):
+        for j in range(change.shape[0]):
             scaled[j, j] += 1.0
         deflection = solve_components(scaled, rhs)
         if self.link_road is not None:
             deflection -= self.link_road
-        self.last = (coefficients.copy(), (deflection, update))
-        return deflection, update
+        self.last = (coefficients.copy(), (deflection, change))
+        return deflection, change
 
     def velocity_std(self, coefficients):
         """RMS relative velocity of every nonlinear link, (B, m) [m/s]."""
@@ -257,7 +262,8 @@ class LowRankSolver:
         ``z = V_z diag(1 / (i w - lambda)) V^-1_v M^-1 (r_0 - U W (X - b))``: one product of
         the modes' forcing by the road inputs and the links' correction together.
         """
-        deflection, update = self.link_deflection(coefficients)
+        deflection, change = self.link_deflection(coefficients)
+        update = self.rate * change[:, :, None]  # W, (m, B, nf)
         size, poles_count, frequencies = self.resolvent.shape
         inputs_count = self.road_terms.shape[1]
         # [r_0; -W (X - b)], (B, 2r + m, nf): what V^-1_v M^-1 [K_r, C_r, U] multiplies
