@@ -181,7 +181,9 @@ class LinearSolution:
     def variances(self, transfers):
         """Variances of K responses at once, (K, B), from their transfer functions stacked
         (K, B, nf): each row integrated alike, as :meth:`variance` integrates it alone."""
-        density = np.abs(transfers) ** 2 * self.road_psd
+        density = np.abs(transfers)
+        np.square(density, out=density)  # (in place: the values of ``** 2`` and ``*``)
+        np.multiply(density, self.road_psd, out=density)
         return integrate_spectrum(density, self.frequency, self.weights, self.f_high)
 
 
@@ -312,11 +314,17 @@ def responses(batch, solution, duration, mean_deflection=None):
     # the tyre forces'
     # (transposed views and [None] rows: np.stack and np.moveaxis cost more than the
     # arithmetic of a one-design batch)
+    # (each written into its row: np.concatenate would copy them all again)
     by_link = solution.deflection.transpose(2, 0, 1)  # (L, B, nf)
-    transfers = np.concatenate((
-        (acceleration * paper)[None], (acceleration * wk)[None], acceleration[None],
-        by_link[[link for _, link in suspension]],
-        batch.stiffness.T[tyre_links, :, None] * by_link[tyre_links]))
+    first_tyre = 3 + len(suspension)
+    transfers = np.empty((first_tyre + len(tyre_links), *acceleration.shape),
+                         dtype=acceleration.dtype)
+    np.multiply(acceleration, paper, out=transfers[0])
+    np.multiply(acceleration, wk, out=transfers[1])
+    transfers[2] = acceleration
+    transfers[3:first_tyre] = by_link[[link for _, link in suspension]]
+    np.multiply(batch.stiffness.T[tyre_links, :, None], by_link[tyre_links],
+                out=transfers[first_tyre:])
     sigma = np.sqrt(solution.variances(transfers))
     out = {"aw_seat": sigma[0], "aw_seat_wk": sigma[1], "seat_rms": sigma[2]}
     # Gaussian a_w: E[a^4] = 3 sigma^4, so VDV = (3 sigma^4 T)^(1/4) (ISO 2631-1 clause 6.3.2)
@@ -328,7 +336,6 @@ def responses(batch, solution, duration, mean_deflection=None):
         out[f"sws_{name}"] = 1e3 * np.sqrt(sigma[row] ** 2 + offset**2)
         out[f"sws_{name}_mean"] = 1e3 * offset
     ratios = {}
-    first_tyre = 3 + len(suspension)
     for column, (_, axle) in enumerate(batch.tyres):
         ratios.setdefault(axle, []).append(sigma[first_tyre + column]
                                            / batch.wheel_load[:, column])

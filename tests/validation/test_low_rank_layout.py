@@ -155,3 +155,35 @@ def test_the_chunks_cover_the_systems_once(size):
     np.testing.assert_array_equal(covered, np.arange(size))
     step = max(1, low_rank.CHUNK_BYTES // (16 * 14 * 352))  # systems of 2n x nf complex values
     assert all(chunk.stop - chunk.start <= step for chunk in chunks)
+
+
+@pytest.mark.parametrize("name", VEHICLES)
+def test_responses_rows_equal_their_plain_stack(road, name):
+    batch = build_batch([_vehicle(name)], [30 / 3.6, 90 / 3.6], "nonlinear")
+    solution, info = statlin.solve(batch, road)
+    found = frequency.responses(batch, solution, 55.0, info["mean_deflection"])
+    # the transfers stacked plainly, each variance integrated alone
+    acceleration = solution.occupant_acceleration
+    paper, wk = frequency.weightings(solution.frequency)
+    suspension = list(batch.suspension.items())
+    rows = [acceleration * paper, acceleration * wk, acceleration]
+    rows += [solution.deflection[:, :, link] for _, link in suspension]
+    rows += [batch.stiffness[:, link, None] * solution.deflection[:, :, link]
+             for link, _ in batch.tyres]
+    sigma = [np.sqrt(frequency.integrate_spectrum(np.abs(row) ** 2 * solution.road_psd,
+                                                  solution.frequency, solution.weights,
+                                                  solution.f_high)) for row in rows]
+    # the same products and sums, each row reduced alone: equal bits
+    np.testing.assert_array_equal(found["aw_seat"], sigma[0])
+    np.testing.assert_array_equal(found["seat_rms"], sigma[2])
+    for row, (axle, link) in enumerate(suspension, start=3):
+        offset = info["mean_deflection"][:, link]
+        np.testing.assert_array_equal(found[f"sws_{axle}"],
+                                      1e3 * np.sqrt(sigma[row] ** 2 + offset**2))
+    first_tyre = 3 + len(suspension)
+    ratios = {}
+    for column, (_, axle) in enumerate(batch.tyres):
+        ratios.setdefault(axle, []).append(sigma[first_tyre + column]
+                                           / batch.wheel_load[:, column])
+    for axle, values in ratios.items():  # the axle's worst tyre
+        np.testing.assert_array_equal(found[f"dtl_{axle}"], np.max(values, axis=0))
