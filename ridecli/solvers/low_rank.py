@@ -252,7 +252,9 @@ class LowRankSolver:
         """RMS relative velocity of every nonlinear link, (B, m) [m/s]."""
         deflection = self.link_deflection(coefficients)[0]
         # (m, B, nf) contiguous: each row summed alike whatever the batch
-        density = np.abs(deflection) ** 2 * self.velocity_psd
+        density = np.abs(deflection)
+        np.square(density, out=density)  # (in place: the values of ``** 2`` and ``*``)
+        np.multiply(density, self.velocity_psd, out=density)
         return np.sqrt(frequency.integrate_spectrum(density, self.frequency, self.weights,
                                                     self.f_high)).T
 
@@ -263,15 +265,14 @@ class LowRankSolver:
         the modes' forcing by the road inputs and the links' correction together.
         """
         deflection, change = self.link_deflection(coefficients)
-        update = self.rate * change[:, :, None]  # W, (m, B, nf)
+        negated = -self.rate * change[:, :, None]  # -W, (m, B, nf)
         size, poles_count, frequencies = self.resolvent.shape
         inputs_count = self.road_terms.shape[1]
         # [r_0; -W (X - b)], (B, 2r + m, nf): what V^-1_v M^-1 [K_r, C_r, U] multiplies
-        forcing_terms = np.empty((size, inputs_count + update.shape[0], frequencies),
+        forcing_terms = np.empty((size, inputs_count + negated.shape[0], frequencies),
                                  dtype=complex)
         forcing_terms[:, :inputs_count] = self.road_terms
-        np.multiply(update, deflection, out=forcing_terms[:, inputs_count:].transpose(1, 0, 2))
-        np.negative(forcing_terms[:, inputs_count:], out=forcing_terms[:, inputs_count:])
+        np.multiply(negated, deflection, out=forcing_terms[:, inputs_count:].transpose(1, 0, 2))
         coordinates = np.empty((size, self.right.shape[1], frequencies), dtype=complex)
         for chunk in system_chunks(size, poles_count, frequencies):
             # modal amplitudes, then coordinates: products of at most 2n columns (OpenBLAS
