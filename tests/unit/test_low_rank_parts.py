@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from ridecli.dampers import PowerLawDamper, power_law_linearisation
-from ridecli.solvers.low_rank import solve_components
+from ridecli.solvers.small_solves import solve_components
 
 
 @pytest.mark.parametrize("size", [1, 2, 3])
