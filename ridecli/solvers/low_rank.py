@@ -170,7 +170,7 @@ class LowRankSolver:
              self.frequency.tobytes()), lambda: _road_inputs(self.frequency, batch.delays))
         # what the road inputs and the links force in the modes, V^-1_v M^-1 [K_r, C_r, U],
         # (B, 2n, 2r + m), and the road inputs they multiply; without damping at the contacts
-        # (the shipped vehicles' tyres), V^-1_v M^-1 [K_r, U] and e alone: the rates' terms
+        # (the truck's and quarter car's tyres), V^-1_v M^-1 [K_r, U] and e alone: the rates' terms
         # are exact zeros, which change no sum
         links_geometry = batch.geometry[:, links, :]  # U^T, (B, m, n)
         link_columns = links_geometry.transpose(0, 2, 1)

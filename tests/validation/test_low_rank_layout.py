@@ -63,9 +63,23 @@ def _plain_update(batch, start, changed, nodes):
     return found
 
 
+def _damped_tyres(vehicle):
+    """The vehicle with 500 N s/m of linear damping in every tyre: the road inputs' rates then
+    force the model (``C_r`` non-zero)."""
+    from dataclasses import replace
+
+    return replace(vehicle, links=tuple(replace(link, damping=500.0) if link.role == "tyre"
+                                        else link for link in vehicle.links))
+
+
 @pytest.mark.parametrize("name", VEHICLES)
-def test_the_update_equals_its_formula_evaluated_plainly(road, name):
-    batch = build_batch([_vehicle(name)], [40 / 3.6, 90 / 3.6], "nonlinear")
+@pytest.mark.parametrize("tyre_damping", [False, True])
+def test_the_update_equals_its_formula_evaluated_plainly(road, name, tyre_damping):
+    vehicle = _damped_tyres(_vehicle(name)) if tyre_damping else _vehicle(name)
+    batch = build_batch([vehicle], [40 / 3.6, 90 / 3.6], "nonlinear")
+    # C_r: none for the shipped truck and quarter car (the rates' columns dropped), the
+    # tandem's rear contacts and every damped tyre have some (the columns kept)
+    assert batch.road_matrices(batch.damping)[1].any() == (tyre_damping or "tandem" in name)
     start = statlin.start_coefficients(batch)
     nodes = frequency.batch_quadrature(batch, start)
     links = list(batch.nonlinear)
