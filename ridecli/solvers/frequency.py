@@ -181,7 +181,9 @@ class LinearSolution:
     def variances(self, transfers):
         """Variances of K responses at once, (K, B), from their transfer functions stacked
         (K, B, nf): each row integrated alike, as :meth:`variance` integrates it alone."""
-        density = np.abs(transfers) ** 2 * self.road_psd
+        density = np.abs(transfers)
+        np.square(density, out=density)  # (in place: the values of ``** 2`` and ``*``)
+        np.multiply(density, self.road_psd, out=density)
         return integrate_spectrum(density, self.frequency, self.weights, self.f_high)
 
 
@@ -256,6 +258,25 @@ def linear_solution(batch, frequency, weights, coordinates, phase, psd, f_high):
     return LinearSolution(frequency, weights, psd, coordinates, deflection, occupant, f_high)
 
 
+def linear_solution_of_rows(batch, frequency, weights, rows, inputs, psd, f_high):
+    """:func:`linear_solution`'s :class:`LinearSolution` of coordinates stored as rows, ``Z``
+    (B, n, nf), with the road inputs ``e`` as rows (B, r, nf), both C-contiguous.
+
+    The link and occupant responses are real matrices (``G``, ``E``, the occupant row) applied
+    to complex rows: products of the rows' (real, imaginary) pairs, a quarter of the arithmetic
+    of the complex products that :func:`linear_solution`'s layout needs, with the same values
+    (a zero imaginary part adds exact zeros). The coordinates and deflections are returned as
+    (B, nf, n) and (B, nf, L) views of the rows.
+    """
+    pairs = rows.view(float)  # (B, n, 2 nf): each value's real and imaginary parts
+    deflection = (batch.geometry @ pairs).view(complex)  # G Z, (B, L, nf)
+    deflection -= (batch.road_selection @ inputs.view(float)).view(complex)  # - E e
+    occupant = (batch.occupant_row[:, None, :] @ pairs).view(complex)[:, 0]
+    occupant *= -(2 * np.pi * frequency) ** 2
+    return LinearSolution(frequency, weights, psd, rows.transpose(0, 2, 1),
+                          deflection.transpose(0, 2, 1), occupant, f_high)
+
+
 def damper_velocity_std(solution, links):
     """Standard deviation of each listed link's relative velocity, (B, len(links)) [m/s]."""
     omega = 2 * np.pi * solution.frequency
@@ -293,11 +314,17 @@ def responses(batch, solution, duration, mean_deflection=None):
     # the tyre forces'
     # (transposed views and [None] rows: np.stack and np.moveaxis cost more than the
     # arithmetic of a one-design batch)
+    # (each written into its row: np.concatenate would copy them all again)
     by_link = solution.deflection.transpose(2, 0, 1)  # (L, B, nf)
-    transfers = np.concatenate((
-        (acceleration * paper)[None], (acceleration * wk)[None], acceleration[None],
-        by_link[[link for _, link in suspension]],
-        batch.stiffness.T[tyre_links, :, None] * by_link[tyre_links]))
+    first_tyre = 3 + len(suspension)
+    transfers = np.empty((first_tyre + len(tyre_links), *acceleration.shape),
+                         dtype=acceleration.dtype)
+    np.multiply(acceleration, paper, out=transfers[0])
+    np.multiply(acceleration, wk, out=transfers[1])
+    transfers[2] = acceleration
+    transfers[3:first_tyre] = by_link[[link for _, link in suspension]]
+    np.multiply(batch.stiffness.T[tyre_links, :, None], by_link[tyre_links],
+                out=transfers[first_tyre:])
     sigma = np.sqrt(solution.variances(transfers))
     out = {"aw_seat": sigma[0], "aw_seat_wk": sigma[1], "seat_rms": sigma[2]}
     # Gaussian a_w: E[a^4] = 3 sigma^4, so VDV = (3 sigma^4 T)^(1/4) (ISO 2631-1 clause 6.3.2)
@@ -309,7 +336,6 @@ def responses(batch, solution, duration, mean_deflection=None):
         out[f"sws_{name}"] = 1e3 * np.sqrt(sigma[row] ** 2 + offset**2)
         out[f"sws_{name}_mean"] = 1e3 * offset
     ratios = {}
-    first_tyre = 3 + len(suspension)
     for column, (_, axle) in enumerate(batch.tyres):
         ratios.setdefault(axle, []).append(sigma[first_tyre + column]
                                            / batch.wheel_load[:, column])

@@ -33,6 +33,7 @@ import numpy as np
 from ridecli import budget
 from ridecli.road import temporal_psd
 from ridecli.solvers import frequency
+from ridecli.solvers.small_solves import solve_components
 from ridecli.stability import state_matrices
 
 #: Largest condition number (Frobenius) of a system's eigenvector matrix for the pole sum; the
@@ -93,9 +94,9 @@ def well_conditioned(condition):
     return condition < MAX_CONDITION
 
 
-def _pole_sums(resolvent, first, second):
-    """``sum_k first[i, k] resolvent[k, f] second[k, j]`` per system, (I, J, B, nf), each
-    component contiguous over the systems and frequencies.
+def _pole_sums(resolvent, first, second, out):
+    """``sum_k first[i, k] resolvent[k, f] second[k, j]`` per system, written to ``out``
+    (I, J, B, nf), each component contiguous over the systems and frequencies.
 
     One matrix product of the resolvent per system (never mixing systems, so that a system's
     values do not depend on its batch).
@@ -108,7 +109,21 @@ def _pole_sums(resolvent, first, second):
     # loops over axes of 2 (a (B, nf, J, I) layout) cost several times the arithmetic
     product = (outer.reshape(size, poles, -1).transpose(0, 2, 1)
                @ resolvent).reshape(size, columns, rows, -1)
-    return np.ascontiguousarray(product.transpose(2, 1, 0, 3))
+    out[...] = product.transpose(2, 1, 0, 3)
+
+
+#: Bytes of a (systems, 2n, nf) complex array processed at once: the chains of products and
+#: elementwise steps over the resolvent run a few systems at a time, so that each step finds
+#: the last one's arrays in the core's cache (a whole batch's are megabytes). Every step is a
+#: system's own (one matrix product per system), so the bits do not depend on the chunks.
+CHUNK_BYTES = 2**18
+
+
+def system_chunks(size, poles, frequencies):
+    """Slices of at most :data:`CHUNK_BYTES` worth of (2n, nf) complex arrays covering
+    ``size`` systems (at least one system each)."""
+    step = max(1, CHUNK_BYTES // (16 * poles * frequencies))
+    return [slice(start, min(start + step, size)) for start in range(0, size, step)]
 
 
 class LowRankSolver:
@@ -137,8 +152,8 @@ class LowRankSolver:
         self.frequency, self.weights = nodes
         size, n = batch.mass.shape
         m, r = len(links), batch.delays.shape[1]
-        # the largest arrays: the (B, 2n, nf) resolvent and start modal amplitudes, the
-        # (B, nf, n, 2r + m) products of the solution, its (B, nf, n + L + r) responses and the
+        # the largest arrays: the (B, 2n, nf) resolvent and the solution's modal amplitudes,
+        # the (B, nf, n, 2r + m) products of the solution, its (B, nf, n + L + r) responses and the
         # (m, m, B, nf) update, 16 bytes each entry, doubled for temporaries
         budget.check_memory(
             "the frequency solution",
@@ -150,29 +165,49 @@ class LowRankSolver:
         road_stiffness, road_damping = batch.road_matrices(damping)
         # e(w), (B, nf, r), and the road inputs' displacements and rates, (B, 2r, nf): the
         # same for every design of an optimisation (remembered; read-only)
-        self.omega, self.phase, self.inputs = frequency.remembered(
+        self.omega, self.phase, self.inputs, self.rows = frequency.remembered(
             ("road inputs", batch.delays.shape, batch.delays.tobytes(),
              self.frequency.tobytes()), lambda: _road_inputs(self.frequency, batch.delays))
-        # what the road inputs force in the modes, V^-1_v M^-1 [K_r, C_r], (B, 2n, 2r)
-        self.modal_inputs = left @ np.concatenate((road_stiffness, road_damping), axis=-1)
+        # what the road inputs and the links force in the modes, V^-1_v M^-1 [K_r, C_r, U],
+        # (B, 2n, 2r + m), and the road inputs they multiply; without damping at the contacts
+        # (the truck's and quarter car's tyres), V^-1_v M^-1 [K_r, U] and e alone: the rates' terms
+        # are exact zeros, which change no sum
+        links_geometry = batch.geometry[:, links, :]  # U^T, (B, m, n)
+        link_columns = links_geometry.transpose(0, 2, 1)
+        if road_damping.any():
+            self.modal_forcing = left @ np.concatenate((road_stiffness, road_damping,
+                                                        link_columns), axis=-1)
+            self.road_terms = self.inputs
+        else:
+            self.modal_forcing = left @ np.concatenate((road_stiffness, link_columns), axis=-1)
+            self.road_terms = self.rows
+        self.right = right
+        link_modes = links_geometry @ right  # U^T V_z, (B, m, 2n)
+        self.rate = 1j * self.omega  # i w, (nf,)
+        poles_count, frequencies = right.shape[2], self.frequency.size
+        inputs_count = self.modal_forcing.shape[2] - m
         # 1 / (i w - lambda_k): the start model's poles at each frequency, (B, 2n, nf),
         # frequencies innermost (as every array here: numpy's loops over short axes cost
         # several times the arithmetic); it is the one array of that size: every response is
         # one matrix product of it (never einsum: 10-20 times slower on complex arrays)
-        self.resolvent = 1j * self.omega[None, None, :] - poles[:, :, None]
-        np.divide(1.0, self.resolvent, out=self.resolvent)
-        links_geometry = batch.geometry[:, links, :]  # U^T, (B, m, n)
-        self.right = right
-        self.link_forcing = left @ links_geometry.transpose(0, 2, 1)  # V^-1_v M^-1 U, (B, 2n, m)
-        link_modes = links_geometry @ right  # U^T V_z, (B, m, 2n)
-        # the start model's modal amplitudes diag(1 / (i w - lambda)) V^-1_v M^-1 r_0, (B, 2n, nf)
-        self.start_modal = self.modal_inputs @ self.inputs
-        np.multiply(self.resolvent, self.start_modal, out=self.start_modal)
-        # a = U^T z_0 and S = U^T D_0^-1 U, stored unknown-first, (m, B, nf) and
-        # (m, m, B, nf): each component contiguous over the systems and frequencies
-        self.start_deflection = np.ascontiguousarray(
-            (link_modes @ self.start_modal).transpose(1, 0, 2))
-        self.compliance = _pole_sums(self.resolvent, link_modes, self.link_forcing)  # S[j, l]
+        self.resolvent = np.empty((size, poles_count, frequencies), dtype=complex)
+        # U^T D_0^-1 [K_r, C_r, U] per frequency, stored unknown-first, (m, 2r + m, B, nf):
+        # each component contiguous over the systems and frequencies; its last m columns are
+        # S = U^T D_0^-1 U
+        sums = np.empty((m, inputs_count + m, size, frequencies), dtype=complex)
+        for chunk in system_chunks(size, poles_count, frequencies):
+            resolvent = np.subtract(self.rate[None, None, :], poles[chunk, :, None],
+                                    out=self.resolvent[chunk])
+            np.divide(1.0, resolvent, out=resolvent)
+            _pole_sums(resolvent, link_modes[chunk], self.modal_forcing[chunk],
+                       sums[:, :, chunk])
+        # i w S, (m, m, B, nf): what each iteration scales by the coefficients' change
+        self.rated_compliance = sums[:, inputs_count:] * self.rate
+        # a = U^T z_0 = U^T D_0^-1 r_0 (m, B, nf): the road inputs' columns applied to them
+        terms = self.road_terms.transpose(1, 0, 2)  # (2r, B, nf)
+        self.start_deflection = sums[:, 0] * terms[0]
+        for column in range(1, inputs_count):
+            self.start_deflection += sums[:, column] * terms[column]
         # b, None when no nonlinear link meets the road (the suspensions: b = 0)
         self.link_road = (_components(self.phase @ batch.road_selection[:, links, :]
                                       .transpose(0, 2, 1))
@@ -181,11 +216,11 @@ class LowRankSolver:
         _, self.road_psd, self.velocity_psd = frequency.remembered(
             ("road psd", id(road), batch.speed.tobytes(), self.frequency.tobytes()),
             lambda: _road_spectra(road, self.frequency, batch.speed))
-        self.rate = 1j * self.omega  # i w, (nf,)
         self.last = (None, None)  # the last coefficients and their link_deflection
 
     def link_deflection(self, coefficients):
-        """The nonlinear links' deflections ``X - b`` and ``W``, (m, B, nf) each.
+        """The nonlinear links' deflections ``X - b`` (m, B, nf) and the coefficients' change
+        from the start, ``dc`` (m, B) [N s/m] (``W = i w diag(dc)``).
 
         Parameters
         ----------
@@ -196,56 +231,71 @@ class LowRankSolver:
         if (last_coefficients is not None and last_coefficients.shape == coefficients.shape
                 and (last_coefficients == coefficients).all()):
             return found  # the solution at the iteration's last coefficients (np.array_equal)
-        update = self.rate * (coefficients - self.start).T[:, :, None]  # W, (m, B, nf)
-        scaled = self.compliance * update[None]  # S W
+        change = (coefficients - self.start).T  # dc, (m, B)
+        # S W = (i w S) diag(dc): real factors applied to the (real, imaginary) pairs
+        scaled = np.empty_like(self.rated_compliance)
+        np.multiply(self.rated_compliance.view(float), change[None, :, :, None],
+                    out=scaled.view(float))
         rhs = self.start_deflection
         if self.link_road is not None:
             rhs = rhs.copy()
-            for link in range(update.shape[0]):
+            for link in range(change.shape[0]):
                 rhs += scaled[:, link] * self.link_road[link]
-        for j in range(update.shape[0]):
+        for j in range(change.shape[0]):
             scaled[j, j] += 1.0
         deflection = solve_components(scaled, rhs)
         if self.link_road is not None:
             deflection -= self.link_road
-        self.last = (coefficients.copy(), (deflection, update))
-        return deflection, update
+        self.last = (coefficients.copy(), (deflection, change))
+        return deflection, change
 
     def velocity_std(self, coefficients):
         """RMS relative velocity of every nonlinear link, (B, m) [m/s]."""
         deflection = self.link_deflection(coefficients)[0]
         # (m, B, nf) contiguous: each row summed alike whatever the batch
-        density = np.abs(deflection) ** 2 * self.velocity_psd
+        density = np.abs(deflection)
+        np.square(density, out=density)  # (in place: the values of ``** 2`` and ``*``)
+        np.multiply(density, self.velocity_psd, out=density)
         return np.sqrt(frequency.integrate_spectrum(density, self.frequency, self.weights,
                                                     self.f_high)).T
 
     def solution(self, coefficients):
         """The full :class:`frequency.LinearSolution` with the links at ``coefficients``.
 
-        ``z = D_0^-1 (r_0 - U W (X - b))``: the start amplitudes less the correction's.
+        ``z = V_z diag(1 / (i w - lambda)) V^-1_v M^-1 (r_0 - U W (X - b))``: one product of
+        the modes' forcing by the road inputs and the links' correction together.
         """
-        deflection, update = self.link_deflection(coefficients)
-        correction = (update * deflection).transpose(1, 0, 2)  # W (X - b), (B, m, nf)
-        # modal amplitudes, then coordinates: products of at most 2n columns (OpenBLAS
-        # threads wider ones, which a loaded host pays for many times over)
-        # (in place: each (B, nf, 2n) temporary is megabytes a batch, and fresh memory costs
-        # more than the arithmetic)
-        forcing = self.link_forcing @ correction
-        np.multiply(self.resolvent, forcing, out=forcing)  # (this order: FMA rounds it)
-        np.subtract(self.start_modal, forcing, out=forcing)
-        coordinates = (self.right @ forcing).transpose(0, 2, 1)
-        return frequency.linear_solution(self.batch, self.frequency, self.weights,
-                                         coordinates, self.phase, self.road_psd.copy(),
-                                         self.f_high)
+        deflection, change = self.link_deflection(coefficients)
+        negated = -self.rate * change[:, :, None]  # -W, (m, B, nf)
+        size, poles_count, frequencies = self.resolvent.shape
+        inputs_count = self.road_terms.shape[1]
+        # [r_0; -W (X - b)], (B, 2r + m, nf): what V^-1_v M^-1 [K_r, C_r, U] multiplies
+        forcing_terms = np.empty((size, inputs_count + negated.shape[0], frequencies),
+                                 dtype=complex)
+        forcing_terms[:, :inputs_count] = self.road_terms
+        np.multiply(negated, deflection, out=forcing_terms[:, inputs_count:].transpose(1, 0, 2))
+        coordinates = np.empty((size, self.right.shape[1], frequencies), dtype=complex)
+        for chunk in system_chunks(size, poles_count, frequencies):
+            # modal amplitudes, then coordinates: products of at most 2n columns (OpenBLAS
+            # threads wider ones, which a loaded host pays for many times over), the
+            # elementwise step in place
+            modal = self.modal_forcing[chunk] @ forcing_terms[chunk]
+            np.multiply(self.resolvent[chunk], modal, out=modal)
+            np.matmul(self.right[chunk], modal, out=coordinates[chunk])
+        return frequency.linear_solution_of_rows(self.batch, self.frequency, self.weights,
+                                                 coordinates, self.rows, self.road_psd.copy(),
+                                                 self.f_high)
 
 
 def _road_inputs(nodes, delays):
-    """``w`` (nf,) [1/s], ``e(w)`` (B, nf, r) and the road inputs ``[e, i w e]`` (B, 2r, nf) at
-    the quadrature nodes [Hz] for contacts ``delays`` (B, r) [s] behind the leading one."""
+    """``w`` (nf,) [1/s], ``e(w)`` (B, nf, r), the road inputs ``[e, i w e]`` (B, 2r, nf) and
+    ``e`` as contiguous rows (B, r, nf) at the quadrature nodes [Hz] for contacts ``delays``
+    (B, r) [s] behind the leading one."""
     omega = 2 * np.pi * nodes
     phase = frequency.delay_phase(omega, delays)
     rates = phase.transpose(0, 2, 1)  # (B, r, nf)
-    return omega, phase, np.concatenate((rates, 1j * omega[None, None, :] * rates), axis=1)
+    return (omega, phase, np.concatenate((rates, 1j * omega[None, None, :] * rates), axis=1),
+            np.ascontiguousarray(rates))
 
 
 def _road_spectra(road, nodes, speed):
@@ -258,36 +308,6 @@ def _road_spectra(road, nodes, speed):
 def _components(values):
     """(B, nf, m) -> contiguous (m, B, nf)."""
     return np.ascontiguousarray(values.transpose(2, 0, 1))
-
-
-def solve_components(matrix, rhs):
-    """Solve stacked small systems stored unknown-first.
-
-    One or two unknowns (the paper's vehicles: a damper per axle) in closed form (Cramer's
-    rule, elementwise over the stack: no per-system call), more by ``np.linalg.solve``.
-
-    Parameters
-    ----------
-    matrix : ndarray (m, m, ...)
-    rhs : ndarray (m, ...)
-
-    Returns
-    -------
-    ndarray (m, ...)
-    """
-    size = rhs.shape[0]
-    if size == 1:
-        return rhs / matrix[0]
-    if size == 2:
-        determinant = matrix[0, 0] * matrix[1, 1] - matrix[0, 1] * matrix[1, 0]
-        found = np.empty(rhs.shape, dtype=np.result_type(matrix, rhs))
-        found[0] = rhs[0] * matrix[1, 1] - matrix[0, 1] * rhs[1]
-        found[1] = matrix[0, 0] * rhs[1] - matrix[1, 0] * rhs[0]
-        found *= 1.0 / determinant  # one complex division a system and frequency, not two
-        return found
-    stacked = np.moveaxis(matrix, (0, 1), (-2, -1))
-    return np.moveaxis(np.linalg.solve(stacked, np.moveaxis(rhs, 0, -1)[..., None])[..., 0],
-                       -1, 0)
 
 
 class DirectSolver:
