@@ -92,6 +92,18 @@ def lanes(jobs, count):
     return assigned
 
 
+def paying_lanes(jobs, most, seconds, start):
+    """The most lanes, up to ``most``, in which every spawned lane's runs (by :func:`lanes`)
+    are estimated at ``start`` or more, an evaluation of a batch taking ``seconds``: a lane
+    is spawned only for at least as much work as its start costs (``start``: the CPU of its
+    interpreter, imports and problem); 1 when no spawned lane would pay."""
+    for count in range(min(most, len(jobs)), 1, -1):
+        spawned = lanes(jobs, count)[1:]
+        if min(sum(jobs[index].cost for index in lane) for lane in spawned) * seconds >= start:
+            return count
+    return 1
+
+
 def _install(problem, parent, messages):
     """Initializer of a spawned lane: the process executor's (ends with ``parent``, ignores
     Ctrl-C and SIGTERM, one numba thread), and the queue of progress messages."""

@@ -242,9 +242,20 @@ class OptimiseConfig(Strict):
     workers: PositiveInt = Field(1, le=256, description="local processes evaluating each "
                                  "batch; at most 256, more than any host has cores")
     algorithms: AlgorithmsConfig = Field(default_factory=AlgorithmsConfig)
+    lanes: Literal["auto"] | PositiveInt = Field(
+        "auto", description="processes running the algorithms side by side: auto (a process "
+        "beside this one only where its runs' estimated work outweighs its start) or at most "
+        "this many; 1 keeps every run in this process")
     conditions: ConditionsConfig | None = Field(
         None, description="operating-condition set; absent: the one condition of the "
         "vehicle and road configs at the objective speeds")
+
+    @field_validator("lanes", mode="before")
+    @classmethod
+    def _lanes(cls, value):
+        if value == "auto" or (type(value) is int and value > 0):
+            return value
+        raise ValueError("expected auto or a whole number of processes, at least 1")
 
     @model_validator(mode="after")
     def _variables(self):

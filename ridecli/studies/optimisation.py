@@ -106,15 +106,53 @@ class Checkpoint:
             storage.write_checkpoint(self.path, evaluator.journal.arrays(), self.stamp)
 
 
-def lanes(setup, algorithms):
-    """Processes running ``algorithms`` side by side (:mod:`ridecli.algorithms.concurrent`):
-    one per core, up to one per algorithm, unless an executor, a scheduler or ``workers`` > 1
-    was chosen (then one: the algorithms in turn, each batch spread over the executor's
-    workers; ``executor: serial`` keeps the whole run in this process)."""
-    run = setup.run
+#: CPU of one design's evaluation in a batch (one core): by statlin per objective speed, and
+#: by the time method per second of driving, speed and road [s] (the paper's problem, batches
+#: of 40 as PSO's and GA's: 0.55 ms at one speed, 1.22 ms at three; 12.0 ms per 60 s road,
+#: 1.77 ms per 8 s; /tmp/s5/evalcost.py of issue 13's session suite5).
+EVALUATION_SECONDS = {"statlin": 0.5e-3, "time": 0.2e-3}
+
+#: CPU of a spawned lane's start, its interpreter, imports and the problem, with the time
+#: kernel's load for the time method [s] (0.85-0.95 s for statlin and 1.5-1.7 s for the
+#: time method, the lane's few evaluations included; /tmp/s5/spawncost.py, issue 13).
+LANE_START = {"statlin": 0.9, "time": 1.6}
+
+
+def evaluation_seconds(problem):
+    """Estimated CPU of one design's evaluation in a batch, every condition's [s]."""
+    problems = getattr(problem, "problems", [problem])  # a robust problem's conditions
+    total = 0.0
+    for single in problems:
+        settings = single.settings
+        per_speed = EVALUATION_SECONDS[settings.method]
+        if settings.method == "time":
+            per_speed *= settings.duration * settings.realisations
+        total += per_speed * len(settings.speeds)
+    return total
+
+
+def lanes(setup, algorithms, jobs=None, problem=None):
+    """Processes running ``algorithms`` side by side (:mod:`ridecli.algorithms.concurrent`).
+
+    One, the algorithms in turn, if an executor, a scheduler or ``workers`` > 1 was chosen
+    (each batch spread over the executor's workers; ``executor: serial`` keeps the whole run
+    in this process). Otherwise ``optimise.lanes``: a number, at most one per algorithm; or
+    ``auto``, one per core up to one per algorithm, fewer where the runs a spawned lane would
+    take (``jobs`` on ``problem``, by :func:`concurrent.paying_lanes`) are estimated at less
+    CPU than its start costs (:data:`LANE_START`): a small budget stays in this process.
+    Without ``jobs`` (``ride reproduce``'s stages, the paper's studies) ``auto`` is a lane
+    per core.
+    """
+    run, chosen = setup.run, setup.optimise.lanes
     if run.executor is not None or run.scheduler is not None or setup.optimise.workers > 1:
         return 1
-    return max(1, min(os.cpu_count() or 1, len(algorithms)))
+    if chosen != "auto":
+        return max(1, min(chosen, len(algorithms)))
+    most = max(1, min(os.cpu_count() or 1, len(algorithms)))
+    if jobs is None:
+        return most
+    return concurrent.paying_lanes(jobs, most, evaluation_seconds(problem),
+                                   LANE_START[problem.settings.method])
 
 
 def optimise(setup, algorithms, directory=None, resume=False, progress=None, prepare=None):
@@ -150,7 +188,19 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None, pre
                               f"it with --resume {directory}, or choose another --out")
     manifest_path = Path(directory) / MANIFEST if folder is not None and not resume else None
     problem = build_problem(setup)
-    count = lanes(setup, algorithms)
+    budget = setup.optimise.budget
+    jobs = []
+    for name in algorithms:
+        stamp = _checkpoint_stamp(record, name)
+        path = folder / f"{name}.npz" if folder is not None else None
+        replay = None
+        if resume and path is not None and path.exists():
+            replay = Journal.from_arrays(storage.read_checkpoint(path, stamp))
+        jobs.append(concurrent.Job(
+            name, make_algorithm(name, setup.optimise.algorithms), budget,
+            np.random.SeedSequence([setup.run.seed, ALGORITHMS[name].seed_index]), replay,
+            Checkpoint(path, stamp, manifest_path, record), None if path is None else str(path)))
+    count = lanes(setup, algorithms, jobs, problem)
     # the time-domain problem before the optimisers of this process (a term it cannot form
     # is refused now); with spawned lanes while they start and run
     checked = [] if count > 1 else [final_problem(setup)]
@@ -166,18 +216,6 @@ def optimise(setup, algorithms, directory=None, resume=False, progress=None, pre
     # with spawned lanes, the best designs found so far are checked while this process waits
     checks = TimeChecks(lambda: checked[0], prepare) if count > 1 else None
     executor = execution.executor(setup, problem, setup.optimise.workers, "optimise")
-    budget = setup.optimise.budget
-    jobs = []
-    for name in algorithms:
-        stamp = _checkpoint_stamp(record, name)
-        path = folder / f"{name}.npz" if folder is not None else None
-        replay = None
-        if resume and path is not None and path.exists():
-            replay = Journal.from_arrays(storage.read_checkpoint(path, stamp))
-        jobs.append(concurrent.Job(
-            name, make_algorithm(name, setup.optimise.algorithms), budget,
-            np.random.SeedSequence([setup.run.seed, ALGORITHMS[name].seed_index]), replay,
-            Checkpoint(path, stamp, manifest_path, record), None if path is None else str(path)))
     try:
         results = concurrent.run(problem, jobs, count, executor, progress, verify_replay=True,
                                  before=None if checked else before, meanwhile=checks)

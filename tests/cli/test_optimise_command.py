@@ -75,10 +75,11 @@ def test_same_seed_same_result():
 @pytest.mark.slow
 @pytest.mark.parametrize("when", ["ga.npz", "direct.npz"])
 def test_interrupt_and_resume_equals_an_uninterrupted_run(tmp_path, when):
-    """Ctrl-C while the GA runs, or later during DIRECT; --resume must give the same table."""
+    """Ctrl-C while the GA runs (in a spawned lane: 300 evaluations would stay in this process
+    without optimise.lanes=2), or later during DIRECT; --resume must give the same table."""
     out = tmp_path / "run"
     arguments = ["optimise", "--algo", "ga,direct", "--budget", "300", "--final-realisations",
-                 "2", *SHORT]
+                 "2", "--set", "optimise.lanes=2", *SHORT]
     code, stderr = interrupt_when([*arguments, "--out", out], out / "checkpoints" / when)
     assert code == 130, stderr
     assert f"ride optimise --resume {out}" in stderr and "Traceback" not in stderr

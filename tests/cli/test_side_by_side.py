@@ -10,7 +10,9 @@ import pytest
 from conftest import SHORT, ride
 from test_signals import _start_until_checkpoint, _survivors
 
-OPTIMISE = ["optimise", "--algo", "all", "--final-realisations", "2", *SHORT]
+# optimise.lanes=2: these budgets are too small for the automatic rule to spawn a lane
+OPTIMISE = ["optimise", "--algo", "all", "--final-realisations", "2", "--set", "optimise.lanes=2",
+            *SHORT]
 
 
 def _comparable(document):

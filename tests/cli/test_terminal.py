@@ -98,8 +98,10 @@ def test_tables_fit_the_width_and_show_every_number(command, width, documents):
 
 
 def test_progress_goes_to_stderr_in_plain_lines_when_it_is_not_a_terminal():
+    # ga in a spawned lane (optimise.lanes=2; 100 evaluations would stay in this process):
+    # its progress too reaches this process's stderr
     result = ride("optimise", "--algo", "pso,ga", "--budget", "100", "--final-realisations",
-                  "2", *SHORT)
+                  "2", "--set", "optimise.lanes=2", *SHORT)
     assert result.returncode == 0, result.stderr
     pattern = r"^optimise (pso|ga): (\d+)% \((\d+)/100 evaluations\), best [0-9.e+-]+"
     lines = [line for line in result.stderr.splitlines() if re.match(pattern, line)]

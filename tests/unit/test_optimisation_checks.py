@@ -131,7 +131,8 @@ def test_meanwhile_sees_this_process_runs_while_the_spawned_lane_runs():
 @pytest.mark.slow
 def test_a_run_refused_by_its_time_problem_leaves_no_checkpoint(tmp_path, monkeypatch):
     setup = studies.load_setup(sections=("vehicle", "road", "run", "optimise"),
-                               options=[("test", "optimise", ("budget",), 400)])
+                               options=[("test", "optimise", ("budget",), 400),
+                                        ("test", "optimise", ("lanes",), 2)])
     out = tmp_path / "run"
 
     def refuse(setup):  # once the spawned lane has made a checkpoint (it runs meanwhile)

@@ -1,0 +1,97 @@
+"""When ``ride optimise`` spawns a lane (ridecli/studies/optimisation.py ``lanes``, issue 13):
+only where the runs the lane would take are estimated at as much CPU as its start, unless
+``optimise.lanes`` says how many; the expected counts are worked out here by hand from the
+stated constants and the longest-first plan, not taken from the code's output."""
+
+import os
+
+import pytest
+from conftest import CONFIGS, ride
+
+from ridecli import studies
+from ridecli.algorithms import PAPER_ALGORITHMS, concurrent
+from ridecli.studies import optimisation
+
+
+def _lanes(monkeypatch, budget, names, *overrides):
+    monkeypatch.setattr(os, "cpu_count", lambda: 2)  # this host's cores, whatever CI has
+    setup = studies.load_setup(sections=("vehicle", "road", "run", "optimise"),
+                               overrides=overrides)
+    problem = optimisation.build_problem(setup)
+    jobs = [concurrent.Job(name, optimisation.make_algorithm(name, setup.optimise.algorithms),
+                           budget, 0) for name in names]
+    return optimisation.lanes(setup, names, jobs, problem)
+
+
+def test_a_spawned_lane_must_have_the_work_of_its_start(monkeypatch):
+    # statlin at one speed: 0.5 ms an evaluation, a lane's start 0.9 s. pso and ga cost the
+    # same, ga goes to the spawned lane: it pays from 0.9 / 0.5e-3 = 1800 evaluations (one
+    # either side of the tie, which rounding could put either way)
+    assert _lanes(monkeypatch, 1799, ["pso", "ga"]) == 1
+    assert _lanes(monkeypatch, 1801, ["pso", "ga"]) == 2
+    # DIRECT (2.2 budgets) stays here; the lane's cs, ga and pso: 3 x 2000 x 0.5 ms = 3 s
+    assert _lanes(monkeypatch, 2000, PAPER_ALGORITHMS) == 2
+    # README's example of a small run: pso's 30 evaluations, 15 ms, beside DIRECT
+    assert _lanes(monkeypatch, 30, ["direct", "pso"]) == 1
+    # three speeds cost three times one (ga's lane: 600 x 1.5 ms = 0.9 s, from 600)
+    assert _lanes(monkeypatch, 601, ["pso", "ga"], "optimise.objective.speeds=[40,60,80]") == 2
+    assert _lanes(monkeypatch, 599, ["pso", "ga"], "optimise.objective.speeds=[40,60,80]") == 1
+
+
+def test_the_time_method_costs_by_the_seconds_driven(monkeypatch):
+    # 0.2 ms per second driven: 8 s, 1.6 ms an evaluation; a lane's start with the kernel's
+    # load 1.6 s, so ga's lane pays from 1000 evaluations; 60 s: from 134 (0.2 x 60 x 134 ms
+    # = 1.608 s, 133: 1.596 s)
+    time = ["optimise.objective.method=time", "run.duration=8", "run.transient=2"]
+    assert _lanes(monkeypatch, 999, ["pso", "ga"], *time) == 1
+    assert _lanes(monkeypatch, 1001, ["pso", "ga"], *time) == 2
+    assert _lanes(monkeypatch, 133, ["pso", "ga"], "optimise.objective.method=time") == 1
+    assert _lanes(monkeypatch, 134, ["pso", "ga"], "optimise.objective.method=time") == 2
+
+
+def test_a_robust_problem_costs_every_condition():
+    setup = studies.load_setup(sections=("vehicle", "road", "run", "optimise"),
+                               optimise=CONFIGS / "optimise-robust.yaml")
+    problem = optimisation.build_problem(setup)
+    speeds = sum(len(single.settings.speeds) for single in problem.problems)
+    assert len(problem.problems) == 18 and speeds >= 18  # every condition, each its speeds
+    assert optimisation.evaluation_seconds(problem) == pytest.approx(0.5e-3 * speeds, rel=1e-12)
+
+
+def test_optimise_lanes_chooses_and_an_executor_keeps_one(monkeypatch):
+    assert _lanes(monkeypatch, 30, ["pso", "ga"], "optimise.lanes=2") == 2  # whatever the work
+    assert _lanes(monkeypatch, 30, ["pso", "ga"], "optimise.lanes=5") == 2  # one per algorithm
+    assert _lanes(monkeypatch, 2000, PAPER_ALGORITHMS, "optimise.lanes=1") == 1
+    assert _lanes(monkeypatch, 2000, PAPER_ALGORITHMS, "optimise.lanes=2",
+                  "run.executor=serial") == 1  # the executor's batches, the runs in turn
+
+
+def test_a_small_run_spawns_no_process(monkeypatch):
+    def refused(*arguments, **keywords):
+        raise AssertionError("a lane was spawned")
+
+    monkeypatch.setattr(concurrent, "ProcessPoolExecutor", refused)
+    arguments = ["optimise", "--algo", "direct,pso", "--budget", "30", "--final-realisations",
+                 "1", "--set", "run.duration=4", "--set", "run.transient=1"]
+    result = ride(*arguments)
+    assert result.returncode == 0, result.stderr
+    forced = ride(*arguments, "--set", "optimise.lanes=2")  # the patch does catch a spawn
+    assert forced.returncode != 0 and "a lane was spawned" in forced.stderr
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "1.5", "true", "many"])
+def test_a_bad_lanes_value_is_one_line_naming_the_override(value):
+    result = ride("optimise", "--algo", "pso", "--budget", "10", "--set", f"optimise.lanes={value}")
+    assert result.returncode == 1 and "Traceback" not in result.stderr, result.stderr
+    line, = result.stderr.strip().splitlines()
+    assert line.startswith(f"error: --set optimise.lanes={value}: [lanes] expected auto or a "
+                           "whole number of processes, at least 1, got "), line
+
+
+def test_a_bad_lanes_value_in_a_file_names_the_file(tmp_path):
+    path = tmp_path / "optimise.yaml"
+    path.write_text((CONFIGS / "optimise.yaml").read_text() + "lanes: several\n")
+    result = ride("optimise", "--config", path, "--algo", "pso", "--budget", "10")
+    assert result.returncode == 1 and "Traceback" not in result.stderr, result.stderr
+    assert result.stderr.strip() == (f"error: {path}: [lanes] expected auto or a whole number "
+                                      "of processes, at least 1, got 'several'")
