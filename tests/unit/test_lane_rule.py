@@ -10,7 +10,7 @@ from conftest import CONFIGS, ride
 
 from ridecli import studies
 from ridecli.algorithms import PAPER_ALGORITHMS, concurrent
-from ridecli.studies import optimisation
+from ridecli.studies import optimisation, reproduction
 
 
 def _lanes(monkeypatch, budget, names, *overrides):
@@ -64,6 +64,12 @@ def test_optimise_lanes_chooses_and_an_executor_keeps_one(monkeypatch):
     assert _lanes(monkeypatch, 2000, PAPER_ALGORITHMS, "optimise.lanes=1") == 1
     assert _lanes(monkeypatch, 2000, PAPER_ALGORITHMS, "optimise.lanes=2",
                   "run.executor=serial") == 1  # the executor's batches, the runs in turn
+    # ride reproduce's stages (no jobs: the paper's studies) get a process beside this one,
+    # unless optimise.lanes is 1
+    for lanes, expected in (("auto", 2), ("1", 1), ("2", 2)):
+        setup = studies.load_setup(sections=("vehicle", "road", "run", "optimise"),
+                                   overrides=[f"optimise.lanes={lanes}"])
+        assert optimisation.lanes(setup, reproduction.STAGES) == expected, lanes
 
 
 def test_a_small_run_spawns_no_process(monkeypatch):
