@@ -107,14 +107,16 @@ class Checkpoint:
 
 
 #: CPU of one design's evaluation in a batch (one core): by statlin per objective speed, and
-#: by the time method per second of driving, speed and road [s] (the paper's problem, batches
-#: of 40 as PSO's and GA's: 0.55 ms at one speed, 1.22 ms at three; 12.0 ms per 60 s road,
-#: 1.77 ms per 8 s; /tmp/s5/evalcost.py of issue 13's session suite5).
+#: by the time method per second of driving, speed and road [s]. Measured with
+#: ``problem.evaluate`` of the paper's problem on batches of 40 random designs (PSO's and GA's
+#: population), medians of 5: statlin 0.55 ms at one speed, 1.22 ms at three; time 12.0 ms
+#: per 60 s road, 1.77 ms per 8 s. The host's speed scales this and :data:`LANE_START` alike.
 EVALUATION_SECONDS = {"statlin": 0.5e-3, "time": 0.2e-3}
 
-#: CPU of a spawned lane's start, its interpreter, imports and the problem, with the time
-#: kernel's load for the time method [s] (0.85-0.95 s for statlin and 1.5-1.7 s for the
-#: time method, the lane's few evaluations included; /tmp/s5/spawncost.py, issue 13).
+#: CPU of a spawned lane's start [s]: its interpreter, imports and problem, and for the time
+#: method the kernel's load. Measured as the CPU of ``concurrent.run`` of pso and ga at a
+#: budget of 30 in two lanes against one (new interpreters, 3 and 2 pairs): statlin
+#: 0.85-0.95 s, time 1.5-1.7 s, the lane's few evaluations included.
 LANE_START = {"statlin": 0.9, "time": 1.6}
 
 
