@@ -18,6 +18,7 @@ objective:
 budget: 2000              # model evaluations per algorithm, equal for all
 final_realisations: 8     # time-domain re-evaluation of the original and every best design
 workers: 1                # local processes per batch
+lanes: auto               # processes side by side: auto (one only where its runs outweigh its start) | N
 algorithms:
   pso: {population: 40, inertia: 0.7298, cognitive: 1.49618, social: 1.49618, velocity_clamp: 0.2}
   cs: {nests: 25, discovery: 0.25, step_scale: 1.0, levy_exponent: 1.5}

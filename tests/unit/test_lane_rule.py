@@ -6,6 +6,7 @@ stated constants and the longest-first plan, not taken from the code's output.""
 import os
 
 import pytest
+import yaml
 from conftest import CONFIGS, ride
 
 from ridecli import studies
@@ -96,7 +97,8 @@ def test_a_bad_lanes_value_is_one_line_naming_the_override(value):
 
 def test_a_bad_lanes_value_in_a_file_names_the_file(tmp_path):
     path = tmp_path / "optimise.yaml"
-    path.write_text((CONFIGS / "optimise.yaml").read_text() + "lanes: several\n")
+    document = yaml.safe_load((CONFIGS / "optimise.yaml").read_text())
+    path.write_text(yaml.safe_dump({**document, "lanes": "several"}))
     result = ride("optimise", "--config", path, "--algo", "pso", "--budget", "10")
     assert result.returncode == 1 and "Traceback" not in result.stderr, result.stderr
     assert result.stderr.strip() == (f"error: {path}: [lanes] expected auto or a whole number "
