@@ -61,11 +61,17 @@ def executor(setup, problem, workers=1, section=None):
 
 
 def settled(record):
-    """A run's record without the executor fields of its run config: what a checkpoint's
-    fingerprint is taken of."""
+    """A run's record without the executor fields of its run config and the optimise
+    config's ``lanes`` (where the runs go, never what they compute): what a checkpoint's
+    fingerprint is taken of, so that a run resumes whatever those are now (and whether its
+    record, from before ``lanes`` existed, has it)."""
     config = record.get("config", {})
     run = {key: value for key, value in config.get("run", {}).items() if key not in FIELDS}
-    return {**record, "config": {**config, "run": run}}
+    settled_config = {**config, "run": run}
+    if isinstance(config.get("optimise"), dict):
+        settled_config["optimise"] = {key: value for key, value in config["optimise"].items()
+                                      if key != "lanes"}
+    return {**record, "config": settled_config}
 
 
 def resumed(setup, options):

@@ -103,3 +103,18 @@ def test_a_bad_lanes_value_in_a_file_names_the_file(tmp_path):
     assert result.returncode == 1 and "Traceback" not in result.stderr, result.stderr
     assert result.stderr.strip() == (f"error: {path}: [lanes] expected auto or a whole number "
                                       "of processes, at least 1, got 'several'")
+
+
+def test_a_checkpoint_resumes_whatever_the_lanes():
+    """``optimise.lanes`` says where the runs go, never what they compute: a checkpoint's
+    fingerprint is the same for any value, and for a record from before the field existed;
+    a field that changes the results still changes it."""
+    from ridecli.studies.optimisation import _checkpoint_stamp
+
+    record = {"config": {"run": {"seed": 1, "executor": None},
+                         "optimise": {"budget": 30, "lanes": "auto"}}, "version": "x"}
+    def stamp(**optimise):
+        return _checkpoint_stamp({**record, "config": {**record["config"],
+                                                       "optimise": optimise}}, "pso")
+    assert stamp(budget=30, lanes="auto") == stamp(budget=30, lanes=2) == stamp(budget=30)
+    assert stamp(budget=31, lanes="auto") != stamp(budget=30, lanes="auto")
