@@ -12,6 +12,7 @@ from conftest import CONFIGS, interrupt_when, ride
 import ridecli
 from ridecli import studies
 from ridecli.output import storage
+from ridecli.studies import execution
 from ridecli.studies import sensitivity as study
 
 
@@ -39,7 +40,9 @@ def test_the_library_resumes_an_interrupted_run_to_the_bit(tmp_path):
     assert seen == [2, 4, 6]  # chunks of a tenth of the 20 designs
     record = json.loads((tmp_path / study.MANIFEST).read_text())
     assert record["design"] == str(design) and record["samples"] == 4
-    saved = storage.read_checkpoint(tmp_path / study.CHECKPOINT, storage.fingerprint(record))
+    # stamped with the record less what only says where the work runs (executor, lanes)
+    saved = storage.read_checkpoint(tmp_path / study.CHECKPOINT,
+                                    storage.fingerprint(execution.settled(record)))
     assert saved["responses"].shape == (6, 3)  # f1, f2, f4 of the first three chunks
     with pytest.raises(ridecli.ConfigError, match="--resume"):  # not started over silently
         study.sensitivity(_setup(), "morris", 4, design, directory=tmp_path)
