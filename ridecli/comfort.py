@@ -103,20 +103,25 @@ def weighted_history(acceleration, sample_rate, weighting="wk", spectrum=None):
     return history_from_spectrum(spectrum, response, n)
 
 
-def history_from_spectrum(spectrum, response, n):
-    """The history of ``n`` samples whose rfft is ``spectrum`` times ``response``."""
-    return np.fft.irfft(spectrum * response, n=n, axis=-1)
+def history_from_spectrum(spectrum, response, n, overwrite=False):
+    """The history of ``n`` samples whose rfft is ``spectrum`` times ``response``;
+    ``overwrite``: the product written over ``spectrum`` (the same bits, without a fresh
+    array of the spectrum's size: in a process whose C allocator maps such arrays afresh, their
+    page faults cost a third of the inverse FFT, issue 13)."""
+    product = np.multiply(spectrum, response, out=spectrum if overwrite else None)
+    return np.fft.irfft(product, n=n, axis=-1)
 
 
-def fourth_power_sum(weighted, square=None):
+def fourth_power_sum(weighted, square=None, overwrite=False):
     """Sum of ``weighted**4`` along the last axis, a^4 taken as (a^2)^2: within 2 ulp of
     numpy's ``pow`` (itself not the same to the bit on every CPU: its vector path rounds
     differently from its scalar one), at a tenth of its cost; ``pow`` was two thirds of a
     whole record's seat statistics (issue 13). ``square``: ``weighted * weighted`` when the
-    caller has it already."""
+    caller has it already; ``overwrite``: the fourth powers written over it (the same bits,
+    without a fresh array)."""
     if square is None:
         square = weighted * weighted
-    return np.sum(square * square, axis=-1)
+    return np.sum(np.multiply(square, square, out=square if overwrite else None), axis=-1)
 
 
 def peak_magnitude(values):
@@ -125,10 +130,10 @@ def peak_magnitude(values):
     return np.maximum(np.max(values, axis=-1), -np.min(values, axis=-1))
 
 
-def vibration_dose_value(weighted, sample_rate, square=None):
-    """VDV = (integral a_w^4 dt)^(1/4), ISO 2631-1 clause 6.3.2 [m/s^1.75]; ``square`` as
-    :func:`fourth_power_sum`'s."""
-    return (fourth_power_sum(weighted, square) / sample_rate) ** 0.25
+def vibration_dose_value(weighted, sample_rate, square=None, overwrite=False):
+    """VDV = (integral a_w^4 dt)^(1/4), ISO 2631-1 clause 6.3.2 [m/s^1.75]; ``square`` and
+    ``overwrite`` as :func:`fourth_power_sum`'s."""
+    return (fourth_power_sum(weighted, square, overwrite) / sample_rate) ** 0.25
 
 
 #: Integration time of the running RMS for the MTVV, ISO 2631-1:1997 clause 6.3.1 [s].
@@ -210,21 +215,24 @@ def band_mean_square(signal_values, sample_rate, weight_function, spectrum=None)
     if spectrum is None:
         spectrum = np.fft.rfft(signal_values, axis=-1)
     frequency = np.fft.rfftfreq(n, 1.0 / sample_rate)
-    return weighted_mean_square(one_sided_power(spectrum, n), np.abs(weight_function(frequency)))
+    return weighted_mean_square(one_sided_power(spectrum, n),
+                                np.abs(weight_function(frequency)) ** 2)
 
 
 def one_sided_power(spectrum, n):
     """One-sided periodogram times the bin width of a record of ``n`` samples whose rfft is
     ``spectrum``, ``P_k`` of :func:`band_mean_square` [the signal's unit squared]."""
-    power = np.abs(spectrum) ** 2 / n**2
+    power = np.abs(spectrum)
+    np.square(power, out=power)  # in place: the bits of abs ** 2 / n ** 2, in one array
+    power /= n**2
     power[..., 1 : (n + 1) // 2] *= 2.0  # one-sided: fold the negative frequencies
     return power
 
 
-def weighted_mean_square(power, weight):
-    """``sum_k W_k^2 P_k`` (eq. 15) of a periodogram ``power`` and a weighting's magnitude
-    ``weight`` at its bins."""
-    return np.sum(power * weight**2, axis=-1)
+def weighted_mean_square(power, square_weight):
+    """``sum_k W_k^2 P_k`` (eq. 15) of a periodogram ``power`` and a weighting's squared
+    magnitude ``square_weight`` (``W_k^2``) at its bins."""
+    return np.sum(power * square_weight, axis=-1)
 
 
 #: Rows of a record whose statistics are computed together (:func:`seat_statistics`,
@@ -244,14 +252,14 @@ def row_chunks(rows):
 
 
 def weightings_at(length, sample_rate):
-    """Wk's complex response (Annex A.2) and the magnitudes of the paper's weighting (eq. 17)
-    and of Wk at the bins of an rfft of ``length`` samples, read-only: computed afresh, they
-    cost 8 % of a streamed record's statistics, whose few lengths recur in every block
-    (:class:`ridecli.seat_stream.SeatStream` keeps its own for the record's life, so that
-    what a record holds does not depend on the records before it; issue 13)."""
+    """Wk's complex response (Annex A.2) and the squared magnitudes of the paper's weighting
+    (eq. 17) and of Wk at the bins of an rfft of ``length`` samples (:func:`weighted_mean_square`'s
+    ``square_weight``), read-only: computed afresh, they cost 8 % of a streamed record's
+    statistics, whose few lengths recur in every block (:data:`recurring_weightings`; a
+    record's last block keeps its own, :class:`ridecli.seat_stream.SeatStream`; issue 13)."""
     frequency = np.fft.rfftfreq(length, 1.0 / sample_rate)
     response = wk_response(frequency)
-    shared = (response, np.abs(paper_weighting(frequency)), np.abs(response))
+    shared = (response, np.abs(paper_weighting(frequency)) ** 2, np.abs(response) ** 2)
     for values in shared:
         values.flags.writeable = False
     return shared
@@ -260,6 +268,17 @@ def weightings_at(length, sample_rate):
 #: :func:`weightings_at` computed once per length in a process, for whole records (one
 #: length a run, recurring in every batch).
 weightings = functools.lru_cache(maxsize=16)(weightings_at)
+
+#: :func:`weightings_at` of the FFT lengths that recur in every streamed record at a sample
+#: rate, kept for the process (:class:`ridecli.seat_stream.SeatStream`): a whole block's
+#: periodograms and the overlap-save of a block's start (with the memory before the record,
+#: or with the previous block's end), 65,536, 36,864 and 40,960 samples at 1 kHz. It holds at
+#: most 6 entries (two sample rates) of 32 bytes per bin: 1.05 MB for a block's length at
+#: 1 kHz, 4.0 MB for all six at 1 kHz, and proportionally more above 1.07 kHz, where a block
+#: grows with the sample rate (:func:`ridecli.solvers.blocks.block_length`). A record's last
+#: block, whose length varies, keeps its own for the record's life instead: held here, every
+#: length of every record's last block would stay (issue 13).
+recurring_weightings = functools.lru_cache(maxsize=6)(weightings_at)
 
 
 def seat_statistics(acceleration, sample_rate):
@@ -288,15 +307,15 @@ def seat_statistics(acceleration, sample_rate):
     for rows in row_chunks(acceleration.shape[0]):
         record = acceleration[rows]
         spectrum = np.fft.rfft(record, axis=-1)  # one FFT for the three statistics
-        weighted = history_from_spectrum(spectrum, response, n)
         power = one_sided_power(spectrum, n)  # once for both periodogram sums
+        weighted = history_from_spectrum(spectrum, response, n, overwrite=True)
         square = weighted * weighted  # once for the crest factor's RMS and the VDV
         with np.errstate(invalid="ignore"):  # no motion (a flat road): peak / RMS is 0 / 0
             out["crest_factor"][rows] = crest_factor(weighted, square)
         out["aw_seat"][rows] = np.sqrt(weighted_mean_square(power, paper))
         out["aw_seat_wk"][rows] = np.sqrt(weighted_mean_square(power, wk))
         out["seat_rms"][rows] = np.sqrt(np.mean(record**2, axis=1))
-        out["vdv"][rows] = vibration_dose_value(weighted, sample_rate, square)
+        out["vdv"][rows] = vibration_dose_value(weighted, sample_rate, square, overwrite=True)
     return out
 
 

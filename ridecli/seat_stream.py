@@ -13,6 +13,7 @@ from ridecli.comfort import (
     history_from_spectrum,
     one_sided_power,
     peak_magnitude,
+    recurring_weightings,
     row_chunks,
     weighted_mean_square,
     weightings_at,
@@ -37,7 +38,7 @@ class SeatStream:
       to its start, and the jump there puts a spurious peak in its first samples.
 
     Each step runs over a few rows at a time (:func:`ridecli.comfort.row_chunks`), with the
-    weightings at each FFT length computed once for the record (:meth:`weightings`).
+    weightings at each FFT length computed once (:meth:`weightings`).
 
     Parameters
     ----------
@@ -60,7 +61,7 @@ class SeatStream:
         self.weighted_square_sum = np.zeros(systems)
         self.weighted_fourth_sum = np.zeros(systems)
         self.weighted_peak = np.zeros(systems)
-        self.weighting_cache = {}  # FFT length -> comfort.weightings_at, for this record
+        self.weighting_cache = {}  # the last block's FFT length -> comfort.weightings_at
 
     def add(self, block, periodogram=None, last=False):
         """Account for the next block of the record, (systems, n) [m/s^2]; its periodograms
@@ -85,13 +86,13 @@ class SeatStream:
         self.count += n
         used = n if periodogram is None else periodogram
         self.periodogram_count += used
-        if self.pending is None:  # the filter at rest on the first sample
-            self.pending = np.repeat(block[:, :1], self.memory, axis=1)
+        if self.pending is None:  # the filter at rest on the first sample (a read-only view)
+            self.pending = np.broadcast_to(block[:, :1].copy(), (block.shape[0], self.memory))
         overlap = self.memory + self.lookahead
         middle = used > overlap and not last  # weighted from the periodograms' FFT
         if middle:  # what is pending, then the block's first memory
-            self._weigh(self.pending.shape[1], block[:, :overlap])
-        response, paper, wk = self.weightings(used)
+            self._weigh(self.pending.shape[1], block[:, :overlap], recurring=True)
+        response, paper, wk = self.weightings(used, recurring=not last)
         for rows in row_chunks(block.shape[0]):
             spectrum = np.fft.rfft(block[rows, :used], axis=-1)
             power = one_sided_power(spectrum, used)
@@ -99,7 +100,7 @@ class SeatStream:
             self.wk_sum[rows] += used * weighted_mean_square(power, wk)
             self.square_sum[rows] += np.sum(block[rows] ** 2, axis=1)
             if middle:
-                weighted = history_from_spectrum(spectrum, response, used)
+                weighted = history_from_spectrum(spectrum, response, used, overwrite=True)
                 self._accumulate(rows, weighted[:, self.memory:used - self.lookahead])
         if middle:  # the end's memory and lookahead (and beyond the periodograms) pending
             self.pending = block[:, used - overlap:].copy()
@@ -110,10 +111,14 @@ class SeatStream:
         else:
             self.pending = np.concatenate((self.pending, block), axis=1)
 
-    def weightings(self, length):
-        """:func:`ridecli.comfort.weightings_at` at ``length``, computed once for this record
-        (its blocks' few FFT lengths recur), and let go with it: a process-wide cache would
-        hold every length of every record's last block."""
+    def weightings(self, length, recurring=False):
+        """:func:`ridecli.comfort.weightings_at` at ``length``: from the process's
+        :data:`ridecli.comfort.recurring_weightings` for a length that recurs in every
+        record (``recurring``: a whole block's periodograms, a block's start), else computed
+        once for this record (its last block's) and let go with it: a process-wide cache
+        would hold every length of every record's last block."""
+        if recurring:
+            return recurring_weightings(length, self.sample_rate)
         if length not in self.weighting_cache:
             self.weighting_cache[length] = weightings_at(length, self.sample_rate)
         return self.weighting_cache[length]
@@ -122,10 +127,10 @@ class SeatStream:
         """Add weighted samples ``kept`` of ``rows`` to the VDV's and crest factor's sums."""
         square = kept * kept
         self.weighted_square_sum[rows] += np.sum(square, axis=1)
-        self.weighted_fourth_sum[rows] += fourth_power_sum(kept, square)
+        self.weighted_fourth_sum[rows] += fourth_power_sum(kept, square, overwrite=True)
         self.weighted_peak[rows] = np.maximum(self.weighted_peak[rows], peak_magnitude(kept))
 
-    def _weigh(self, ready, block=None):
+    def _weigh(self, ready, block=None, recurring=False):
         """Weight the next ``ready`` samples of ``pending`` followed by ``block`` and keep what
         later ones need.
 
@@ -135,24 +140,28 @@ class SeatStream:
         continuation would, and what it changes in the kept samples is the weighting's tail
         the lookahead already bounds. Each chunk of rows is written once, into one extended
         array that the chunks share (a joined copy and a padded one cost a tenth of a
-        streamed record's statistics)."""
+        streamed record's statistics). ``recurring``: at a block's start, whose length
+        recurs (:meth:`weightings`), and where nothing is kept: :meth:`add` keeps the
+        block's end."""
         held = self.pending.shape[1]
         samples = held + (0 if block is None else block.shape[1])
         length = fast_length(samples)
-        response = self.weightings(length)[0]
+        response = self.weightings(length, recurring)[0]
         systems = self.pending.shape[0]
         chunks = row_chunks(systems)
         buffer = np.empty((min(systems, chunks[0].stop), length))
-        following = np.empty((systems, samples - ready))
+        following = None if recurring else np.empty((systems, samples - ready))
         for rows in chunks:  # each row's own values
             extended = buffer[:min(rows.stop, systems) - rows.start]
             extended[:, :held] = self.pending[rows]
             if block is not None:
                 extended[:, held:samples] = block[rows]
             extended[:, samples:] = extended[:, samples - 1:samples]  # the last value, held
-            weighted = history_from_spectrum(np.fft.rfft(extended, axis=-1), response, length)
+            weighted = history_from_spectrum(np.fft.rfft(extended, axis=-1), response, length,
+                                             overwrite=True)
             self._accumulate(rows, weighted[:, self.memory:self.memory + ready])
-            following[rows] = extended[:, ready:samples]
+            if following is not None:
+                following[rows] = extended[:, ready:samples]
         self.pending = following
 
     def finish(self):
