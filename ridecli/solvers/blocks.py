@@ -31,9 +31,15 @@ BYTES_PER_SAMPLE = 96
 #: (issue 13).
 BLOCK = 2**16
 
-#: Shortest block as a multiple of the Wk weighting's overlap (memory and lookahead), so that
-#: weighting the overlap again with each block costs at most a third more FFT work [-].
+#: Shortest block as a multiple of :data:`BLOCK_SPAN`, so that weighting the Wk weighting's
+#: overlap again with each block costs at most a third more FFT work [-].
 BLOCK_OVERLAPS = 3
+
+#: The record before and after a sample that sets the shortest block at high sample rates
+#: [s]: 16.384 s (:data:`ridecli.comfort.WK_MEMORY` until issue 13's fifth round, now
+#: 8.192 s) and :data:`ridecli.comfort.WK_LOOKAHEAD`. Kept when the memory shortened, so that
+#: no record's blocks (its Welch segments, and whether it streams at all) moved.
+BLOCK_SPAN = (16.384, WK_LOOKAHEAD)
 
 
 def streams(n_record, sample_rate):
@@ -49,9 +55,10 @@ def _overlap(sample_rate):
 
 def block_length(sample_rate):
     """Longest block of a streamed record [samples]: :data:`BLOCK`, or
-    :data:`BLOCK_OVERLAPS` times the weighting's overlap at high sample rates (above
+    :data:`BLOCK_OVERLAPS` times :data:`BLOCK_SPAN`'s samples at high sample rates (above
     1.07 kHz) rounded up to a length of prime factors 2, 3 and 5."""
-    return max(BLOCK, fast_length(BLOCK_OVERLAPS * _overlap(sample_rate)))
+    span = sum(int(np.ceil(seconds * sample_rate)) for seconds in BLOCK_SPAN)
+    return max(BLOCK, fast_length(BLOCK_OVERLAPS * span))
 
 
 def in_blocks(settings, histories=False, records=False):

@@ -31,8 +31,9 @@ def test_blocks_are_whole_blocks_and_the_rest():
     assert time_solver._block_edges(200_000, 1000.0) == [0, 65_536, 131_072, 196_608,
                                                          200_000]
     rate = 1.0 / 7e-4
-    overlaps = 3 * (int(np.ceil(comfort.WK_MEMORY * rate))
-                    + int(np.ceil(comfort.WK_LOOKAHEAD * rate)))
+    # three times the weighting's overlap with the 16.384 s memory it had until issue 13's
+    # fifth round (blocks.BLOCK_SPAN): the memory shortened, the blocks did not move
+    overlaps = 3 * (int(np.ceil(16.384 * rate)) + int(np.ceil(comfort.WK_LOOKAHEAD * rate)))
     block = time_solver.block_length(rate)
     assert overlaps == 87_774 and _smooth(block, (2, 3, 5))
     assert block == next(m for m in range(overlaps, 2 * overlaps) if _smooth(m, (2, 3, 5)))

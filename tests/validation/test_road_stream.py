@@ -168,10 +168,10 @@ def test_evaluate_streams_an_ou_road_only(truck, class_c_road, monkeypatch):
 
 def test_the_memory_estimate_counts_a_window_of_a_streamed_road(truck, class_c_road,
                                                                monkeypatch):
-    """An hour's drive at 60 km/h under a 200 MB budget: the road whole is 2 x 48 MB, and 12
+    """An hour's drive at 60 km/h under a 200 MB budget: the road whole is 2 x 48 MB, and 13
     systems fit one call beside it (test_stream_budget); streamed, the estimate counts the
     window of the transient and a block (1.1 km) and the pieces drawn, 4 % of the road, so
-    that 23 fit."""
+    that 26 fit."""
     settings = RunSettings(np.array([60.0]) / 3.6, 3600.0, 1.0, 1e-3, 5, 1, "time",
                            "nonlinear")
     stream = ProfileStream(class_c_road, 60_030.0, DX, 5, 1)
@@ -184,10 +184,10 @@ def test_the_memory_estimate_counts_a_window_of_a_streamed_road(truck, class_c_r
     monkeypatch.setattr(budget, "memory_budget", lambda: 200e6)
     record = time_solver.held_samples(3_599_000, 1000.0) * time_solver.BYTES_PER_SAMPLE
     assert responses.time_chunk(1, settings.time_settings, None, class_c_road, [truck],
-                                settings, DX, None) == 12
+                                settings, DX, None) == 13
     chunk = responses.time_chunk(1, settings.time_settings, stream, class_c_road, [truck],
                                  settings, DX, None)
-    assert chunk == int((200e6 - 16.0 * held) // record) == 23
+    assert chunk == int((200e6 - 16.0 * held) // record) == 26
 
 
 def _traced_peak(truck, road, duration):

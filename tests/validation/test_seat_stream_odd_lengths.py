@@ -3,15 +3,17 @@ of issue 13's third round: the middle of a block from its periodograms' FFT, the
 weighted to its end at once), at sample rates other than 1 kHz.
 
 Source: the Wk-weighted history of the whole record by one FFT, written here, with the record
-held at its first and last values for three times WK_MEMORY on either side (SeatStream's
-filter at rest on the first sample; three memories, so that the reference does not share the
-stream's truncation). VDV (clause 6.3.2), crest factor (clause 6.2.1) and the seat RMS must
-agree to the 1e-5 stated in comfort.WK_MEMORY's comment.
+held at its first and last values for 49.152 s on either side (SeatStream's filter at rest
+on the first sample; six times WK_MEMORY, so that the reference does not share the stream's
+truncation; three times the 16.384 s memory before issue 13's fifth round, as then). VDV
+(clause 6.3.2), crest factor (clause 6.2.1) and the seat RMS must agree to the 1e-5 stated
+in comfort.WK_MEMORY's comment.
 
 The records are seat-like (noise through a 1.5 Hz body resonance and a 10 Hz one): white
 noise, with most of its power near the Nyquist frequency where the sampled response's 1/k
 tail comes from, exceeds 1e-5 at 500 Hz and below (up to 1.3e-4, measured alike with the
-code before issue 13's third round), as comfort.WK_MEMORY's bound is stated at 1 kHz.
+code before issue 13's third round; 6.7e-5 with the 8.192 s memory of its fifth), as
+comfort.WK_MEMORY's bound is stated at 1 kHz.
 """
 
 import numpy as np
@@ -32,7 +34,7 @@ def _seat_like(rows, n, rate):
 def _at_rest(record, rate):
     """VDV, crest factor and RMS of ``record`` (B, n) weighted by Wk (Annex A.2) in one FFT
     over it held at rest on either side [m/s^1.75, -, m/s^2]."""
-    pad = int(3 * comfort.WK_MEMORY * rate)
+    pad = int(49.152 * rate)
     padded = np.concatenate((np.repeat(record[:, :1], pad, axis=1), record,
                              np.repeat(record[:, -1:], pad, axis=1)), axis=1)
     n = padded.shape[1]

@@ -88,9 +88,10 @@ def test_records_up_to_a_block_are_kept_whole():
 
 def _weighted_at_rest(record):
     """The Wk-weighted history of ``record`` (B, n) by one FFT over it held at its first and
-    last values for WK_MEMORY on either side: the filter at rest on the first sample, as
-    SeatStream defines it, computed in one piece instead of block by block."""
-    pad = int(comfort.WK_MEMORY * RATE)
+    last values for 49.152 s on either side (six times WK_MEMORY, so that the reference does
+    not share the stream's truncation): the filter at rest on the first sample, as SeatStream
+    defines it, computed in one piece instead of block by block."""
+    pad = int(49.152 * RATE)
     padded = np.concatenate((np.repeat(record[:, :1], pad, axis=1), record,
                              np.repeat(record[:, -1:], pad, axis=1)), axis=1)
     return comfort.weighted_history(padded, RATE, "wk")[:, pad:pad + record.shape[1]]
