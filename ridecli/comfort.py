@@ -319,25 +319,25 @@ def seat_statistics(acceleration, sample_rate):
     return out
 
 
-#: Record before a streamed block that its Wk weighting sees (the filter's memory) [s]. The
-#: sampled response's tail beyond it (the inverse FFT of Annex A.2's exact response at 1 kHz
-#: over 2^22 samples; L2 norm beyond t against the whole) is 4.62e-5 at 4.096 s, 1.89e-5 at
-#: 6.144 s, 1.63e-5 at 8.192 s, 1.33e-5 at 12.288 s and 1.15e-5 at 16.384 s (the memory before
-#: issue 13's fifth round): the slowest pole, the 0.4 Hz Butterworth high-pass, decays as
-#: exp(-2 pi 0.4 t / sqrt 2), 4.8e-7 at 8.192 s, and rules up to about 6 s; beyond, the tail is
-#: the 1/k of the sampled response's Nyquist edge (|h_k| ~ 3e-4 / k at 1 kHz), which halves
-#: only as the memory quadruples. The lookahead's side of that tail is 2.31e-5, above the
-#: memory's at 500 Hz, 1 kHz and 2 kHz (tests/validation/test_wk_memory_tail.py); both sides
-#: together 2.83e-5 at 8.192 s against 2.58e-5 at 16.384 s, an error below 1e-5 of the
-#: weighted RMS at 1 kHz. The shorter memory makes a block's start weighted over 20,480 or
-#: 24,576 samples (the first block, a later one) where it was 36,864 or 40,960, and the last
-#: block's FFT 62,208 where it was 72,000 (120 s at 1 kHz: 12 % of a streamed record's
-#: statistics, which moved by 2.2e-9 in VDV and 2.3e-9 in crest factor). That bound is for 1 kHz: at 500 Hz and below, white noise (energy up to the
-#: Nyquist edge) put the streamed crest factor up to 1.35e-4 off one FFT of the record held
-#: at rest with the 16.384 s memory, 6.7e-5 with 8.192 s (150 s, 12 rows, 250 Hz to 2 kHz;
-#: VDV within 3.2e-7; its peak sample decides the crest factor, which moves either way), and
-#: seat-like records stay within 1.2e-6 (tests/validation/test_seat_stream_odd_lengths.py
-#: holds seat-like records at 500 Hz and 2 kHz to 1e-5).
+#: Record before a streamed block that its Wk weighting sees (the filter's memory) [s]. The sampled
+#: response's tail beyond it (the inverse FFT of Annex A.2's exact response at 1 kHz over 2^22
+#: samples; L2 norm beyond t against the whole) is 4.62e-5 at 4.096 s, 1.89e-5 at 6.144 s, 1.63e-5
+#: at 8.192 s, 1.33e-5 at 12.288 s and 1.15e-5 at 16.384 s (the memory before issue 13's fifth
+#: round): the slowest pole, the 0.4 Hz Butterworth high-pass, decays as exp(-2 pi 0.4 t / sqrt 2),
+#: 4.8e-7 at 8.192 s, and rules up to about 6 s; beyond, the tail is the 1/k of the sampled
+#: response's Nyquist edge (|h_k| ~ 3e-4 / k at 1 kHz), which halves only as the memory quadruples.
+#: The lookahead's side of that tail is 2.31e-5, above the memory's at 500 Hz, 1 kHz and 2 kHz
+#: (tests/validation/test_wk_memory_tail.py); both sides together 2.83e-5 at 8.192 s against 2.58e-5
+#: at 16.384 s, an error below 1e-5 of the weighted RMS at 1 kHz. The shorter memory makes a block's
+#: start weighted over 20,480 or 24,576 samples (the first block, a later one) where it was 36,864
+#: or 40,960, and the last block's FFT 62,208 where it was 72,000 (120 s at 1 kHz: 12 % of a
+#: streamed record's statistics, which moved by 2.2e-9 in VDV and 2.3e-9 in crest factor). That
+#: bound is for 1 kHz: at 500 Hz and below, white noise (energy up to the Nyquist edge) put the
+#: streamed crest factor up to 1.35e-4 off one FFT of the record held at rest with the 16.384 s
+#: memory, 6.7e-5 with 8.192 s (150 s, 12 rows, 250 Hz to 2 kHz; VDV within 3.2e-7; its peak sample
+#: decides the crest factor, which moves either way), and seat-like records stay within 1.2e-6
+#: (tests/validation/test_seat_stream_odd_lengths.py holds seat-like records at 500 Hz and 2 kHz to
+#: 1e-5).
 WK_MEMORY = 8.192
 
 #: Record after a streamed block that its Wk weighting sees [s]: the non-causal half of the
