@@ -99,7 +99,8 @@ def parser():
     options.add_argument("--only", choices=(*SECTIONS, "optimisers", "dask"),
                          help="one section (default: " + ", ".join(SECTIONS) + ")")
     options.add_argument("--suite", action="store_true",
-                         help="also time the test suite, python -m pytest -q (minutes)")
+                         help="also time the test suite, python -m pytest -q, in a clean clone "
+                         "of this checkout's HEAD (minutes)")
     options.add_argument("--seeds", type=int, default=10, help="seeds of the optimiser section")
     options.add_argument("--workers", type=int, default=1,
                          help="processes of the optimiser section")

@@ -142,11 +142,12 @@ class BatchCase:
         return self.batch.size * self.settings.steps
 
 
-def child_environment():
-    """This process's environment with :data:`ROOT` first on ``PYTHONPATH``."""
+def child_environment(root=ROOT):
+    """This process's environment with ``root`` (default :data:`ROOT`) first on
+    ``PYTHONPATH``."""
     environment = dict(os.environ)
     environment["PYTHONPATH"] = os.pathsep.join(
-        [str(ROOT)] + [p for p in environment.get("PYTHONPATH", "").split(os.pathsep) if p])
+        [str(root)] + [p for p in environment.get("PYTHONPATH", "").split(os.pathsep) if p])
     return environment
 
 
