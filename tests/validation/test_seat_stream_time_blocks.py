@@ -10,9 +10,11 @@ written here, the record held at its first and last values for 120 s on either s
 times WK_MEMORY: what the transform's wrap-around adds beyond it, the 1/k tail of
 |h_k| ~ 3e-4 / k at 1 kHz over k > 120,000, is below 1e-6 of the response). VDV (clause 6.3.2)
 and crest factor (clause 6.2.1) must agree to the 1e-5 stated in comfort.WK_MEMORY's comment
-for seat-like records (measured: within 1.5e-7); white noise's VDV to 1e-6 (the comment's
-worst 3.2e-7 over 250 Hz-2 kHz, with room for other seeds; its crest factor, set by one peak
-sample, is left to test_seat_stream_odd_lengths.py's statement).
+for seat-like records (measured here: VDV within 8.4e-9, crest factor within 1.5e-7);
+white noise's VDV to 1e-6 (4.4e-8 here; the comment's worst 3.2e-7 over 250 Hz-2 kHz and 12
+rows). White noise's crest factor is not held here: set by one peak sample, whose error is
+the truncated tail's (2.8e-5 of the weighted RMS, one standard deviation, at 1 kHz), it was
+1.47e-5 off in one of 12 rows of 150 s at 1 kHz, with the 16.384 s memory as with 8.192 s.
 """
 
 import numpy as np
