@@ -328,9 +328,11 @@ def seat_statistics(acceleration, sample_rate):
 #: response's Nyquist edge (|h_k| ~ 3e-4 / k at 1 kHz), which halves only as the memory quadruples.
 #: The lookahead's side of that tail is 2.31e-5, above the memory's at 500 Hz, 1 kHz and 2 kHz
 #: (tests/validation/test_wk_memory_tail.py); both sides together 2.83e-5 at 8.192 s against 2.58e-5
-#: at 16.384 s, an error below 1e-5 of the weighted RMS at 1 kHz. The shorter memory makes a block's
+#: at 16.384 s: seat-like records within 1e-5 at 1 kHz (4.1e-7 measured), white noise's VDV within
+#: 3e-7 but its crest factor up to 1.5e-5 (its peak sample carries the tail's ~2.8e-5 of the
+#: weighted RMS, over a crest of ~4.5; the same with 16.384 s). The shorter memory makes a block's
 #: start weighted over 20,480 or 24,576 samples (the first block, a later one) where it was 36,864
-#: or 40,960, and the last block's FFT 62,208 where it was 72,000 (120 s at 1 kHz: 12 % of a
+#: or 40,960, and the last block's FFT 62,208 where it was 72,000 (a 120 s drive at 1 kHz: 12 % of a
 #: streamed record's statistics, which moved by 2.2e-9 in VDV and 2.3e-9 in crest factor). That
 #: bound is for 1 kHz: at 500 Hz and below, white noise (energy up to the Nyquist edge) put the
 #: streamed crest factor up to 1.35e-4 off one FFT of the record held at rest with the 16.384 s

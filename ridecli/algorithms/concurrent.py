@@ -74,9 +74,11 @@ class Job:
 
     @property
     def cost(self):
-        """Estimated cost, in evaluations of a batch."""
+        """Estimated cost, in evaluations of a batch: those its budget leaves after its
+        replay (a resumed run takes its checkpoint's evaluations from the journal)."""
         single = getattr(self.algorithm, "one_per_call", False)
-        return self.budget * (SINGLE_CALL_COST if single else 1.0)
+        replayed = 0 if self.replay is None else sum(map(len, self.replay.designs))
+        return max(self.budget - replayed, 0) * (SINGLE_CALL_COST if single else 1.0)
 
 
 def lanes(jobs, count):

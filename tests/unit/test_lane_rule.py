@@ -118,3 +118,27 @@ def test_a_checkpoint_resumes_whatever_the_lanes():
                                                        "optimise": optimise}}, "pso")
     assert stamp(budget=30, lanes="auto") == stamp(budget=30, lanes=2) == stamp(budget=30)
     assert stamp(budget=31, lanes="auto") != stamp(budget=30, lanes="auto")
+
+
+def test_a_resumed_run_costs_only_what_its_checkpoint_leaves(monkeypatch):
+    """A resumed run replays its checkpoint's evaluations from the journal: a run 1500 of
+    2000 evaluations in has 500 left, which pay no lane (0.5 ms x 500 = 0.25 s < 0.9 s), where
+    the same run from the start does (2000: 1 s)."""
+    import numpy as np
+
+    from ridecli.algorithms.base import Journal
+
+    def job(name, done):
+        replay = None if done is None else Journal([np.zeros((done, 2))], [np.zeros(done)],
+                                                    [np.zeros((done, 0))])
+        return concurrent.Job(name, optimisation.make_algorithm(name, setup.optimise.algorithms),
+                              2000, 0, replay)
+
+    monkeypatch.setattr(os, "cpu_count", lambda: 2)
+    setup = studies.load_setup(sections=("vehicle", "road", "run", "optimise"))
+    problem = optimisation.build_problem(setup)
+    assert job("pso", 1500).cost == 500 and job("pso", None).cost == 2000
+    assert job("pso", 2500).cost == 0  # a finished run's checkpoint: nothing left
+    for done, expected in ((None, 2), (1500, 1)):
+        jobs = [job("pso", done), job("ga", done)]
+        assert optimisation.lanes(setup, ["pso", "ga"], jobs, problem) == expected
