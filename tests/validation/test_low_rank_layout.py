@@ -14,18 +14,14 @@ Sources:
 
 import numpy as np
 import pytest
+from conftest import load_vehicle
 
 from ridecli import config
 from ridecli.bench_common import designs
 from ridecli.solvers import frequency, low_rank, statlin
 from ridecli.solvers.batch import build_batch
 
-VEHICLES = ("vehicle", "ridecli/configs/quarter-car.yaml", "ridecli/configs/tandem.yaml")
-
-
-def _vehicle(name):
-    document = config.load("vehicle", name)[0] if name.endswith(".yaml") else config.load(name)[0]
-    return config.to_vehicle(document)
+VEHICLES = ("vehicle", "quarter-car", "tandem")  # configs/<name>.yaml (vehicle: the defaults)
 
 
 @pytest.fixture(scope="module")
@@ -75,7 +71,7 @@ def _damped_tyres(vehicle):
 @pytest.mark.parametrize("name", VEHICLES)
 @pytest.mark.parametrize("tyre_damping", [False, True])
 def test_the_update_equals_its_formula_evaluated_plainly(road, name, tyre_damping):
-    vehicle = _damped_tyres(_vehicle(name)) if tyre_damping else _vehicle(name)
+    vehicle = _damped_tyres(load_vehicle(name)) if tyre_damping else load_vehicle(name)
     batch = build_batch([vehicle], [40 / 3.6, 90 / 3.6], "nonlinear")
     # C_r: none for the shipped truck and quarter car (the rates' columns dropped), the
     # tandem's rear contacts and every damped tyre have some (the columns kept)
@@ -103,7 +99,7 @@ def test_the_update_equals_its_formula_evaluated_plainly(road, name, tyre_dampin
 
 @pytest.mark.parametrize("name", VEHICLES)
 def test_statlin_responses_equal_the_direct_iteration_to_1e12(road, name):
-    batch = build_batch([_vehicle(name)], [30 / 3.6, 90 / 3.6], "nonlinear")
+    batch = build_batch([load_vehicle(name)], [30 / 3.6, 90 / 3.6], "nonlinear")
     solution, info = statlin.solve(batch, road)
     direct, direct_info = statlin.solve(batch, road, statlin.StatlinSettings(direct=True))
     assert info["iterations"] == direct_info["iterations"]
@@ -116,7 +112,7 @@ def test_statlin_responses_equal_the_direct_iteration_to_1e12(road, name):
 
 
 def test_the_real_products_equal_the_complex_ones():
-    batch = build_batch([_vehicle("ridecli/configs/tandem.yaml")], [50 / 3.6, 70 / 3.6],
+    batch = build_batch([load_vehicle("tandem")], [50 / 3.6, 70 / 3.6],
                         "nonlinear")
     rng = np.random.default_rng(7)
     nodes = np.linspace(0.1, 80.0, 37)
@@ -140,7 +136,7 @@ def test_the_real_products_equal_the_complex_ones():
 
 
 def test_a_systems_values_do_not_depend_on_the_chunks(road, monkeypatch):
-    vehicle = _vehicle("vehicle")
+    vehicle = load_vehicle("vehicle")
     batch = build_batch(designs(vehicle, 5, np.random.default_rng(3)), [60 / 3.6], "nonlinear")
     start = statlin.start_coefficients(batch)
     nodes = frequency.batch_quadrature(batch, start)
@@ -173,7 +169,7 @@ def test_the_chunks_cover_the_systems_once(size):
 
 @pytest.mark.parametrize("name", VEHICLES)
 def test_responses_rows_equal_their_plain_stack(road, name):
-    batch = build_batch([_vehicle(name)], [30 / 3.6, 90 / 3.6], "nonlinear")
+    batch = build_batch([load_vehicle(name)], [30 / 3.6, 90 / 3.6], "nonlinear")
     solution, info = statlin.solve(batch, road)
     found = frequency.responses(batch, solution, 55.0, info["mean_deflection"])
     # the transfers stacked plainly, each variance integrated alone
