@@ -17,11 +17,9 @@ process, in the order given.
 
 from __future__ import annotations
 
-import contextlib
 import multiprocessing
 import os
 import queue as queues
-import signal
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
@@ -222,7 +220,7 @@ def run(problem, jobs, count=1, executor=None, progress=None, verify_replay=Fals
                                initargs=(problem, os.getpid(), messages.queue))
     results = {}
     try:
-        with _signals_held():  # the pool spawns its lanes as the jobs are submitted
+        with executors.signals_held():  # the pool spawns its lanes as the jobs are submitted
             spawned = {pool.submit(_run, jobs[index], verify_replay): jobs[index].name
                        for lane in plan[1:] for index in lane}
         if before is not None:
@@ -267,25 +265,6 @@ def _local(job, progress, messages):
             messages.drain()
 
     return iteration
-
-
-@contextlib.contextmanager
-def _signals_held():
-    """Block Ctrl-C and SIGTERM in this thread for the ``with`` block, so that the lanes
-    spawned in it start with them blocked, until their initializer ignores them: a Ctrl-C
-    reaching the whole process group while a lane's interpreter starts stopped it with a
-    traceback of its imports ("Fatal Python error: init_import_site"). This process receives
-    a signal sent meanwhile when the block ends (as multiprocessing's resource tracker is
-    started)."""
-    held = (signal.SIGINT, signal.SIGTERM)
-    if not hasattr(signal, "pthread_sigmask"):  # pragma: no cover - not on this platform
-        yield
-        return
-    previous = signal.pthread_sigmask(signal.SIG_BLOCK, held)
-    try:
-        yield
-    finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 def _stop(pool, messages):

@@ -12,6 +12,7 @@ through such rounding.
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import os
 import signal
@@ -57,6 +58,25 @@ def _install(problem, parent=None):
         sys.modules["numba"].set_num_threads(1)
     else:
         os.environ["NUMBA_NUM_THREADS"] = "1"
+
+
+@contextlib.contextmanager
+def signals_held():
+    """Block Ctrl-C and SIGTERM in this thread for the ``with`` block, so that the processes
+    spawned in it (a pool's workers, :mod:`ridecli.algorithms.concurrent`'s lanes) start with
+    them blocked, until their initializer ignores them: a Ctrl-C reaching the whole process
+    group while a spawned interpreter starts stopped it with a traceback of its imports
+    ("Fatal Python error: init_import_site"). This process receives a signal sent meanwhile
+    when the block ends (as multiprocessing's resource tracker is started)."""
+    held = (signal.SIGINT, signal.SIGTERM)
+    if not hasattr(signal, "pthread_sigmask"):  # pragma: no cover - not on this platform
+        yield
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 def _evaluate(designs):
@@ -107,7 +127,9 @@ class ProcessExecutor:
             return problem.evaluate(designs)
         chunks = [chunk for chunk in np.array_split(designs, self.workers) if len(chunk)]
         try:
-            parts = list(self.pool.map(_evaluate, chunks))
+            with signals_held():  # the pool spawns its workers as the first chunks are submitted
+                pending = self.pool.map(_evaluate, chunks)
+            parts = list(pending)
         except BrokenProcessPool:
             raise RideError("a worker process of --workers died (killed, or out of memory); "
                             "the checkpoints keep every finished iteration") from None
