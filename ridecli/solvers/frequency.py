@@ -181,10 +181,8 @@ class LinearSolution:
     def variances(self, transfers):
         """Variances of K responses at once, (K, B), from their transfer functions stacked
         (K, B, nf): each row integrated alike, as :meth:`variance` integrates it alone."""
-        density = np.abs(transfers)
-        np.square(density, out=density)  # (in place: the values of ``** 2`` and ``*``)
-        np.multiply(density, self.road_psd, out=density)
-        return integrate_spectrum(density, self.frequency, self.weights, self.f_high)
+        return integrate_spectrum(power_density(transfers, self.road_psd), self.frequency,
+                                  self.weights, self.f_high)
 
 
 def delay_phase(omega, delays):
@@ -245,6 +243,16 @@ def solve(batch, road, damping=None, grid=FrequencyGrid(), nodes=None, phase=del
     coordinates = np.linalg.solve(dynamic, rhs[..., None])[..., 0]
     psd = temporal_psd(road, frequency[None, :], batch.speed[:, None])
     return linear_solution(batch, frequency, weights, coordinates, phase, psd, grid.f_high)
+
+
+def power_density(transfers, psd):
+    """``|transfers|^2 psd``, the response's spectral density from its transfer functions and
+    the input's density, in one array: the values of ``np.abs(transfers) ** 2 * psd``
+    without their temporaries [the response's unit squared per Hz]."""
+    density = np.abs(transfers)
+    np.square(density, out=density)
+    np.multiply(density, psd, out=density)
+    return density
 
 
 def linear_solution(batch, frequency, weights, coordinates, phase, psd, f_high):

@@ -253,9 +253,7 @@ class LowRankSolver:
         """RMS relative velocity of every nonlinear link, (B, m) [m/s]."""
         deflection = self.link_deflection(coefficients)[0]
         # (m, B, nf) contiguous: each row summed alike whatever the batch
-        density = np.abs(deflection)
-        np.square(density, out=density)  # (in place: the values of ``** 2`` and ``*``)
-        np.multiply(density, self.velocity_psd, out=density)
+        density = frequency.power_density(deflection, self.velocity_psd)
         return np.sqrt(frequency.integrate_spectrum(density, self.frequency, self.weights,
                                                     self.f_high)).T
 
